@@ -1,0 +1,31 @@
+# The two commands of the README, and the steps they are made of.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+DEEPIMAGE := $(BUILD)/apps/deepimage/deepimage
+DEMO_SCENE ?= atrium
+DEMO_VIEW ?= v1
+DEMO_SIZE ?= 1920x1080
+
+.PHONY: all setup configure build demo test clean
+
+all: build
+
+setup:
+	@bash scripts/install-deps.sh
+
+configure: setup
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 \
+		|| (cat $(BUILD).configure.log; exit 1)
+
+build: configure
+	@cmake --build $(BUILD) -j$(JOBS)
+
+demo: build
+	@mkdir -p out
+	$(DEEPIMAGE) render --scene $(DEMO_SCENE) --view $(DEMO_VIEW) --size $(DEMO_SIZE) -o out/demo.png
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+clean:
+	rm -rf $(BUILD) $(BUILD).configure.log out

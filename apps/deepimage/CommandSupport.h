@@ -1,0 +1,32 @@
+#pragma once
+// What the CLI's commands share: finding a scene by name or file, parsing sizes, reporting.
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+
+#include "deepimage/DataPaths.h"
+#include "deepimage/Scene.h"
+
+namespace deepimage::cli {
+
+// Exit codes: 0 success, 1 an internal error, 2 bad arguments or bad input files.
+inline constexpr int kExitUsage = 2;
+
+struct Size {
+  int width = 0;
+  int height = 0;
+};
+
+// "WxH" with both sides in 1..16384; throws Error otherwise.
+Size parseSize(const std::string& text);
+
+// "512M", "2G", "1.5GiB", "4096" (bytes); binary units. Throws Error otherwise.
+uint64_t parseBytes(const std::string& text);
+
+// A library scene by name, else a scene file (OBJ, PLY, glTF, JSON). Throws Error/FileError.
+Scene loadScene(const std::string& nameOrPath, const DataPaths& data);
+
+// The named view, the scene's first view when name is empty; throws Error listing the views.
+const View& findView(const Scene& scene, const std::string& name);
+
+}  // namespace deepimage::cli

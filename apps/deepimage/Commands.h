@@ -1,0 +1,14 @@
+#pragma once
+// Each command registers its options on a subcommand and returns what to run once parsed.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace deepimage::cli {
+
+using CommandRun = std::function<int()>;
+
+CommandRun addRenderCommand(CLI::App& app);
+CommandRun addScenesCommand(CLI::App& app);
+CommandRun addStatsCommand(CLI::App& app);
+
+}  // namespace deepimage::cli

@@ -1,0 +1,144 @@
+// deepimage render: capture every fragment of a scene view into an LFB, resolve it exactly,
+// write the image, and say what it cost.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+#include "CommandSupport.h"
+#include "Commands.h"
+#include "LfbOptionsCli.h"
+#include "Progress.h"
+#include "Report.h"
+#include "deepimage/Error.h"
+#include "deepimage/ImageIO.h"
+#include "deepimage/Lfb.h"
+#include "deepimage/Rasterizer.h"
+#include "deepimage/ReferenceResolve.h"
+
+namespace deepimage::cli {
+namespace {
+
+struct RenderOptions {
+  std::string scene;
+  std::string view;
+  std::string size;
+  std::string output;
+  std::string statsJson;
+  int threads = 0;
+  Shading shading = Shading::Lit;
+  CullMode cull = CullMode::None;
+  LfbCliOptions lfb;
+  bool stats = false;
+  bool quiet = false;
+};
+
+void checkOutputPath(const std::string& path, bool image) {
+  if (path.empty()) return;
+  if (image) imageFormatFor(path);
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent))
+    throw FileError(path, "the folder " + parent.string() + " does not exist");
+}
+
+int runRender(const RenderOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto ms = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
+  // Check everything that can be checked before any work: a typo costs nothing, writes nothing.
+  checkOutputPath(o.output, true);
+  checkOutputPath(o.statsJson, false);
+  std::optional<Size> size;
+  if (!o.size.empty()) size = parseSize(o.size);
+  const LfbLayout layout = o.lfb.parsedLayout();
+  const LfbOptions lfbOptions = o.lfb.options();
+
+  Progress progress(!o.quiet);
+  StageTable stages;
+  const auto total = Clock::now();
+  auto t = Clock::now();
+  progress.stage("loading " + o.scene);
+  const Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
+  const View& view = findView(scene, o.view);
+  stages.add("load scene", ms(t));
+
+  RasterOptions raster;
+  raster.width = size ? size->width : scene.defaultWidth;
+  raster.height = size ? size->height : scene.defaultHeight;
+  raster.threads = o.threads;
+  raster.shading = o.shading;
+  raster.cull = o.cull;
+  raster.progress = [&progress](double f) { progress.fraction(f); };
+
+  progress.stage(std::string("capturing into the ") + toString(layout) + " LFB");
+  const auto lfb = makeLfb(layout, lfbOptions);
+  const LfbStats lfbStats = captureLfb(*lfb, scene, view, raster);
+  for (const StageTime& s : lfbStats.stages) stages.add("capture: " + s.stage, s.ms);
+
+  t = Clock::now();
+  progress.stage("resolving (sort + composite)");
+  const DeepImage deep = lfb->toDeepImage();
+  stages.add("export deep image", ms(t));
+  t = Clock::now();
+  const Image image = referenceResolve(deep, scene.background);
+  stages.add("resolve (reference)", ms(t));
+
+  if (!o.output.empty()) {
+    t = Clock::now();
+    progress.stage("writing " + o.output);
+    writeImage(o.output, image);
+    stages.add("write", ms(t));
+  }
+  stages.add("total", ms(total));
+  progress.done();
+
+  const DepthComplexity dc = deep.depthComplexity();
+  std::printf("scene %s, view %s, %dx%d, %d thread%s, %s LFB\n", scene.name.c_str(),
+              view.name.c_str(), raster.width, raster.height, threadCount(o.threads),
+              threadCount(o.threads) == 1 ? "" : "s", toString(layout));
+  printTriangles(lfbStats.raster);
+  printDepthComplexity(dc);
+  printLfbNotes(lfbStats);
+  stages.print();
+  if (o.stats) printMemory(lfbStats.memory);
+  if (!o.statsJson.empty()) {
+    writeStatsJson(o.statsJson, scene.name, view.name, raster, lfbStats, dc, stages);
+    std::printf("wrote %s\n", o.statsJson.c_str());
+  }
+  if (!o.output.empty()) std::printf("wrote %s\n", o.output.c_str());
+  return 0;
+}
+
+}  // namespace
+
+CommandRun addRenderCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "render", "Render a scene view with exact order-independent transparency");
+  auto o = std::make_shared<RenderOptions>();
+  cmd->add_option("--scene", o->scene, "A built-in scene (see `deepimage scenes`) or a file: "
+                                       "OBJ, PLY, glTF/GLB or a JSON scene")
+      ->required();
+  cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
+  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("-o,--output", o->output, "Output image, .png or .exr (default: none)");
+  const std::map<std::string, Shading> shadings{{"lit", Shading::Lit},
+                                                {"unlit", Shading::Unlit},
+                                                {"uv", Shading::Uv},
+                                                {"normal", Shading::Normal}};
+  cmd->add_option("--shading", o->shading, "Fragment colour: lit, unlit, uv or normal")
+      ->transform(CLI::CheckedTransformer(shadings, CLI::ignore_case));
+  const std::map<std::string, CullMode> culls{
+      {"none", CullMode::None}, {"back", CullMode::Back}, {"front", CullMode::Front}};
+  cmd->add_option("--cull", o->cull, "Face culling: none (default), back or front")
+      ->transform(CLI::CheckedTransformer(culls, CLI::ignore_case));
+  o->lfb.add(*cmd);
+  cmd->add_flag("--stats", o->stats, "Also print the LFB's memory by part");
+  cmd->add_option("--stats-json", o->statsJson, "Write stages, memory and counts as JSON");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
+  return [o] { return runRender(*o); };
+}
+
+}  // namespace deepimage::cli

@@ -1,0 +1,94 @@
+#include "Report.h"
+
+#include <tbb/info.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "deepimage/AtomicFile.h"
+#include "deepimage/Error.h"
+
+namespace deepimage::cli {
+
+std::string withCommas(uint64_t n) {
+  std::string digits = std::to_string(n);
+  for (int i = int(digits.size()) - 3; i > 0; i -= 3) digits.insert(size_t(i), ",");
+  return digits;
+}
+
+void StageTable::print() const {
+  std::printf("%-36s %10s\n", "stage", "ms");
+  for (const StageTime& row : mRows) std::printf("%-36s %10.1f\n", row.stage.c_str(), row.ms);
+}
+
+void printTriangles(const RasterStats& s) {
+  std::printf("triangles: %s submitted, %s rasterized, %s clipped, %s rejected\n",
+              withCommas(s.trianglesSubmitted).c_str(), withCommas(s.trianglesRasterized).c_str(),
+              withCommas(s.trianglesClipped).c_str(), withCommas(s.trianglesRejected).c_str());
+}
+
+void printDepthComplexity(const DepthComplexity& dc) {
+  std::printf("fragments: %s total, peak %u per pixel, mean %.2f over %s covered pixels\n",
+              withCommas(dc.totalFragments).c_str(), dc.peak, dc.meanOverCovered,
+              withCommas(dc.coveredPixels).c_str());
+}
+
+void printLfbNotes(const LfbStats& s) {
+  if (s.rerenders)
+    std::printf("note: the predicted allocation was short; grew to %s fragments and rendered "
+                "%u more time%s\n",
+                withCommas(s.allocatedFragments).c_str(), s.rerenders,
+                s.rerenders == 1 ? "" : "s");
+  if (s.droppedFragments)
+    std::printf("warning: brute force kept the nearest fragments and dropped %s fragments in %s "
+                "pixels (raise --layers)\n",
+                withCommas(s.droppedFragments).c_str(), withCommas(s.droppedPixels).c_str());
+}
+
+void printMemory(const std::vector<MemoryPart>& memory) {
+  uint64_t total = 0;
+  std::printf("%-36s %12s\n", "memory", "MiB");
+  for (const MemoryPart& m : memory) {
+    std::printf("%-36s %12.2f\n", m.part.c_str(), double(m.bytes) / double(1 << 20));
+    total += m.bytes;
+  }
+  std::printf("%-36s %12.2f\n", "total", double(total) / double(1 << 20));
+}
+
+void writeStatsJson(const std::string& path, const std::string& scene, const std::string& view,
+                    const RasterOptions& raster, const LfbStats& lfb, const DepthComplexity& dc,
+                    const StageTable& stages) {
+  nlohmann::json j;
+  j["scene"] = scene;
+  j["view"] = view;
+  j["width"] = raster.width;
+  j["height"] = raster.height;
+  j["threads"] = threadCount(raster.threads);
+  j["lfb"] = toString(lfb.layout);
+  j["fragments"] = dc.totalFragments;
+  j["peak_depth_complexity"] = dc.peak;
+  j["mean_depth_complexity"] = dc.meanOverCovered;
+  j["covered_pixels"] = dc.coveredPixels;
+  j["triangles"] = lfb.raster.trianglesSubmitted;
+  j["rerenders"] = lfb.rerenders;
+  j["dropped_fragments"] = lfb.droppedFragments;
+  j["dropped_pixels"] = lfb.droppedPixels;
+  j["allocated_fragments"] = lfb.allocatedFragments;
+  for (const StageTime& s : lfb.stages) j["lfb_stages_ms"][s.stage] = s.ms;
+  for (const StageTime& s : stages.rows()) j["stages_ms"].push_back({{"stage", s.stage}, {"ms", s.ms}});
+  for (const MemoryPart& m : lfb.memory) j["memory_bytes"][m.part] = m.bytes;
+  j["memory_total_bytes"] = lfb.memoryBytes();
+  io::writeAtomically(path, [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp);
+    out << j.dump(2) << '\n';
+    out.flush();
+    if (!out) throw FileError(path, "cannot write");
+  });
+}
+
+int threadCount(int requested) {
+  return requested > 0 ? requested : tbb::info::default_concurrency();
+}
+
+}  // namespace deepimage::cli

@@ -1,0 +1,33 @@
+#pragma once
+// Plain-text and JSON summaries the commands print: stages, triangles, depth complexity, memory.
+#include <string>
+#include <vector>
+
+#include "deepimage/DeepImage.h"
+#include "deepimage/Lfb.h"
+#include "deepimage/Rasterizer.h"
+
+namespace deepimage::cli {
+
+class StageTable {
+ public:
+  void add(std::string stage, double ms) { mRows.push_back({std::move(stage), ms}); }
+  void print() const;
+  const std::vector<StageTime>& rows() const { return mRows; }
+
+ private:
+  std::vector<StageTime> mRows;
+};
+
+void printTriangles(const RasterStats& stats);
+void printDepthComplexity(const DepthComplexity& dc);
+void printLfbNotes(const LfbStats& stats);  // re-renders, dropped fragments
+void printMemory(const std::vector<MemoryPart>& memory);
+void writeStatsJson(const std::string& path, const std::string& scene, const std::string& view,
+                    const RasterOptions& raster, const LfbStats& lfb, const DepthComplexity& dc,
+                    const StageTable& stages);
+int threadCount(int requested);
+// 1234567 -> "1,234,567"
+std::string withCommas(uint64_t n);
+
+}  // namespace deepimage::cli

@@ -1,0 +1,52 @@
+// deepimage: exact order-independent transparency and deep images from the command line.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+#include "CommandSupport.h"
+#include "Commands.h"
+#include "deepimage/Error.h"
+
+int main(int argc, char** argv) {
+  using namespace deepimage::cli;
+  CLI::App app{"deepimage: deep image rendering and exact order-independent transparency"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "deepimage 0.1.0");
+  std::map<CLI::App*, CommandRun> commands;
+  auto add = [&](CommandRun (*addCommand)(CLI::App&)) {
+    const size_t before = app.get_subcommands({}).size();
+    CommandRun run = addCommand(app);
+    commands[app.get_subcommands({})[before]] = std::move(run);
+  };
+  add(addRenderCommand);
+  add(addScenesCommand);
+  add(addStatsCommand);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  try {
+    for (auto& [sub, run] : commands)
+      if (sub->parsed()) return run();
+  } catch (const deepimage::Error& e) {
+    std::fprintf(stderr, "deepimage: error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "deepimage: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "deepimage: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,10 @@
+# Google Benchmark micro-benchmarks. Optional: without the library the rest still builds.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found: deepimage_sort_bench is not built")
+  return()
+endif()
+
+add_executable(deepimage_sort_bench SortKernelsBench.cpp)
+target_link_libraries(deepimage_sort_bench PRIVATE deepimage_sort deepimage_warnings
+                                                   benchmark::benchmark)

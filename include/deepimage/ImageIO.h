@@ -1,0 +1,24 @@
+#pragma once
+// Writing flat images. Files appear whole or not at all: data goes to a temporary file beside
+// the target, which is renamed into place only once it is complete.
+#include <filesystem>
+
+#include "deepimage/Image.h"
+
+namespace deepimage {
+
+enum class ImageFormat { Png, Exr };
+
+// From the extension (.png, .exr); throws FileError for anything else.
+ImageFormat imageFormatFor(const std::filesystem::path& path);
+
+// 8-bit sRGB-free RGBA PNG (values are written as they are, clamped and rounded).
+void writePng(const std::filesystem::path& path, const Image& image);
+// Half-float RGBA OpenEXR, scanline, ZIP compression.
+void writeExr(const std::filesystem::path& path, const Image& image);
+void writeImage(const std::filesystem::path& path, const Image& image);
+
+// Reads an 8-bit PNG back (RGBA, values / 255); for tests and tools.
+Image readPng(const std::filesystem::path& path);
+
+}  // namespace deepimage

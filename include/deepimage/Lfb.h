@@ -1,0 +1,92 @@
+#pragma once
+// The layered fragment buffer (thesis chapter 3 and section 6.4): the deep image in memory while
+// it is captured. Five layouts behind one interface. Each is a real concurrent data structure
+// fed by the rasterizer's worker threads: atomic counters, atomic exchanges, per-pixel locks,
+// count and pack passes with a parallel prefix sum, exactly as the thesis builds them on a GPU.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "deepimage/CaptureSink.h"
+#include "deepimage/DeepImage.h"
+#include "deepimage/Rasterizer.h"
+
+namespace deepimage {
+
+enum class LfbLayout { BruteForce, LinkedLists, LinkedPages, Linearized, Coalesced };
+
+inline constexpr LfbLayout kAllLfbLayouts[] = {LfbLayout::BruteForce, LfbLayout::LinkedLists,
+                                               LfbLayout::LinkedPages, LfbLayout::Linearized,
+                                               LfbLayout::Coalesced};
+
+const char* toString(LfbLayout layout);  // "brute-force", "linked-lists", ...
+// Accepts the names of toString and the short forms bf, ll, lp, l, cl; throws Error otherwise.
+LfbLayout parseLfbLayout(const std::string& name);
+
+struct LfbOptions {
+  uint32_t bruteForceLayers = 32;  // brute force: fixed layers per pixel
+  uint32_t pageSize = 4;           // linked pages: fragments per page (the thesis uses 4 to 6)
+  // Linked lists and pages allocate before they render: this many fragments (0: an estimate
+  // of 8 per pixel, or what the previous frame needed). Short predictions grow and re-render.
+  uint64_t predictedFragments = 0;
+  uint64_t maxMemoryBytes = 0;  // 0: no budget
+};
+
+struct MemoryPart {
+  std::string part;  // "fragment data", "head pointers", "next pointers", "offsets", ...
+  uint64_t bytes = 0;
+};
+
+struct LfbStats {
+  LfbLayout layout = LfbLayout::Linearized;
+  std::vector<StageTime> stages;  // zero tables, geometry, count render, prefix sums, ...
+  std::vector<MemoryPart> memory;
+  uint64_t fragments = 0;          // stored
+  uint64_t droppedFragments = 0;   // brute force beyond its layers
+  uint64_t droppedPixels = 0;      // pixels that lost fragments
+  uint32_t rerenders = 0;          // allocations that were short and rendered again
+  uint64_t allocatedFragments = 0; // capacity in fragments, including padding
+  RasterStats raster;              // of the last render
+
+  uint64_t memoryBytes() const;
+  double totalMs() const;
+};
+
+// What every layout offers once captured. Pixels are row-major, row 0 at the top.
+class Lfb : public CaptureSink {
+ public:
+  virtual LfbLayout layout() const = 0;
+  int width() const { return mWidth; }
+  int height() const { return mHeight; }
+  size_t pixelCount() const { return size_t(mWidth) * size_t(mHeight); }
+
+  virtual uint32_t count(size_t pixel) const = 0;
+  // Appends the pixel's fragments, in the layout's storage order, to out.
+  virtual void load(size_t pixel, std::vector<Fragment>& out) const = 0;
+  virtual uint64_t fragmentCount() const = 0;
+  // The bytes of each part for the current frame, and what they would be with fragments of
+  // another size (section 3.5 compares layouts for 16-byte fragments).
+  std::vector<MemoryPart> memory() const { return memoryFor(sizeof(Fragment)); }
+  virtual std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const = 0;
+  // Every pixel's fragments in storage order; fragment multisets equal across layouts.
+  DeepImage toDeepImage() const;
+
+  // Capture protocol, driven by captureLfb(): set up for a frame, then after the render say
+  // whether the allocation was short (the LFB has then resized itself for the next try).
+  virtual void prepare(int width, int height, std::vector<StageTime>& stages) = 0;
+  virtual bool needsRerender() { return false; }
+  virtual void finishCapture(LfbStats& stats) = 0;
+
+ protected:
+  int mWidth = 0;
+  int mHeight = 0;
+};
+
+std::unique_ptr<Lfb> makeLfb(LfbLayout layout, const LfbOptions& options = {});
+
+// Renders the view into the LFB, re-rendering while a predicted allocation is short. Throws
+// Error when the memory budget cannot hold the frame.
+LfbStats captureLfb(Lfb& lfb, const Scene& scene, const View& view, const RasterOptions& raster);
+
+}  // namespace deepimage

@@ -1,0 +1,55 @@
+#pragma once
+// The CPU rasterizer. It follows OpenGL's rasterization rules: pixel centres at +0.5, a
+// top-left fill rule on 8-bit sub-pixel fixed-point coordinates (shared edges cover each pixel
+// exactly once), homogeneous clipping against the near and far planes, perspective-correct
+// attributes, no culling unless asked. Work is binned into screen tiles that worker threads
+// take whole, so every pixel receives its fragments in primitive order whatever the thread
+// count: the output is deterministic.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "deepimage/CaptureSink.h"
+#include "deepimage/Scene.h"
+
+namespace deepimage {
+
+enum class CullMode { None, Back, Front };
+// What a fragment's colour shows: the lit material (default), the material alone, or a
+// debugging view of the interpolated texture coordinates or normals.
+enum class Shading { Lit, Unlit, Uv, Normal };
+
+struct RasterOptions {
+  int width = 0;
+  int height = 0;
+  int threads = 0;  // 0: every hardware thread
+  CullMode cull = CullMode::None;
+  Shading shading = Shading::Lit;
+  // Called with a fraction in [0, 1] as tiles complete; may be called from any thread.
+  std::function<void(double)> progress;
+};
+
+struct StageTime {
+  std::string stage;
+  double ms = 0.0;
+};
+
+struct RasterStats {
+  uint64_t trianglesSubmitted = 0;
+  uint64_t trianglesRejected = 0;  // outside the frustum, degenerate or culled
+  uint64_t trianglesClipped = 0;   // crossed a clip plane and were cut
+  uint64_t trianglesRasterized = 0;
+  std::vector<uint64_t> fragmentsPerPass;
+  std::vector<StageTime> stages;  // geometry, then one entry per pass
+};
+
+// Renders the view of the scene into the sink, running every pass the sink asks for over one
+// geometry set-up. Throws Error for a bad size.
+RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions& options,
+                      CaptureSink& sink);
+
+const char* toString(Shading shading);
+const char* toString(CullMode cull);
+
+}  // namespace deepimage

@@ -1,0 +1,41 @@
+#pragma once
+// An RGBA8 texture with a full mip chain, sampled bilinearly within and linearly between
+// levels (GL_LINEAR_MIPMAP_LINEAR) with repeat wrapping.
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+namespace deepimage {
+
+struct MipLevel {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgba;  // width * height * 4, rows top to bottom
+};
+
+class Texture {
+ public:
+  Texture() = default;
+  // Takes one level of RGBA8 pixels and builds the mip chain with a box filter.
+  Texture(std::string name, int width, int height, std::vector<uint8_t> rgba);
+
+  const std::string& name() const { return mName; }
+  int width() const { return mLevels.empty() ? 0 : mLevels[0].width; }
+  int height() const { return mLevels.empty() ? 0 : mLevels[0].height; }
+  const std::vector<MipLevel>& levels() const { return mLevels; }
+  bool hasAlpha() const { return mHasAlpha; }
+
+  // uv: texture coordinates, v = 0 at the bottom row of the image (OpenGL and OBJ convention);
+  // lod: log2 of texels per pixel, clamped to the chain.
+  glm::vec4 sample(glm::vec2 uv, float lod) const;
+
+ private:
+  glm::vec4 sampleLevel(const MipLevel& level, glm::vec2 uv) const;
+
+  std::string mName;
+  std::vector<MipLevel> mLevels;
+  bool mHasAlpha = false;
+};
+
+}  // namespace deepimage

@@ -1,0 +1,19 @@
+# The library: one target, its sources listed by each module's own CMakeLists.
+add_library(deepimage_lib STATIC)
+add_library(deepimage::deepimage ALIAS deepimage_lib)
+set_target_properties(deepimage_lib PROPERTIES OUTPUT_NAME deepimage)
+target_include_directories(deepimage_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
+                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(deepimage_lib PRIVATE
+                           DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(deepimage_lib
+  PUBLIC glm::glm TBB::tbb
+  PRIVATE deepimage_warnings assimp::assimp OpenEXR::OpenEXR nlohmann_json::nlohmann_json
+          PNG::PNG PkgConfig::STB)
+
+add_subdirectory(scene)
+add_subdirectory(raster)
+add_subdirectory(lfb)
+add_subdirectory(resolve)
+add_subdirectory(deep)
+add_subdirectory(io)

@@ -1,0 +1,79 @@
+#include <png.h>
+
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "deepimage/Error.h"
+#include "deepimage/ImageIO.h"
+#include "deepimage/AtomicFile.h"
+
+namespace deepimage {
+namespace {
+
+struct FileCloser {
+  void operator()(FILE* f) const { std::fclose(f); }
+};
+
+[[noreturn]] void pngError(png_structp png, png_const_charp message) {
+  auto* path = static_cast<const std::string*>(png_get_error_ptr(png));
+  throw FileError(*path, std::string("PNG: ") + message);
+}
+
+void pngWarning(png_structp, png_const_charp) {}
+
+}  // namespace
+
+void writePng(const std::filesystem::path& path, const Image& image) {
+  io::writeAtomically(path, [&](const std::filesystem::path& temp) {
+    const std::string name = path.string();
+    std::unique_ptr<FILE, FileCloser> file(std::fopen(temp.c_str(), "wb"));
+    if (!file) throw FileError(name, "cannot open for writing");
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING,
+                                              const_cast<std::string*>(&name), pngError,
+                                              pngWarning);
+    png_infop info = png_create_info_struct(png);
+    struct Guard {
+      png_structp& p;
+      png_infop& i;
+      ~Guard() { png_destroy_write_struct(&p, &i); }
+    } guard{png, info};
+    png_init_io(png, file.get());
+    png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8,
+                 PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    std::vector<uint8_t> row(size_t(image.width) * 4);
+    auto q = [](float v) { return uint8_t(std::min(std::max(v, 0.0f), 1.0f) * 255.0f + 0.5f); };
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        const glm::vec4& c = image.at(x, y);
+        row[size_t(x) * 4 + 0] = q(c.r);
+        row[size_t(x) * 4 + 1] = q(c.g);
+        row[size_t(x) * 4 + 2] = q(c.b);
+        row[size_t(x) * 4 + 3] = q(c.a);
+      }
+      png_write_row(png, row.data());
+    }
+    png_write_end(png, nullptr);
+    if (std::fflush(file.get()) != 0) throw FileError(name, "write failed (disk full?)");
+  });
+}
+
+Image readPng(const std::filesystem::path& path) {
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&img, path.c_str()))
+    throw FileError(path.string(), std::string("cannot read PNG: ") + img.message);
+  img.format = PNG_FORMAT_RGBA;
+  std::vector<uint8_t> data(PNG_IMAGE_SIZE(img));
+  if (!png_image_finish_read(&img, nullptr, data.data(), 0, nullptr))
+    throw FileError(path.string(), std::string("cannot read PNG: ") + img.message);
+  Image out(int(img.width), int(img.height));
+  for (size_t i = 0; i < out.pixels.size(); ++i)
+    out.pixels[i] = glm::vec4(data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]) /
+                    255.0f;
+  return out;
+}
+
+}  // namespace deepimage

@@ -1,0 +1,72 @@
+#include "lfb/BruteForceLfb.h"
+
+#include "deepimage/Error.h"
+
+namespace deepimage::lfb {
+
+BruteForceLfb::BruteForceLfb(const LfbOptions& options)
+    : LfbBase(options), mLayers(options.bruteForceLayers) {
+  if (mLayers == 0 || mLayers > 4096)
+    throw Error("brute force LFB layers must be between 1 and 4096, not " +
+                std::to_string(mLayers));
+}
+
+void BruteForceLfb::zeroTables() {
+  const size_t pixels = pixelCount();
+  checkBudget(pixels * (sizeof(uint32_t) + uint64_t(mLayers) * sizeof(Fragment)),
+              std::to_string(mLayers) + " layers of " + std::to_string(pixels) + " pixels");
+  mCounts.resize(pixels);
+  mData.resize(pixels * mLayers);
+  mCounts.fill(0);
+  mStored = 0;
+}
+
+void BruteForceLfb::capture(int, std::span<const PixelFragment> batch) {
+  for (const PixelFragment& pf : batch) {
+    const uint32_t slot = mCounts.atomic(pf.pixel).fetch_add(1, std::memory_order_relaxed);
+    Fragment* layers = mData.data() + size_t(pf.pixel) * mLayers;
+    if (slot < mLayers) {
+      layers[slot] = pf.fragment;
+      continue;
+    }
+    // Full: keep the nearest. The CPU rasterizer gives each tile, and so each pixel, to one
+    // thread at a time, so this read-modify-write of the pixel's layers cannot race (a GPU
+    // version would take a per-pixel lock here).
+    uint32_t farthest = 0;
+    for (uint32_t i = 1; i < mLayers; ++i)
+      if (layers[i].key() > layers[farthest].key()) farthest = i;
+    if (pf.fragment.key() < layers[farthest].key()) layers[farthest] = pf.fragment;
+  }
+}
+
+void BruteForceLfb::finishCapture(LfbStats& stats) {
+  uint64_t stored = 0, dropped = 0, droppedPixels = 0;
+  for (size_t p = 0; p < pixelCount(); ++p) {
+    const uint32_t n = mCounts[p];
+    stored += std::min(n, mLayers);
+    if (n > mLayers) {
+      dropped += n - mLayers;
+      ++droppedPixels;
+    }
+  }
+  mStored = stored;
+  stats.fragments = stored;
+  stats.droppedFragments = dropped;
+  stats.droppedPixels = droppedPixels;
+  stats.allocatedFragments = uint64_t(pixelCount()) * mLayers;
+}
+
+void BruteForceLfb::load(size_t pixel, std::vector<Fragment>& out) const {
+  const Fragment* f = pixelData(pixel);
+  out.insert(out.end(), f, f + count(pixel));
+}
+
+std::vector<MemoryPart> BruteForceLfb::memoryFor(uint32_t fragmentBytes) const {
+  const uint64_t pixels = pixelCount();
+  const uint64_t slots = pixels * mLayers;
+  return {{"fragment data", mStored * fragmentBytes},
+          {"unused layers", (slots - mStored) * fragmentBytes},
+          {"counts", pixels * sizeof(uint32_t)}};
+}
+
+}  // namespace deepimage::lfb

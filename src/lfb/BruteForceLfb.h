@@ -1,0 +1,34 @@
+#pragma once
+// Brute force LFB (thesis section 3.1): a 3D array of a fixed number of layers per pixel and a
+// per-pixel atomic counter. Fragments past the last layer are counted and dropped, keeping the
+// nearest: the farthest stored fragment is replaced when a nearer one arrives.
+#include "lfb/LfbArray.h"
+#include "lfb/LfbBase.h"
+
+namespace deepimage::lfb {
+
+class BruteForceLfb final : public LfbBase {
+ public:
+  explicit BruteForceLfb(const LfbOptions& options);
+
+  LfbLayout layout() const override { return LfbLayout::BruteForce; }
+  uint32_t count(size_t pixel) const override { return std::min(mCounts[pixel], mLayers); }
+  void load(size_t pixel, std::vector<Fragment>& out) const override;
+  uint64_t fragmentCount() const override { return mStored; }
+  std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
+  void capture(int pass, std::span<const PixelFragment> batch) override;
+  void finishCapture(LfbStats& stats) override;
+
+  uint32_t layers() const { return mLayers; }
+  const Fragment* pixelData(size_t pixel) const { return mData.data() + pixel * mLayers; }
+
+ private:
+  void zeroTables() override;
+
+  uint32_t mLayers;
+  LfbArray<uint32_t> mCounts;  // fragments that arrived, including dropped ones
+  LfbArray<Fragment> mData;    // pixel-major: a pixel's layers are adjacent for the CPU's cache
+  uint64_t mStored = 0;
+};
+
+}  // namespace deepimage::lfb

@@ -1,0 +1,75 @@
+#include "lfb/CoalescedLfb.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+#include "deepimage/Error.h"
+#include "lfb/PrefixSum.h"
+
+namespace deepimage::lfb {
+
+void CoalescedLfb::zeroTables() {
+  mViewport = TiledViewport(mWidth, mHeight);
+  const uint64_t slots = (mViewport.pixels() + kBlockPixels - 1) / kBlockPixels * kBlockPixels;
+  mCounts.resize(slots);
+  mCounts.fill(0);
+  mBlockOffsets.resize(slots / kBlockPixels);
+  mTotal = mSlots = 0;
+}
+
+void CoalescedLfb::capture(int pass, std::span<const PixelFragment> batch) {
+  const uint32_t width = uint32_t(mWidth);
+  for (const PixelFragment& pf : batch) {
+    const uint32_t q = tilesIndex(mViewport, pf.pixel % width, pf.pixel / width);
+    const uint32_t i = mCounts.atomic(q).fetch_add(1, std::memory_order_relaxed);
+    if (pass == 1) mData[base(q) + uint64_t(i) * kBlockPixels] = pf.fragment;
+  }
+}
+
+void CoalescedLfb::afterPass(int pass) {
+  if (pass != 0) return;
+  auto start = Clock::now();
+  const size_t blocks = mBlockOffsets.size();
+  // Algorithm 3: the longest list of each block of 32 (a max-reduction), then a prefix scan.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 4096), [&](auto r) {
+    for (size_t b = r.begin(); b != r.end(); ++b) {
+      const uint32_t* c = mCounts.data() + b * kBlockPixels;
+      mBlockOffsets[b] = *std::max_element(c, c + kBlockPixels);
+    }
+  });
+  mTotal = sumCounts(mCounts.data(), mCounts.size());
+  const uint64_t rows = exclusivePrefixSum(mBlockOffsets.data(), blocks);
+  mSlots = rows * kBlockPixels;
+  // The pack pass counts again from zero; the counts end where they were.
+  mCounts.fill(0);
+  addStage("block max + prefix scan", msSince(start));
+  start = Clock::now();
+  checkBudget(mCounts.size() * sizeof(uint32_t) + blocks * sizeof(uint32_t) +
+                  mSlots * sizeof(Fragment),
+              std::to_string(mTotal) + " fragments padded to " + std::to_string(mSlots));
+  mData.resize(mSlots);
+  addStage("allocate", msSince(start));
+}
+
+void CoalescedLfb::finishCapture(LfbStats& stats) {
+  if (sumCounts(mCounts.data(), mCounts.size()) != mTotal)
+    throw Error("coalesced LFB: pack pass and count pass disagree");
+  stats.fragments = mTotal;
+  stats.allocatedFragments = mSlots;
+}
+
+void CoalescedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
+  const uint32_t q = tiled(pixel);
+  const Fragment* f = mData.data() + base(q);
+  for (uint32_t i = 0, n = mCounts[q]; i < n; ++i) out.push_back(f[size_t(i) * kBlockPixels]);
+}
+
+std::vector<MemoryPart> CoalescedLfb::memoryFor(uint32_t fragmentBytes) const {
+  return {{"fragment data", mTotal * fragmentBytes},
+          {"block padding", (mSlots - mTotal) * fragmentBytes},
+          {"counts", mCounts.size() * sizeof(uint32_t)},
+          {"block offsets", mBlockOffsets.size() * sizeof(uint32_t)}};
+}
+
+}  // namespace deepimage::lfb

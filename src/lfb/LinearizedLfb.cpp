@@ -1,0 +1,57 @@
+#include "lfb/LinearizedLfb.h"
+
+#include "deepimage/Error.h"
+#include "lfb/PrefixSum.h"
+
+namespace deepimage::lfb {
+
+void LinearizedLfb::zeroTables() {
+  mOffsets.resize(pixelCount());
+  mOffsets.fill(0);
+  mTotal = 0;
+}
+
+void LinearizedLfb::capture(int pass, std::span<const PixelFragment> batch) {
+  if (pass == 0) {
+    for (const PixelFragment& pf : batch)
+      mOffsets.atomic(pf.pixel).fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  for (const PixelFragment& pf : batch) {
+    const uint32_t slot = mOffsets.atomic(pf.pixel).fetch_add(1, std::memory_order_relaxed);
+    mData[slot] = pf.fragment;
+  }
+}
+
+void LinearizedLfb::afterPass(int pass) {
+  if (pass != 0) return;
+  auto start = Clock::now();
+  mTotal = exclusivePrefixSum(mOffsets.data(), mOffsets.size());
+  addStage("prefix sums", msSince(start));
+  start = Clock::now();
+  checkBudget(pixelCount() * sizeof(uint32_t) + mTotal * sizeof(Fragment),
+              std::to_string(mTotal) + " fragments");
+  mData.resize(mTotal);
+  addStage("allocate", msSince(start));
+}
+
+void LinearizedLfb::finishCapture(LfbStats& stats) {
+  // Both passes rasterize the same fragments, so packing must end exactly where the next list
+  // begins; anything else would be a rasterizer bug worth stopping for.
+  if (pixelCount() && mOffsets[pixelCount() - 1] != mTotal)
+    throw Error("linearized LFB: pack pass wrote " + std::to_string(mOffsets[pixelCount() - 1]) +
+                " fragments after counting " + std::to_string(mTotal));
+  stats.fragments = mTotal;
+  stats.allocatedFragments = mTotal;
+}
+
+void LinearizedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
+  out.insert(out.end(), mData.data() + begin(pixel), mData.data() + end(pixel));
+}
+
+std::vector<MemoryPart> LinearizedLfb::memoryFor(uint32_t fragmentBytes) const {
+  return {{"fragment data", mTotal * fragmentBytes},
+          {"offsets", pixelCount() * sizeof(uint32_t)}};
+}
+
+}  // namespace deepimage::lfb

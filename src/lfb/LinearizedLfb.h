@@ -1,0 +1,42 @@
+#pragma once
+// The linearized LFB (thesis section 3.4): zero the offset table, count each pixel's fragments
+// in a first render pass, turn the counts into offsets with a parallel prefix sum, allocate
+// exactly, then pack in a second pass where each fragment takes its slot from an atomic
+// increment of its pixel's offset. Afterwards offsets[p] marks the end of pixel p's list.
+#include "lfb/LfbArray.h"
+#include "lfb/LfbBase.h"
+
+namespace deepimage::lfb {
+
+class LinearizedLfb final : public LfbBase {
+ public:
+  explicit LinearizedLfb(const LfbOptions& options) : LfbBase(options) {}
+
+  LfbLayout layout() const override { return LfbLayout::Linearized; }
+  int passCount() const override { return 2; }
+  bool passNeedsShading(int pass) const override { return pass == 1; }
+  uint32_t count(size_t pixel) const override { return end(pixel) - begin(pixel); }
+  void load(size_t pixel, std::vector<Fragment>& out) const override;
+  uint64_t fragmentCount() const override { return mTotal; }
+  std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
+  void capture(int pass, std::span<const PixelFragment> batch) override;
+  void finishCapture(LfbStats& stats) override;
+
+  uint32_t begin(size_t pixel) const { return pixel ? mOffsets[pixel - 1] : 0; }
+  uint32_t end(size_t pixel) const { return mOffsets[pixel]; }
+  Fragment* data() { return mData.data(); }
+  const Fragment* data() const { return mData.data(); }
+
+ private:
+  void zeroTables() override;
+  void afterPass(int pass) override;
+  const char* passName(int pass) const override {
+    return pass == 0 ? "count render" : "main render";
+  }
+
+  LfbArray<uint32_t> mOffsets;
+  LfbArray<Fragment> mData;
+  uint64_t mTotal = 0;
+};
+
+}  // namespace deepimage::lfb

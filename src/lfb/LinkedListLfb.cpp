@@ -1,0 +1,76 @@
+#include "lfb/LinkedListLfb.h"
+
+#include "deepimage/Error.h"
+
+namespace deepimage::lfb {
+
+void LinkedListLfb::allocate(uint64_t nodes) {
+  if (nodes >= kNull)
+    throw Error("linked-lists LFB: " + std::to_string(nodes) +
+                " fragments do not fit 32-bit node pointers");
+  checkBudget(pixelCount() * sizeof(uint32_t) + nodes * (sizeof(uint32_t) + sizeof(Fragment)),
+              std::to_string(nodes) + " fragments");
+  mNext.resize(nodes);
+  mData.resize(nodes);
+  mCapacity = nodes;
+}
+
+void LinkedListLfb::zeroTables() {
+  if (mCapacity == 0) {
+    // The first frame has nothing to go on: predict, or guess 8 fragments per pixel.
+    const uint64_t guess = mOptions.predictedFragments ? mOptions.predictedFragments
+                                                       : uint64_t(pixelCount()) * 8;
+    allocate(std::max<uint64_t>(guess, 1));
+  }
+  mHeads.resize(pixelCount());
+  mHeads.fill(kNull);
+  mCounter.store(0);
+  mUsed = 0;
+}
+
+void LinkedListLfb::capture(int, std::span<const PixelFragment> batch) {
+  // One fetch_add per batch: the CPU counterpart of a GPU warp's coalesced counter increment.
+  const uint64_t first = mCounter.fetch_add(batch.size(), std::memory_order_relaxed);
+  if (first >= mCapacity) return;
+  const size_t fit = size_t(std::min<uint64_t>(batch.size(), mCapacity - first));
+  for (size_t i = 0; i < fit; ++i) {
+    const uint32_t node = uint32_t(first + i);
+    const PixelFragment& pf = batch[i];
+    mData[node] = pf.fragment;
+    mNext[node] = mHeads.atomic(pf.pixel).exchange(node, std::memory_order_relaxed);
+  }
+}
+
+bool LinkedListLfb::needsRerender() {
+  const uint64_t needed = mCounter.load();
+  if (needed <= mCapacity) return false;
+  allocate(needed);  // exact: the counter kept counting past the end
+  return true;
+}
+
+void LinkedListLfb::finishCapture(LfbStats& stats) {
+  mUsed = mCounter.load();
+  stats.fragments = mUsed;
+  stats.allocatedFragments = mCapacity;
+}
+
+uint32_t LinkedListLfb::count(size_t pixel) const {
+  uint32_t n = 0;
+  for (uint32_t node = mHeads[pixel]; node != kNull; node = mNext[node]) ++n;
+  return n;
+}
+
+void LinkedListLfb::load(size_t pixel, std::vector<Fragment>& out) const {
+  for (uint32_t node = mHeads[pixel]; node != kNull; node = mNext[node])
+    out.push_back(mData[node]);
+}
+
+std::vector<MemoryPart> LinkedListLfb::memoryFor(uint32_t fragmentBytes) const {
+  const uint64_t spare = mCapacity - mUsed;
+  return {{"fragment data", mUsed * fragmentBytes},
+          {"next pointers", mUsed * sizeof(uint32_t)},
+          {"head pointers", pixelCount() * sizeof(uint32_t)},
+          {"unused allocation", spare * (fragmentBytes + sizeof(uint32_t))}};
+}
+
+}  // namespace deepimage::lfb

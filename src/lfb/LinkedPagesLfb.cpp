@@ -1,0 +1,106 @@
+#include "lfb/LinkedPagesLfb.h"
+
+#include <thread>
+
+#include "deepimage/Error.h"
+
+namespace deepimage::lfb {
+
+LinkedPagesLfb::LinkedPagesLfb(const LfbOptions& options)
+    : LfbBase(options), mPageSize(options.pageSize) {
+  if (mPageSize < 1 || mPageSize > 64)
+    throw Error("linked pages: page size must be between 1 and 64, not " +
+                std::to_string(mPageSize));
+}
+
+void LinkedPagesLfb::allocate(uint64_t pages) {
+  if (pages >= kNull)
+    throw Error("linked-pages LFB: " + std::to_string(pages) + " pages do not fit 32 bits");
+  checkBudget(pixelCount() * 3 * sizeof(uint32_t) +
+                  pages * (sizeof(uint32_t) + mPageSize * sizeof(Fragment)),
+              std::to_string(pages) + " pages of " + std::to_string(mPageSize) + " fragments");
+  mNext.resize(pages);
+  mData.resize(pages * mPageSize);
+  mCapacityPages = pages;
+}
+
+void LinkedPagesLfb::zeroTables() {
+  if (mCapacityPages == 0) {
+    // Pages run part empty: a pixel with n fragments takes ceil(n / pageSize) pages.
+    const uint64_t fragments = mOptions.predictedFragments ? mOptions.predictedFragments
+                                                           : uint64_t(pixelCount()) * 8;
+    allocate(std::max<uint64_t>(fragments / mPageSize + pixelCount() / 4, 1));
+  }
+  const size_t pixels = pixelCount();
+  mHeads.resize(pixels);
+  mCounts.resize(pixels);
+  mSemaphores.resize(pixels);
+  mHeads.fill(kNull);
+  mCounts.fill(0);
+  mSemaphores.fill(0);
+  mPageCounter.store(0);
+  mUsed = 0;
+}
+
+void LinkedPagesLfb::capture(int, std::span<const PixelFragment> batch) {
+  for (const PixelFragment& pf : batch) {
+    const size_t p = pf.pixel;
+    auto semaphore = mSemaphores.atomic(p);
+    while (semaphore.exchange(1, std::memory_order_acquire) != 0) std::this_thread::yield();
+    const uint32_t n = mCounts[p];
+    const uint32_t slot = n % mPageSize;
+    if (slot == 0) {
+      // This writer holds the semaphore, so it alone links the pixel's next page.
+      const uint64_t page = mPageCounter.fetch_add(1, std::memory_order_relaxed);
+      if (page < mCapacityPages) {
+        mNext[page] = mHeads[p];
+        mHeads[p] = uint32_t(page);
+      } else {
+        mHeads[p] = kNull;  // out of pages: this frame will be rendered again
+      }
+    }
+    if (mHeads[p] != kNull) mData[size_t(mHeads[p]) * mPageSize + slot] = pf.fragment;
+    mCounts[p] = n + 1;
+    semaphore.store(0, std::memory_order_release);
+  }
+}
+
+bool LinkedPagesLfb::needsRerender() {
+  const uint64_t needed = mPageCounter.load();
+  if (needed <= mCapacityPages) return false;
+  allocate(needed);  // every page start counted, including those that did not fit
+  return true;
+}
+
+void LinkedPagesLfb::finishCapture(LfbStats& stats) {
+  mUsed = sumCounts(mCounts.data(), pixelCount());
+  stats.fragments = mUsed;
+  stats.allocatedFragments = mCapacityPages * mPageSize;
+}
+
+void LinkedPagesLfb::load(size_t pixel, std::vector<Fragment>& out) const {
+  // The head page is the newest and may be part full; older pages are full.
+  uint32_t remaining = mCounts[pixel];
+  uint32_t inPage = remaining % mPageSize ? remaining % mPageSize : mPageSize;
+  for (uint32_t pg = mHeads[pixel]; pg != kNull && remaining; pg = mNext[pg]) {
+    const Fragment* f = page(pg);
+    out.insert(out.end(), f, f + inPage);
+    remaining -= inPage;
+    inPage = mPageSize;
+  }
+}
+
+std::vector<MemoryPart> LinkedPagesLfb::memoryFor(uint32_t fragmentBytes) const {
+  const uint64_t pagesUsed = std::min<uint64_t>(mPageCounter.load(), mCapacityPages);
+  const uint64_t pixels = pixelCount();
+  return {{"fragment data", mUsed * fragmentBytes},
+          {"page padding", (pagesUsed * mPageSize - mUsed) * fragmentBytes},
+          {"next pointers", pagesUsed * sizeof(uint32_t)},
+          {"head pointers", pixels * sizeof(uint32_t)},
+          {"counts", pixels * sizeof(uint32_t)},
+          {"semaphores", pixels * sizeof(uint32_t)},
+          {"unused allocation",
+           (mCapacityPages - pagesUsed) * (mPageSize * fragmentBytes + sizeof(uint32_t))}};
+}
+
+}  // namespace deepimage::lfb

@@ -1,0 +1,1 @@
+target_sources(deepimage_lib PRIVATE Clipper.cpp TriangleSetup.cpp Rasterizer.cpp)

@@ -1,0 +1,207 @@
+#include "deepimage/Rasterizer.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+
+#include "deepimage/Error.h"
+#include "raster/FragmentShader.h"
+#include "raster/TriangleSetup.h"
+
+namespace deepimage {
+namespace {
+
+using raster::Geometry;
+using raster::kSubPixel;
+using raster::kTileSize;
+using raster::SetupTriangle;
+
+constexpr size_t kBatchSize = 1024;
+
+double msSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+// Collects a tile's fragments and hands them to the sink in batches.
+class Batch {
+ public:
+  Batch(CaptureSink& sink, int pass) : mSink(sink), mPass(pass) {}
+  ~Batch() { flush(); }
+  void push(uint32_t pixel, Fragment f) {
+    mData[mSize++] = {pixel, f};
+    if (mSize == kBatchSize) flush();
+  }
+  void flush() {
+    if (mSize) mSink.capture(mPass, std::span<const PixelFragment>(mData.data(), mSize));
+    mTotal += mSize;
+    mSize = 0;
+  }
+  uint64_t total() const { return mTotal + mSize; }
+
+ private:
+  CaptureSink& mSink;
+  int mPass;
+  size_t mSize = 0;
+  uint64_t mTotal = 0;
+  std::array<PixelFragment, kBatchSize> mData;
+};
+
+// Edge function of edge (a -> b) at point p, all in 24.8 fixed point; positive inside.
+inline int64_t edgeAt(int32_t ax, int32_t ay, int32_t bx, int32_t by, int64_t px, int64_t py) {
+  return int64_t(bx - ax) * (py - ay) - int64_t(by - ay) * (px - ax);
+}
+
+template <bool kShade>
+void rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int x0,
+                       int y0, int x1, int y1, int width, Batch& batch) {
+  int64_t e[3], stepX[3], stepY[3];
+  const int64_t px = int64_t(x0) * kSubPixel + kSubPixel / 2;
+  const int64_t py = int64_t(y0) * kSubPixel + kSubPixel / 2;
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    e[i] = edgeAt(t.x[a], t.y[a], t.x[b], t.y[b], px, py);
+    stepX[i] = -int64_t(t.y[b] - t.y[a]) * kSubPixel;
+    stepY[i] = int64_t(t.x[b] - t.x[a]) * kSubPixel;
+  }
+  const raster::ShadeMaterial& material = shader.material(t.material);
+  const bool textured = material.texture != nullptr;
+  const glm::vec3 uvw0(t.uv[0].x * t.invW[0], t.uv[1].x * t.invW[1], t.uv[2].x * t.invW[2]);
+  const glm::vec3 vvw0(t.uv[0].y * t.invW[0], t.uv[1].y * t.invW[1], t.uv[2].y * t.invW[2]);
+  const glm::vec3 invW(t.invW[0], t.invW[1], t.invW[2]);
+  const glm::vec3 depthW(t.eyeDepth[0] * t.invW[0], t.eyeDepth[1] * t.invW[1],
+                         t.eyeDepth[2] * t.invW[2]);
+
+  // Perspective-correct uv at edge values (e0, e1, e2): barycentrics scaled by 1/w.
+  auto uvAt = [&](const glm::vec3& b) {
+    const float s = 1.0f / glm::dot(b, invW);
+    return glm::vec2(glm::dot(b, uvw0), glm::dot(b, vvw0)) * s;
+  };
+
+  for (int y = y0; y <= y1; ++y) {
+    int64_t r0 = e[0], r1 = e[1], r2 = e[2];
+    for (int x = x0; x <= x1; ++x) {
+      // Top-left rule: a pixel centre exactly on an edge belongs to the triangle only when the
+      // edge is a top or left edge (bias 0); otherwise the edge value must be strictly positive.
+      if (((r0 - t.edgeBias[0]) | (r1 - t.edgeBias[1]) | (r2 - t.edgeBias[2])) >= 0) {
+        const glm::vec3 b{float(r0), float(r1), float(r2)};
+        const float perspective = glm::dot(b, invW);
+        const float depth = glm::dot(b, depthW) / perspective;
+        uint32_t rgba = 0;
+        if constexpr (kShade) {
+          const float s = 1.0f / perspective;
+          const glm::vec3 l = b * invW * s;  // perspective-correct barycentrics
+          const glm::vec2 uv = l.x * t.uv[0] + l.y * t.uv[1] + l.z * t.uv[2];
+          const glm::vec3 n = l.x * t.normal[0] + l.y * t.normal[1] + l.z * t.normal[2];
+          glm::vec2 dx(0.0f), dy(0.0f);
+          if (textured) {
+            const glm::vec3 bx(float(r0 + stepX[0]), float(r1 + stepX[1]), float(r2 + stepX[2]));
+            const glm::vec3 by(float(r0 + stepY[0]), float(r1 + stepY[1]), float(r2 + stepY[2]));
+            dx = uvAt(bx) - uv;
+            dy = uvAt(by) - uv;
+          }
+          rgba = shader.shade(material, uv, dx, dy, n);
+        }
+        batch.push(uint32_t(y) * uint32_t(width) + uint32_t(x), Fragment{rgba, depth});
+      }
+      r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+    }
+    e[0] += stepY[0], e[1] += stepY[1], e[2] += stepY[2];
+  }
+}
+
+uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, CaptureSink& sink,
+                 int pass, const RasterOptions& options) {
+  const bool shade = sink.passNeedsShading(pass);
+  const size_t tiles = g.bins.size();
+  std::atomic<uint64_t> fragments{0};
+  std::atomic<size_t> done{0};
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, tiles, 1),
+      [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t tile = range.begin(); tile != range.end(); ++tile) {
+          Batch batch(sink, pass);
+          const int tx0 = int(tile % size_t(g.tilesX)) * kTileSize;
+          const int ty0 = int(tile / size_t(g.tilesX)) * kTileSize;
+          const int tx1 = std::min(tx0 + kTileSize, g.width) - 1;
+          const int ty1 = std::min(ty0 + kTileSize, g.height) - 1;
+          for (uint32_t index : g.bins[tile]) {
+            const SetupTriangle& t = g.triangles[index];
+            const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
+            const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
+            if (shade)
+              rasterizeTriangle<true>(t, shader, x0, y0, x1, y1, g.width, batch);
+            else
+              rasterizeTriangle<false>(t, shader, x0, y0, x1, y1, g.width, batch);
+          }
+          batch.flush();
+          fragments += batch.total();
+          const size_t finished = ++done;
+          if (options.progress) options.progress(double(finished) / double(tiles));
+        }
+      },
+      tbb::simple_partitioner());
+  return fragments.load();
+}
+
+}  // namespace
+
+RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions& options,
+                      CaptureSink& sink) {
+  if (options.width <= 0 || options.height <= 0 || options.width > 16384 ||
+      options.height > 16384)
+    throw Error("image size " + std::to_string(options.width) + "x" +
+                std::to_string(options.height) + " is out of range (1 to 16384 per side)");
+  if (options.threads < 0) throw Error("thread count must be positive");
+  const int threads =
+      options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  RasterStats stats;
+  arena.execute([&] {
+    auto start = std::chrono::steady_clock::now();
+    const Geometry g =
+        raster::setupGeometry(scene, view, options.width, options.height, options.cull);
+    stats.stages.push_back({"geometry", msSince(start)});
+    stats.trianglesSubmitted = g.stats.submitted;
+    stats.trianglesRejected = g.stats.rejected;
+    stats.trianglesClipped = g.stats.clipped;
+    stats.trianglesRasterized = g.triangles.size();
+
+    const raster::FragmentShader shader(scene, options.shading);
+    const int passes = sink.passCount();
+    for (int pass = 0; pass < passes; ++pass) {
+      // The sink's own work between passes (a prefix sum, an allocation) is the sink's to time.
+      sink.beginPass(pass, options.width, options.height);
+      start = std::chrono::steady_clock::now();
+      stats.fragmentsPerPass.push_back(runPass(g, shader, sink, pass, options));
+      stats.stages.push_back(
+          {passes == 1 ? "raster" : "raster pass " + std::to_string(pass + 1), msSince(start)});
+      sink.endPass(pass);
+    }
+  });
+  return stats;
+}
+
+const char* toString(Shading shading) {
+  switch (shading) {
+    case Shading::Lit: return "lit";
+    case Shading::Unlit: return "unlit";
+    case Shading::Uv: return "uv";
+    case Shading::Normal: return "normal";
+  }
+  return "?";
+}
+
+const char* toString(CullMode cull) {
+  switch (cull) {
+    case CullMode::None: return "none";
+    case CullMode::Back: return "back";
+    case CullMode::Front: return "front";
+  }
+  return "?";
+}
+
+}  // namespace deepimage

@@ -1,0 +1,210 @@
+#include "raster/TriangleSetup.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "raster/Clipper.h"
+
+namespace deepimage::raster {
+namespace {
+
+constexpr uint32_t kChunkTriangles = 4096;
+
+struct Chunk {
+  uint32_t instance;
+  uint32_t firstTriangle;
+  uint32_t triangleCount;
+};
+
+struct ChunkOutput {
+  std::vector<SetupTriangle> triangles;
+  GeometryStats stats;
+};
+
+struct Viewport {
+  float width, height;
+  float guardX, guardY;  // guard band as a multiple of the viewport's half extent
+};
+
+// Snaps a clipped polygon vertex to fixed-point window coordinates (y down).
+void toWindow(const Viewport& vp, const ClipVertex& v, int32_t& x, int32_t& y, float& invW) {
+  invW = 1.0f / v.clip.w;
+  const float ndcX = v.clip.x * invW;
+  const float ndcY = v.clip.y * invW;
+  const float wx = (ndcX * 0.5f + 0.5f) * vp.width;
+  const float wy = (0.5f - ndcY * 0.5f) * vp.height;
+  x = int32_t(std::lround(wx * float(kSubPixel)));
+  y = int32_t(std::lround(wy * float(kSubPixel)));
+}
+
+bool isTopLeft(int32_t dx, int32_t dy) {
+  // With edges oriented so the interior is on the positive side in y-down coordinates, a top
+  // edge runs in +x and a left edge runs in -y.
+  return (dy == 0 && dx > 0) || dy < 0;
+}
+
+// Emits one triangle of a clipped polygon; returns false when it covers no pixel centre
+// candidate (degenerate or outside the viewport).
+bool setupTriangle(const Viewport& vp, const ClipVertex* v[3], uint32_t material, CullMode cull,
+                   SetupTriangle& t) {
+  for (int i = 0; i < 3; ++i) toWindow(vp, *v[i], t.x[i], t.y[i], t.invW[i]);
+  const int64_t area = int64_t(t.x[1] - t.x[0]) * int64_t(t.y[2] - t.y[0]) -
+                       int64_t(t.y[1] - t.y[0]) * int64_t(t.x[2] - t.x[0]);
+  if (area == 0) return false;
+  // GL's counter-clockwise front faces have negative area once y points down.
+  const bool frontFacing = area < 0;
+  if ((cull == CullMode::Back && !frontFacing) || (cull == CullMode::Front && frontFacing))
+    return false;
+  int order[3] = {0, 1, 2};
+  if (area < 0) std::swap(order[1], order[2]);
+  SetupTriangle s = t;
+  for (int i = 0; i < 3; ++i) {
+    const int k = order[i];
+    s.x[i] = t.x[k];
+    s.y[i] = t.y[k];
+    s.invW[i] = t.invW[k];
+    s.eyeDepth[i] = v[k]->eyeDepth;
+    s.uv[i] = v[k]->uv;
+    s.normal[i] = v[k]->normal;
+  }
+  t = s;
+  t.material = material;
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    t.edgeBias[i] = isTopLeft(t.x[b] - t.x[a], t.y[b] - t.y[a]) ? 0 : 1;
+  }
+  const int32_t loX = std::min({t.x[0], t.x[1], t.x[2]});
+  const int32_t hiX = std::max({t.x[0], t.x[1], t.x[2]});
+  const int32_t loY = std::min({t.y[0], t.y[1], t.y[2]});
+  const int32_t hiY = std::max({t.y[0], t.y[1], t.y[2]});
+  // Pixel p is a candidate when its centre p * 256 + 128 lies inside the snapped bounds.
+  auto ceilDiv = [](int32_t a) { return int32_t(std::floor(double(a) / kSubPixel)) + 1; };
+  auto floorDiv = [](int32_t a) { return int32_t(std::floor(double(a) / kSubPixel)); };
+  const int32_t half = kSubPixel / 2;
+  t.minX = std::max(0, ceilDiv(loX - half - 1));
+  t.minY = std::max(0, ceilDiv(loY - half - 1));
+  t.maxX = std::min(int32_t(vp.width) - 1, floorDiv(hiX - half));
+  t.maxY = std::min(int32_t(vp.height) - 1, floorDiv(hiY - half));
+  return t.minX <= t.maxX && t.minY <= t.maxY;
+}
+
+void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4& view,
+                  const Viewport& vp, CullMode cull, const Chunk& chunk, ChunkOutput& out) {
+  const Instance& inst = scene.instances[chunk.instance];
+  const Mesh& mesh = scene.meshes[inst.mesh];
+  const uint32_t material = inst.material.value_or(mesh.material);
+  const glm::mat4 modelViewProj = viewProj * inst.transform;
+  const glm::mat4 modelView = view * inst.transform;
+  const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(inst.transform)));
+  const bool hasNormals = !mesh.normals.empty();
+  const bool hasUvs = !mesh.uvs.empty();
+  out.triangles.reserve(chunk.triangleCount);
+
+  for (uint32_t tri = chunk.firstTriangle; tri < chunk.firstTriangle + chunk.triangleCount;
+       ++tri) {
+    ++out.stats.submitted;
+    ClipVertex cv[3];
+    glm::vec3 world[3];
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t index = mesh.indices[3 * size_t(tri) + size_t(i)];
+      const glm::vec4 p(mesh.positions[index], 1.0f);
+      cv[i].clip = modelViewProj * p;
+      cv[i].eyeDepth = -(modelView * p).z;
+      cv[i].uv = hasUvs ? mesh.uvs[index] : glm::vec2(0.0f);
+      world[i] = glm::vec3(inst.transform * p);
+      if (hasNormals) cv[i].normal = normalMatrix * mesh.normals[index];
+    }
+    if (!hasNormals) {
+      const glm::vec3 n = glm::cross(world[1] - world[0], world[2] - world[0]);
+      const float len = glm::length(n);
+      const glm::vec3 flat = len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
+      for (auto& c : cv) c.normal = flat;
+    }
+    // Reject against the viewport, clip only against near, far and the guard band.
+    const uint32_t o0 = outcode(cv[0].clip, 1.0f, 1.0f);
+    const uint32_t o1 = outcode(cv[1].clip, 1.0f, 1.0f);
+    const uint32_t o2 = outcode(cv[2].clip, 1.0f, 1.0f);
+    if (o0 & o1 & o2) {
+      ++out.stats.rejected;
+      continue;
+    }
+    const uint32_t needClip = outcode(cv[0].clip, vp.guardX, vp.guardY) |
+                              outcode(cv[1].clip, vp.guardX, vp.guardY) |
+                              outcode(cv[2].clip, vp.guardX, vp.guardY);
+    ClipVertex poly[kMaxClipVertices];
+    int count = 3;
+    if (needClip) {
+      ++out.stats.clipped;
+      count = clipTriangle(cv, needClip, vp.guardX, vp.guardY, poly);
+    } else {
+      poly[0] = cv[0], poly[1] = cv[1], poly[2] = cv[2];
+    }
+    bool emitted = false;
+    for (int i = 1; i + 1 < count; ++i) {
+      const ClipVertex* fan[3] = {&poly[0], &poly[i], &poly[i + 1]};
+      SetupTriangle t;
+      if (setupTriangle(vp, fan, material, cull, t)) {
+        out.triangles.push_back(t);
+        emitted = true;
+      }
+    }
+    if (!emitted) ++out.stats.rejected;
+  }
+}
+
+}  // namespace
+
+Geometry setupGeometry(const Scene& scene, const View& view, int width, int height,
+                       CullMode cull) {
+  Geometry g;
+  g.width = width;
+  g.height = height;
+  g.tilesX = (width + kTileSize - 1) / kTileSize;
+  g.tilesY = (height + kTileSize - 1) / kTileSize;
+
+  const Viewport vp{float(width), float(height), 2.0f * kGuardBandPixels / float(width),
+                    2.0f * kGuardBandPixels / float(height)};
+  const glm::mat4 viewMatrix = view.camera.viewMatrix();
+  const glm::mat4 viewProj =
+      view.camera.projectionMatrix(float(width) / float(height)) * viewMatrix;
+
+  std::vector<Chunk> chunks;
+  for (uint32_t i = 0; i < scene.instances.size(); ++i) {
+    const uint32_t n = uint32_t(scene.meshes[scene.instances[i].mesh].triangleCount());
+    for (uint32_t first = 0; first < n; first += kChunkTriangles)
+      chunks.push_back({i, first, std::min(kChunkTriangles, n - first)});
+  }
+  std::vector<ChunkOutput> outputs(chunks.size());
+  tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
+    processChunk(scene, viewProj, viewMatrix, vp, cull, chunks[c], outputs[c]);
+  });
+
+  std::vector<size_t> firsts(outputs.size() + 1, 0);
+  for (size_t c = 0; c < outputs.size(); ++c) {
+    firsts[c + 1] = firsts[c] + outputs[c].triangles.size();
+    g.stats.submitted += outputs[c].stats.submitted;
+    g.stats.rejected += outputs[c].stats.rejected;
+    g.stats.clipped += outputs[c].stats.clipped;
+  }
+  g.triangles.resize(firsts.back());
+  tbb::parallel_for(size_t(0), outputs.size(), [&](size_t c) {
+    std::copy(outputs[c].triangles.begin(), outputs[c].triangles.end(),
+              g.triangles.begin() + std::ptrdiff_t(firsts[c]));
+    std::vector<SetupTriangle>().swap(outputs[c].triangles);
+  });
+
+  // Binning in primitive order keeps every tile's list ascending, which is what makes each
+  // pixel's fragment order independent of the thread count.
+  g.bins.assign(size_t(g.tilesX) * size_t(g.tilesY), {});
+  for (uint32_t i = 0; i < g.triangles.size(); ++i) {
+    const SetupTriangle& t = g.triangles[i];
+    for (int ty = t.minY / kTileSize; ty <= t.maxY / kTileSize; ++ty)
+      for (int tx = t.minX / kTileSize; tx <= t.maxX / kTileSize; ++tx)
+        g.bins[size_t(ty) * size_t(g.tilesX) + size_t(tx)].push_back(i);
+  }
+  return g;
+}
+
+}  // namespace deepimage::raster

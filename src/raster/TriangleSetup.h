@@ -1,0 +1,51 @@
+#pragma once
+// Geometry stage of the CPU rasterizer: vertex transform, clipping, snapping to 24.8 fixed
+// point, edge set-up with the top-left rule, and binning into screen tiles in primitive order.
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <vector>
+
+#include "deepimage/Rasterizer.h"
+#include "deepimage/Scene.h"
+
+namespace deepimage::raster {
+
+inline constexpr int kSubPixelBits = 8;
+inline constexpr int32_t kSubPixel = 1 << kSubPixelBits;
+inline constexpr int kTileSize = 64;
+// Window coordinates stay within this many pixels of the viewport (see Clipper.h).
+inline constexpr float kGuardBandPixels = 16384.0f;
+
+// A triangle ready to rasterize. Window coordinates have y pointing down (row 0 at the top).
+// Edge i is the one opposite vertex i; its function is positive inside.
+struct SetupTriangle {
+  int32_t x[3], y[3];  // 24.8 fixed point
+  int32_t minX, minY, maxX, maxY;  // inclusive pixel bounds, clamped to the viewport
+  float invW[3];
+  float eyeDepth[3];
+  glm::vec2 uv[3];
+  glm::vec3 normal[3];  // world space
+  uint32_t material;
+  uint8_t edgeBias[3];  // 0 for top and left edges (inclusive), 1 for the others
+};
+
+struct GeometryStats {
+  uint64_t submitted = 0;
+  uint64_t rejected = 0;
+  uint64_t clipped = 0;
+};
+
+struct Geometry {
+  int width = 0;
+  int height = 0;
+  int tilesX = 0;
+  int tilesY = 0;
+  std::vector<SetupTriangle> triangles;      // primitive order
+  std::vector<std::vector<uint32_t>> bins;   // per tile, ascending triangle indices
+  GeometryStats stats;
+};
+
+Geometry setupGeometry(const Scene& scene, const View& view, int width, int height,
+                       CullMode cull);
+
+}  // namespace deepimage::raster

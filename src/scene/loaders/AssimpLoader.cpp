@@ -1,0 +1,286 @@
+// Mesh files (OBJ/MTL, PLY, glTF/GLB) through assimp. Assimp is lenient with broken input and
+// aborts the process on some of it, so each file first passes a structural check of our own
+// (ObjCheck/PlyCheck/GltfCheck.cpp); what assimp returns is then checked again for the things
+// the renderer relies on: triangles only, indices in range, finite positions.
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <set>
+#include <string>
+#include <system_error>
+
+#include "deepimage/Error.h"
+#include "deepimage/SceneLoader.h"
+#include "scene/loaders/LoaderDetail.h"
+
+namespace deepimage {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr float kMissingGrey = 0.7f;
+
+std::string lowerExtension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+glm::mat4 toGlm(const aiMatrix4x4& m) {
+  // assimp stores rows (a1..a4 is the first row); glm stores columns.
+  return glm::mat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4,
+                   m.b4, m.c4, m.d4);
+}
+
+void warn(const fs::path& file, const std::string& message) {
+  std::cerr << "deepimage: warning: " << file.string() << ": " << message << "\n";
+}
+
+class MeshFileLoader {
+ public:
+  explicit MeshFileLoader(const fs::path& path) : mPath(path), mFolder(path.parent_path()) {}
+
+  Scene load() {
+    checkStructure();
+    Assimp::Importer importer;
+    // Point and line primitives are kept (no SortByPType) so that they can be reported.
+    unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure |
+                     aiProcess_GenSmoothNormals;
+    // Assimp's OBJ reader gives every face corner its own vertex; PLY and glTF are indexed
+    // already, and joining costs seconds on the 871k-triangle dragon for nothing.
+    if (lowerExtension(mPath) == ".obj") flags |= aiProcess_JoinIdenticalVertices;
+    const aiScene* ai = importer.ReadFile(mPath.string(), flags);
+    if (!ai) fail(std::string("assimp: ") + importer.GetErrorString());
+    if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail("assimp: the file is incomplete");
+    if (!ai->mRootNode) fail("assimp: no scene graph");
+
+    mScene.name = mPath.stem().string();
+    convertMaterials(*ai);
+    convertMeshes(*ai);
+    walkNodes(*ai, *ai->mRootNode, glm::mat4(1.0f));
+    if (mScene.triangleCount() == 0) fail("no triangles");
+    mScene.views.push_back(mScene.framingView());
+    return std::move(mScene);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw FileError(mPath.string(), problem);
+  }
+
+  void checkStructure() {
+    std::error_code ec;
+    if (!fs::exists(mPath, ec)) fail("no such file");
+    if (!fs::is_regular_file(mPath, ec)) fail("not a regular file");
+    const std::string ext = lowerExtension(mPath);
+    if (ext == ".gz")
+      fail("gzipped files are not read directly; decompress it first (gunzip; "
+           "scripts/install-deps.sh does this for the Stanford dragon)");
+    if (ext != ".obj" && ext != ".ply" && ext != ".gltf" && ext != ".glb")
+      fail("unsupported extension '" + mPath.extension().string() +
+           "' (expected .obj, .ply, .gltf or .glb; .json for scenes)");
+    const std::string bytes = detail::readFileBytes(mPath);
+    if (bytes.empty()) fail("empty file");
+    if (ext == ".obj") detail::checkObjFile(mPath, bytes);
+    if (ext == ".ply") detail::checkPlyFile(mPath, bytes);
+    if (ext == ".gltf" || ext == ".glb") detail::checkGltfFile(mPath, bytes, ext == ".glb");
+  }
+
+  // ---- materials and textures ----
+
+  void convertMaterials(const aiScene& ai) {
+    for (unsigned i = 0; i < ai.mNumMaterials; ++i) {
+      const aiMaterial& m = *ai.mMaterials[i];
+      Material mat;
+      aiString name;
+      mat.name = m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS ? name.C_Str() : "";
+      if (mat.name.empty()) mat.name = "material" + std::to_string(i);
+
+      // glTF's base colour factor and OBJ's Kd both arrive as the diffuse colour. Its alpha is
+      // glTF's coverage, which assimp also reports as the opacity: count it once.
+      aiColor4D diffuse(1.0f, 1.0f, 1.0f, 1.0f);
+      if (m.Get(AI_MATKEY_BASE_COLOR, diffuse) != AI_SUCCESS)
+        m.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
+      mat.baseColor = glm::clamp(glm::vec4(diffuse.r, diffuse.g, diffuse.b, 1.0f), 0.0f, 1.0f);
+      float opacity = diffuse.a;
+      m.Get(AI_MATKEY_OPACITY, opacity);
+      aiString alphaMode;
+      if (m.Get("$mat.gltf.alphaMode", 0, 0, alphaMode) == AI_SUCCESS &&
+          std::string(alphaMode.C_Str()) == "OPAQUE")
+        opacity = 1.0f;  // glTF: alpha is ignored unless the material asks for blending
+      mat.opacity = std::isfinite(opacity) ? std::clamp(opacity, 0.0f, 1.0f) : 1.0f;
+
+      aiString texPath;
+      if (m.GetTexture(aiTextureType_DIFFUSE, 0, &texPath) == AI_SUCCESS ||
+          m.GetTexture(aiTextureType_BASE_COLOR, 0, &texPath) == AI_SUCCESS) {
+        mat.diffuseTexture = textureFor(ai, texPath.C_Str(), mat.name);
+        // The texture is multiplied by the base colour. Some exporters (Crytek Sponza's Maya
+        // export) write Kd 0 0 0 beside map_Kd meaning "the texture alone": read that as white,
+        // or as light grey when the texture is missing so that the geometry stays visible.
+        if (glm::vec3(mat.baseColor) == glm::vec3(0.0f))
+          mat.baseColor = glm::vec4(glm::vec3(mat.diffuseTexture >= 0 ? 1.0f : kMissingGrey), 1);
+      }
+      mScene.materials.push_back(std::move(mat));
+    }
+    if (mScene.materials.empty()) mScene.materials.push_back(Material{"default"});
+  }
+
+  // Each texture is decoded once per file however many materials use it.
+  int32_t textureFor(const aiScene& ai, const std::string& reference, const std::string& material) {
+    if (reference.empty()) return -1;
+    if (const aiTexture* embedded = ai.GetEmbeddedTexture(reference.c_str()))
+      return embeddedTexture(*embedded, reference);
+
+    fs::path resolved = resolveTexture(reference);
+    const std::string key = resolved.empty() ? "?" + reference : resolved.string();
+    if (auto it = mTextureByPath.find(key); it != mTextureByPath.end()) return it->second;
+    int32_t index = -1;
+    if (resolved.empty()) {
+      warn(mPath, "texture '" + reference + "' of material '" + material +
+                      "' not found; the material renders untextured");
+    } else {
+      try {
+        mScene.textures.push_back(loadTexture(resolved));
+        index = static_cast<int32_t>(mScene.textures.size() - 1);
+      } catch (const FileError& e) {
+        warn(mPath, std::string("texture of material '") + material + "' unusable: " + e.what());
+      }
+    }
+    mTextureByPath[key] = index;
+    return index;
+  }
+
+  // Relative to the mesh file; Windows separators and folders that were not shipped are common
+  // in real assets, so fall back to the bare file name beside the mesh.
+  fs::path resolveTexture(std::string reference) const {
+    std::replace(reference.begin(), reference.end(), '\\', '/');
+    std::error_code ec;
+    const fs::path given(reference);
+    const fs::path candidates[] = {given.is_absolute() ? given : mFolder / given,
+                                   mFolder / given.filename()};
+    for (const fs::path& c : candidates)
+      if (fs::is_regular_file(c, ec)) return c.lexically_normal();
+    return {};
+  }
+
+  int32_t embeddedTexture(const aiTexture& tex, const std::string& reference) {
+    const std::string key = "*embedded:" + reference;
+    if (auto it = mTextureByPath.find(key); it != mTextureByPath.end()) return it->second;
+    int32_t index = -1;
+    const std::string name = mPath.string() + ":" + reference;
+    try {
+      if (tex.mHeight == 0) {
+        // Compressed (PNG/JPEG bytes), mWidth is the byte count.
+        mScene.textures.push_back(detail::decodeTexture(
+            name, reinterpret_cast<const uint8_t*>(tex.pcData), tex.mWidth));
+      } else {
+        std::vector<uint8_t> rgba(static_cast<size_t>(tex.mWidth) * tex.mHeight * 4);
+        for (size_t i = 0; i < static_cast<size_t>(tex.mWidth) * tex.mHeight; ++i) {
+          const aiTexel& t = tex.pcData[i];
+          rgba[i * 4 + 0] = t.r;
+          rgba[i * 4 + 1] = t.g;
+          rgba[i * 4 + 2] = t.b;
+          rgba[i * 4 + 3] = t.a;
+        }
+        mScene.textures.emplace_back(name, static_cast<int>(tex.mWidth),
+                                     static_cast<int>(tex.mHeight), std::move(rgba));
+      }
+      index = static_cast<int32_t>(mScene.textures.size() - 1);
+    } catch (const Error& e) {
+      warn(mPath, std::string("embedded texture unusable: ") + e.what());
+    }
+    mTextureByPath[key] = index;
+    return index;
+  }
+
+  // ---- meshes and instances ----
+
+  void convertMeshes(const aiScene& ai) {
+    for (unsigned i = 0; i < ai.mNumMeshes; ++i) {
+      const aiMesh& src = *ai.mMeshes[i];
+      const std::string where = "mesh " + std::to_string(i) +
+                                (src.mName.length ? " '" + std::string(src.mName.C_Str()) + "'"
+                                                  : std::string());
+      Mesh mesh;
+      mesh.name = src.mName.length ? src.mName.C_Str() : mScene.name + std::to_string(i);
+      mesh.material = std::min(src.mMaterialIndex,
+                               static_cast<unsigned>(mScene.materials.size() - 1));
+      mesh.positions.resize(src.mNumVertices);
+      for (unsigned v = 0; v < src.mNumVertices; ++v) {
+        const aiVector3D& p = src.mVertices[v];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+          fail(where + ": vertex " + std::to_string(v) + " has a non-finite position");
+        mesh.positions[v] = glm::vec3(p.x, p.y, p.z);
+      }
+      if (src.mNormals) {
+        mesh.normals.resize(src.mNumVertices);
+        for (unsigned v = 0; v < src.mNumVertices; ++v) {
+          const aiVector3D& n = src.mNormals[v];
+          // Degenerate triangles give zero or NaN normals: leave those to the flat fallback.
+          const glm::vec3 g(n.x, n.y, n.z);
+          const float len = glm::length(g);
+          mesh.normals[v] = (std::isfinite(len) && len > 0.0f) ? g / len : glm::vec3(0, 0, 1);
+        }
+      }
+      if (src.HasTextureCoords(0)) {
+        mesh.uvs.resize(src.mNumVertices);
+        for (unsigned v = 0; v < src.mNumVertices; ++v) {
+          const aiVector3D& t = src.mTextureCoords[0][v];
+          mesh.uvs[v] = (std::isfinite(t.x) && std::isfinite(t.y)) ? glm::vec2(t.x, t.y)
+                                                                    : glm::vec2(0.0f);
+        }
+      }
+      size_t notTriangles = 0;
+      mesh.indices.reserve(static_cast<size_t>(src.mNumFaces) * 3);
+      for (unsigned f = 0; f < src.mNumFaces; ++f) {
+        const aiFace& face = src.mFaces[f];
+        if (face.mNumIndices != 3) {
+          ++notTriangles;
+          continue;
+        }
+        for (unsigned k = 0; k < 3; ++k) {
+          if (face.mIndices[k] >= src.mNumVertices)
+            fail(where + ": face " + std::to_string(f) + " has vertex index " +
+                 std::to_string(face.mIndices[k]) + " out of range (" +
+                 std::to_string(src.mNumVertices) + " vertices)");
+          mesh.indices.push_back(face.mIndices[k]);
+        }
+      }
+      if (notTriangles)
+        fail(where + ": " + std::to_string(notTriangles) +
+             " faces with fewer than 3 vertices (points or lines); only triangles render");
+      mScene.meshes.push_back(std::move(mesh));
+    }
+  }
+
+  void walkNodes(const aiScene& ai, const aiNode& node, const glm::mat4& parent) {
+    const glm::mat4 world = parent * toGlm(node.mTransformation);
+    for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+      if (node.mMeshes[i] >= ai.mNumMeshes)
+        fail("node '" + std::string(node.mName.C_Str()) + "' refers to a missing mesh");
+      if (mScene.meshes[node.mMeshes[i]].indices.empty()) continue;
+      mScene.instances.push_back({node.mMeshes[i], world, std::nullopt});
+    }
+    for (unsigned c = 0; c < node.mNumChildren; ++c) walkNodes(ai, *node.mChildren[c], world);
+  }
+
+  fs::path mPath;
+  fs::path mFolder;
+  Scene mScene;
+  std::map<std::string, int32_t> mTextureByPath;
+};
+
+}  // namespace
+
+Scene loadMeshFile(const fs::path& path) { return MeshFileLoader(path).load(); }
+
+}  // namespace deepimage

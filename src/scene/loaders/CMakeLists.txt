@@ -1,0 +1,7 @@
+target_sources(deepimage_lib PRIVATE
+  AssimpLoader.cpp
+  GltfCheck.cpp
+  JsonSceneLoader.cpp
+  ObjCheck.cpp
+  PlyCheck.cpp
+  TextureLoader.cpp)

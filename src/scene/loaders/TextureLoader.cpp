@@ -1,0 +1,64 @@
+#include <stb_image.h>
+
+#include <climits>
+#include <fstream>
+#include <system_error>
+#include <vector>
+
+#include "deepimage/Error.h"
+#include "deepimage/SceneLoader.h"
+#include "scene/loaders/LoaderDetail.h"
+
+namespace deepimage {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string stbReason() {
+  const char* reason = stbi_failure_reason();
+  return reason ? reason : "unknown reason";
+}
+
+}  // namespace
+
+namespace detail {
+
+std::string readFileBytes(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw FileError(path.string(), "no such file");
+  if (fs::is_directory(path, ec)) throw FileError(path.string(), "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError(path.string(), "cannot open for reading");
+  std::string bytes;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw FileError(path.string(), "cannot determine the file size");
+  bytes.resize(static_cast<size_t>(size));
+  in.seekg(0, std::ios::beg);
+  if (!in.read(bytes.data(), size)) throw FileError(path.string(), "read failed");
+  return bytes;
+}
+
+Texture decodeTexture(const std::string& name, const uint8_t* bytes, size_t size) {
+  if (size == 0) throw FileError(name, "empty image file");
+  if (size > static_cast<size_t>(INT_MAX)) throw FileError(name, "image file too large");
+  int width = 0, height = 0, channels = 0;
+  // Four channels whatever the file has, so every texture has the same layout.
+  stbi_uc* pixels = stbi_load_from_memory(bytes, static_cast<int>(size), &width, &height,
+                                          &channels, 4);
+  if (!pixels) throw FileError(name, "cannot decode image: " + stbReason());
+  std::vector<uint8_t> rgba(pixels, pixels + static_cast<size_t>(width) * height * 4);
+  stbi_image_free(pixels);
+  return Texture(name, width, height, std::move(rgba));
+}
+
+}  // namespace detail
+
+Texture loadTexture(const fs::path& path) {
+  const std::string bytes = detail::readFileBytes(path);
+  return detail::decodeTexture(path.string(), reinterpret_cast<const uint8_t*>(bytes.data()),
+                               bytes.size());
+}
+
+}  // namespace deepimage

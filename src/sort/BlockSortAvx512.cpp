@@ -1,0 +1,179 @@
+// Register block sort, AVX-512 path (thesis section 5.3, figure 5.2). The thesis sorts a block of
+// 32 fragments in GPU registers with RS; here the 32 keys live in 4 zmm registers (8 x u64 each)
+// and are sorted by a bitonic network built from unsigned min/max and in-register permutes, with
+// no memory traffic between the load and the store.
+//
+// Network shape (all stages ascending, "reversal" form of bitonic sort): every stage compares
+// lane i with a partner lane and the lanes of a fixed mask take the max, the others the min. To
+// merge two sorted runs, the second is reversed and compared element-wise with the first; each of
+// the resulting halves is bitonic and lies wholly below/above the other, so a half-cleaner
+// cascade sorts it.
+//
+// Partial blocks use masked loads that fill absent lanes with INT64_MAX (sorts last, never
+// stored) and only the next size class of network: 4 keys (one ymm, AVX-512VL), 8, 16 or 32.
+//
+// Compiled with -mavx512f -mavx512vl; everything here except the entry point has internal
+// linkage (see BlockSortIsa.h for why).
+#include <immintrin.h>
+
+#include <cstdint>
+
+#include "sort/BlockSortIsa.h"
+
+namespace deepimage::sort::detail {
+
+namespace {
+
+using V8 = __m512i;
+using V4 = __m256i;
+
+constexpr int kLanes = 8;
+constexpr int64_t kPad = INT64_MAX;  // above every key (keys < 2^63), so padding sorts last
+
+// Lanes that take the max in a stage whose partner is i ^ 1, i ^ 2 / i ^ 3, i ^ 4 / i ^ 7:
+// those with that index bit set.
+constexpr __mmask8 kMax1 = 0xAA;
+constexpr __mmask8 kMax2 = 0xCC;
+constexpr __mmask8 kMax4 = 0xF0;
+
+// One network stage: each lane becomes min or max of itself and its partner.
+inline V8 stage(V8 v, V8 partner, __mmask8 maxLanes) {
+  const V8 lo = _mm512_min_epu64(v, partner);
+  return _mm512_mask_max_epu64(lo, maxLanes, v, partner);
+}
+
+// Partner permutes, cheapest instruction for each: in-lane shuffles where the partner is within
+// 128 or 256 bits, the cross-lane variable permute only for the full reversal.
+inline V8 xor1(V8 v) {
+  return _mm512_shuffle_epi32(v, _MM_PERM_BADC);
+}
+inline V8 xor2(V8 v) {
+  return _mm512_permutex_epi64(v, 0x4E);
+}
+inline V8 xor3(V8 v) {
+  return _mm512_permutex_epi64(v, 0x1B);
+}
+inline V8 xor4(V8 v) {
+  return _mm512_shuffle_i64x2(v, v, 0x4E);
+}
+inline V8 reverse(V8 v) {
+  return _mm512_permutexvar_epi64(_mm512_set_epi64(0, 1, 2, 3, 4, 5, 6, 7), v);
+}
+
+// Sorts the 8 lanes of v: merges of width 2, 4 and 8, each a reversal compare then half-cleaners.
+inline V8 sortLanes(V8 v) {
+  v = stage(v, xor1(v), kMax1);
+  v = stage(v, xor3(v), kMax2);
+  v = stage(v, xor1(v), kMax1);
+  v = stage(v, reverse(v), kMax4);
+  v = stage(v, xor2(v), kMax2);
+  return stage(v, xor1(v), kMax1);
+}
+
+// Sorts a bitonic v (half-cleaners of width 8, 4, 2).
+inline V8 mergeLanes(V8 v) {
+  v = stage(v, xor4(v), kMax4);
+  v = stage(v, xor2(v), kMax2);
+  return stage(v, xor1(v), kMax1);
+}
+
+// Sorts the bitonic sequence r[0], ..., r[kRegs - 1]: a half-cleaner across registers, then each
+// half recursively.
+template <int kRegs>
+inline void mergeBitonic(V8* r) {
+  if constexpr (kRegs == 1) {
+    r[0] = mergeLanes(r[0]);
+  } else {
+    constexpr int kHalf = kRegs / 2;
+    for (int i = 0; i < kHalf; ++i) {
+      const V8 lo = _mm512_min_epu64(r[i], r[i + kHalf]);
+      r[i + kHalf] = _mm512_max_epu64(r[i], r[i + kHalf]);
+      r[i] = lo;
+    }
+    mergeBitonic<kHalf>(r);
+    mergeBitonic<kHalf>(r + kHalf);
+  }
+}
+
+// Sorts the 8 * kRegs keys in r[0, kRegs) as one ascending sequence.
+template <int kRegs>
+inline void sortRegs(V8* r) {
+  if constexpr (kRegs == 1) {
+    r[0] = sortLanes(r[0]);
+  } else {
+    constexpr int kHalf = kRegs / 2;
+    sortRegs<kHalf>(r);
+    sortRegs<kHalf>(r + kHalf);
+    // Compare the lower run with the upper run reversed: the minima form a bitonic sequence
+    // entirely below the maxima, also bitonic.
+    V8 lo[kHalf];
+    V8 hi[kHalf];
+    for (int i = 0; i < kHalf; ++i) {
+      const V8 b = reverse(r[kRegs - 1 - i]);
+      lo[i] = _mm512_min_epu64(r[i], b);
+      hi[i] = _mm512_max_epu64(r[i], b);
+    }
+    for (int i = 0; i < kHalf; ++i) {
+      r[i] = lo[i];
+      r[kHalf + i] = hi[i];
+    }
+    mergeBitonic<kHalf>(r);
+    mergeBitonic<kHalf>(r + kHalf);
+  }
+}
+
+// Mask of the lanes < m of a register (m may be <= 0 or >= 8).
+inline __mmask8 laneMask(int m) {
+  return m >= kLanes ? __mmask8(0xFF) : m <= 0 ? __mmask8(0) : __mmask8((1u << m) - 1);
+}
+
+template <int kRegs>
+inline void sortFull(uint64_t* keys) {
+  V8 r[kRegs];
+  for (int j = 0; j < kRegs; ++j) r[j] = _mm512_loadu_si512(keys + kLanes * j);
+  sortRegs<kRegs>(r);
+  for (int j = 0; j < kRegs; ++j) _mm512_storeu_si512(keys + kLanes * j, r[j]);
+}
+
+// Sorts m keys, 8 * (kRegs / 2) < m <= 8 * kRegs, padding the rest of the network.
+template <int kRegs>
+inline void sortPartial(uint64_t* keys, int m) {
+  const V8 pad = _mm512_set1_epi64(kPad);
+  V8 r[kRegs];
+  for (int j = 0; j < kRegs; ++j)
+    r[j] = _mm512_mask_loadu_epi64(pad, laneMask(m - kLanes * j), keys + kLanes * j);
+  sortRegs<kRegs>(r);
+  for (int j = 0; j < kRegs; ++j)
+    _mm512_mask_storeu_epi64(keys + kLanes * j, laneMask(m - kLanes * j), r[j]);
+}
+
+// Sorts m <= 4 keys in one ymm: merges of width 2 and 4.
+inline void sortQuad(uint64_t* keys, int m) {
+  const __mmask8 mask = laneMask(m);
+  V4 v = _mm256_mask_loadu_epi64(_mm256_set1_epi64x(kPad), mask, keys);
+  V4 p = _mm256_shuffle_epi32(v, _MM_PERM_BADC);
+  v = _mm256_mask_max_epu64(_mm256_min_epu64(v, p), 0xA, v, p);
+  p = _mm256_permute4x64_epi64(v, 0x1B);
+  v = _mm256_mask_max_epu64(_mm256_min_epu64(v, p), 0xC, v, p);
+  p = _mm256_shuffle_epi32(v, _MM_PERM_BADC);
+  v = _mm256_mask_max_epu64(_mm256_min_epu64(v, p), 0xA, v, p);
+  _mm256_mask_storeu_epi64(keys, mask, v);
+}
+
+}  // namespace
+
+void blockSortAvx512(uint64_t* keys, int n) {
+  int s = 0;
+  for (; s + 32 <= n; s += 32) sortFull<4>(keys + s);
+  const int m = n - s;
+  if (m > 16)
+    sortPartial<4>(keys + s, m);
+  else if (m > 8)
+    sortPartial<2>(keys + s, m);
+  else if (m > 4)
+    sortPartial<1>(keys + s, m);
+  else if (m > 1)
+    sortQuad(keys + s, m);
+}
+
+}  // namespace deepimage::sort::detail

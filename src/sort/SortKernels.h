@@ -1,0 +1,15 @@
+#pragma once
+// The CPU sort kernels for per-pixel fragment lists (namespace deepimage::sort), one header per
+// family:
+//  - ScalarSorts.h: insertion, merge, shell and heap sort and IMS, the per-interval candidates of
+//    thesis chapter 4 (figure 4.10) and chapter 5's baselines;
+//  - RegisterSort.h: RS, the unrolled insertion network of section 5.3 (listing 5.5), which BMA
+//    instantiates per interval maximum;
+//  - BlockSort.h: the register block sort of RBS (section 5.3), 32-key blocks sorted in SIMD
+//    registers with run-time ISA dispatch;
+//  - MergeBlocks.h: RBS's k-way merge of the sorted blocks (listing 5.6) and rbsSort.
+// All sort 64-bit keys ascending (Fragment::key(): front to back), in place, without allocating.
+#include "sort/BlockSort.h"
+#include "sort/MergeBlocks.h"
+#include "sort/RegisterSort.h"
+#include "sort/ScalarSorts.h"

@@ -1,0 +1,66 @@
+// On every view of the thesis scene set, at a small size, all five LFB layouts hold the same
+// fragments as the reference capture, and resolving them gives bit-identical images.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+
+#include "deepimage/DataPaths.h"
+#include "deepimage/Error.h"
+#include "deepimage/Lfb.h"
+#include "deepimage/ReferenceResolve.h"
+#include "deepimage/SceneLibrary.h"
+
+namespace deepimage {
+namespace {
+
+constexpr int kW = 128;
+constexpr int kH = 72;
+
+class LfbScene : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(LfbScene, AllLayoutsMatchTheReference) {
+  const DataPaths data = DataPaths::fromEnvironment();
+  Scene scene;
+  try {
+    scene = makeLibraryScene(GetParam(), data);
+  } catch (const FileError& e) {
+    GTEST_SKIP() << "data missing: " << e.what();
+  }
+  RasterOptions raster;
+  raster.width = kW;
+  raster.height = kH;
+  for (const View& view : scene.views) {
+    SCOPED_TRACE(GetParam() + " " + view.name);
+    DeepImageCapture capture;
+    rasterize(scene, view, raster, capture);
+    DeepImage reference = capture.finish();
+    const Image expected = referenceResolve(reference, scene.background);
+    reference.sortPixels();
+    ASSERT_GT(reference.fragmentCount(), 0u);
+    for (LfbLayout layout : kAllLfbLayouts) {
+      SCOPED_TRACE(toString(layout));
+      LfbOptions options;
+      options.bruteForceLayers = std::max(1u, reference.depthComplexity().peak);
+      options.predictedFragments = 100;  // linked layouts grow and re-render
+      const auto lfb = makeLfb(layout, options);
+      const LfbStats stats = captureLfb(*lfb, scene, view, raster);
+      EXPECT_EQ(stats.droppedFragments, 0u);
+      DeepImage deep = lfb->toDeepImage();
+      const Image image = referenceResolve(deep, scene.background);
+      deep.sortPixels();
+      ASSERT_EQ(deep.offsets(), reference.offsets());
+      ASSERT_TRUE(deep.fragments() == reference.fragments());
+      ASSERT_TRUE(image.pixels == expected.pixels);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ThesisScenes, LfbScene,
+                         ::testing::Values("grids", "planes", "tori", "hairball", "smoke",
+                                           "fence", "powerplant", "atrium", "dragon", "bunny"),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace deepimage

@@ -1,0 +1,161 @@
+// Coverage rules: shared edges cover every pixel exactly once, pixel centres at +0.5,
+// the top-left fill rule, and culling only when asked.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "TestScenes.h"
+#include "deepimage/Error.h"
+
+namespace deepimage::test {
+namespace {
+
+constexpr int kW = 96;
+constexpr int kH = 80;
+constexpr float kSnapMargin = 1.0f / 64.0f;
+
+// Signed distance in pixels from point p to the line through a and b (positive to the left).
+float sideOf(glm::vec2 a, glm::vec2 b, glm::vec2 p) {
+  const glm::vec2 d = b - a;
+  return (d.x * (p.y - a.y) - d.y * (p.x - a.x)) / glm::length(d);
+}
+
+TEST(Rasterizer, FanCoversEachInteriorPixelExactlyOnce) {
+  TestRandom rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int sides = 3 + int(rng.next() % 30);
+    const glm::vec2 centre(rng.uniform(30.0f, 66.0f), rng.uniform(30.0f, 50.0f));
+    // Trial 0 puts the centre and the first vertex exactly on pixel centres: ties on edges.
+    const glm::vec2 c = trial == 0 ? glm::vec2(48.5f, 40.5f) : centre;
+    const float radius = rng.uniform(8.0f, 29.0f);
+    std::vector<glm::vec3> pos{glm::vec3(c, 0.0f)};
+    std::vector<glm::vec2> ring;
+    for (int i = 0; i < sides; ++i) {
+      const float a = 2.0f * std::numbers::pi_v<float> * float(i) / float(sides) + 0.1f * float(trial);
+      glm::vec2 v = c + radius * glm::vec2(std::cos(a), std::sin(a));
+      if (trial == 0) v = glm::floor(v) + 0.5f;
+      ring.push_back(v);
+      pos.push_back(glm::vec3(v, 0.0f));
+    }
+    std::vector<uint32_t> idx;
+    for (int i = 0; i < sides; ++i)
+      idx.insert(idx.end(), {0u, uint32_t(1 + i), uint32_t(1 + (i + 1) % sides)});
+    const DeepImage deep = captureAll(triangleScene(pos, idx), pixelView(kW, kH), kW, kH);
+    for (int y = 0; y < kH; ++y) {
+      for (int x = 0; x < kW; ++x) {
+        const glm::vec2 p(float(x) + 0.5f, float(kH - 1 - y) + 0.5f);  // world y is up
+        float inside = 1e9f;  // distance to the polygon boundary, negative outside
+        for (int i = 0; i < sides; ++i) {
+          const float s = sideOf(ring[size_t(i)], ring[size_t((i + 1) % sides)], p);
+          inside = std::min(inside, s);
+        }
+        const uint32_t n = deep.count(size_t(y) * kW + size_t(x));
+        ASSERT_LE(n, 1u) << "double coverage at " << x << "," << y << " trial " << trial;
+        // Vertices snap to 1/256 pixel, so only centres clear of that margin are decided.
+        if (inside > kSnapMargin) {
+          ASSERT_EQ(n, 1u) << "gap at " << x << "," << y << " trial " << trial;
+        }
+        if (inside < -kSnapMargin) {
+          ASSERT_EQ(n, 0u) << "outside at " << x << "," << y;
+        }
+      }
+    }
+  }
+}
+
+// A jittered grid of triangles larger than the viewport, diagonals alternating: every pixel
+// of the image must receive exactly one fragment.
+Scene jitteredGrid(int cells, float lo, float hi, uint64_t seed) {
+  TestRandom rng(seed);
+  std::vector<glm::vec3> pos;
+  const float step = (hi - lo) / float(cells);
+  for (int j = 0; j <= cells; ++j)
+    for (int i = 0; i <= cells; ++i) {
+      glm::vec2 p(lo + step * float(i), lo + step * float(j));
+      if (i > 0 && i < cells && j > 0 && j < cells)
+        p += glm::vec2(rng.uniform(-0.2f, 0.2f), rng.uniform(-0.2f, 0.2f)) * step;
+      // Some vertices snap to pixel centres and pixel corners to force edge ties.
+      if ((i + j) % 7 == 0) p = glm::floor(p) + 0.5f;
+      if ((i + j) % 11 == 0) p = glm::floor(p);
+      pos.push_back(glm::vec3(p, 0.0f));
+    }
+  std::vector<uint32_t> idx;
+  for (int j = 0; j < cells; ++j)
+    for (int i = 0; i < cells; ++i) {
+      const uint32_t a = uint32_t(j * (cells + 1) + i), b = a + 1;
+      const uint32_t c = a + uint32_t(cells + 1), d = c + 1;
+      if ((i + j) % 2) idx.insert(idx.end(), {a, b, d, a, d, c});
+      else idx.insert(idx.end(), {a, b, c, b, d, c});
+    }
+  return triangleScene(pos, idx);
+}
+
+TEST(Rasterizer, TessellatedGridCoversEveryPixelExactlyOnce) {
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    // Cells of 5 pixels or more, so jitter plus snapping never folds a triangle over.
+    const Scene grid = jitteredGrid(int(6 + 4 * seed), -13.0f, 113.0f, seed);
+    const DeepImage deep = captureAll(grid, pixelView(kW, kH), kW, kH);
+    for (size_t p = 0; p < deep.pixelCount(); ++p)
+      ASSERT_EQ(deep.count(p), 1u) << "pixel " << p % kW << "," << p / kW << " seed " << seed;
+  }
+}
+
+TEST(Rasterizer, TessellatedGridInPerspectiveCoversEveryPixelExactlyOnce) {
+  Scene grid = jitteredGrid(40, -200.0f, 200.0f, 9);
+  View v;
+  v.camera.eye = glm::vec3(3.0f, 2.0f, 60.0f);
+  v.camera.target = glm::vec3(0.0f, 0.0f, 0.0f);
+  v.camera.fovYDegrees = 50.0f;
+  v.camera.nearPlane = 1.0f;
+  v.camera.farPlane = 1000.0f;
+  const DeepImage deep = captureAll(grid, v, kW, kH);
+  for (size_t p = 0; p < deep.pixelCount(); ++p) ASSERT_EQ(deep.count(p), 1u) << p;
+}
+
+TEST(Rasterizer, PixelCentresAndTopLeftRule) {
+  // An axis-aligned rectangle whose edges pass exactly through pixel centres: left and top
+  // edges include those pixels, right and bottom edges exclude them.
+  const float x0 = 10.5f, x1 = 20.5f, yb = 5.5f, yt = 15.5f;  // world y up
+  Scene s = triangleScene({{x0, yb, 0}, {x1, yb, 0}, {x1, yt, 0}, {x0, yt, 0}},
+                          {0, 1, 2, 0, 2, 3});
+  const DeepImage deep = captureAll(s, pixelView(kW, kH), kW, kH);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const float cx = float(x) + 0.5f;
+      const float cy = float(kH - 1 - y) + 0.5f;
+      // Window y points down, so the world's top edge (yt) is the raster's top edge.
+      const bool expected = cx >= x0 && cx < x1 && cy <= yt && cy > yb;
+      ASSERT_EQ(deep.count(size_t(y) * kW + size_t(x)), expected ? 1u : 0u) << x << "," << y;
+    }
+}
+
+TEST(Rasterizer, CullsOnlyWhenAsked) {
+  // Counter-clockwise in world xy (y up) faces the camera looking down -z: a GL front face.
+  Scene ccw = triangleScene({{10, 10, 0}, {50, 10, 0}, {10, 50, 0}}, {0, 1, 2});
+  Scene cw = triangleScene({{10, 10, 0}, {10, 50, 0}, {50, 10, 0}}, {0, 1, 2});
+  const View v = pixelView(kW, kH);
+  EXPECT_GT(captureAll(ccw, v, kW, kH).fragmentCount(), 0u);
+  EXPECT_GT(captureAll(cw, v, kW, kH).fragmentCount(), 0u);
+  EXPECT_GT(captureAll(ccw, v, kW, kH, 0, Shading::Unlit, CullMode::Back).fragmentCount(), 0u);
+  EXPECT_EQ(captureAll(cw, v, kW, kH, 0, Shading::Unlit, CullMode::Back).fragmentCount(), 0u);
+  EXPECT_EQ(captureAll(ccw, v, kW, kH, 0, Shading::Unlit, CullMode::Front).fragmentCount(), 0u);
+  EXPECT_GT(captureAll(cw, v, kW, kH, 0, Shading::Unlit, CullMode::Front).fragmentCount(), 0u);
+}
+
+TEST(Rasterizer, DegenerateAndOffscreenTrianglesProduceNothing) {
+  Scene s = triangleScene({{10, 10, 0}, {20, 20, 0}, {30, 30, 0},  // zero area
+                           {-50, -50, 0}, {-10, -50, 0}, {-50, -10, 0},  // off screen
+                           {10, 10, 0}, {10, 10, 0}, {40, 12, 0}},  // repeated vertex
+                          {0, 1, 2, 3, 4, 5, 6, 7, 8});
+  EXPECT_EQ(captureAll(s, pixelView(kW, kH), kW, kH).fragmentCount(), 0u);
+}
+
+TEST(Rasterizer, RejectsBadSizes) {
+  Scene s = triangleScene({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0, 1, 2});
+  EXPECT_THROW(captureAll(s, pixelView(4, 4), 0, 4), Error);
+  EXPECT_THROW(captureAll(s, pixelView(4, 4), 4, 20000), Error);
+}
+
+}  // namespace
+}  // namespace deepimage::test

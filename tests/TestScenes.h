@@ -1,0 +1,37 @@
+#pragma once
+// Small scenes with known answers, built in code for the tests.
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <vector>
+
+#include "deepimage/DeepImage.h"
+#include "deepimage/Rasterizer.h"
+#include "deepimage/Scene.h"
+
+namespace deepimage::test {
+
+// An orthographic view in which world x and y are window pixels: (0, 0) is the bottom-left
+// corner of the image and (width, height) the top-right; the camera looks down -z from z = 10.
+View pixelView(int width, int height);
+
+// One mesh of the given triangles with an unlit-friendly opaque white material.
+Scene triangleScene(std::vector<glm::vec3> positions, std::vector<uint32_t> indices,
+                    glm::vec4 color = glm::vec4(1.0f));
+
+// A deterministic pseudo-random generator for test inputs (splitmix64).
+class TestRandom {
+ public:
+  explicit TestRandom(uint64_t seed) : mState(seed) {}
+  uint64_t next();
+  float uniform(float lo, float hi);  // [lo, hi)
+
+ private:
+  uint64_t mState;
+};
+
+// Renders and returns every fragment, in primitive order per pixel.
+DeepImage captureAll(const Scene& scene, const View& view, int width, int height,
+                     int threads = 0, Shading shading = Shading::Unlit,
+                     CullMode cull = CullMode::None);
+
+}  // namespace deepimage::test
