@@ -43,6 +43,7 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps/deepimage)
+add_subdirectory(bench)
 
 if(DEEPIMAGE_BUILD_TESTS)
   enable_testing()

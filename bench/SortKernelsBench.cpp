@@ -1,8 +1,13 @@
 // Micro-benchmarks of the per-pixel sort kernels (src/sort): the chapter 4 candidates, RS
 // (listing 5.5) and RBS (section 5.3, listings 5.5-5.6), over the list sizes and orders a resolve
 // meets. The resolve sorts millions of short independent lists, so each iteration sorts about
-// kKeysPerIteration keys as many lists of n (copied fresh from a pristine set, which the "copy"
-// benchmark measures alone), and the rate reported is keys sorted per second.
+// kKeysPerIteration keys as many lists of n, copied fresh from a pristine pool (the "copy"
+// benchmark measures the copy alone), and the rate reported is keys sorted per second.
+//
+// The pool holds kPoolKeys keys and successive iterations take successive slices of it. Repeating
+// one small set instead lets the branch predictor memorise its outcomes (a resolve never sees the
+// same pixel twice): with 8192 repeated keys, branchy kernels such as insertion sort, std::sort
+// and a branchy merge measured 2-5x faster than on fresh data.
 //
 // Names are kernel/order/n, e.g. "rbs-avx512/random/128"; filter with --benchmark_filter.
 #include <benchmark/benchmark.h>
@@ -24,6 +29,7 @@ using namespace deepimage::sort;
 using Keys = std::vector<uint64_t>;
 
 constexpr int kKeysPerIteration = 4096;
+constexpr int kPoolKeys = 1 << 18;  // 2 MiB: beyond what a branch predictor can learn
 
 enum class Order { Random, Sorted, Reverse, FewDistinct };
 constexpr Order kOrders[] = {Order::Random, Order::Sorted, Order::Reverse, Order::FewDistinct};
@@ -58,15 +64,39 @@ Keys makeLists(int n, int count, Order order) {
   return keys;
 }
 
+// The pool for (n, order), blockSort-ed per list if asked. Benchmarks run in registration order,
+// grouped by (n, order), so caching the latest pool of each kind avoids regenerating it.
+const Keys& pool(int n, Order order, bool blockSorted) {
+  struct Cached {
+    int n = -1;
+    Order order = Order::Random;
+    Keys keys;
+  };
+  static Cached cache[2];
+  Cached& c = cache[blockSorted ? 1 : 0];
+  if (c.n != n || c.order != order) {
+    c.n = n;
+    c.order = order;
+    c.keys = makeLists(n, std::max(1, kPoolKeys / n), order);
+    if (blockSorted)
+      for (size_t s = 0; s + size_t(n) <= c.keys.size(); s += size_t(n)) blockSort(&c.keys[s], n);
+  }
+  return c.keys;
+}
+
 // SortOne(keys, n, scratch) sorts one list in place.
 template <class SortOne>
 void benchSort(benchmark::State& state, int n, Order order, SortOne sortOne) {
+  const Keys& pristine = pool(n, order, false);
   const int count = std::max(1, kKeysPerIteration / n);
-  const Keys pristine = makeLists(n, count, order);
-  Keys work(pristine.size());
+  const size_t sliceKeys = size_t(count) * size_t(n);
+  const size_t slices = pristine.size() / sliceKeys;
+  Keys work(sliceKeys);
   Keys scratch(static_cast<size_t>(n));
+  size_t slice = 0;
   for (auto _ : state) {
-    std::memcpy(work.data(), pristine.data(), sizeof(uint64_t) * pristine.size());
+    std::memcpy(work.data(), &pristine[slice * sliceKeys], sizeof(uint64_t) * sliceKeys);
+    slice = slice + 1 == slices ? 0 : slice + 1;
     for (int l = 0; l < count; ++l) sortOne(work.data() + size_t(l) * size_t(n), n, scratch.data());
     benchmark::ClobberMemory();
   }
@@ -76,19 +106,22 @@ void benchSort(benchmark::State& state, int n, Order order, SortOne sortOne) {
 // The merge alone, over lists already blockSort-ed (read-only, so no copy).
 template <bool kFrontToBack>
 void benchMerge(benchmark::State& state, int n, Order order) {
+  const Keys& lists = pool(n, order, true);
   const int count = std::max(1, kKeysPerIteration / n);
-  Keys lists = makeLists(n, count, order);
-  for (int l = 0; l < count; ++l) blockSort(lists.data() + size_t(l) * size_t(n), n);
+  const size_t sliceKeys = size_t(count) * size_t(n);
+  const size_t slices = lists.size() / sliceKeys;
+  size_t slice = 0;
   for (auto _ : state) {
     uint64_t sum = 0;
+    const auto visit = [&sum](uint64_t k) { sum += k; };
     for (int l = 0; l < count; ++l) {
-      const uint64_t* keys = lists.data() + size_t(l) * size_t(n);
-      const auto visit = [&sum](uint64_t k) { sum = sum * 3 + k; };  // order-dependent use
+      const uint64_t* keys = &lists[slice * sliceKeys + size_t(l) * size_t(n)];
       if constexpr (kFrontToBack)
         mergeBlocks(keys, n, visit);
       else
         mergeBlocksBackToFront(keys, n, visit);
     }
+    slice = slice + 1 == slices ? 0 : slice + 1;
     benchmark::DoNotOptimize(sum);
   }
   state.SetItemsProcessed(state.iterations() * int64_t(count) * n);
@@ -109,7 +142,7 @@ void registerSortSized(uint64_t* keys, int n) {
 // RBS as the resolve uses it: block sort, then the merge consumed by a visitor.
 void rbsVisit(uint64_t* keys, int n, Isa isa, uint64_t& sum) {
   blockSort(keys, n, isa);
-  mergeBlocks(keys, n, [&sum](uint64_t k) { sum = sum * 3 + k; });
+  mergeBlocks(keys, n, [&sum](uint64_t k) { sum += k; });
 }
 
 template <class Fn>
@@ -146,6 +179,11 @@ void registerAll() {
         add(std::string("blockSort-") + isaName(isa), order, n,
             [isa](uint64_t* k, int m, uint64_t*) { blockSort(k, m, isa); });
       add("blockSort", order, n, [](uint64_t* k, int m, uint64_t*) { blockSort(k, m); });
+      for (Isa isa : isas)
+        add(std::string("blockMergeSort-") + isaName(isa), order, n,
+            [isa](uint64_t* k, int m, uint64_t* s) { blockMergeSort(k, m, s, isa); });
+      add("blockMergeSort", order, n,
+          [](uint64_t* k, int m, uint64_t* s) { blockMergeSort(k, m, s); });
       for (Isa isa : isas) {
         add(std::string("rbs-") + isaName(isa), order, n, [isa](uint64_t* k, int m, uint64_t*) {
           uint64_t sum = 0;

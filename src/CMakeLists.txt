@@ -14,6 +14,7 @@ target_link_libraries(deepimage_lib
 add_subdirectory(scene)
 add_subdirectory(raster)
 add_subdirectory(lfb)
+add_subdirectory(sort)
 add_subdirectory(resolve)
 add_subdirectory(deep)
 add_subdirectory(io)

@@ -11,6 +11,8 @@ add_executable(deepimage_tests
   DeepImageTest.cpp
   LfbTest.cpp
   LfbSceneTest.cpp
+  SortKernelsTest.cpp
+  TechniqueTest.cpp
   ProceduralScenesTest.cpp
   LoaderTest.cpp
   TextureTest.cpp
@@ -18,7 +20,7 @@ add_executable(deepimage_tests
 target_include_directories(deepimage_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(deepimage_tests PRIVATE
   DEEPIMAGE_CLI="$<TARGET_FILE:deepimage>" DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(deepimage_tests PRIVATE deepimage::deepimage deepimage_warnings
+target_link_libraries(deepimage_tests PRIVATE deepimage::deepimage deepimage_sort deepimage_warnings
                                               GTest::gtest_main nlohmann_json::nlohmann_json)
 add_dependencies(deepimage_tests deepimage)
 gtest_discover_tests(deepimage_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -22,8 +22,8 @@
 namespace deepimage {
 namespace {
 
-const std::vector<std::string> kProceduralScenes = {"grids", "planes",   "tori",
-                                                    "hairball", "smoke", "powerplant"};
+const std::vector<std::string> kProceduralScenes = {"grids",    "planes", "tori",
+                                                    "hairball", "smoke",  "powerplant"};
 
 // Building the large scenes takes a fraction of a second; build each once for the whole binary.
 const Scene& libraryScene(const std::string& name) {
@@ -57,15 +57,20 @@ void expectValidMeshes(const Scene& scene) {
       ASSERT_EQ(mesh.normals.size(), n);
       for (const glm::vec3& normal : mesh.normals) ASSERT_NEAR(glm::length(normal), 1.0f, 1e-3f);
     }
-    if (!mesh.uvs.empty()) EXPECT_EQ(mesh.uvs.size(), n);
+    if (!mesh.uvs.empty()) {
+      EXPECT_EQ(mesh.uvs.size(), n);
+    }
   }
   for (const Instance& instance : scene.instances) {
     ASSERT_LT(instance.mesh, scene.meshes.size());
-    if (instance.material) EXPECT_LT(*instance.material, scene.materials.size());
+    if (instance.material) {
+      EXPECT_LT(*instance.material, scene.materials.size());
+    }
   }
   for (const Material& material : scene.materials) {
-    if (material.diffuseTexture >= 0)
+    if (material.diffuseTexture >= 0) {
       EXPECT_LT(static_cast<size_t>(material.diffuseTexture), scene.textures.size());
+    }
   }
 }
 
@@ -200,8 +205,8 @@ TEST_P(ProceduralScene, IsDeterministic) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Library, ProceduralScene, testing::ValuesIn(kProceduralScenes),
-                         [](const testing::TestParamInfo<std::string>& info) {
-                           return info.param;
+                         [](const testing::TestParamInfo<std::string>& param) {
+                           return param.param;
                          });
 
 TEST(ProceduralScenes, TriangleCountsFollowTheThesis) {
@@ -345,8 +350,9 @@ class RealMeshScene : public testing::TestWithParam<RealScene> {};
 TEST_P(RealMeshScene, BuildsWhenItsDataIsPresent) {
   const DataPaths data = DataPaths::fromEnvironment();
   if (!data.has(GetParam().file))
-    GTEST_SKIP() << GetParam().file << " is not in the data directory or cache ("
-                 << data.data << ", " << data.cache << "); run scripts/install-deps.sh";
+    GTEST_SKIP() << GetParam().file << " is not in the data directory or cache (" << data.data
+                 << ", " << data.cache
+                 << "); set DEEPIMAGE_DATA, or run scripts/install-deps.sh for the dragon";
   const Scene scene = makeLibraryScene(GetParam().name, data);
   EXPECT_EQ(scene.name, GetParam().name);
   expectValidMeshes(scene);
@@ -366,8 +372,8 @@ INSTANTIATE_TEST_SUITE_P(Library, RealMeshScene,
                                          RealScene{"dragon", "stanford-dragon/dragon_vrip.ply"},
                                          RealScene{"bunny", "stanford-bunny/bunny.obj"},
                                          RealScene{"atrium", "crytek-sponza-partial/sponza.obj"}),
-                         [](const testing::TestParamInfo<RealScene>& info) {
-                           return std::string(info.param.name);
+                         [](const testing::TestParamInfo<RealScene>& param) {
+                           return std::string(param.param.name);
                          });
 
 // The shared building blocks.
@@ -402,8 +408,8 @@ TEST(MeshBuilder, TubeFollowsItsPathAtItsRadius) {
     float nearest = 1e9f;
     for (size_t k = 0; k + 1 < path.size(); ++k) {
       const glm::vec3 d = path[k + 1] - path[k];
-      const float s = glm::clamp(glm::dot(mesh.positions[i] - path[k], d) / glm::dot(d, d), 0.0f,
-                                 1.0f);
+      const float s =
+          glm::clamp(glm::dot(mesh.positions[i] - path[k], d) / glm::dot(d, d), 0.0f, 1.0f);
       nearest = std::min(nearest, glm::distance(mesh.positions[i], path[k] + s * d));
     }
     EXPECT_NEAR(nearest, 0.25f, 0.03f) << i;

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <bit>
 #include <cstdint>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -14,6 +14,12 @@
 #include "sort/SortKernels.h"
 
 namespace deepimage::sort {
+
+// Parameter names in gtest's failure messages.
+void PrintTo(Isa isa, std::ostream* os) {
+  *os << isaName(isa);
+}
+
 namespace {
 
 using Keys = std::vector<uint64_t>;
@@ -212,6 +218,59 @@ TEST_P(BlockSortIsa, MergeBlocksBackToFront) {
   }
 }
 
+TEST_P(BlockSortIsa, BlockMergeSort) {
+  expectSortsLikeStd(cases(),
+                     [](uint64_t* k, int n, uint64_t* s) { blockMergeSort(k, n, s, GetParam()); });
+}
+
+// Two-way SIMD merges of runs with long stretches from one side, duplicates across the runs and
+// lengths that leave partial 8-key chunks at every point.
+TEST_P(BlockSortIsa, BlockMergeSortInterleavings) {
+  std::mt19937_64 rng(17);
+  for (int n : {33, 40, 47, 64, 65, 71, 96, 100, 130, 200, 333, 700}) {
+    for (int pattern = 0; pattern < 4; ++pattern) {
+      SCOPED_TRACE(std::to_string(n) + "/" + std::to_string(pattern));
+      Keys keys(static_cast<size_t>(n));
+      for (int i = 0; i < n; ++i) {
+        const uint64_t r = rng() >> 1;
+        switch (pattern) {
+          case 0: keys[size_t(i)] = r % 4; break;                         // heavy duplicates
+          case 1: keys[size_t(i)] = uint64_t(i % 37) << 20; break;        // runs of equal keys
+          case 2: keys[size_t(i)] = (i / 32) % 2 ? r : r >> 40; break;    // whole blocks apart
+          default: keys[size_t(i)] = uint64_t(n - i) * 3 + r % 5; break;  // nearly reversed
+        }
+      }
+      Keys sorted = keys;
+      Keys scratch(keys.size());
+      blockMergeSort(sorted.data(), n, scratch.data(), GetParam());
+      ASSERT_EQ(sorted, stdSorted(keys));
+    }
+  }
+}
+
+// Many lists packed back to back, each sorted in place, as a resolve might: every list must come
+// out sorted and its neighbours untouched (partial blocks are stored without masked stores, and
+// must not write past their list).
+TEST_P(BlockSortIsa, PackedLists) {
+  std::mt19937_64 rng(19);
+  std::vector<int> sizes;
+  for (int i = 0; i < 300; ++i) sizes.push_back(int(rng() % 80));
+  Keys packed;
+  for (int n : sizes) {
+    const Keys list = randomKeys(n, rng);
+    packed.insert(packed.end(), list.begin(), list.end());
+  }
+  Keys sorted = packed;
+  Keys scratch(80);
+  size_t at = 0;
+  for (int n : sizes) {
+    blockMergeSort(sorted.data() + at, n, scratch.data(), GetParam());
+    std::sort(packed.begin() + long(at), packed.begin() + long(at) + n);
+    at += size_t(n);
+  }
+  EXPECT_EQ(sorted, packed);
+}
+
 TEST_P(BlockSortIsa, RbsSort) {
   expectSortsLikeStd(cases(),
                      [](uint64_t* k, int n, uint64_t* s) { rbsSort(k, n, s, GetParam()); });
@@ -223,6 +282,7 @@ TEST_P(BlockSortIsa, ForcedDispatch) {
   ASSERT_TRUE(forceIsa(GetParam()));
   EXPECT_EQ(activeIsa(), GetParam());
   expectSortsLikeStd(cases(), [](uint64_t* k, int n, uint64_t* s) { rbsSort(k, n, s); });
+  expectSortsLikeStd(cases(), [](uint64_t* k, int n, uint64_t* s) { blockMergeSort(k, n, s); });
   resetIsa();
 }
 

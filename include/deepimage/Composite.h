@@ -9,13 +9,17 @@
 
 namespace deepimage {
 
+// One `over` step: the fragment in front of what is composited so far. Every technique calls
+// this same function in the same order, which is what makes their images bit-identical.
+inline glm::vec4 overStep(glm::vec4 c, uint32_t rgba) {
+  const glm::vec4 f = unpackRgba8(rgba);
+  return glm::vec4(glm::vec3(f) * f.a + glm::vec3(c) * (1.0f - f.a), f.a + c.a * (1.0f - f.a));
+}
+
 // sorted: front to back (ascending Fragment::key).
 inline glm::vec4 compositeOver(std::span<const Fragment> sorted, glm::vec4 background) {
   glm::vec4 c = background;
-  for (size_t i = sorted.size(); i-- > 0;) {
-    const glm::vec4 f = unpackRgba8(sorted[i].rgba);
-    c = glm::vec4(glm::vec3(f) * f.a + glm::vec3(c) * (1.0f - f.a), f.a + c.a * (1.0f - f.a));
-  }
+  for (size_t i = sorted.size(); i-- > 0;) c = overStep(c, sorted[i].rgba);
   return c;
 }
 
@@ -24,8 +28,9 @@ struct UnderAccumulator {
   glm::vec3 color{0.0f};
   float visibility = 1.0f;  // product of (1 - alpha) so far
 
-  void add(const Fragment& fragment) {
-    const glm::vec4 f = unpackRgba8(fragment.rgba);
+  void add(const Fragment& fragment) { add(fragment.rgba); }
+  void add(uint32_t rgba) {
+    const glm::vec4 f = unpackRgba8(rgba);
     color += glm::vec3(f) * (f.a * visibility);
     visibility *= 1.0f - f.a;
   }

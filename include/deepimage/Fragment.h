@@ -20,6 +20,15 @@ struct Fragment {
   friend bool operator==(const Fragment&, const Fragment&) = default;
 };
 static_assert(sizeof(Fragment) == 8);
+// Read as one 64-bit word, a Fragment is its key: LFB data can be sorted as keys in place.
+static_assert(std::endian::native == std::endian::little, "Fragment layout assumes little endian");
+
+inline uint64_t asKey(const Fragment& f) {
+  uint64_t k;
+  static_assert(sizeof k == sizeof f);
+  __builtin_memcpy(&k, &f, sizeof k);
+  return k;
+}
 
 // A fragment on its way from the rasterizer to a capture sink.
 struct PixelFragment {

@@ -65,6 +65,13 @@ class Lfb : public CaptureSink {
   // Appends the pixel's fragments, in the layout's storage order, to out.
   virtual void load(size_t pixel, std::vector<Fragment>& out) const = 0;
   virtual uint64_t fragmentCount() const = 0;
+  // The resolve's read path: writes min(count, capacity) of the pixel's fragments as 64-bit
+  // keys (Fragment's bytes read as one little-endian word are its key), in storage order, and
+  // returns the pixel's full count.
+  virtual uint32_t loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const = 0;
+  // The pixel's fragments where they lie in LFB memory, as contiguous keys, for techniques that
+  // sort in place (RBS-G); null for layouts whose lists are not contiguous.
+  virtual uint64_t* keysInPlace(size_t /*pixel*/) { return nullptr; }
   // The bytes of each part for the current frame, and what they would be with fragments of
   // another size (section 3.5 compares layouts for 16-byte fragments).
   std::vector<MemoryPart> memory() const { return memoryFor(sizeof(Fragment)); }

@@ -1,5 +1,7 @@
 #include "lfb/BruteForceLfb.h"
 
+#include <cstring>
+
 #include "deepimage/Error.h"
 
 namespace deepimage::lfb {
@@ -67,6 +69,12 @@ std::vector<MemoryPart> BruteForceLfb::memoryFor(uint32_t fragmentBytes) const {
   return {{"fragment data", mStored * fragmentBytes},
           {"unused layers", (slots - mStored) * fragmentBytes},
           {"counts", pixels * sizeof(uint32_t)}};
+}
+
+uint32_t BruteForceLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {
+  const uint32_t n = count(pixel);
+  std::memcpy(out, pixelData(pixel), sizeof(uint64_t) * std::min(n, capacity));
+  return n;
 }
 
 }  // namespace deepimage::lfb

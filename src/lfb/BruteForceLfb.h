@@ -14,6 +14,10 @@ class BruteForceLfb final : public LfbBase {
   LfbLayout layout() const override { return LfbLayout::BruteForce; }
   uint32_t count(size_t pixel) const override { return std::min(mCounts[pixel], mLayers); }
   void load(size_t pixel, std::vector<Fragment>& out) const override;
+  uint32_t loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const override;
+  uint64_t* keysInPlace(size_t pixel) override {
+    return reinterpret_cast<uint64_t*>(mData.data() + pixel * mLayers);
+  }
   uint64_t fragmentCount() const override { return mStored; }
   std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;

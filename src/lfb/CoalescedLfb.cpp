@@ -72,4 +72,13 @@ std::vector<MemoryPart> CoalescedLfb::memoryFor(uint32_t fragmentBytes) const {
           {"block offsets", mBlockOffsets.size() * sizeof(uint32_t)}};
 }
 
+uint32_t CoalescedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {
+  const uint32_t q = tiled(pixel);
+  const uint32_t n = mCounts[q];
+  const Fragment* f = mData.data() + base(q);
+  for (uint32_t i = 0, m = std::min(n, capacity); i < m; ++i)
+    out[i] = asKey(f[size_t(i) * kBlockPixels]);
+  return n;
+}
+
 }  // namespace deepimage::lfb

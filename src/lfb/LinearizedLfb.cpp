@@ -1,5 +1,7 @@
 #include "lfb/LinearizedLfb.h"
 
+#include <cstring>
+
 #include "deepimage/Error.h"
 #include "lfb/PrefixSum.h"
 
@@ -52,6 +54,12 @@ void LinearizedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 std::vector<MemoryPart> LinearizedLfb::memoryFor(uint32_t fragmentBytes) const {
   return {{"fragment data", mTotal * fragmentBytes},
           {"offsets", pixelCount() * sizeof(uint32_t)}};
+}
+
+uint32_t LinearizedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {
+  const uint32_t n = count(pixel);
+  std::memcpy(out, mData.data() + begin(pixel), sizeof(uint64_t) * std::min(n, capacity));
+  return n;
 }
 
 }  // namespace deepimage::lfb

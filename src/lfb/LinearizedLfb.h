@@ -17,6 +17,10 @@ class LinearizedLfb final : public LfbBase {
   bool passNeedsShading(int pass) const override { return pass == 1; }
   uint32_t count(size_t pixel) const override { return end(pixel) - begin(pixel); }
   void load(size_t pixel, std::vector<Fragment>& out) const override;
+  uint32_t loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const override;
+  uint64_t* keysInPlace(size_t pixel) override {
+    return reinterpret_cast<uint64_t*>(mData.data() + begin(pixel));
+  }
   uint64_t fragmentCount() const override { return mTotal; }
   std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;

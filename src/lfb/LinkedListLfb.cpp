@@ -73,4 +73,11 @@ std::vector<MemoryPart> LinkedListLfb::memoryFor(uint32_t fragmentBytes) const {
           {"unused allocation", spare * (fragmentBytes + sizeof(uint32_t))}};
 }
 
+uint32_t LinkedListLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {
+  uint32_t n = 0;
+  for (uint32_t node = mHeads[pixel]; node != kNull; node = mNext[node], ++n)
+    if (n < capacity) out[n] = asKey(mData[node]);
+  return n;
+}
+
 }  // namespace deepimage::lfb

@@ -103,4 +103,17 @@ std::vector<MemoryPart> LinkedPagesLfb::memoryFor(uint32_t fragmentBytes) const 
            (mCapacityPages - pagesUsed) * (mPageSize * fragmentBytes + sizeof(uint32_t))}};
 }
 
+uint32_t LinkedPagesLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {
+  const uint32_t total = mCounts[pixel];
+  uint32_t remaining = total, written = 0;
+  uint32_t inPage = remaining % mPageSize ? remaining % mPageSize : mPageSize;
+  for (uint32_t pg = mHeads[pixel]; pg != kNull && remaining; pg = mNext[pg]) {
+    const Fragment* f = page(pg);
+    for (uint32_t i = 0; i < inPage && written < capacity; ++i) out[written++] = asKey(f[i]);
+    remaining -= inPage;
+    inPage = mPageSize;
+  }
+  return total;
+}
+
 }  // namespace deepimage::lfb

@@ -17,6 +17,7 @@ class LinkedPagesLfb final : public LfbBase {
   LfbLayout layout() const override { return LfbLayout::LinkedPages; }
   uint32_t count(size_t pixel) const override { return mCounts[pixel]; }
   void load(size_t pixel, std::vector<Fragment>& out) const override;
+  uint32_t loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const override;
   uint64_t fragmentCount() const override { return mUsed; }
   std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;

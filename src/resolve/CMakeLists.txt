@@ -1,1 +1,2 @@
-target_sources(deepimage_lib PRIVATE ReferenceResolve.cpp)
+target_sources(deepimage_lib PRIVATE ReferenceResolve.cpp Technique.cpp Presort.cpp
+                                     ResolveLfb.cpp)

@@ -59,20 +59,36 @@ MipLevel downsample(const MipLevel& src) {
   return dst;
 }
 
-// Wraps a texel coordinate into [0, size) for GL_REPEAT. `t` is already fract(coord) * size -
-// 0.5, so it lies in [-0.5, size - 0.5] and the integer part is in [-1, size - 1]; rounding in
-// fract() can produce exactly 1.0, hence the second test.
+// floor() for the bounded values below: a truncating conversion and a fix-up for negatives,
+// far cheaper than the libm call the baseline x86-64 target makes for std::floor.
+inline int floorToInt(float x) {
+  const int i = static_cast<int>(x);
+  return i - (static_cast<float>(i) > x);
+}
+
+// The fractional part, in [0, 1]. Values beyond 2^23 have no fractional part and converting
+// them to int could overflow; NaN and infinities also land here, keeping sample() defined.
+inline float fract(float x) {
+  if (!(std::abs(x) < 8388608.0f)) return 0.0f;
+  return x - static_cast<float>(floorToInt(x));
+}
+
+// Texel pair and weight along one axis for GL_REPEAT. `t` = fract(coord) * size - 0.5 lies in
+// [-0.5, size - 0.5], so its integer part is in [-1, size - 1]; rounding in fract() can give
+// exactly 1.0, hence the second test.
 inline void wrapPair(float t, int size, int& i0, int& i1, float& frac) {
-  const float f = std::floor(t);
-  frac = t - f;
-  int i = static_cast<int>(f);
+  int i = floorToInt(t);
+  frac = t - static_cast<float>(i);
   if (i < 0) i += size;
   if (i >= size) i -= size;
   i0 = i;
   i1 = (i + 1 == size) ? 0 : i + 1;
 }
 
-inline float fract(float x) { return x - std::floor(x); }
+inline glm::vec4 texel(const uint8_t* p) {
+  return glm::vec4(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]),
+                   static_cast<float>(p[3]));
+}
 
 }  // namespace
 
@@ -110,21 +126,14 @@ glm::vec4 Texture::sampleLevel(const MipLevel& level, glm::vec2 uv) const {
   const uint8_t* p10 = data + y0 * stride + static_cast<size_t>(x1) * 4;
   const uint8_t* p01 = data + y1 * stride + static_cast<size_t>(x0) * 4;
   const uint8_t* p11 = data + y1 * stride + static_cast<size_t>(x1) * 4;
-  const float w00 = (1.0f - fx) * (1.0f - fy);
-  const float w10 = fx * (1.0f - fy);
-  const float w01 = (1.0f - fx) * fy;
-  const float w11 = fx * fy;
-  glm::vec4 out;
-  for (int c = 0; c < 4; ++c)
-    out[c] = (w00 * p00[c] + w10 * p10[c] + w01 * p01[c] + w11 * p11[c]) * (1.0f / 255.0f);
-  return out;
+  // Lerp rows, then columns: the same weights as the four-term sum, fewer multiplies.
+  const glm::vec4 top = texel(p00) + (texel(p10) - texel(p00)) * fx;
+  const glm::vec4 bottom = texel(p01) + (texel(p11) - texel(p01)) * fx;
+  return (top + (bottom - top) * fy) * (1.0f / 255.0f);
 }
 
 glm::vec4 Texture::sample(glm::vec2 uv, float lod) const {
   if (mLevels.empty()) return glm::vec4(1.0f);
-  // Non-finite inputs would make the integer conversions below undefined.
-  if (!std::isfinite(uv.x)) uv.x = 0.0f;
-  if (!std::isfinite(uv.y)) uv.y = 0.0f;
   const float maxLod = static_cast<float>(mLevels.size() - 1);
   lod = std::isnan(lod) ? 0.0f : std::clamp(lod, 0.0f, maxLod);
   const int l0 = static_cast<int>(lod);

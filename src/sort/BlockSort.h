@@ -16,17 +16,16 @@
 // positive float's sign). AVX2 only compares signed 64-bit lanes, and the padding is INT64_MAX.
 #include <cstdint>
 
-#include "sort/RegisterSort.h"
-
 namespace deepimage::sort {
 
 // Keys per block: the thesis's MAX_REGISTERS, and 4 zmm / 8 ymm registers of keys.
 inline constexpr int kBlock = 32;
 
-// Lists of at most this many keys are sorted by an inlined registerSort<4> instead of a call to
-// the SIMD kernel: measured on Zen 4 (bench/SortKernelsBench.cpp), the scalar network is as fast
-// or faster at n <= 4 and saves the indirect call; from 5 keys on the vector network wins.
-inline constexpr int kBlockSortScalarMax = 4;
+// Lists of at most this many keys are sorted inline, without the call to the SIMD kernel: one
+// branch-free compare-exchange. Measured on Zen 4 with fresh (unmemorisable) lists, the vector
+// networks beat the inlined scalar registerSort<4> from n = 3 on (0.8 vs 0.3 G keys/s), since RS's
+// branches mispredict.
+inline constexpr int kBlockSortScalarMax = 2;
 
 enum class Isa : uint8_t { Scalar, Avx2, Avx512 };
 
@@ -45,7 +44,9 @@ void resetIsa();
 
 namespace detail {
 using BlockSortFn = void (*)(uint64_t* keys, int n);
+using BlockMergeSortFn = void (*)(uint64_t* keys, int n, uint64_t* scratch);
 BlockSortFn activeBlockSort();
+BlockMergeSortFn activeBlockMergeSort();
 }  // namespace detail
 
 // Sorts each consecutive block of kBlock keys of keys[0, n) in place, ascending; the last block
@@ -53,13 +54,36 @@ BlockSortFn activeBlockSort();
 // tests and benchmarks want; `isa` must be supported.
 void blockSort(uint64_t* keys, int n, Isa isa);
 
-// Same, with the active path; tiny lists are sorted inline.
-inline void blockSort(uint64_t* keys, int n) {
-  if (n <= kBlockSortScalarMax) {
-    registerSort<kBlockSortScalarMax>(keys, n);
-    return;
+namespace detail {
+// Sorts n <= 2 keys; min/max rather than a compare-and-swap branch, which mispredicts.
+inline void sortTiny(uint64_t* keys, int n) {
+  if (n == 2) {
+    const uint64_t a = keys[0];
+    const uint64_t b = keys[1];
+    keys[0] = a < b ? a : b;
+    keys[1] = a < b ? b : a;
   }
+}
+}  // namespace detail
+
+// Same, with the active path.
+inline void blockSort(uint64_t* keys, int n) {
+  if (n <= kBlockSortScalarMax) return detail::sortTiny(keys, n);
   detail::activeBlockSort()(keys, n);
+}
+
+// Register block sort with hierarchical merge passes: blockSort, then bottom-up passes that merge
+// pairs of sorted runs (32, 64, 128, ... keys) between keys and scratch (n keys), so keys[0, n)
+// ends fully sorted. The thesis leaves "hierarchical merge passes when k becomes too big for a
+// single merge" to future work (section 5.5); on a CPU the SIMD paths merge through a 16-key
+// bitonic network in registers, 8 keys per step, which is several times faster than the single
+// k-way merge (mergeBlocks) once there are more than two blocks. The scalar path merges
+// branch-free like mergeSort. Same preconditions as blockSort.
+void blockMergeSort(uint64_t* keys, int n, uint64_t* scratch, Isa isa);
+
+inline void blockMergeSort(uint64_t* keys, int n, uint64_t* scratch) {
+  if (n <= kBlockSortScalarMax) return detail::sortTiny(keys, n);
+  detail::activeBlockMergeSort()(keys, n, scratch);
 }
 
 }  // namespace deepimage::sort

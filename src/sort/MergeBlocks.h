@@ -10,16 +10,24 @@
 // by its cursor reaching a block boundary (the thesis's "number of remaining elements can be
 // calculated implicitly").
 //
-// The search is done as a pairwise tournament over a compile-time number of heads kMaxK (the
+// The search is a branch-free pairwise tournament over a compile-time number of heads kMaxK (the
 // thesis unrolls its loop over MAX_K): the same winner as a left-to-right scan, but the compares
-// form a tree of depth log2(kMaxK) rather than a chain of kMaxK, so they overlap. mergeBlocks picks
-// kMaxK as the next power of two >= k, so at most half the heads are sentinels (as with BMA's
-// intervals in the thesis).
+// form a tree of depth log2(kMaxK) instead of a chain. mergeBlocks picks kMaxK as the next power of
+// two >= k, so at most half the heads are sentinels (as with BMA's intervals in the thesis). Two
+// blocks get a variant that keeps everything in registers (see mergeTwo).
+//
+// Measured on Zen 4 with lists the branch predictor cannot memorise (bench/SortKernelsBench.cpp):
+// a plain ?: tournament compiles to unpredictable branches and was 2-3x slower at k >= 4; an
+// equality-mask argmin and a loser tree were no faster up to k = 32.
 //
 // Beyond kMaxLinearMergeBlocks blocks, where the thesis notes "a heap may be beneficial for larger
 // k", a binary heap of block cursors takes over; its storage is a stack array up to
 // kMaxStackHeapBlocks blocks and a heap-allocated vector only beyond that (lists of more than
 // 32768 keys). Every n is merged exactly.
+//
+// On a CPU this single merge costs more than the block sort once k > 2 (several ns per key, growing
+// with k); blockMergeSort (BlockSort.h), which merges the blocks pairwise in SIMD registers, is the
+// faster way to a fully sorted list there.
 //
 // Precondition: keys < 2^63 (every Fragment::key()). `visit(uint64_t key)` may return void, or
 // bool where false stops the merge early (e.g. front-to-back compositing once opaque).
@@ -59,56 +67,114 @@ template <bool kAscending>
 inline constexpr MergeHead<kAscending> kExhausted = kAscending ? MergeHead<kAscending>(UINT64_MAX)
                                                                : MergeHead<kAscending>(INT64_MIN);
 
+// Branch-free select: the tournament's outcomes are data-dependent coin flips, and GCC turns a
+// plain ?: on them into unpredictable branches, which cost more than the whole search.
+template <class T>
+[[gnu::always_inline]] inline T selectIf(bool c, T ifTrue, T ifFalse) {
+  const T mask = T(0) - T(c);
+  return (ifTrue & mask) | (ifFalse & ~mask);
+}
+
 template <bool kAscending>
 struct MergeWinner {
   MergeHead<kAscending> key;
   int block;
+  int cursor;
 };
 
 // Winner (smallest front to back, largest back to front) of head[kLo, kLo + kCount); ties go to
 // the lower block, as in a linear scan.
 template <bool kAscending, int kLo, int kCount>
-[[gnu::always_inline]] inline MergeWinner<kAscending> pickWinner(
-    const MergeHead<kAscending>* head) {
+[[gnu::always_inline]] inline MergeWinner<kAscending> pickWinner(const MergeHead<kAscending>* head,
+                                                                 const int* cursor) {
   if constexpr (kCount == 1) {
-    return {head[kLo], kLo};
+    return {head[kLo], kLo, cursor[kLo]};
   } else {
-    const auto a = pickWinner<kAscending, kLo, kCount / 2>(head);
-    const auto b = pickWinner<kAscending, kLo + kCount / 2, kCount - kCount / 2>(head);
+    const auto a = pickWinner<kAscending, kLo, kCount / 2>(head, cursor);
+    const auto b = pickWinner<kAscending, kLo + kCount / 2, kCount - kCount / 2>(head, cursor);
     const bool takeB = kAscending ? b.key < a.key : b.key > a.key;
-    return takeB ? b : a;
+    return {selectIf(takeB, b.key, a.key), selectIf(takeB, b.block, a.block),
+            selectIf(takeB, b.cursor, a.cursor)};
   }
 }
 
-template <int kMaxK, bool kAscending, class Visit>
-inline void mergeLinear(const uint64_t* keys, int n, Visit& visit) {
+// The new head of a block whose cursor just stepped to c: keys[c] if c is still inside that block,
+// else kExhausted. The load is clamped to a valid address so it can issue before the test is
+// known.
+template <bool kAscending>
+[[gnu::always_inline]] inline MergeHead<kAscending> nextHead(const uint64_t* keys, int n, int c) {
   using Head = MergeHead<kAscending>;
-  const int k = (n + kBlock - 1) / kBlock;
-  Head head[kMaxK];
-  // Front to back: the index of each block's head. Back to front: that index + 1, so the block
-  // is exhausted when the cursor reaches a multiple of kBlock (its start), as front to back.
-  int cursor[kMaxK];
-  for (int b = 0; b < kMaxK; ++b) {
-    if (b < k) {
-      const int end = (b + 1) * kBlock < n ? (b + 1) * kBlock : n;
-      cursor[b] = kAscending ? b * kBlock : end;
-      head[b] = Head(keys[kAscending ? cursor[b] : cursor[b] - 1]);
-    } else {
-      cursor[b] = 0;
-      head[b] = kExhausted<kAscending>;
-    }
+  if constexpr (kAscending) {
+    const Head key = Head(keys[c < n ? c : n - 1]);
+    return selectIf(c % kBlock != 0 && c < n, key, kExhausted<kAscending>);
+  } else {
+    const Head key = Head(keys[c > 0 ? c : 0]);
+    return selectIf((c + 1) % kBlock != 0 && c >= 0, key, kExhausted<kAscending>);
+  }
+}
+
+// First head index of block b in merge order: its first key front to back, its last back to
+// front.
+template <bool kAscending>
+[[gnu::always_inline]] inline int firstIndex(int b, int n) {
+  const int end = (b + 1) * kBlock < n ? (b + 1) * kBlock : n;
+  return kAscending ? b * kBlock : end - 1;
+}
+
+// Two blocks (33 to 64 keys, BMA's next interval after a single block). Listing 5.6's update
+// loop runs over every register with `if (j == b)` so that each is addressed by a constant; here
+// that keeps both heads, a one-key lookahead per block and the cursors in general registers, and
+// the lookahead takes the memory load off the critical path from one winner to the next.
+template <bool kAscending, class Visit>
+inline void mergeTwo(const uint64_t* keys, int n, Visit& visit) {
+  using Head = MergeHead<kAscending>;
+  constexpr int kStep = kAscending ? 1 : -1;
+  Head head[2];
+  Head ahead[2];  // the key after the head in merge order, or kExhausted
+  int cursor[2];  // index of ahead[]
+  for (int b = 0; b < 2; ++b) {
+    const int first = firstIndex<kAscending>(b, n);
+    head[b] = Head(keys[first]);
+    cursor[b] = first + kStep;
+    ahead[b] = nextHead<kAscending>(keys, n, cursor[b]);
   }
   for (int i = 0; i < n; ++i) {
-    const auto winner = pickWinner<kAscending, 0, kMaxK>(head);
-    if (!visitKey(visit, uint64_t(winner.key))) return;
-    const int b = winner.block;
-    if constexpr (kAscending) {
-      const int c = ++cursor[b];
-      head[b] = c % kBlock != 0 && c < n ? keys[c] : kExhausted<kAscending>;
-    } else {
-      const int c = --cursor[b];
-      head[b] = c % kBlock != 0 ? Head(keys[c - 1]) : kExhausted<kAscending>;
+    const bool takeB = kAscending ? head[1] < head[0] : head[1] > head[0];
+    if (!visitKey(visit, uint64_t(selectIf(takeB, head[1], head[0])))) return;
+    const int c = selectIf(takeB, cursor[1], cursor[0]) + kStep;
+    const Head fresh = nextHead<kAscending>(keys, n, c);
+    for (int j = 0; j < 2; ++j) {
+      const bool won = takeB == (j == 1);
+      head[j] = selectIf(won, ahead[j], head[j]);
+      ahead[j] = selectIf(won, fresh, ahead[j]);
+      cursor[j] = selectIf(won, c, cursor[j]);
     }
+  }
+}
+
+// The linear search of listing 5.6 over kMaxK >= k heads (unused ones hold kExhausted), as a
+// branch-free tournament. Past two blocks the register file cannot hold every head, lookahead and
+// cursor, so only the winner's slot is rewritten.
+template <int kMaxK, bool kAscending, class Visit>
+inline void mergeLinear(const uint64_t* keys, int n, Visit& visit) {
+  if constexpr (kMaxK == 2) {
+    if (n > kBlock) return mergeTwo<kAscending>(keys, n, visit);
+  }
+  using Head = MergeHead<kAscending>;
+  constexpr int kStep = kAscending ? 1 : -1;
+  const int k = (n + kBlock - 1) / kBlock;
+  Head head[kMaxK];
+  int cursor[kMaxK];  // index of head[]
+  for (int b = 0; b < kMaxK; ++b) {
+    cursor[b] = b < k ? firstIndex<kAscending>(b, n) : 0;
+    head[b] = b < k ? Head(keys[cursor[b]]) : kExhausted<kAscending>;
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto winner = pickWinner<kAscending, 0, kMaxK>(head, cursor);
+    if (!visitKey(visit, uint64_t(winner.key))) return;
+    const int c = winner.cursor + kStep;
+    cursor[winner.block] = c;
+    head[winner.block] = nextHead<kAscending>(keys, n, c);
   }
 }
 
@@ -120,10 +186,7 @@ template <bool kAscending, class Visit>
     return kAscending ? keys[a] < keys[b] : keys[a] > keys[b];
   };
   int size = (n + kBlock - 1) / kBlock;
-  for (int b = 0; b < size; ++b) {
-    const int end = (b + 1) * kBlock < n ? (b + 1) * kBlock : n;
-    heap[b] = kAscending ? b * kBlock : end - 1;
-  }
+  for (int b = 0; b < size; ++b) heap[b] = firstIndex<kAscending>(b, n);
   const auto siftDown = [&](int root) {
     const int c = heap[root];
     for (;;) {

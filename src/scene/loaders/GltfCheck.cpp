@@ -166,25 +166,7 @@ class GltfChecker {
     try {
       mRoot = json::parse(text.begin(), text.end());
     } catch (const json::parse_error& e) {
-      // Line and column of the byte where parsing stopped.
-      size_t line = 1, column = 1;
-      const size_t upTo = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-      for (size_t i = 0; i < upTo; ++i) {
-        if (text[i] == '\n') {
-          ++line;
-          column = 1;
-        } else {
-          ++column;
-        }
-      }
-      // nlohmann's message repeats the position; keep only the reason after it.
-      std::string reason = e.what();
-      const size_t columnAt = reason.find("column");
-      const size_t colon = reason.find(": ", columnAt == std::string::npos ? 0 : columnAt);
-      if (colon != std::string::npos) reason = reason.substr(colon + 2);
-      const bool atEnd = e.byte >= text.size();
-      fail(std::string(atEnd ? "truncated JSON" : "invalid JSON") + " at line " +
-           std::to_string(line) + ", column " + std::to_string(column) + ": " + reason);
+      fail(describeJsonError(text, e.byte, e.what()));
     }
   }
 
@@ -405,6 +387,30 @@ class GltfChecker {
 };
 
 }  // namespace
+
+std::string describeJsonError(std::string_view text, size_t byte, const std::string& what) {
+  size_t line = 1, column = 1;
+  const size_t upTo = std::min(byte > 0 ? byte - 1 : 0, text.size());
+  for (size_t i = 0; i < upTo; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  // nlohmann's message repeats the position; keep only the reason after it.
+  std::string reason = what;
+  const size_t colon = reason.find(": ", std::min(reason.find("column"), reason.size()));
+  if (colon != std::string::npos) reason = reason.substr(colon + 2);
+  // Cut short: the parser ran out of input, or stopped at the last byte inside a token (an
+  // unterminated string); not when the text went on after a complete value.
+  const bool truncated = reason.find("unexpected end of input") != std::string::npos ||
+                         (byte >= text.size() &&
+                          reason.find("expected end of input") == std::string::npos);
+  return std::string(truncated ? "truncated JSON" : "invalid JSON") + " at line " +
+         std::to_string(line) + ", column " + std::to_string(column) + ": " + reason;
+}
 
 void checkGltfFile(const fs::path& path, std::string_view bytes, bool binary) {
   GltfChecker(path, bytes, binary).run();

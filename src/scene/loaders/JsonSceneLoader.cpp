@@ -82,22 +82,7 @@ class JsonSceneLoader {
     try {
       return json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
     } catch (const json::parse_error& e) {
-      size_t line = 1, column = 1;
-      const size_t upTo = std::min<size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-      for (size_t i = 0; i < upTo; ++i) {
-        if (text[i] == '\n') {
-          ++line;
-          column = 1;
-        } else {
-          ++column;
-        }
-      }
-      std::string reason = e.what();
-      const size_t colon = reason.find(": ", reason.find("column"));
-      if (colon != std::string::npos) reason = reason.substr(colon + 2);
-      fail("", std::string(e.byte >= text.size() ? "truncated JSON" : "invalid JSON") +
-                   " at line " + std::to_string(line) + ", column " + std::to_string(column) +
-                   ": " + reason);
+      fail("", detail::describeJsonError(text, e.byte, e.what()));
     }
   }
 

@@ -18,6 +18,10 @@ Texture decodeTexture(const std::string& name, const uint8_t* bytes, size_t size
 // Reads a whole file; throws FileError on failure.
 std::string readFileBytes(const std::filesystem::path& path);
 
+// "truncated JSON at line L, column C: reason" or "invalid JSON ...", from the byte offset and
+// message of a nlohmann::json::parse_error.
+std::string describeJsonError(std::string_view text, size_t byte, const std::string& what);
+
 // Each throws FileError(path, problem) when the file is truncated or malformed. `bytes` is the
 // whole file. The OBJ check warns on stderr about a missing mtllib (the mesh still loads).
 void checkObjFile(const std::filesystem::path& path, std::string_view bytes);

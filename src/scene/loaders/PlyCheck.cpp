@@ -3,9 +3,9 @@
 // elements than declared trips an ai_assert that aborts the whole process. So this pass walks
 // the header and every element the header declares, checking that the data is all there, that
 // face lists have at least three corners with in-range indices, and that positions are finite.
+#include <algorithm>
 #include <bit>
 #include <charconv>
-#include <climits>
 #include <cstdint>
 #include <cmath>
 #include <cstring>
@@ -94,6 +94,7 @@ class PlyChecker {
       walkAscii();
     else
       walkBinary();
+    if (mFirstProblem) fail(*mFirstProblem + shortDataHint());
   }
 
  private:
@@ -107,6 +108,8 @@ class PlyChecker {
     if (mBytes.substr(0, 3) != "ply" || (mBytes.size() > 3 && mBytes[3] != '\n' &&
                                          mBytes[3] != '\r'))
       fail("not a PLY file (it does not start with 'ply')");
+    if (mBytes.find("end_header") == std::string_view::npos)
+      fail("truncated header (no end_header line)");
     size_t pos = 0;
     size_t lineNo = 0;
     bool sawFormat = false;
@@ -207,21 +210,28 @@ class PlyChecker {
 
   // ---- per-value checks shared by both encodings ----
 
-  void checkPosition(double value, const Element& e, uint64_t i, const Property& p) const {
+  // Bad values are noted and the walk goes on: when the data then runs out before the header's
+  // counts, the real problem is truncation (a short binary file misread as faces), not the
+  // value that happened to look wrong.
+  void note(const std::string& problem) {
+    if (!mFirstProblem) mFirstProblem = problem;
+  }
+
+  void checkPosition(double value, const Element& e, uint64_t i, const Property& p) {
     if (!std::isfinite(value))
-      fail(e.name + " " + std::to_string(i) + ": " + p.name + " is not a finite number" +
+      note(e.name + " " + std::to_string(i) + ": " + p.name + " is not a finite number" +
            lineSuffix());
   }
 
-  void checkCornerCount(uint64_t corners, const Element& e, uint64_t i) const {
+  void checkCornerCount(uint64_t corners, const Element& e, uint64_t i) {
     if (corners < 3)
-      fail(e.name + " " + std::to_string(i) + " has " + std::to_string(corners) +
+      note(e.name + " " + std::to_string(i) + " has " + std::to_string(corners) +
            (corners == 1 ? " vertex" : " vertices") + " (need at least 3)" + lineSuffix());
   }
 
-  void checkIndex(long long index, const Element& e, uint64_t i) const {
+  void checkIndex(long long index, const Element& e, uint64_t i) {
     if (index < 0 || static_cast<uint64_t>(index) >= mVertexCount)
-      fail(e.name + " " + std::to_string(i) + ": vertex index " + std::to_string(index) +
+      note(e.name + " " + std::to_string(i) + ": vertex index " + std::to_string(index) +
            " out of range (" + std::to_string(mVertexCount) + " vertices)" + lineSuffix());
   }
 
@@ -231,6 +241,26 @@ class PlyChecker {
       declared += (declared.empty() ? "" : ", ") + std::to_string(d.count) + " " + d.name;
     fail("truncated: the header declares " + declared + " but the data ends in " + e.name +
          " " + std::to_string(i));
+  }
+
+  // A binary file cut short can still parse to its end, misaligned; when the data is smaller
+  // than the header allows even with triangles only, say so beside the first bad value.
+  std::string shortDataHint() const {
+    if (mFormat == Format::Ascii) return "";
+    uint64_t minimum = 0;
+    for (const Element& e : mElements) {
+      uint64_t each = 0;
+      for (const Property& p : e.properties)
+        each += p.isList ? typeSize(p.countType) +
+                               (p.role == Role::FaceIndices ? 3 * typeSize(p.type) : 0)
+                         : typeSize(p.type);
+      if (each && e.count > (UINT64_MAX - minimum) / each) return "";
+      minimum += e.count * each;
+    }
+    const uint64_t body = mBytes.size() - mBodyStart;
+    if (body >= minimum) return "";
+    return "; the data is also shorter than the header allows (" + std::to_string(body) +
+           " bytes, at least " + std::to_string(minimum) + " expected): truncated?";
   }
 
   std::string lineSuffix() const {
@@ -290,9 +320,9 @@ class PlyChecker {
             continue;
           }
           const double n = asciiNumber(e, i, p, true);
-          if (n < 0) fail(e.name + " " + std::to_string(i) + ": negative list length" +
+          if (n < 0) note(e.name + " " + std::to_string(i) + ": negative list length" +
                           lineSuffix());
-          const auto count = static_cast<uint64_t>(n);
+          const auto count = static_cast<uint64_t>(std::max(n, 0.0));
           if (p.role == Role::FaceIndices) checkCornerCount(count, e, i);
           for (uint64_t k = 0; k < count; ++k) {
             const double v = asciiNumber(e, i, p, !isFloatType(p.type));
@@ -346,26 +376,6 @@ class PlyChecker {
 
   void walkBinary() {
     mPos = mBodyStart;
-    // The least data the header allows (faces with 3 corners); when the file is shorter, say
-    // "truncated" rather than whatever the misaligned data happens to look like.
-    uint64_t minimum = 0;
-    for (const Element& e : mElements) {
-      uint64_t each = 0;
-      for (const Property& p : e.properties)
-        each += p.isList ? typeSize(p.countType) +
-                               (p.role == Role::FaceIndices ? 3 * typeSize(p.type) : 0)
-                         : typeSize(p.type);
-      if (each && e.count > (UINT64_MAX - minimum) / each) fail("element counts overflow");
-      minimum += e.count * each;
-    }
-    const uint64_t body = mBytes.size() - mBodyStart;
-    if (body < minimum) {
-      std::string declared;
-      for (const Element& d : mElements)
-        declared += (declared.empty() ? "" : ", ") + std::to_string(d.count) + " " + d.name;
-      fail("truncated: the header declares " + declared + ", at least " +
-           std::to_string(minimum) + " bytes of data, but the file has " + std::to_string(body));
-    }
     for (const Element& e : mElements) {
       // Fixed-size elements without checked properties: skip them in one step.
       bool plain = true;
@@ -388,8 +398,8 @@ class PlyChecker {
             continue;
           }
           const double n = binaryValue(p.countType, e, i);
-          if (n < 0) fail(e.name + " " + std::to_string(i) + ": negative list length");
-          const auto count = static_cast<uint64_t>(n);
+          if (n < 0) note(e.name + " " + std::to_string(i) + ": negative list length");
+          const auto count = static_cast<uint64_t>(std::max(n, 0.0));
           if (p.role == Role::FaceIndices) checkCornerCount(count, e, i);
           if (p.role != Role::FaceIndices) {
             if ((mBytes.size() - mPos) / typeSize(p.type) < count) truncated(e, i);
@@ -412,6 +422,7 @@ class PlyChecker {
   size_t mBodyLine = 0;
   size_t mPos = 0;
   size_t mLine = 0;
+  std::optional<std::string> mFirstProblem;
 };
 
 }  // namespace

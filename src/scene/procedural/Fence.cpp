@@ -13,8 +13,8 @@ namespace deepimage::procedural {
 
 namespace {
 
-constexpr int kTextureSize = 128;  // one diamond cell, repeated
-constexpr float kCellSize = 0.12f;  // world units per cell; the dragon is 2 long
+constexpr int kTextureSize = 128;         // one diamond cell, repeated
+constexpr float kCellSize = 0.12f;        // world units per cell; the dragon is 2 long
 constexpr float kWireHalfWidth = 0.045f;  // in cell units
 constexpr float kFenceZ = 1.3f;
 constexpr float kFenceWidth = 12.0f;
@@ -71,13 +71,12 @@ Scene makeFence(const DataPaths& data) {
   const uint32_t material = addMaterial(scene, "fence", glm::vec3(0.85f), 0.9f, texture);
   MeshBuilder fence("fence", material);
   fence.addQuad({-0.5f * kFenceWidth, -1.0f, kFenceZ}, {kFenceWidth, 0.0f, 0.0f},
-                {0.0f, kFenceHeight, 0.0f},
-                {kFenceWidth / kCellSize, kFenceHeight / kCellSize});
+                {0.0f, kFenceHeight, 0.0f}, {kFenceWidth / kCellSize, kFenceHeight / kCellSize});
   addMeshInstance(scene, std::move(fence).build());
 
   // Looking at the dragon through the fence, which fills the frame.
-  View view = perspectiveView("default", dragonCentre + glm::vec3(0.25f, 0.3f, 4.0f),
-                              dragonCentre, 40.0f, 0.1f, 10.0f);
+  View view = perspectiveView("default", dragonCentre + glm::vec3(0.25f, 0.3f, 4.0f), dragonCentre,
+                              40.0f, 0.1f, 10.0f);
   fitDepthRange(view.camera, scene.bounds(), 0.1f);
   scene.views.push_back(view);
   return scene;

@@ -24,8 +24,8 @@ Scene makeGrids(const DataPaths& /*data*/) {
   scene.name = "grids";
   setStandardLook(scene);
   for (int layer = 0; layer < kLayers; ++layer) {
-    const uint32_t material = addMaterial(scene, "grid" + std::to_string(layer),
-                                          paletteColour(layer), 0.35f);
+    const uint32_t material =
+        addMaterial(scene, "grid" + std::to_string(layer), paletteColour(layer), 0.35f);
     MeshBuilder builder("grid" + std::to_string(layer), material);
     const float z = -kSpacing * static_cast<float>(layer);
     builder.addGrid({-0.5f * kWidth, -0.5f * kHeight, z}, {kWidth, 0.0f, 0.0f},
@@ -39,12 +39,12 @@ Scene makeGrids(const DataPaths& /*data*/) {
   // Face-on, the grids exactly filling the frame (Fig 3.11's largest size).
   View fill = orthographicView("fill", front, {centre.x, centre.y, centre.z}, kHeight, 1, 2);
   // Face-on, the grids covering a quarter of the frame.
-  View quarter = orthographicView("quarter", front, {centre.x, centre.y, centre.z},
-                                  2.0f * kHeight, 1, 2);
+  View quarter =
+      orthographicView("quarter", front, {centre.x, centre.y, centre.z}, 2.0f * kHeight, 1, 2);
   // From the side and above, to show the layering (Fig 3.10).
   const glm::vec3 obliqueDir = glm::normalize(glm::vec3(0.6f, 0.35f, 1.0f));
-  View oblique = orthographicView("oblique", centre + 20.0f * obliqueDir, centre, 1.3f * kHeight,
-                                  1, 2);
+  View oblique =
+      orthographicView("oblique", centre + 20.0f * obliqueDir, centre, 1.7f * kHeight, 1, 2);
   for (View* view : {&fill, &quarter, &oblique}) {
     fitDepthRange(view->camera, bounds, 0.1f);
     scene.views.push_back(*view);

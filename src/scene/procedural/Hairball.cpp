@@ -1,9 +1,11 @@
-// The hairball of thesis section 5.4 (Fig 5.3(f, g), Table 5.2): a sphere filled with thin
-// curly strands, deep everywhere (peak ~200, 80-113M fragments at 1080p in the thesis). Like a
-// mesh written by a modelling package, the strands are stored in spatial order (sorted by
-// depth along -z), so view "fwd" receives fragments nearly front to back and view "rev",
-// looking the other way, nearly back to front. One mesh keeps that order; the strands' colours
-// come from a small palette texture indexed by their uvs.
+// The hairball of thesis section 5.4 (Fig 5.3(f, g), Table 5.2): a ball filled with thin curly
+// strands, deep across the whole ball (thesis: peak ~200 and 82-113M fragments at 1920x1080;
+// here peak ~230 and ~111M in both views, from 1.44M triangles). Like a mesh written by a
+// modelling package, the strands are stored in spatial order (sorted by depth along -z), so
+// view "fwd" receives fragments nearly front to back and view "rev", looking the other way,
+// nearly back to front. One mesh keeps that order; the strands' colours come from a small
+// palette texture indexed by their uvs. The views stand at the ball rather than inside it, so
+// no strand passes through the near plane.
 #include <algorithm>
 #include <numeric>
 
@@ -85,9 +87,8 @@ Scene makeHairball(const DataPaths& /*data*/) {
   // Nearest to view "fwd" (at +z) first; ties broken by index for determinism.
   std::vector<int> order(kStrands);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return depth[a] != depth[b] ? depth[a] > depth[b] : a < b;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return depth[a] != depth[b] ? depth[a] > depth[b] : a < b; });
 
   MeshBuilder builder("hair", material);
   builder.reserve(static_cast<size_t>(kStrands) * (kSegments + 1) * (kSides + 1),

@@ -136,8 +136,8 @@ void MeshBuilder::addBeam(const glm::vec3& a, const glm::vec3& b, float width, f
   addBox(0.5f * (a + b), 0.5f * width * across, 0.5f * height * upward, 0.5f * axis);
 }
 
-void MeshBuilder::addFrustum(const glm::vec3& a, const glm::vec3& b, float radiusA,
-                             float radiusB, int sides, bool caps) {
+void MeshBuilder::addFrustum(const glm::vec3& a, const glm::vec3& b, float radiusA, float radiusB,
+                             int sides, bool caps) {
   sides = std::max(sides, 3);
   const glm::vec3 axisVec = b - a;
   const float length = glm::length(axisVec);
@@ -171,8 +171,7 @@ void MeshBuilder::addFrustum(const glm::vec3& a, const glm::vec3& b, float radiu
     for (int s = 0; s < sides; ++s) {
       const float angle = kTwoPi * static_cast<float>(s) / static_cast<float>(sides);
       const float ca = std::cos(angle), sa = std::sin(angle);
-      addVertex(centre + radius * (ca * t + sa * bt), normal,
-                {0.5f + 0.5f * ca, 0.5f + 0.5f * sa});
+      addVertex(centre + radius * (ca * t + sa * bt), normal, {0.5f + 0.5f * ca, 0.5f + 0.5f * sa});
     }
     for (int s = 0; s < sides; ++s) {
       const uint32_t i0 = ring + static_cast<uint32_t>(s);
@@ -411,8 +410,8 @@ std::vector<glm::vec3> roundCorners(std::span<const glm::vec3> points, float rad
     const float sinTurn = std::sin(turn);
     for (int s = 0; s <= steps; ++s) {
       const float f = static_cast<float>(s) / static_cast<float>(steps);
-      const glm::vec3 dir = (std::sin((1.0f - f) * turn) * from + std::sin(f * turn) * to) /
-                            sinTurn;
+      const glm::vec3 dir =
+          (std::sin((1.0f - f) * turn) * from + std::sin(f * turn) * to) / sinTurn;
       out.push_back(centre + dir);
     }
   }
@@ -465,8 +464,8 @@ View perspectiveView(std::string name, const glm::vec3& eye, const glm::vec3& ta
   return view;
 }
 
-View orthographicView(std::string name, const glm::vec3& eye, const glm::vec3& target,
-                      float height, float nearPlane, float farPlane, const glm::vec3& up) {
+View orthographicView(std::string name, const glm::vec3& eye, const glm::vec3& target, float height,
+                      float nearPlane, float farPlane, const glm::vec3& up) {
   View view = perspectiveView(std::move(name), eye, target, 60.0f, nearPlane, farPlane, up);
   view.camera.projection = Projection::Orthographic;
   view.camera.orthoHeight = height;

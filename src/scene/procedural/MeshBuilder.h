@@ -104,8 +104,8 @@ uint32_t addMeshInstance(Scene& scene, Mesh mesh);
 View perspectiveView(std::string name, const glm::vec3& eye, const glm::vec3& target,
                      float fovYDegrees, float nearPlane, float farPlane,
                      const glm::vec3& up = glm::vec3(0.0f, 1.0f, 0.0f));
-View orthographicView(std::string name, const glm::vec3& eye, const glm::vec3& target,
-                      float height, float nearPlane, float farPlane,
+View orthographicView(std::string name, const glm::vec3& eye, const glm::vec3& target, float height,
+                      float nearPlane, float farPlane,
                       const glm::vec3& up = glm::vec3(0.0f, 1.0f, 0.0f));
 // Sets near and far to the eye-space depth range of the box's corners, widened by a small
 // margin; near is kept at least minNear (cameras inside the box keep minNear).

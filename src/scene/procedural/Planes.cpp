@@ -5,7 +5,6 @@
 // sort). The camera is orthographic so both views see exactly the same coverage.
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/procedural/MeshBuilder.h"
@@ -36,7 +35,8 @@ Texture makePlaneTexture() {
       const float cx = (static_cast<float>(x % kCell) + 0.5f) / kCell - 0.5f;
       const float cy = (static_cast<float>(y % kCell) + 0.5f) / kCell - 0.5f;
       const float disc = 1.0f - smoothstep(0.28f, 0.32f, std::sqrt(cx * cx + cy * cy));
-      glm::vec4 c = light ? glm::vec4(0.92f, 0.92f, 0.92f, 0.5f) : glm::vec4(0.5f, 0.5f, 0.6f, 0.2f);
+      glm::vec4 c =
+          light ? glm::vec4(0.92f, 0.92f, 0.92f, 0.5f) : glm::vec4(0.5f, 0.5f, 0.6f, 0.2f);
       c = glm::mix(c, glm::vec4(1.0f, 0.8f, 0.35f, 0.85f), disc);
       const int edge = std::min({x, y, kTextureSize - 1 - x, kTextureSize - 1 - y});
       if (edge < 6) c = glm::vec4(0.1f, 0.1f, 0.1f, 1.0f);

@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/procedural/MeshBuilder.h"
@@ -32,8 +31,8 @@ constexpr int kBaysX = 9;
 constexpr int kBaysZ = 6;
 constexpr int kLevels = 10;
 constexpr float kLevelHeight = 6.0f;
-constexpr float kHouseX0 = -0.5f * kBayX * kBaysX;  // -36
-constexpr float kHouseZ0 = -0.5f * kBayZ * kBaysZ;  // -18
+constexpr float kHouseX0 = -0.5f * kBayX * kBaysX;   // -36
+constexpr float kHouseZ0 = -0.5f * kBayZ * kBaysZ;   // -18
 constexpr float kHouseTop = kLevelHeight * kLevels;  // 60
 
 // The furnace: four walls of touching vertical tubes inside the frame's central void.
@@ -112,15 +111,18 @@ class PowerPlantBuilder {
     addTransformerYard();
     // The pipework: runs in the boiler house around the furnace, under the turbine hall's
     // operating floor and through the tank farm.
-    addPipeRuns({{kHouseX0 + 1.0f, 2.0f, kHouseZ0 + 1.0f}, {-kFurnaceHalfX - 0.8f, 57.0f, -kHouseZ0 - 1.0f}},
+    addPipeRuns({{kHouseX0 + 1.0f, 2.0f, kHouseZ0 + 1.0f},
+                 {-kFurnaceHalfX - 0.8f, 57.0f, -kHouseZ0 - 1.0f}},
                 150, 0.06f, 0.4f);
-    addPipeRuns({{kPassX1 + 1.8f, 2.0f, kHouseZ0 + 1.0f}, {-kHouseX0 - 1.0f, 57.0f, -kHouseZ0 - 1.0f}},
-                150, 0.06f, 0.4f);
+    addPipeRuns(
+        {{kPassX1 + 1.8f, 2.0f, kHouseZ0 + 1.0f}, {-kHouseX0 - 1.0f, 57.0f, -kHouseZ0 - 1.0f}}, 150,
+        0.06f, 0.4f);
     addPipeRuns({{-kFurnaceHalfX, 2.0f, kHouseZ0 + 0.8f}, {kPassX1, 57.0f, -kFurnaceHalfZ - 0.8f}},
                 90, 0.06f, 0.3f);
     addPipeRuns({{-kFurnaceHalfX, 2.0f, kFurnaceHalfZ + 0.8f}, {kPassX1, 57.0f, -kHouseZ0 - 0.8f}},
                 90, 0.06f, 0.3f);
-    addPipeRuns({{kHouseX0 + 1.0f, 0.8f, kHallZ0 + 1.0f}, {-kHouseX0 - 1.0f, kOperatingFloor - 0.6f, kHallZ1 - 1.0f}},
+    addPipeRuns({{kHouseX0 + 1.0f, 0.8f, kHallZ0 + 1.0f},
+                 {-kHouseX0 - 1.0f, kOperatingFloor - 0.6f, kHallZ1 - 1.0f}},
                 150, 0.05f, 0.5f);
     addPipeRuns({{50.0f, 0.5f, -34.0f}, {100.0f, 5.0f, 34.0f}}, 60, 0.08f, 0.3f);
     finish();
@@ -140,8 +142,8 @@ class PowerPlantBuilder {
     mCladdingMat = add("cladding", {0.55f, 0.72f, 0.66f}, 0.3f);
     mMachineMat = add("machinery", {0.62f, 0.45f, 0.68f}, 0.5f);
     const std::array<glm::vec3, 4> pipeColours = {
-        glm::vec3(0.85f, 0.3f, 0.25f), glm::vec3(0.3f, 0.72f, 0.4f),
-        glm::vec3(0.92f, 0.92f, 0.86f), glm::vec3(0.3f, 0.5f, 0.92f)};
+        glm::vec3(0.85f, 0.3f, 0.25f), glm::vec3(0.3f, 0.72f, 0.4f), glm::vec3(0.92f, 0.92f, 0.86f),
+        glm::vec3(0.3f, 0.5f, 0.92f)};
     for (size_t i = 0; i < pipeColours.size(); ++i) {
       mPipeMats[i] = add(("pipe" + std::to_string(i)).c_str(), pipeColours[i], 0.5f);
       mPipes.emplace_back("pipes" + std::to_string(i), mPipeMats[i]);
@@ -260,7 +262,8 @@ class PowerPlantBuilder {
           glm::vec3(colX(7), y, colZ(5)), glm::vec3(colX(3), y, colZ(5))};
       addHandrail(voidEdge, true);
       const std::array<glm::vec3, 4> outerEdge = {
-          glm::vec3(colX(0) + 0.4f, y, colZ(0) + 0.4f), glm::vec3(colX(kBaysX) - 0.4f, y, colZ(0) + 0.4f),
+          glm::vec3(colX(0) + 0.4f, y, colZ(0) + 0.4f),
+          glm::vec3(colX(kBaysX) - 0.4f, y, colZ(0) + 0.4f),
           glm::vec3(colX(kBaysX) - 0.4f, y, colZ(kBaysZ) - 0.4f),
           glm::vec3(colX(0) + 0.4f, y, colZ(kBaysZ) - 0.4f)};
       addHandrail(outerEdge, true);
@@ -282,13 +285,11 @@ class PowerPlantBuilder {
   void addFurnace() {
     // Water walls: tubes side by side, the furnace's whole envelope.
     for (float z : {-kFurnaceHalfZ, kFurnaceHalfZ}) {
-      for (float x = -kFurnaceHalfX + 0.5f * kWallTubePitch; x < kFurnaceHalfX;
-           x += kWallTubePitch)
+      for (float x = -kFurnaceHalfX + 0.5f * kWallTubePitch; x < kFurnaceHalfX; x += kWallTubePitch)
         addTubeInstance({x, kFurnaceBottom, z}, {x, kFurnaceTop, z}, kWallTubeRadius);
     }
     for (float x : {-kFurnaceHalfX, kFurnaceHalfX}) {
-      for (float z = -kFurnaceHalfZ + 0.5f * kWallTubePitch; z < kFurnaceHalfZ;
-           z += kWallTubePitch)
+      for (float z = -kFurnaceHalfZ + 0.5f * kWallTubePitch; z < kFurnaceHalfZ; z += kWallTubePitch)
         addTubeInstance({x, kFurnaceBottom, z}, {x, kFurnaceTop, z}, kWallTubeRadius);
     }
     // Platen superheaters hanging in the upper furnace: planes of tubes across x.
@@ -336,10 +337,11 @@ class PowerPlantBuilder {
           const glm::vec3 mouth(x, y, side * (kFurnaceHalfZ + 0.1f));
           const glm::vec3 back = mouth + glm::vec3(0, 0, side * 1.8f);
           mMachine.addCylinder(mouth, back, 0.45f, 16, true);
-          mMachine.addBox(back + glm::vec3(-0.6f, -0.6f, 0), back + glm::vec3(0.6f, 0.6f, side * 0.8f));
-          const std::array<glm::vec3, 3> coal = {
-              back + glm::vec3(0, 0, side * 0.4f), back + glm::vec3(0, 0, side * 1.6f),
-              glm::vec3(x, 1.0f, back.z + side * 1.6f)};
+          mMachine.addBox(back + glm::vec3(-0.6f, -0.6f, 0),
+                          back + glm::vec3(0.6f, 0.6f, side * 0.8f));
+          const std::array<glm::vec3, 3> coal = {back + glm::vec3(0, 0, side * 0.4f),
+                                                 back + glm::vec3(0, 0, side * 1.6f),
+                                                 glm::vec3(x, 1.0f, back.z + side * 1.6f)};
           mPipes[3].addTube(roundCorners(coal, 0.8f), 0.2f, 12, true);
         }
       }
@@ -348,8 +350,8 @@ class PowerPlantBuilder {
     for (int m = 0; m < 4; ++m) {
       const glm::vec3 base(-6.0f + 4.0f * static_cast<float>(m), 0.0f, kFurnaceHalfZ + 5.0f);
       mMachine.addCylinder(base, base + glm::vec3(0, 3.5f, 0), 1.4f, 24, true);
-      mMachine.addFrustum(base + glm::vec3(0, 3.5f, 0), base + glm::vec3(0, 5.0f, 0), 1.4f, 0.5f, 24,
-                          false);
+      mMachine.addFrustum(base + glm::vec3(0, 3.5f, 0), base + glm::vec3(0, 5.0f, 0), 1.4f, 0.5f,
+                          24, false);
     }
   }
 
@@ -372,8 +374,8 @@ class PowerPlantBuilder {
           addTubeInstance({x, y, -kPassHalfZ + 0.2f}, {x, y, kPassHalfZ - 0.2f}, 0.03f);
       }
       for (float x : {kPassX0 - 0.5f, kPassX1 + 0.5f})
-        mPipes[0].addCylinder({x, bankBottom + 1.2f, -kPassHalfZ}, {x, bankBottom + 1.2f, kPassHalfZ},
-                              0.3f, 16, true);
+        mPipes[0].addCylinder({x, bankBottom + 1.2f, -kPassHalfZ},
+                              {x, bankBottom + 1.2f, kPassHalfZ}, 0.3f, 16, true);
     }
     // The flue gas outlet at the bottom of the pass and its hopper.
     mMachine.addFrustum({0.5f * (kPassX0 + kPassX1), kPassBottom - 6.0f, 0.0f},
@@ -388,11 +390,12 @@ class PowerPlantBuilder {
       for (int level = 0; level < kLevels - 1; ++level) {
         const float y = kLevelHeight * static_cast<float>(level);
         addInstance(mScene, mStairFlight, glm::translate(glm::mat4(1.0f), {bay.x, y, bay.y}));
-        const glm::mat4 back = glm::rotate(
-            glm::translate(glm::mat4(1.0f), {bay.x + 4.5f, y + 3.0f, bay.y + 1.6f}), kPi,
-            glm::vec3(0, 1, 0));
+        const glm::mat4 back =
+            glm::rotate(glm::translate(glm::mat4(1.0f), {bay.x + 4.5f, y + 3.0f, bay.y + 1.6f}),
+                        kPi, glm::vec3(0, 1, 0));
         addInstance(mScene, mStairFlight, back);
-        mSafety.addBox({bay.x + 4.5f, y + 2.95f, bay.y - 0.5f}, {bay.x + 5.5f, y + 3.0f, bay.y + 2.1f});
+        mSafety.addBox({bay.x + 4.5f, y + 2.95f, bay.y - 0.5f},
+                       {bay.x + 5.5f, y + 3.0f, bay.y + 2.1f});
       }
     }
   }
@@ -439,7 +442,9 @@ class PowerPlantBuilder {
       const float yBottom = kHallHeight, rise = 3.0f;
       const float span = kHallZ1 - kHallZ0 - 0.8f;
       const int panels = static_cast<int>(span / 2.0f);
-      const auto topY = [&](float f) { return yBottom + rise * (1.0f - std::fabs(2.0f * f - 1.0f)); };
+      const auto topY = [&](float f) {
+        return yBottom + rise * (1.0f - std::fabs(2.0f * f - 1.0f));
+      };
       for (int p = 0; p < panels; ++p) {
         const float f0 = static_cast<float>(p) / static_cast<float>(panels);
         const float f1 = static_cast<float>(p + 1) / static_cast<float>(panels);
@@ -448,8 +453,8 @@ class PowerPlantBuilder {
         mSteel.addBeam({x, topY(f0), z0}, {x, topY(f1), z1}, 0.2f, 0.25f);
         mSteel.addBeam({x, yBottom, z1}, {x, topY(f1), z1}, 0.12f, 0.12f, {1, 0, 0});
         const bool rising = f1 <= 0.5f;
-        mSteel.addBeam({x, yBottom, rising ? z1 : z0}, {x, topY(rising ? f0 : f1), rising ? z0 : z1},
-                       0.12f, 0.12f, {1, 0, 0});
+        mSteel.addBeam({x, yBottom, rising ? z1 : z0},
+                       {x, topY(rising ? f0 : f1), rising ? z0 : z1}, 0.12f, 0.12f, {1, 0, 0});
       }
     }
     for (int i = 0; i < kBaysX; ++i) {
@@ -478,9 +483,9 @@ class PowerPlantBuilder {
     for (int i = 0; i < kBaysX; ++i)
       for (int j = 0; j < 5; ++j)
         addInstance(mScene, mGratingPanel,
-                    glm::translate(glm::mat4(1.0f), {kHouseX0 + kBayX * static_cast<float>(i),
-                                                     kOperatingFloor,
-                                                     kHallZ0 + kBayZ * static_cast<float>(j)}));
+                    glm::translate(glm::mat4(1.0f),
+                                   {kHouseX0 + kBayX * static_cast<float>(i), kOperatingFloor,
+                                    kHallZ0 + kBayZ * static_cast<float>(j)}));
     // Two turbine-generator sets along x: pedestal, HP/IP/LP casings, generator, crossovers.
     for (float x0 : {-32.0f, 4.0f}) {
       const float zc = 33.0f, deck = kOperatingFloor + 0.5f;
@@ -492,18 +497,21 @@ class PowerPlantBuilder {
                                              Casing{10.5f, 5.0f, 3.0f}, Casing{16.5f, 5.0f, 3.0f},
                                              Casing{23.0f, 4.5f, 1.9f}};
       for (const Casing& c : casings) {
-        const glm::vec3 a(x0 + c.start, deck + c.radius, zc), b(x0 + c.start + c.length, deck + c.radius, zc);
+        const glm::vec3 a(x0 + c.start, deck + c.radius, zc),
+            b(x0 + c.start + c.length, deck + c.radius, zc);
         mMachine.addCylinder(a, b, c.radius, 40, true);
       }
       mMachine.addCylinder({x0, deck + 1.6f, zc}, {x0 + 28.0f, deck + 1.6f, zc}, 0.5f, 16, false);
       for (float dz : {-1.2f, 1.2f}) {
-        const std::array<glm::vec3, 4> crossover = {
-            glm::vec3(x0 + 7.0f, deck + 3.5f, zc + dz), glm::vec3(x0 + 7.0f, deck + 7.5f, zc + dz),
-            glm::vec3(x0 + 19.0f, deck + 7.5f, zc + dz), glm::vec3(x0 + 19.0f, deck + 5.5f, zc + dz)};
+        const std::array<glm::vec3, 4> crossover = {glm::vec3(x0 + 7.0f, deck + 3.5f, zc + dz),
+                                                    glm::vec3(x0 + 7.0f, deck + 7.5f, zc + dz),
+                                                    glm::vec3(x0 + 19.0f, deck + 7.5f, zc + dz),
+                                                    glm::vec3(x0 + 19.0f, deck + 5.5f, zc + dz)};
         mPipes[2].addTube(roundCorners(crossover, 1.5f, 0.2f), 0.6f, 24, true);
       }
       // Condensers under the low-pressure casings.
-      mMachine.addBox({x0 + 10.0f, 0.5f, zc - 5.5f}, {x0 + 22.0f, kOperatingFloor - 1.0f, zc + 5.5f});
+      mMachine.addBox({x0 + 10.0f, 0.5f, zc - 5.5f},
+                      {x0 + 22.0f, kOperatingFloor - 1.0f, zc + 5.5f});
     }
   }
 
@@ -525,7 +533,8 @@ class PowerPlantBuilder {
           mMachine.addFrustum(top, top - glm::vec3(0, 5.0f, 0), 4.2f, 0.6f, 4, false);
         }
         for (int hz = 0; hz <= 3; ++hz) {
-          const glm::vec3 foot(lo.x + 6.0f * static_cast<float>(hx), 0.0f, lo.z + 8.0f * static_cast<float>(hz));
+          const glm::vec3 foot(lo.x + 6.0f * static_cast<float>(hx), 0.0f,
+                               lo.z + 8.0f * static_cast<float>(hz));
           addIBeam(mSteel, foot, foot + glm::vec3(0, lo.y, 0), 0.5f, 0.4f, {1, 0, 0});
         }
       }
@@ -547,7 +556,8 @@ class PowerPlantBuilder {
       std::vector<glm::vec3> ring;
       for (int s = 0; s <= 48; ++s) {
         const float a = 2.0f * kPi * static_cast<float>(s) / 48.0f;
-        ring.push_back(base + glm::vec3((r + 1.15f) * std::cos(a), h + 1.1f, (r + 1.15f) * std::sin(a)));
+        ring.push_back(base +
+                       glm::vec3((r + 1.15f) * std::cos(a), h + 1.1f, (r + 1.15f) * std::sin(a)));
       }
       mRails.addTube(ring, 0.03f, 6, false);
     }
@@ -566,7 +576,8 @@ class PowerPlantBuilder {
     // A three-tier pipe rack from the boiler house east to the tank farm.
     const float x0 = -kHouseX0, x1 = 100.0f;
     for (float x = x0 + 2.0f; x <= x1; x += 6.0f) {
-      for (float z : {-3.0f, 3.0f}) addIBeam(mSteel, {x, 0, z}, {x, 13.0f, z}, 0.35f, 0.3f, {1, 0, 0});
+      for (float z : {-3.0f, 3.0f})
+        addIBeam(mSteel, {x, 0, z}, {x, 13.0f, z}, 0.35f, 0.3f, {1, 0, 0});
       for (float y : {6.0f, 9.0f, 12.0f})
         addIBeam(mSteel, {x, y, -3.2f}, {x, y, 3.2f}, 0.3f, 0.2f, {0, 1, 0});
     }
@@ -578,15 +589,16 @@ class PowerPlantBuilder {
         const glm::vec3 a(x0, y + 0.15f + radius, z);
         const float end = mRng.uniform(60.0f, x1);
         const std::array<glm::vec3, 3> path = {a, glm::vec3(end, a.y, z), glm::vec3(end, 0.5f, z)};
-        mPipes[static_cast<size_t>(mRng.uniformInt(0, 3))].addTube(roundCorners(path, 3.0f * radius),
-                                                                  radius, 12, true);
+        mPipes[static_cast<size_t>(mRng.uniformInt(0, 3))].addTube(
+            roundCorners(path, 3.0f * radius), radius, 12, true);
       }
     }
     // Tank farm: large storage tanks with domed roofs and helical stairs, small process tanks
     // and horizontal bullets on saddles.
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 2; ++j) {
-        const glm::vec3 c(62.0f + 17.0f * static_cast<float>(i), 0.0f, -18.0f + 36.0f * static_cast<float>(j));
+        const glm::vec3 c(62.0f + 17.0f * static_cast<float>(i), 0.0f,
+                          -18.0f + 36.0f * static_cast<float>(j));
         const float r = 6.5f + 1.0f * mRng.uniform();
         const float h = 12.0f + 4.0f * mRng.uniform();
         mTanks.addCylinder(c, c + glm::vec3(0, h, 0), r, 48, false);
@@ -595,7 +607,8 @@ class PowerPlantBuilder {
         for (int s = 0; s <= 120; ++s) {
           const float f = static_cast<float>(s) / 120.0f;
           const float a = 1.5f * kPi * f;
-          helix.push_back(c + glm::vec3((r + 0.9f) * std::cos(a), h * f + 1.0f, (r + 0.9f) * std::sin(a)));
+          helix.push_back(
+              c + glm::vec3((r + 0.9f) * std::cos(a), h * f + 1.0f, (r + 0.9f) * std::sin(a)));
         }
         mRails.addTube(helix, 0.03f, 6, false);
         for (int s = 0; s < 60; ++s) {
@@ -622,8 +635,10 @@ class PowerPlantBuilder {
       const glm::vec3 c(95.0f, 2.2f, -20.0f + 13.0f * static_cast<float>(k));
       mTanks.addCylinder(c - glm::vec3(0, 0, 4.0f), c + glm::vec3(0, 0, 4.0f), 1.6f, 32, false);
       for (float s : {-1.0f, 1.0f}) {
-        mTanks.addEllipsoidCap(c + glm::vec3(0, 0, s * 4.0f), {0, 0, s}, 1.6f, 1.6f, 0.5f * kPi, 32, 8);
-        mConcrete.addBox(c + glm::vec3(-1.4f, -2.2f, s * 2.5f - 0.4f), c + glm::vec3(1.4f, -1.0f, s * 2.5f + 0.4f));
+        mTanks.addEllipsoidCap(c + glm::vec3(0, 0, s * 4.0f), {0, 0, s}, 1.6f, 1.6f, 0.5f * kPi, 32,
+                               8);
+        mConcrete.addBox(c + glm::vec3(-1.4f, -2.2f, s * 2.5f - 0.4f),
+                         c + glm::vec3(1.4f, -1.0f, s * 2.5f + 0.4f));
       }
     }
     mConcrete.addBox({45.0f, -0.3f, -38.0f}, {104.0f, 0.0f, 38.0f});
@@ -663,8 +678,10 @@ class PowerPlantBuilder {
       mSteel.addBeam(start + offset, end + offset, 0.2f, 0.2f, up);
       mSteel.addBeam(start + offset + 2.6f * up, end + offset + 2.6f * up, 0.2f, 0.2f, up);
       for (int p = 0; p < panels; ++p) {
-        const glm::vec3 a = start + offset + dir * (length * static_cast<float>(p) / static_cast<float>(panels));
-        const glm::vec3 b = start + offset + dir * (length * static_cast<float>(p + 1) / static_cast<float>(panels));
+        const glm::vec3 a =
+            start + offset + dir * (length * static_cast<float>(p) / static_cast<float>(panels));
+        const glm::vec3 b = start + offset +
+                            dir * (length * static_cast<float>(p + 1) / static_cast<float>(panels));
         // Warren diagonals alternate between rising and falling.
         if (p % 2 == 0) {
           mSteel.addBeam(a, b + 2.6f * up, 0.1f, 0.1f, side);
@@ -708,10 +725,11 @@ class PowerPlantBuilder {
         const glm::vec3 foot(x, 0, z);
         for (float dx : {-0.8f, 0.8f})
           for (float dz : {-0.8f, 0.8f})
-            mSteel.addBeam(foot + glm::vec3(dx, 0, dz), foot + glm::vec3(dx * 0.4f, 20.0f, dz * 0.4f),
-                           0.12f, 0.12f);
+            mSteel.addBeam(foot + glm::vec3(dx, 0, dz),
+                           foot + glm::vec3(dx * 0.4f, 20.0f, dz * 0.4f), 0.12f, 0.12f);
         for (float y = 2.0f; y < 20.0f; y += 2.0f)
-          mSteel.addBeam(foot + glm::vec3(-0.8f, y - 2.0f, 0.8f), foot + glm::vec3(0.8f, y, 0.8f), 0.06f, 0.06f);
+          mSteel.addBeam(foot + glm::vec3(-0.8f, y - 2.0f, 0.8f), foot + glm::vec3(0.8f, y, 0.8f),
+                         0.06f, 0.06f);
       }
       mSteel.addBeam({x, 20.0f, 56.0f}, {x, 20.0f, 68.0f}, 0.5f, 0.8f);
     }

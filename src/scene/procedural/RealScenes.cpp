@@ -54,9 +54,8 @@ Scene makeAtrium(const DataPaths& data) {
                          glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -kSponzaFloorY, 0.0f)));
   // Centre the plan on the origin, the views below are given relative to it.
   const auto [lo, hi] = scene.bounds();
-  transformInstances(scene, glm::translate(glm::mat4(1.0f),
-                                           glm::vec3(-0.5f * (lo.x + hi.x), 0.0f,
-                                                     -0.5f * (lo.z + hi.z))));
+  transformInstances(scene, glm::translate(glm::mat4(1.0f), glm::vec3(-0.5f * (lo.x + hi.x), 0.0f,
+                                                                      -0.5f * (lo.z + hi.z))));
   // Keep the textures and their alpha (the chains, the cut-out details); halve the opacity.
   for (Material& material : scene.materials) material.opacity *= kAtriumOpacity;
   // Sunlight down into the open courtyard.
@@ -67,7 +66,7 @@ Scene makeAtrium(const DataPaths& data) {
   // v1: the classic view on the ground floor from the lion end, down the length of the
   // courtyard between the colonnades (the deeper view, peak 45 in the thesis).
   scene.views.push_back(
-      perspectiveView("v1", {-15.5f, 1.7f, 0.0f}, {10.0f, 4.5f, 0.0f}, 60.0f, 0.1f, 45.0f));
+      perspectiveView("v1", {-12.3f, 1.7f, 0.0f}, {10.0f, 4.0f, 0.0f}, 60.0f, 0.1f, 45.0f));
   // v2: from the first-floor gallery across the courtyard and down (peak 27 in the thesis).
   scene.views.push_back(
       perspectiveView("v2", {6.0f, 6.0f, 4.5f}, {-4.0f, 2.5f, -2.5f}, 60.0f, 0.1f, 45.0f));
@@ -83,23 +82,23 @@ Scene makeDragon(const DataPaths& data) {
   scene.views.clear();
   const auto bounds = scene.bounds();
   const glm::vec3 centre = 0.5f * (bounds.first + bounds.second);
-  View view = perspectiveView("default", centre + glm::vec3(0.7f, 0.6f, 2.05f), centre, 45.0f,
-                              0.1f, 10.0f);
+  View view =
+      perspectiveView("default", centre + glm::vec3(0.7f, 0.6f, 2.05f), centre, 45.0f, 0.1f, 10.0f);
   fitDepthRange(view.camera, bounds, 0.05f);
   scene.views.push_back(view);
   return scene;
 }
 
 Scene makeBunny(const DataPaths& data) {
-  Scene scene = loadStandingMesh(data.require("stanford-bunny/bunny.obj"), 2.0f,
-                                 {0.85f, 0.7f, 0.5f}, 0.5f);
+  Scene scene =
+      loadStandingMesh(data.require("stanford-bunny/bunny.obj"), 2.0f, {0.85f, 0.7f, 0.5f}, 0.5f);
   scene.name = "bunny";
   setStandardLook(scene);
   scene.views.clear();
   const auto bounds = scene.bounds();
   const glm::vec3 centre = 0.5f * (bounds.first + bounds.second);
-  View view = perspectiveView("default", centre + glm::vec3(0.6f, 0.7f, 3.0f), centre, 45.0f,
-                              0.1f, 10.0f);
+  View view =
+      perspectiveView("default", centre + glm::vec3(0.6f, 0.7f, 3.0f), centre, 45.0f, 0.1f, 10.0f);
   fitDepthRange(view.camera, bounds, 0.05f);
   scene.views.push_back(view);
   return scene;

@@ -1,7 +1,8 @@
 // Smoke particles, thesis section 4.4 (Fig 4.4(b), Table 4.2): 13,468 polygons (6,734
 // camera-facing quads) with a soft radial alpha texture, rising in a widening plume. Most of
-// the frame is shallow while the dense base of the plume is very deep (peak 136 in the thesis),
-// the skewed distribution that backwards memory allocation exploits.
+// the frame is empty or shallow while the dense base of the plume is very deep (thesis: peak
+// 136, 10M fragments at 1680x1050; here peak ~143, ~13M fragments at 1920x1080), the skewed
+// distribution that backwards memory allocation exploits.
 #include <algorithm>
 #include <cmath>
 
@@ -18,7 +19,7 @@ constexpr int kParticles = 6734;  // 13,468 triangles, the thesis's polygon coun
 constexpr int kBands = 4;         // height bands, each its own grey
 constexpr int kTextureSize = 128;
 constexpr float kHeight = 12.0f;
-constexpr float kPuffBase = 0.13f;   // half-size of a puff at the source
+constexpr float kPuffBase = 0.13f;    // half-size of a puff at the source
 constexpr float kPuffGrowth = 0.42f;  // and how much it grows by the top
 
 Texture makePuffTexture() {
@@ -30,7 +31,8 @@ Texture makePuffTexture() {
       const float r2 = u * u + v * v;
       // A soft falloff to exactly zero at the rim, with a little lumpiness inside.
       const float falloff = r2 < 1.0f ? (1.0f - r2) * (1.0f - r2) : 0.0f;
-      const float lumps = 0.85f + 0.15f * std::sin(7.0f * u + 3.0f * v) * std::cos(5.0f * v - 2.0f * u);
+      const float lumps =
+          0.85f + 0.15f * std::sin(7.0f * u + 3.0f * v) * std::cos(5.0f * v - 2.0f * u);
       const float alpha = std::clamp(falloff * lumps, 0.0f, 1.0f);
       const float shade = 0.8f + 0.2f * (1.0f - std::clamp(r2, 0.0f, 1.0f));
       uint8_t* p = &rgba[(static_cast<size_t>(y) * kTextureSize + x) * 4];
@@ -58,7 +60,7 @@ Scene makeSmoke(const DataPaths& /*data*/) {
 
   std::vector<MeshBuilder> bands;
   for (int b = 0; b < kBands; ++b) {
-    const float grey = 0.45f + 0.15f * static_cast<float>(b);
+    const float grey = 0.5f + 0.1f * static_cast<float>(b);
     const uint32_t material = addMaterial(scene, "smoke" + std::to_string(b),
                                           glm::vec3(grey, grey, grey * 1.03f), 0.6f, 0);
     bands.emplace_back("smoke" + std::to_string(b), material);
@@ -82,7 +84,9 @@ Scene makeSmoke(const DataPaths& /*data*/) {
     const float angle = rng.uniform(0.0f, 6.28318530718f);
     const glm::vec3 du = half * (std::cos(angle) * right + std::sin(angle) * up);
     const glm::vec3 dv = half * (-std::sin(angle) * right + std::cos(angle) * up);
-    const int band = std::min(kBands - 1, static_cast<int>(t * kBands));
+    // Dithered band boundaries, so the greys blend instead of stepping.
+    const int band =
+        std::clamp(static_cast<int>(t * kBands + rng.uniform(-0.6f, 0.6f)), 0, kBands - 1);
     bands[band].addQuad(centre - du - dv, 2.0f * du, 2.0f * dv);
   }
   for (MeshBuilder& band : bands) addMeshInstance(scene, std::move(band).build());

@@ -36,8 +36,8 @@ Scene makeTori(const DataPaths& /*data*/) {
   const auto bounds = scene.bounds();
   View standard = perspectiveView("default", {2.6f, 2.0f, 3.4f}, {0, 0, 0}, 45.0f, 1, 2);
   View front = perspectiveView("front", {0.0f, 0.0f, 4.6f}, {0, 0, 0}, 45.0f, 1, 2);
-  View top = perspectiveView("top", {0.0f, 4.6f, 0.01f}, {0, 0, 0}, 45.0f, 1, 2,
-                             glm::vec3(0, 0, -1));
+  View top =
+      perspectiveView("top", {0.0f, 4.6f, 0.01f}, {0, 0, 0}, 45.0f, 1, 2, glm::vec3(0, 0, -1));
   for (View* view : {&standard, &front, &top}) {
     fitDepthRange(view->camera, bounds, 0.05f);
     scene.views.push_back(*view);

@@ -1,0 +1,272 @@
+// The resolve driver: BASE runs one kernel over every pixel in raster order with a buffer
+// sized to MAX_FRAGS; BMA first groups pixels by depth-complexity interval (the CPU's stencil
+// mask) and runs each interval through a kernel specialised for its maximum. Both can try a
+// PRESORT template before sorting, and both cap lists at MAX_FRAGS keeping the nearest.
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "deepimage/Error.h"
+#include "deepimage/Technique.h"
+#include "resolve/PixelKernels.h"
+#include "resolve/Presort.h"
+
+namespace deepimage {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using resolve::CompositeSpec;
+
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// Per-thread buffers: the "local memory" of a CPU thread.
+struct ThreadBuffers {
+  std::vector<uint64_t> keys;
+  std::vector<uint64_t> scratch;
+  std::vector<uint64_t> overflow;  // a list longer than MAX_FRAGS, before truncation
+  uint64_t droppedPixels = 0;
+  uint64_t droppedFragments = 0;
+  uint64_t presorted = 0;
+  uint64_t sorted = 0;
+};
+
+struct Context {
+  Lfb& lfb;
+  const ResolveOptions& options;
+  CompositeSpec composite;
+  uint32_t maxFrags;  // cap on a list; UINT32_MAX when none
+  const resolve::PresortTemplates* presort;
+  tbb::enumerable_thread_specific<ThreadBuffers>& buffers;
+  Image& out;
+};
+
+// Loads a pixel's keys into buf (capacity >= min(count, maxFrags)), truncating to the nearest
+// maxFrags. Returns the number of keys to resolve.
+uint32_t loadPixel(const Context& ctx, size_t pixel, uint32_t count, uint64_t* buf,
+                   ThreadBuffers& tb) {
+  if (count <= ctx.maxFrags) {
+    ctx.lfb.loadKeys(pixel, buf, count);
+    return count;
+  }
+  tb.overflow.resize(count);
+  ctx.lfb.loadKeys(pixel, tb.overflow.data(), count);
+  // Keep the nearest, never the last drawn.
+  std::nth_element(tb.overflow.begin(), tb.overflow.begin() + ctx.maxFrags, tb.overflow.end());
+  std::copy(tb.overflow.begin(), tb.overflow.begin() + ctx.maxFrags, buf);
+  ++tb.droppedPixels;
+  tb.droppedFragments += count - ctx.maxFrags;
+  return ctx.maxFrags;
+}
+
+template <SortKind kSort, uint32_t kMax>
+void resolvePixel(const Context& ctx, size_t pixel, uint32_t count, uint64_t* buf,
+                  ThreadBuffers& tb) {
+  if (count == 0) {
+    ctx.out.pixels[pixel] = ctx.composite.background;
+    return;
+  }
+  uint64_t* keys = buf;
+  uint32_t n;
+  if constexpr (kSort == SortKind::RegisterBlockGlobal) {
+    // In place in LFB memory: truncation, block sort and merge all work there.
+    keys = ctx.lfb.keysInPlace(pixel);
+    n = count;
+    if (n > ctx.maxFrags) {
+      std::nth_element(keys, keys + ctx.maxFrags, keys + n);
+      ++tb.droppedPixels;
+      tb.droppedFragments += n - ctx.maxFrags;
+      n = ctx.maxFrags;
+    }
+  } else {
+    n = loadPixel(ctx, pixel, count, buf, tb);
+  }
+  ++tb.sorted;
+  if (ctx.presort && ctx.presort->apply(pixel, keys, n, tb.scratch.data())) {
+    ++tb.presorted;
+    ctx.out.pixels[pixel] = resolve::compositeSorted(tb.scratch.data(), n, ctx.composite);
+    return;
+  }
+  ctx.out.pixels[pixel] =
+      resolve::sortAndComposite<kSort, kMax>(keys, n, tb.scratch.data(), ctx.composite);
+}
+
+void ensure(std::vector<uint64_t>& v, size_t n) {
+  if (v.size() < n) v.resize(n);
+}
+
+// BASE: every pixel through one kernel with a MAX_FRAGS-sized local array.
+template <SortKind kSort>
+void resolveBase(const Context& ctx, uint32_t arraySize) {
+  const size_t pixels = ctx.lfb.pixelCount();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 2048), [&](auto range) {
+    ThreadBuffers& tb = ctx.buffers.local();
+    ensure(tb.keys, arraySize);
+    ensure(tb.scratch, arraySize);
+    for (size_t p = range.begin(); p != range.end(); ++p)
+      resolvePixel<kSort, 0>(ctx, p, ctx.lfb.count(p), tb.keys.data(), tb);
+  });
+}
+
+// One BMA interval with its maximum known at compile time: the array lives on the stack.
+template <SortKind kSort, uint32_t kMax>
+void resolveInterval(const Context& ctx, const uint32_t* pixels, size_t n,
+                     const std::vector<uint32_t>& counts) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](auto range) {
+    ThreadBuffers& tb = ctx.buffers.local();
+    ensure(tb.scratch, std::min(kMax, ctx.maxFrags));
+    alignas(64) uint64_t local[kMax <= 1024 ? kMax : 1];
+    uint64_t* buf = local;
+    if constexpr (kMax > 1024) {
+      ensure(tb.keys, kMax);
+      buf = tb.keys.data();
+    }
+    for (size_t i = range.begin(); i != range.end(); ++i)
+      resolvePixel<kSort, kMax>(ctx, pixels[i], counts[pixels[i]], buf, tb);
+  });
+}
+
+template <SortKind kSort, uint32_t kMax = 8>
+void dispatchInterval(uint32_t interval, const Context& ctx, const uint32_t* pixels, size_t n,
+                      const std::vector<uint32_t>& counts) {
+  if constexpr (kMax < 4096) {
+    if (bmaIntervalMax(interval) > kMax)
+      return dispatchInterval<kSort, kMax * 2>(interval, ctx, pixels, n, counts);
+    resolveInterval<kSort, kMax>(ctx, pixels, n, counts);
+  } else {
+    // Past 4096 no specialisation pays: the deepest lists share one dynamic kernel.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16), [&](auto range) {
+      ThreadBuffers& tb = ctx.buffers.local();
+      for (size_t i = range.begin(); i != range.end(); ++i) {
+        const uint32_t p = pixels[i];
+        const uint32_t c = std::min(counts[p], ctx.maxFrags);
+        ensure(tb.keys, c);
+        ensure(tb.scratch, c);
+        resolvePixel<kSort, 0>(ctx, p, counts[p], tb.keys.data(), tb);
+      }
+    });
+  }
+}
+
+template <SortKind kSort>
+void resolveBma(const Context& ctx, ResolveStats& stats, const std::vector<uint32_t>& counts) {
+  // Group pixels by interval, keeping raster order within each (a counting sort).
+  auto t = Clock::now();
+  const size_t pixels = counts.size();
+  uint32_t intervals = 0;
+  for (uint32_t c : counts)
+    if (c) intervals = std::max(intervals, bmaInterval(std::min(c, ctx.maxFrags)) + 1);
+  std::vector<uint64_t> starts(size_t(intervals) + 1, 0);
+  for (uint32_t c : counts)
+    if (c) ++starts[bmaInterval(std::min(c, ctx.maxFrags)) + 1];
+  for (uint32_t i = 0; i < intervals; ++i) starts[i + 1] += starts[i];
+  std::vector<uint32_t> grouped(starts.back());
+  std::vector<uint64_t> cursor(starts.begin(), starts.end() - 1);
+  for (size_t p = 0; p < pixels; ++p)
+    if (counts[p]) grouped[cursor[bmaInterval(std::min(counts[p], ctx.maxFrags))]++] = uint32_t(p);
+  stats.intervalPixels.assign(intervals, 0);
+  for (uint32_t i = 0; i < intervals; ++i) stats.intervalPixels[i] = starts[i + 1] - starts[i];
+  stats.stages.push_back({"group by interval", msSince(t)});
+
+  t = Clock::now();
+  // Empty pixels show the background: the stencil mask of the thesis skips them entirely.
+  for (size_t p = 0; p < pixels; ++p)
+    if (!counts[p]) ctx.out.pixels[p] = ctx.composite.background;
+  for (uint32_t i = 0; i < intervals; ++i)
+    dispatchInterval<kSort>(i, ctx, grouped.data() + starts[i], starts[i + 1] - starts[i],
+                            counts);
+  stats.stages.push_back({"sort + composite", msSince(t)});
+}
+
+template <SortKind kSort>
+void run(const Context& ctx, ResolveStats& stats, bool bma, uint32_t peak,
+         const std::vector<uint32_t>& counts) {
+  if (bma) return resolveBma<kSort>(ctx, stats, counts);
+  const auto t = Clock::now();
+  resolveBase<kSort>(ctx, std::min(peak, ctx.maxFrags));
+  stats.stages.push_back({"sort + composite", msSince(t)});
+}
+
+}  // namespace
+
+Image resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options,
+                 ResolveStats* statsOut) {
+  const Technique& tech = options.technique;
+  if (tech.sort == SortKind::RegisterBlockGlobal && lfb.pixelCount() &&
+      lfb.keysInPlace(0) == nullptr)
+    throw Error(tech.name() + " sorts each list in place in LFB memory, which needs a layout "
+                "whose lists are contiguous (brute-force or linearized), not " +
+                std::string(toString(lfb.layout())));
+  if (options.earlyExitVisibility > 0.0f && options.op == CompositeOperator::Over)
+    throw Error("early exit needs front-to-back compositing (under); over runs back to front");
+  if (options.earlyExitVisibility < 0.0f || options.earlyExitVisibility >= 1.0f)
+    throw Error("early-exit visibility must be in [0, 1)");
+
+  ResolveStats stats;
+  Image out(lfb.width(), lfb.height());
+  const int threads = options.threads > 0 ? options.threads
+                                          : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    // Per-pixel counts: BMA groups by them and BASE sizes its array from their peak (the
+    // thesis fixes MAX_FRAGS ahead; here it is measured, and timed, every frame).
+    auto t = Clock::now();
+    std::vector<uint32_t> counts(lfb.pixelCount());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, counts.size(), 4096), [&](auto r) {
+      for (size_t p = r.begin(); p != r.end(); ++p) counts[p] = lfb.count(p);
+    });
+    uint32_t peak = 0;
+    for (uint32_t c : counts) peak = std::max(peak, c);
+    stats.stages.push_back({"count fragments", msSince(t)});
+    stats.peak = peak;
+    const uint32_t cap = options.maxFrags ? options.maxFrags : UINT32_MAX;
+    stats.maxFrags = options.maxFrags ? options.maxFrags : std::max(1u, std::bit_ceil(peak));
+
+    std::optional<resolve::PresortTemplates> presort;
+    if (tech.presort) {
+      t = Clock::now();
+      presort.emplace(lfb, std::min(peak, cap));
+      stats.stages.push_back({"presort templates", msSince(t)});
+    }
+    tbb::enumerable_thread_specific<ThreadBuffers> buffers;
+    const Context ctx{lfb,
+                      options,
+                      {background, options.op, options.earlyExitVisibility},
+                      cap,
+                      presort ? &*presort : nullptr,
+                      buffers,
+                      out};
+    const bool bma = tech.allocation == Allocation::Bma;
+    switch (tech.sort) {
+      case SortKind::Insertion: run<SortKind::Insertion>(ctx, stats, bma, peak, counts); break;
+      case SortKind::InsertionMerge:
+        run<SortKind::InsertionMerge>(ctx, stats, bma, peak, counts);
+        break;
+      case SortKind::RegisterBlockLocal:
+        run<SortKind::RegisterBlockLocal>(ctx, stats, bma, peak, counts);
+        break;
+      case SortKind::RegisterBlockGlobal:
+        run<SortKind::RegisterBlockGlobal>(ctx, stats, false, peak, counts);
+        break;
+      case SortKind::Std: run<SortKind::Std>(ctx, stats, false, peak, counts); break;
+    }
+    for (const ThreadBuffers& tb : buffers) {
+      stats.droppedPixels += tb.droppedPixels;
+      stats.droppedFragments += tb.droppedFragments;
+      stats.presortedPixels += tb.presorted;
+      stats.sortedPixels += tb.sorted;
+    }
+  });
+  if (statsOut) *statsOut = std::move(stats);
+  return out;
+}
+
+}  // namespace deepimage

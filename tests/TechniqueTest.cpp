@@ -1,0 +1,166 @@
+// Every resolve technique is exact: on adversarial lists, through every LFB layout, with any
+// thread count, its image is bit-identical to the reference resolve.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "TestScenes.h"
+#include "deepimage/Composite.h"
+#include "deepimage/Error.h"
+#include "deepimage/ReferenceResolve.h"
+#include "deepimage/Technique.h"
+
+namespace deepimage::test {
+namespace {
+
+// Feeds fragments through the capture protocol, as the rasterizer would.
+void feed(Lfb& lfb, int w, int h, const std::vector<PixelFragment>& frags) {
+  std::vector<StageTime> stages;
+  do {
+    lfb.prepare(w, h, stages);
+    for (int pass = 0; pass < lfb.passCount(); ++pass) {
+      lfb.beginPass(pass, w, h);
+      lfb.capture(pass, frags);
+      lfb.endPass(pass);
+    }
+  } while (lfb.needsRerender());
+  LfbStats stats;
+  lfb.finishCapture(stats);
+}
+
+// One pixel per adversarial list: empty, 1, block boundaries, sorted, reverse, all equal,
+// equal depths with different colours, few distinct, random, and up to thousands.
+std::vector<PixelFragment> adversarialImage(int& w, int& h) {
+  TestRandom rng(42);
+  std::vector<std::vector<Fragment>> lists;
+  auto randomList = [&](int n) {
+    std::vector<Fragment> l;
+    for (int i = 0; i < n; ++i)
+      l.push_back({uint32_t(rng.next()) | 0x10000000u, rng.uniform(0.1f, 100.0f)});
+    return l;
+  };
+  for (int n : {0, 1, 2, 3, 7, 8, 9, 15, 16, 17, 31, 32, 33, 63, 64, 65, 100, 127, 128, 129,
+                255, 256, 257, 511, 512, 513, 1000, 1023, 1024, 1025, 3000})
+    lists.push_back(randomList(n));
+  for (int n : {5, 33, 200, 1500}) {
+    auto sorted = randomList(n);
+    std::sort(sorted.begin(), sorted.end(), [](auto& a, auto& b) { return a.key() < b.key(); });
+    lists.push_back(sorted);
+    lists.push_back({sorted.rbegin(), sorted.rend()});
+    lists.push_back(std::vector<Fragment>(size_t(n), sorted[0]));  // all equal
+    std::vector<Fragment> ties;  // one depth, colours differ: the tie-break decides
+    for (int i = 0; i < n; ++i) ties.push_back({uint32_t(rng.next()), 2.5f});
+    lists.push_back(ties);
+    std::vector<Fragment> few;  // three distinct keys
+    for (int i = 0; i < n; ++i) few.push_back(sorted[size_t(rng.next() % 3)]);
+    lists.push_back(few);
+  }
+  w = 8;
+  h = int((lists.size() + 7) / 8);
+  std::vector<PixelFragment> frags;
+  for (uint32_t p = 0; p < lists.size(); ++p)
+    for (const Fragment& f : lists[p]) frags.push_back({p, f});
+  return frags;
+}
+
+Image reference(const Lfb& lfb, glm::vec4 bg, CompositeOperator op, uint32_t maxFrags = 0) {
+  DeepImage d = lfb.toDeepImage();
+  d.sortPixels();
+  Image out(d.width(), d.height());
+  for (size_t p = 0; p < d.pixelCount(); ++p) {
+    auto list = d.pixel(p);
+    if (maxFrags && list.size() > maxFrags) list = list.first(maxFrags);
+    out.pixels[p] = op == CompositeOperator::Over ? compositeOver(list, bg)
+                                                  : compositeUnder(list, bg);
+  }
+  return out;
+}
+
+bool sortsInPlace(LfbLayout l) { return l == LfbLayout::BruteForce || l == LfbLayout::Linearized; }
+
+TEST(Technique, AdversarialListsResolveExactlyWithEveryTechniqueAndLayout) {
+  int w = 0, h = 0;
+  const auto frags = adversarialImage(w, h);
+  const glm::vec4 bg(0.1f, 0.2f, 0.3f, 1.0f);
+  for (LfbLayout layout : kAllLfbLayouts) {
+    LfbOptions lo;
+    lo.bruteForceLayers = 3000;
+    for (CompositeOperator op : {CompositeOperator::Over, CompositeOperator::Under}) {
+      auto lfb = makeLfb(layout, lo);
+      feed(*lfb, w, h, frags);
+      const Image expected = reference(*lfb, bg, op);
+      for (const Technique& t : allTechniques(true)) {
+        SCOPED_TRACE(std::string(toString(layout)) + " " + t.name());
+        ResolveOptions ro;
+        ro.technique = t;
+        ro.op = op;
+        if (t.sort == SortKind::RegisterBlockGlobal && !sortsInPlace(layout)) {
+          EXPECT_THROW(resolveLfb(*lfb, bg, ro), Error);
+          continue;
+        }
+        for (int threads : {1, 2}) {
+          // RBS-G sorts inside the LFB: capture again so every run starts unsorted.
+          if (t.sort == SortKind::RegisterBlockGlobal) feed(*lfb, w, h, frags);
+          ro.threads = threads;
+          ResolveStats stats;
+          const Image image = resolveLfb(*lfb, bg, ro, &stats);
+          ASSERT_TRUE(image.pixels == expected.pixels) << "threads " << threads;
+          EXPECT_EQ(stats.droppedFragments, 0u);
+        }
+      }
+    }
+  }
+}
+
+TEST(Technique, MaxFragsKeepsTheNearestAndCountsTheRest) {
+  int w = 0, h = 0;
+  const auto frags = adversarialImage(w, h);
+  const glm::vec4 bg(0, 0, 0, 1);
+  auto lfb = makeLfb(LfbLayout::Linearized);
+  feed(*lfb, w, h, frags);
+  const Image expected = reference(*lfb, bg, CompositeOperator::Over, 64);
+  uint64_t overPixels = 0, overFragments = 0;
+  for (size_t p = 0; p < lfb->pixelCount(); ++p)
+    if (lfb->count(p) > 64) ++overPixels, overFragments += lfb->count(p) - 64;
+  for (const char* name : {"BASE-IS", "BMA-IMS", "BMA-RBS-L", "RBS-G", "BASE-RBS-L+PRESORT"}) {
+    SCOPED_TRACE(name);
+    if (std::string(name) == "RBS-G") feed(*lfb, w, h, frags);
+    ResolveOptions ro;
+    ro.technique = parseTechnique(name);
+    ro.maxFrags = 64;
+    ResolveStats stats;
+    const Image image = resolveLfb(*lfb, bg, ro, &stats);
+    ASSERT_TRUE(image.pixels == expected.pixels);
+    EXPECT_EQ(stats.droppedPixels, overPixels);
+    EXPECT_EQ(stats.droppedFragments, overFragments);
+  }
+}
+
+TEST(Technique, EarlyExitIsOptInAndOnlyFrontToBack) {
+  int w = 0, h = 0;
+  const auto frags = adversarialImage(w, h);
+  auto lfb = makeLfb(LfbLayout::Linearized);
+  feed(*lfb, w, h, frags);
+  ResolveOptions ro;
+  ro.earlyExitVisibility = 0.01f;
+  EXPECT_THROW(resolveLfb(*lfb, glm::vec4(0, 0, 0, 1), ro), Error);  // over: refused
+  ro.op = CompositeOperator::Under;
+  const Image approx = resolveLfb(*lfb, glm::vec4(0, 0, 0, 1), ro);
+  const Image exact = reference(*lfb, glm::vec4(0, 0, 0, 1), CompositeOperator::Under);
+  // Stopping below 1% visibility moves no channel by more than 1%.
+  for (size_t p = 0; p < exact.pixels.size(); ++p)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(approx.pixels[p][c], exact.pixels[p][c], 0.0101f);
+}
+
+TEST(Technique, NamesRoundTrip) {
+  for (const Technique& t : allTechniques(true)) EXPECT_EQ(parseTechnique(t.name()), t);
+  EXPECT_EQ(parseTechnique("bma-rbs-l").name(), "BMA-RBS-L");
+  EXPECT_THROW(parseTechnique("BMA-QS"), Error);
+  EXPECT_EQ(bmaInterval(1), 0u);
+  EXPECT_EQ(bmaInterval(8), 0u);
+  EXPECT_EQ(bmaInterval(9), 1u);
+  EXPECT_EQ(bmaInterval(33), 3u);
+}
+
+}  // namespace
+}  // namespace deepimage::test
