@@ -10,5 +10,6 @@ using CommandRun = std::function<int()>;
 CommandRun addRenderCommand(CLI::App& app);
 CommandRun addScenesCommand(CLI::App& app);
 CommandRun addStatsCommand(CLI::App& app);
+CommandRun addBenchCommand(CLI::App& app);
 
 }  // namespace deepimage::cli

@@ -14,7 +14,7 @@
 #include "deepimage/ImageIO.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/Rasterizer.h"
-#include "deepimage/ReferenceResolve.h"
+#include "deepimage/Technique.h"
 
 namespace deepimage::cli {
 namespace {
@@ -29,6 +29,11 @@ struct RenderOptions {
   Shading shading = Shading::Lit;
   CullMode cull = CullMode::None;
   LfbCliOptions lfb;
+  std::string technique = "BMA-RBS-L";
+  bool presort = false;
+  std::string composite = "over";
+  float earlyExit = 0.0f;
+  uint32_t maxFrags = 0;
   bool stats = false;
   bool quiet = false;
 };
@@ -53,6 +58,19 @@ int runRender(const RenderOptions& o) {
   if (!o.size.empty()) size = parseSize(o.size);
   const LfbLayout layout = o.lfb.parsedLayout();
   const LfbOptions lfbOptions = o.lfb.options();
+  ResolveOptions resolve;
+  resolve.technique = parseTechnique(o.technique);
+  resolve.technique.presort = resolve.technique.presort || o.presort;
+  resolve.op = o.composite == "under" ? CompositeOperator::Under : CompositeOperator::Over;
+  resolve.earlyExitVisibility = o.earlyExit;
+  resolve.maxFrags = o.maxFrags;
+  resolve.threads = o.threads;
+  if (resolve.technique.sort == SortKind::RegisterBlockGlobal &&
+      layout != LfbLayout::Linearized && layout != LfbLayout::BruteForce)
+    throw Error(resolve.technique.name() + " sorts in place and needs --lfb linearized or "
+                "brute-force, not " + toString(layout));
+  if (o.earlyExit > 0.0f && resolve.op == CompositeOperator::Over)
+    throw Error("--early-exit needs --composite under (front to back)");
 
   Progress progress(!o.quiet);
   StageTable stages;
@@ -77,12 +95,10 @@ int runRender(const RenderOptions& o) {
   for (const StageTime& s : lfbStats.stages) stages.add("capture: " + s.stage, s.ms);
 
   t = Clock::now();
-  progress.stage("resolving (sort + composite)");
-  const DeepImage deep = lfb->toDeepImage();
-  stages.add("export deep image", ms(t));
-  t = Clock::now();
-  const Image image = referenceResolve(deep, scene.background);
-  stages.add("resolve (reference)", ms(t));
+  progress.stage("resolving with " + resolve.technique.name());
+  ResolveStats rstats;
+  const Image image = resolveLfb(*lfb, scene.background, resolve, &rstats);
+  for (const StageTime& st : rstats.stages) stages.add("resolve: " + st.stage, st.ms);
 
   if (!o.output.empty()) {
     t = Clock::now();
@@ -93,13 +109,15 @@ int runRender(const RenderOptions& o) {
   stages.add("total", ms(total));
   progress.done();
 
-  const DepthComplexity dc = deep.depthComplexity();
-  std::printf("scene %s, view %s, %dx%d, %d thread%s, %s LFB\n", scene.name.c_str(),
+  const DepthComplexity dc = lfbDepthComplexity(*lfb);
+  std::printf("scene %s, view %s, %dx%d, %d thread%s, %s LFB, %s\n", scene.name.c_str(),
               view.name.c_str(), raster.width, raster.height, threadCount(o.threads),
-              threadCount(o.threads) == 1 ? "" : "s", toString(layout));
+              threadCount(o.threads) == 1 ? "" : "s", toString(layout),
+              resolve.technique.name().c_str());
   printTriangles(lfbStats.raster);
   printDepthComplexity(dc);
   printLfbNotes(lfbStats);
+  printResolveNotes(rstats, resolve.technique);
   stages.print();
   if (o.stats) printMemory(lfbStats.memory);
   if (!o.statsJson.empty()) {
@@ -135,6 +153,18 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_option("--cull", o->cull, "Face culling: none (default), back or front")
       ->transform(CLI::CheckedTransformer(culls, CLI::ignore_case));
   o->lfb.add(*cmd);
+  cmd->add_option("--technique", o->technique,
+                  "Resolve technique: BASE-IS, BASE-IMS, BASE-RBS-L, RBS-G, BMA-IS, BMA-IMS, "
+                  "BMA-RBS-L (default) or REFERENCE, optionally +PRESORT");
+  cmd->add_flag("--presort", o->presort, "Coherent presort templates per 16x16 tile");
+  cmd->add_option("--composite", o->composite, "over (back to front, default) or under")
+      ->check(CLI::IsMember({"over", "under"}));
+  cmd->add_option("--early-exit", o->earlyExit,
+                  "Under only: stop a pixel below this visibility (not exact; default off)")
+      ->check(CLI::Range(0.0f, 0.99f));
+  cmd->add_option("--max-frags", o->maxFrags,
+                  "MAX_FRAGS: keep only the nearest N fragments per pixel and report the rest")
+      ->check(CLI::Range(1u, 1u << 24));
   cmd->add_flag("--stats", o->stats, "Also print the LFB's memory by part");
   cmd->add_option("--stats-json", o->statsJson, "Write stages, memory and counts as JSON");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");

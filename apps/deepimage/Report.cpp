@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "deepimage/AtomicFile.h"
+#include "deepimage/DepthComplexity.h"
 #include "deepimage/Error.h"
 
 namespace deepimage::cli {
@@ -44,6 +45,24 @@ void printLfbNotes(const LfbStats& s) {
     std::printf("warning: brute force kept the nearest fragments and dropped %s fragments in %s "
                 "pixels (raise --layers)\n",
                 withCommas(s.droppedFragments).c_str(), withCommas(s.droppedPixels).c_str());
+}
+
+void printResolveNotes(const ResolveStats& s, const Technique& technique) {
+  if (technique.presort && s.sortedPixels)
+    std::printf("presort: templates sorted %s of %s pixels (%.1f%%)\n",
+                withCommas(s.presortedPixels).c_str(), withCommas(s.sortedPixels).c_str(),
+                100.0 * double(s.presortedPixels) / double(s.sortedPixels));
+  if (s.droppedFragments)
+    std::printf("warning: MAX_FRAGS %u kept the nearest fragments and dropped %s fragments in "
+                "%s pixels\n",
+                s.maxFrags, withCommas(s.droppedFragments).c_str(),
+                withCommas(s.droppedPixels).c_str());
+}
+
+DepthComplexity lfbDepthComplexity(const Lfb& lfb) {
+  std::vector<uint32_t> counts(lfb.pixelCount());
+  for (size_t p = 0; p < counts.size(); ++p) counts[p] = lfb.count(p);
+  return summarizeDepthComplexity(counts);
 }
 
 void printMemory(const std::vector<MemoryPart>& memory) {

@@ -6,6 +6,7 @@
 #include "deepimage/DeepImage.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/Rasterizer.h"
+#include "deepimage/Technique.h"
 
 namespace deepimage::cli {
 
@@ -22,6 +23,8 @@ class StageTable {
 void printTriangles(const RasterStats& stats);
 void printDepthComplexity(const DepthComplexity& dc);
 void printLfbNotes(const LfbStats& stats);  // re-renders, dropped fragments
+void printResolveNotes(const ResolveStats& stats, const Technique& technique);
+DepthComplexity lfbDepthComplexity(const Lfb& lfb);
 void printMemory(const std::vector<MemoryPart>& memory);
 void writeStatsJson(const std::string& path, const std::string& scene, const std::string& view,
                     const RasterOptions& raster, const LfbStats& lfb, const DepthComplexity& dc,

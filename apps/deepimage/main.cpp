@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(addRenderCommand);
   add(addScenesCommand);
   add(addStatsCommand);
+  add(addBenchCommand);
 
   try {
     app.parse(argc, argv);

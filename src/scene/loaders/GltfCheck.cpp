@@ -5,7 +5,6 @@
 // views and accessors fit, and that triangle indices are in range.
 #include <nlohmann/json.hpp>
 
-#include <cstring>
 #include <optional>
 #include <string>
 #include <system_error>

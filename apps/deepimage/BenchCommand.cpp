@@ -1,0 +1,292 @@
+// deepimage bench: the thesis's technique grid (Tables 5.2 and 5.3) measured side by side in
+// one run: for each scene view and LFB layout, capture and resolve with every technique,
+// after a warm-up, several times; report medians of capture, resolve and total, the speedups
+// over BASE-IS, and whether each image equals the reference exactly.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "CommandSupport.h"
+#include "Commands.h"
+#include "LfbOptionsCli.h"
+#include "Progress.h"
+#include "Report.h"
+#include "deepimage/AtomicFile.h"
+#include "deepimage/Error.h"
+#include "deepimage/Technique.h"
+
+namespace deepimage::cli {
+namespace {
+
+struct BenchOptions {
+  std::vector<std::string> scenes;
+  std::vector<std::string> views;
+  std::string suite;
+  std::string size = "1920x1080";
+  std::vector<std::string> techniques;
+  std::vector<std::string> layouts{"linearized"};
+  int repeat = 3;
+  int warmup = 1;
+  int threads = 0;
+  std::string json;
+  std::string markdown;
+  LfbCliOptions lfb;
+  bool quiet = false;
+};
+
+struct Row {
+  std::string scene, view, layout, technique;
+  double captureMs = 0, resolveMs = 0, totalMs = 0;
+  std::map<std::string, double> resolveStages;
+  uint64_t fragments = 0;
+  uint32_t peak = 0;
+  double presortShare = 0;
+  bool exact = true;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The views of Table 5.2, in its column order.
+std::vector<std::pair<std::string, std::string>> thesisSuite() {
+  return {{"powerplant", "v1"}, {"powerplant", "v2"}, {"powerplant", "v3"},
+          {"atrium", "v1"},     {"atrium", "v2"},     {"hairball", "fwd"},
+          {"hairball", "rev"},  {"planes", "fwd"},    {"planes", "rev"}};
+}
+
+std::string markdownTables(const std::vector<Row>& rows) {
+  std::vector<std::string> columns, techniques;
+  for (const Row& r : rows) {
+    const std::string c = r.scene + " " + r.view + (r.layout != "linearized" ? " " + r.layout : "");
+    if (std::find(columns.begin(), columns.end(), c) == columns.end()) columns.push_back(c);
+    if (std::find(techniques.begin(), techniques.end(), r.technique) == techniques.end())
+      techniques.push_back(r.technique);
+  }
+  auto find = [&](const std::string& t, const std::string& c) -> const Row* {
+    for (const Row& r : rows)
+      if (r.technique == t &&
+          r.scene + " " + r.view + (r.layout != "linearized" ? " " + r.layout : "") == c)
+        return &r;
+    return nullptr;
+  };
+  std::ostringstream md;
+  char buf[64];
+  md << "Times in ms (medians), T = total (capture + resolve), R = resolve\n\n| technique |";
+  for (const auto& c : columns) md << " " << c << " T | " << c << " R |";
+  md << "\n| --- |";
+  for (size_t i = 0; i < columns.size(); ++i) md << " ---: | ---: |";
+  md << "\n";
+  for (const auto& t : techniques) {
+    md << "| " << t << " |";
+    for (const auto& c : columns) {
+      const Row* r = find(t, c);
+      if (!r) {
+        md << " - | - |";
+        continue;
+      }
+      std::snprintf(buf, sizeof buf, " %.1f | %.1f |", r->totalMs, r->resolveMs);
+      md << buf << (r->exact ? "" : " (NOT EXACT)");
+    }
+    md << "\n";
+  }
+  if (std::find(techniques.begin(), techniques.end(), "BASE-IS") == techniques.end())
+    return md.str();
+  md << "\nSpeedup over BASE-IS (Table 5.3 style), T / R\n\n| technique |";
+  for (const auto& c : columns) md << " " << c << " |";
+  md << " mean T | mean R |\n| --- |";
+  for (size_t i = 0; i < columns.size() + 2; ++i) md << " ---: |";
+  md << "\n";
+  for (const auto& t : techniques) {
+    md << "| " << t << " |";
+    double sumT = 0, sumR = 0;
+    int n = 0;
+    for (const auto& c : columns) {
+      const Row* r = find(t, c);
+      const Row* b = find("BASE-IS", c);
+      if (!r || !b) {
+        md << " - |";
+        continue;
+      }
+      const double st = b->totalMs / r->totalMs, sr = b->resolveMs / r->resolveMs;
+      sumT += st, sumR += sr, ++n;
+      std::snprintf(buf, sizeof buf, " %.2f / %.2f |", st, sr);
+      md << buf;
+    }
+    std::snprintf(buf, sizeof buf, " %.2f | %.2f |\n", n ? sumT / n : 0.0, n ? sumR / n : 0.0);
+    md << buf;
+  }
+  return md.str();
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  io::writeAtomically(path, [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp);
+    out << text;
+    out.flush();
+    if (!out) throw FileError(path, "cannot write");
+  });
+}
+
+int runBench(const BenchOptions& o) {
+  const Size size = parseSize(o.size);
+  if (o.repeat < 1 || o.warmup < 0) throw Error("--repeat must be >= 1 and --warmup >= 0");
+  std::vector<std::pair<std::string, std::string>> views;
+  if (!o.suite.empty()) {
+    if (o.suite != "thesis") throw Error("--suite '" + o.suite + "': the only suite is 'thesis'");
+    views = thesisSuite();
+  } else {
+    if (o.scenes.empty()) throw Error("give --scene (with --view) or --suite thesis");
+    for (const std::string& s : o.scenes) {
+      if (o.views.empty()) views.push_back({s, ""});
+      for (const std::string& v : o.views) views.push_back({s, v});
+    }
+  }
+  std::vector<Technique> techniques;
+  if (o.techniques.empty()) techniques = allTechniques(false);
+  for (const std::string& t : o.techniques) techniques.push_back(parseTechnique(t));
+  std::vector<LfbLayout> layouts;
+  for (const std::string& l : o.layouts) layouts.push_back(parseLfbLayout(l));
+  for (const std::string& path : {o.json, o.markdown})
+    if (!path.empty()) {
+      const auto parent = std::filesystem::path(path).parent_path();
+      if (!parent.empty() && !std::filesystem::is_directory(parent))
+        throw FileError(path, "the folder " + parent.string() + " does not exist");
+    }
+
+  Progress progress(!o.quiet);
+  const DataPaths data = DataPaths::fromEnvironment();
+  std::vector<Row> rows;
+  std::map<std::string, Scene> scenes;
+  for (const auto& [sceneName, viewName] : views) {
+    progress.stage("loading " + sceneName);
+    if (!scenes.count(sceneName)) scenes.emplace(sceneName, loadScene(sceneName, data));
+    const Scene& scene = scenes.at(sceneName);
+    const View& view = findView(scene, viewName);
+    RasterOptions raster;
+    raster.width = size.width;
+    raster.height = size.height;
+    raster.threads = o.threads;
+    for (LfbLayout layout : layouts) {
+      const std::string label = sceneName + " " + view.name + " " + toString(layout);
+      LfbOptions lo = o.lfb.options();
+      const auto lfb = makeLfb(layout, lo);
+      std::vector<double> captures;
+      auto capture = [&] {
+        const auto t = std::chrono::steady_clock::now();
+        captureLfb(*lfb, scene, view, raster);
+        captures.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t)
+                .count());
+      };
+      progress.stage("capturing " + label);
+      for (int i = 0; i < o.warmup; ++i) capture();
+      captures.clear();
+      for (int i = 0; i < o.repeat; ++i) capture();
+      const DepthComplexity dc = lfbDepthComplexity(*lfb);
+      ResolveOptions ref;
+      ref.technique = parseTechnique("REFERENCE");
+      ref.threads = o.threads;
+      const Image expected = resolveLfb(*lfb, scene.background, ref);
+      for (const Technique& t : techniques) {
+        const bool inPlace = t.sort == SortKind::RegisterBlockGlobal;
+        if (inPlace && layout != LfbLayout::Linearized && layout != LfbLayout::BruteForce)
+          continue;  // needs contiguous lists
+        progress.stage(label + " " + t.name());
+        ResolveOptions ro;
+        ro.technique = t;
+        ro.threads = o.threads;
+        std::vector<double> resolves;
+        std::map<std::string, std::vector<double>> stageTimes;
+        Row row{sceneName, view.name, toString(layout), t.name()};
+        for (int i = 0; i < o.warmup + o.repeat; ++i) {
+          if (inPlace) capture();  // RBS-G sorted the last capture in place
+          ResolveStats rs;
+          const Image image = resolveLfb(*lfb, scene.background, ro, &rs);
+          row.exact = row.exact && image.pixels == expected.pixels;
+          if (i < o.warmup) continue;
+          resolves.push_back(rs.totalMs());
+          for (const StageTime& s : rs.stages) stageTimes[s.stage].push_back(s.ms);
+          row.presortShare =
+              rs.sortedPixels ? double(rs.presortedPixels) / double(rs.sortedPixels) : 0.0;
+        }
+        row.captureMs = median(captures);
+        row.resolveMs = median(resolves);
+        row.totalMs = row.captureMs + row.resolveMs;
+        for (auto& [stage, v] : stageTimes) row.resolveStages[stage] = median(v);
+        row.fragments = dc.totalFragments;
+        row.peak = dc.peak;
+        rows.push_back(row);
+      }
+    }
+  }
+  progress.done();
+
+  const std::string md = markdownTables(rows);
+  std::printf("deepimage bench: %dx%d, %d threads, %d warm-up + %d timed runs each\n\n%s",
+              size.width, size.height, threadCount(o.threads), o.warmup, o.repeat, md.c_str());
+  if (!o.markdown.empty()) writeText(o.markdown, md);
+  if (!o.json.empty()) {
+    nlohmann::json j;
+    j["width"] = size.width;
+    j["height"] = size.height;
+    j["threads"] = threadCount(o.threads);
+    j["repeat"] = o.repeat;
+    j["warmup"] = o.warmup;
+    for (const Row& r : rows) {
+      nlohmann::json jr{{"scene", r.scene},         {"view", r.view},
+                        {"lfb", r.layout},          {"technique", r.technique},
+                        {"capture_ms", r.captureMs}, {"resolve_ms", r.resolveMs},
+                        {"total_ms", r.totalMs},     {"fragments", r.fragments},
+                        {"peak", r.peak},           {"exact", r.exact},
+                        {"presort_share", r.presortShare}};
+      for (const auto& [stage, ms] : r.resolveStages) jr["resolve_stages_ms"][stage] = ms;
+      j["rows"].push_back(jr);
+    }
+    writeText(o.json, j.dump(2) + "\n");
+    std::printf("\nwrote %s\n", o.json.c_str());
+  }
+  for (const Row& r : rows)
+    if (!r.exact) {
+      std::fprintf(stderr, "deepimage: error: %s on %s %s is not exact\n", r.technique.c_str(),
+                   r.scene.c_str(), r.view.c_str());
+      return 1;
+    }
+  return 0;
+}
+
+}  // namespace
+
+CommandRun addBenchCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "bench", "Measure capture and resolve for a grid of techniques x views x LFB layouts");
+  auto o = std::make_shared<BenchOptions>();
+  cmd->add_option("--scene", o->scenes, "Scenes (comma separated)")->delimiter(',');
+  cmd->add_option("--view", o->views, "Views (comma separated; default: each scene's first)")
+      ->delimiter(',');
+  cmd->add_option("--suite", o->suite,
+                  "thesis: power plant v1-v3, atrium v1-v2, hairball fwd/rev, planes fwd/rev");
+  cmd->add_option("--size", o->size, "Image size (default 1920x1080)");
+  cmd->add_option("--technique", o->techniques,
+                  "Techniques (comma separated; default: the thesis's seven)")
+      ->delimiter(',');
+  cmd->add_option("--layouts", o->layouts, "LFB layouts (comma separated; default linearized)")
+      ->delimiter(',');
+  cmd->add_option("--repeat", o->repeat, "Timed runs per measurement (default 3)");
+  cmd->add_option("--warmup", o->warmup, "Untimed runs first (default 1)");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--json", o->json, "Write every row as JSON");
+  cmd->add_option("--markdown", o->markdown, "Write the tables as Markdown");
+  cmd->add_option("--max-memory", o->lfb.maxMemory, "LFB memory budget, e.g. 8G");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
+  return [o] { return runBench(*o); };
+}
+
+}  // namespace deepimage::cli
