@@ -20,9 +20,15 @@ configure: setup
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
+# The atrium needs the Sponza data set; without it the demo says so and renders the procedural
+# power plant instead.
 demo: build
 	@mkdir -p out
-	$(DEEPIMAGE) render --scene $(DEMO_SCENE) --view $(DEMO_VIEW) --size $(DEMO_SIZE) -o out/demo.png
+	@if $(DEEPIMAGE) render --scene $(DEMO_SCENE) --view $(DEMO_VIEW) --size $(DEMO_SIZE) \
+			-o out/demo.png --stats; then :; \
+	else echo "demo: $(DEMO_SCENE) could not be rendered (see above); rendering powerplant v3"; \
+		$(DEEPIMAGE) render --scene powerplant --view v3 --size $(DEMO_SIZE) -o out/demo.png --stats; \
+	fi
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)

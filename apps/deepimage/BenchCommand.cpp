@@ -35,7 +35,18 @@ struct BenchOptions {
   std::string json;
   std::string markdown;
   LfbCliOptions lfb;
+  std::string table = "techniques";
   bool quiet = false;
+};
+
+// Table 3.1: per-stage capture times and memory of each LFB layout, one column a layout.
+struct LfbColumn {
+  std::string label;
+  std::vector<std::string> stageOrder;
+  std::map<std::string, std::vector<double>> stages;
+  std::vector<MemoryPart> memory;
+  uint64_t fragments = 0;
+  uint32_t rerenders = 0;
 };
 
 struct Row {
@@ -125,6 +136,58 @@ std::string markdownTables(const std::vector<Row>& rows) {
   return md.str();
 }
 
+std::string lfbTable(const std::vector<LfbColumn>& columns) {
+  std::vector<std::string> stages, parts;
+  for (const LfbColumn& c : columns) {
+    for (const std::string& s : c.stageOrder)
+      if (std::find(stages.begin(), stages.end(), s) == stages.end()) stages.push_back(s);
+    for (const MemoryPart& m : c.memory)
+      if (std::find(parts.begin(), parts.end(), m.part) == parts.end()) parts.push_back(m.part);
+  }
+  std::ostringstream md;
+  char buf[64];
+  md << "LFB capture stages in ms (medians) and memory in MiB (Table 3.1 style)\n\n| stage |";
+  for (const LfbColumn& c : columns) md << " " << c.label << " |";
+  md << "\n| --- |";
+  for (size_t i = 0; i < columns.size(); ++i) md << " ---: |";
+  md << "\n";
+  auto row = [&](const std::string& name, auto value) {
+    md << "| " << name << " |";
+    for (const LfbColumn& c : columns) md << " " << value(c) << " |";
+    md << "\n";
+  };
+  for (const std::string& s : stages)
+    row(s, [&](const LfbColumn& c) -> std::string {
+      const auto it = c.stages.find(s);
+      if (it == c.stages.end()) return "-";
+      std::snprintf(buf, sizeof buf, "%.2f", median(it->second));
+      return buf;
+    });
+  row("**capture total**", [&](const LfbColumn& c) {
+    double t = 0;
+    for (const auto& [name, v] : c.stages) t += median(v);
+    std::snprintf(buf, sizeof buf, "**%.1f**", t);
+    return std::string(buf);
+  });
+  for (const std::string& p : parts)
+    row("memory: " + p, [&](const LfbColumn& c) -> std::string {
+      for (const MemoryPart& m : c.memory)
+        if (m.part == p) {
+          std::snprintf(buf, sizeof buf, "%.1f", double(m.bytes) / double(1 << 20));
+          return buf;
+        }
+      return "-";
+    });
+  row("**memory total**", [&](const LfbColumn& c) {
+    uint64_t t = 0;
+    for (const MemoryPart& m : c.memory) t += m.bytes;
+    std::snprintf(buf, sizeof buf, "**%.1f**", double(t) / double(1 << 20));
+    return std::string(buf);
+  });
+  row("fragments", [&](const LfbColumn& c) { return withCommas(c.fragments); });
+  return md.str();
+}
+
 void writeText(const std::string& path, const std::string& text) {
   io::writeAtomically(path, [&](const std::filesystem::path& temp) {
     std::ofstream out(temp);
@@ -152,7 +215,10 @@ int runBench(const BenchOptions& o) {
   if (o.techniques.empty()) techniques = allTechniques(false);
   for (const std::string& t : o.techniques) techniques.push_back(parseTechnique(t));
   std::vector<LfbLayout> layouts;
-  for (const std::string& l : o.layouts) layouts.push_back(parseLfbLayout(l));
+  for (const std::string& l : o.layouts) {
+    if (l == "all") layouts.insert(layouts.end(), std::begin(kAllLfbLayouts), std::end(kAllLfbLayouts));
+    else layouts.push_back(parseLfbLayout(l));
+  }
   for (const std::string& path : {o.json, o.markdown})
     if (!path.empty()) {
       const auto parent = std::filesystem::path(path).parent_path();
@@ -160,9 +226,12 @@ int runBench(const BenchOptions& o) {
         throw FileError(path, "the folder " + parent.string() + " does not exist");
     }
 
+  if (o.table != "techniques" && o.table != "lfb")
+    throw Error("--table '" + o.table + "': techniques or lfb");
   Progress progress(!o.quiet);
   const DataPaths data = DataPaths::fromEnvironment();
   std::vector<Row> rows;
+  std::vector<LfbColumn> lfbColumns;
   std::map<std::string, Scene> scenes;
   for (const auto& [sceneName, viewName] : views) {
     progress.stage("loading " + sceneName);
@@ -188,6 +257,22 @@ int runBench(const BenchOptions& o) {
       progress.stage("capturing " + label);
       for (int i = 0; i < o.warmup; ++i) capture();
       captures.clear();
+      if (o.table == "lfb") {
+        // Stage by stage, with memory: each timed capture records its own stages.
+        LfbColumn column;
+        column.label = sceneName + " " + view.name + " " + toString(layout);
+        for (int i = 0; i < o.repeat; ++i) {
+          const LfbStats st = captureLfb(*lfb, scene, view, raster);
+          for (const StageTime& stage : st.stages) {
+            if (!column.stages.count(stage.stage)) column.stageOrder.push_back(stage.stage);
+            column.stages[stage.stage].push_back(stage.ms);
+          }
+          column.memory = st.memory;
+          column.fragments = st.fragments;
+        }
+        lfbColumns.push_back(column);
+        continue;
+      }
       for (int i = 0; i < o.repeat; ++i) capture();
       const DepthComplexity dc = lfbDepthComplexity(*lfb);
       ResolveOptions ref;
@@ -228,7 +313,7 @@ int runBench(const BenchOptions& o) {
   }
   progress.done();
 
-  const std::string md = markdownTables(rows);
+  const std::string md = o.table == "lfb" ? lfbTable(lfbColumns) : markdownTables(rows);
   std::printf("deepimage bench: %dx%d, %d threads, %d warm-up + %d timed runs each\n\n%s",
               size.width, size.height, threadCount(o.threads), o.warmup, o.repeat, md.c_str());
   if (!o.markdown.empty()) writeText(o.markdown, md);
@@ -248,6 +333,13 @@ int runBench(const BenchOptions& o) {
                         {"presort_share", r.presortShare}};
       for (const auto& [stage, ms] : r.resolveStages) jr["resolve_stages_ms"][stage] = ms;
       j["rows"].push_back(jr);
+    }
+    for (const LfbColumn& c : lfbColumns) {
+      nlohmann::json jc{{"label", c.label}, {"fragments", c.fragments}};
+      for (const std::string& stage : c.stageOrder)
+        jc["stages_ms"][stage] = median(c.stages.at(stage));
+      for (const MemoryPart& m : c.memory) jc["memory_bytes"][m.part] = m.bytes;
+      j["lfb_columns"].push_back(jc);
     }
     writeText(o.json, j.dump(2) + "\n");
     std::printf("\nwrote %s\n", o.json.c_str());
@@ -285,6 +377,9 @@ CommandRun addBenchCommand(CLI::App& app) {
   cmd->add_option("--json", o->json, "Write every row as JSON");
   cmd->add_option("--markdown", o->markdown, "Write the tables as Markdown");
   cmd->add_option("--max-memory", o->lfb.maxMemory, "LFB memory budget, e.g. 8G");
+  cmd->add_option("--table", o->table,
+                  "techniques (Tables 5.2/5.3, default) or lfb (Table 3.1: capture stages and "
+                  "memory per layout; use --layouts all)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   return [o] { return runBench(*o); };
 }

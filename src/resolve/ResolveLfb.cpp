@@ -105,14 +105,14 @@ void ensure(std::vector<uint64_t>& v, size_t n) {
 
 // BASE: every pixel through one kernel with a MAX_FRAGS-sized local array.
 template <SortKind kSort>
-void resolveBase(const Context& ctx, uint32_t arraySize) {
+void resolveBase(const Context& ctx, uint32_t arraySize, const std::vector<uint32_t>& counts) {
   const size_t pixels = ctx.lfb.pixelCount();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 2048), [&](auto range) {
     ThreadBuffers& tb = ctx.buffers.local();
     ensure(tb.keys, arraySize);
     ensure(tb.scratch, arraySize);
     for (size_t p = range.begin(); p != range.end(); ++p)
-      resolvePixel<kSort, 0>(ctx, p, ctx.lfb.count(p), tb.keys.data(), tb);
+      resolvePixel<kSort, 0>(ctx, p, counts[p], tb.keys.data(), tb);
   });
 }
 
@@ -191,7 +191,7 @@ void run(const Context& ctx, ResolveStats& stats, bool bma, uint32_t peak,
          const std::vector<uint32_t>& counts) {
   if (bma) return resolveBma<kSort>(ctx, stats, counts);
   const auto t = Clock::now();
-  resolveBase<kSort>(ctx, std::min(peak, ctx.maxFrags));
+  resolveBase<kSort>(ctx, std::min(peak, ctx.maxFrags), counts);
   stats.stages.push_back({"sort + composite", msSince(t)});
 }
 

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <utility>
 
 #include "deepimage/Error.h"
@@ -122,14 +127,38 @@ glm::vec4 Texture::sampleLevel(const MipLevel& level, glm::vec2 uv) const {
   wrapPair(y, level.height, y0, y1, fy);
   const uint8_t* data = level.rgba.data();
   const size_t stride = static_cast<size_t>(level.width) * 4;
-  const uint8_t* p00 = data + y0 * stride + static_cast<size_t>(x0) * 4;
-  const uint8_t* p10 = data + y0 * stride + static_cast<size_t>(x1) * 4;
-  const uint8_t* p01 = data + y1 * stride + static_cast<size_t>(x0) * 4;
-  const uint8_t* p11 = data + y1 * stride + static_cast<size_t>(x1) * 4;
-  // Lerp rows, then columns: the same weights as the four-term sum, fewer multiplies.
-  const glm::vec4 top = texel(p00) + (texel(p10) - texel(p00)) * fx;
-  const glm::vec4 bottom = texel(p01) + (texel(p11) - texel(p01)) * fx;
-  return (top + (bottom - top) * fy) * (1.0f / 255.0f);
+  const uint8_t* row0 = data + static_cast<size_t>(y0) * stride;
+  const uint8_t* row1 = data + static_cast<size_t>(y1) * stride;
+  const float w00 = (1.0f - fx) * (1.0f - fy);
+  const float w10 = fx * (1.0f - fy);
+  const float w01 = (1.0f - fx) * fy;
+  const float w11 = fx * fy;
+#if defined(__SSE2__)
+  // All four channels of a texel at once: this runs for every textured fragment.
+  const __m128i zero = _mm_setzero_si128();
+  auto load = [&](const uint8_t* p) {
+    uint32_t bits;
+    std::memcpy(&bits, p, 4);
+    const __m128i b = _mm_cvtsi32_si128(int(bits));
+    return _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_unpacklo_epi8(b, zero), zero));
+  };
+  __m128 acc = _mm_mul_ps(load(row0 + size_t(x0) * 4), _mm_set1_ps(w00));
+  acc = _mm_add_ps(acc, _mm_mul_ps(load(row0 + size_t(x1) * 4), _mm_set1_ps(w10)));
+  acc = _mm_add_ps(acc, _mm_mul_ps(load(row1 + size_t(x0) * 4), _mm_set1_ps(w01)));
+  acc = _mm_add_ps(acc, _mm_mul_ps(load(row1 + size_t(x1) * 4), _mm_set1_ps(w11)));
+  alignas(16) float out[4];
+  _mm_store_ps(out, _mm_mul_ps(acc, _mm_set1_ps(1.0f / 255.0f)));
+  return glm::vec4(out[0], out[1], out[2], out[3]);
+#else
+  const uint8_t* p00 = row0 + static_cast<size_t>(x0) * 4;
+  const uint8_t* p10 = row0 + static_cast<size_t>(x1) * 4;
+  const uint8_t* p01 = row1 + static_cast<size_t>(x0) * 4;
+  const uint8_t* p11 = row1 + static_cast<size_t>(x1) * 4;
+  glm::vec4 out;
+  for (int c = 0; c < 4; ++c)
+    out[c] = (w00 * p00[c] + w10 * p10[c] + w01 * p01[c] + w11 * p11[c]) * (1.0f / 255.0f);
+  return out;
+#endif
 }
 
 glm::vec4 Texture::sample(glm::vec2 uv, float lod) const {
