@@ -98,6 +98,54 @@ TEST(Cli, MalformedSceneFileNamesTheFile) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(Cli, StatsWritesHistogramAndFalseColour) {
+  const fs::path dir = tempDir();
+  const fs::path csv = dir / "dc.csv", png = dir / "dc.png";
+  const Result r = run("stats --scene planes --view rev --size 64x36 -q --histogram " +
+                       csv.string() + " --dc-image " + png.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("(log scale)"), std::string::npos) << r.output;
+  // The histogram accounts for every pixel exactly once.
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "depth_complexity,pixels");
+  uint64_t pixels = 0;
+  while (std::getline(in, line)) pixels += std::stoull(line.substr(line.find(',') + 1));
+  EXPECT_EQ(pixels, 64u * 36u);
+  const deepimage::Image image = deepimage::readPng(png);
+  EXPECT_EQ(image.width, 64);
+}
+
+TEST(Cli, RenderReportsTechniqueLayoutAndMemory) {
+  for (const char* lfb : {"brute-force", "linked-lists", "linked-pages", "linearized",
+                          "coalesced"}) {
+    const Result r = run(std::string("render --scene tori --size 48x32 -q --stats --lfb ") + lfb +
+                         " --technique RBS-G --predict 10");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find(std::string(lfb) + " LFB, RBS-G"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("fragment data"), std::string::npos) << r.output;
+  }
+  const Result tight = run("render --scene tori --size 64x64 -q --max-memory 1K");
+  EXPECT_EQ(tight.exitCode, 2) << tight.output;
+  EXPECT_NE(tight.output.find("--max-memory"), std::string::npos) << tight.output;
+  const Result bad = run("render --scene tori --size 8x8 -q --technique BMA-QS");
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.output.find("unknown technique"), std::string::npos) << bad.output;
+}
+
+TEST(Cli, BenchPrintsTablesAndJson) {
+  const fs::path json = tempDir() / "bench.json";
+  const Result r = run("bench --scene planes --view fwd,rev --size 48x32 --repeat 1 --warmup 0 "
+                       "-q --technique BASE-IS,BMA-RBS-L,RBS-G --json " + json.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("Speedup over BASE-IS"), std::string::npos) << r.output;
+  std::ifstream in(json);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"resolve_ms\""), std::string::npos);
+  EXPECT_EQ(text.find("\"exact\": false"), std::string::npos) << text;
+}
+
 TEST(Cli, ScenesListsTheThesisSet) {
   const Result r = run("scenes --names");
   ASSERT_EQ(r.exitCode, 0);

@@ -63,7 +63,6 @@ TEST_P(LfbScene, AllLayoutsAndTechniquesMatchTheReference) {
         ro.technique = t;
         ro.threads = 1 + run++ % 2;
         if (t.sort == SortKind::RegisterBlockGlobal) {
-          if (layout != LfbLayout::Linearized && layout != LfbLayout::BruteForce) continue;
           captureLfb(*lfb, scene, view, raster);  // it sorts in place: start from a capture
         }
         ResolveStats rs;

@@ -76,8 +76,6 @@ Image reference(const Lfb& lfb, glm::vec4 bg, CompositeOperator op, uint32_t max
   return out;
 }
 
-bool sortsInPlace(LfbLayout l) { return l == LfbLayout::BruteForce || l == LfbLayout::Linearized; }
-
 TEST(Technique, AdversarialListsResolveExactlyWithEveryTechniqueAndLayout) {
   int w = 0, h = 0;
   const auto frags = adversarialImage(w, h);
@@ -94,10 +92,6 @@ TEST(Technique, AdversarialListsResolveExactlyWithEveryTechniqueAndLayout) {
         ResolveOptions ro;
         ro.technique = t;
         ro.op = op;
-        if (t.sort == SortKind::RegisterBlockGlobal && !sortsInPlace(layout)) {
-          EXPECT_THROW(resolveLfb(*lfb, bg, ro), Error);
-          continue;
-        }
         for (int threads : {1, 2}) {
           // RBS-G sorts inside the LFB: capture again so every run starts unsorted.
           if (t.sort == SortKind::RegisterBlockGlobal) feed(*lfb, w, h, frags);
@@ -116,23 +110,28 @@ TEST(Technique, MaxFragsKeepsTheNearestAndCountsTheRest) {
   int w = 0, h = 0;
   const auto frags = adversarialImage(w, h);
   const glm::vec4 bg(0, 0, 0, 1);
-  auto lfb = makeLfb(LfbLayout::Linearized);
-  feed(*lfb, w, h, frags);
-  const Image expected = reference(*lfb, bg, CompositeOperator::Over, 64);
-  uint64_t overPixels = 0, overFragments = 0;
-  for (size_t p = 0; p < lfb->pixelCount(); ++p)
-    if (lfb->count(p) > 64) ++overPixels, overFragments += lfb->count(p) - 64;
-  for (const char* name : {"BASE-IS", "BMA-IMS", "BMA-RBS-L", "RBS-G", "BASE-RBS-L+PRESORT"}) {
-    SCOPED_TRACE(name);
-    if (std::string(name) == "RBS-G") feed(*lfb, w, h, frags);
-    ResolveOptions ro;
-    ro.technique = parseTechnique(name);
-    ro.maxFrags = 64;
-    ResolveStats stats;
-    const Image image = resolveLfb(*lfb, bg, ro, &stats);
-    ASSERT_TRUE(image.pixels == expected.pixels);
-    EXPECT_EQ(stats.droppedPixels, overPixels);
-    EXPECT_EQ(stats.droppedFragments, overFragments);
+  for (LfbLayout layout : kAllLfbLayouts) {
+    LfbOptions lo;
+    lo.bruteForceLayers = 3000;
+    auto lfb = makeLfb(layout, lo);
+    feed(*lfb, w, h, frags);
+    const Image expected = reference(*lfb, bg, CompositeOperator::Over, 64);
+    uint64_t overPixels = 0, overFragments = 0;
+    for (size_t p = 0; p < lfb->pixelCount(); ++p)
+      if (lfb->count(p) > 64) ++overPixels, overFragments += lfb->count(p) - 64;
+    for (const char* name : {"BASE-IS", "BMA-IMS", "BMA-RBS-L", "RBS-G", "RBS-G+PRESORT",
+                             "BASE-RBS-L+PRESORT"}) {
+      SCOPED_TRACE(std::string(toString(layout)) + " " + name);
+      feed(*lfb, w, h, frags);  // RBS-G sorts in place: start from a fresh capture
+      ResolveOptions ro;
+      ro.technique = parseTechnique(name);
+      ro.maxFrags = 64;
+      ResolveStats stats;
+      const Image image = resolveLfb(*lfb, bg, ro, &stats);
+      ASSERT_TRUE(image.pixels == expected.pixels);
+      EXPECT_EQ(stats.droppedPixels, overPixels);
+      EXPECT_EQ(stats.droppedFragments, overFragments);
+    }
   }
 }
 

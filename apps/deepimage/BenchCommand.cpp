@@ -141,6 +141,18 @@ std::string lfbTable(const std::vector<LfbColumn>& columns) {
   for (const LfbColumn& c : columns) {
     for (const std::string& s : c.stageOrder)
       if (std::find(stages.begin(), stages.end(), s) == stages.end()) stages.push_back(s);
+  }
+  // The order of the algorithm, whichever layout came first.
+  static const std::vector<std::string> kOrder = {
+      "short-allocation renders", "zero tables", "geometry", "count render", "prefix sums",
+      "block max + prefix scan", "allocate", "main render"};
+  auto rank = [](const std::string& s) {
+    const auto it = std::find(kOrder.begin(), kOrder.end(), s);
+    return it == kOrder.end() ? kOrder.size() : size_t(it - kOrder.begin());
+  };
+  std::stable_sort(stages.begin(), stages.end(),
+                   [&](const std::string& a, const std::string& b) { return rank(a) < rank(b); });
+  for (const LfbColumn& c : columns) {
     for (const MemoryPart& m : c.memory)
       if (std::find(parts.begin(), parts.end(), m.part) == parts.end()) parts.push_back(m.part);
   }
@@ -281,8 +293,6 @@ int runBench(const BenchOptions& o) {
       const Image expected = resolveLfb(*lfb, scene.background, ref);
       for (const Technique& t : techniques) {
         const bool inPlace = t.sort == SortKind::RegisterBlockGlobal;
-        if (inPlace && layout != LfbLayout::Linearized && layout != LfbLayout::BruteForce)
-          continue;  // needs contiguous lists
         progress.stage(label + " " + t.name());
         ResolveOptions ro;
         ro.technique = t;
@@ -301,6 +311,8 @@ int runBench(const BenchOptions& o) {
           row.presortShare =
               rs.sortedPixels ? double(rs.presortedPixels) / double(rs.sortedPixels) : 0.0;
         }
+        // RBS-G left the lists sorted: the next technique must see them as captured.
+        if (inPlace) captureLfb(*lfb, scene, view, raster);
         row.captureMs = median(captures);
         row.resolveMs = median(resolves);
         row.totalMs = row.captureMs + row.resolveMs;

@@ -65,10 +65,6 @@ int runRender(const RenderOptions& o) {
   resolve.earlyExitVisibility = o.earlyExit;
   resolve.maxFrags = o.maxFrags;
   resolve.threads = o.threads;
-  if (resolve.technique.sort == SortKind::RegisterBlockGlobal &&
-      layout != LfbLayout::Linearized && layout != LfbLayout::BruteForce)
-    throw Error(resolve.technique.name() + " sorts in place and needs --lfb linearized or "
-                "brute-force, not " + toString(layout));
   if (o.earlyExit > 0.0f && resolve.op == CompositeOperator::Over)
     throw Error("--early-exit needs --composite under (front to back)");
 

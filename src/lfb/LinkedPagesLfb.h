@@ -28,6 +28,7 @@ class LinkedPagesLfb final : public LfbBase {
   uint32_t head(size_t pixel) const { return mHeads[pixel]; }
   uint32_t nextPage(uint32_t page) const { return mNext[page]; }
   const Fragment* page(uint32_t p) const { return mData.data() + size_t(p) * mPageSize; }
+  Fragment* page(uint32_t p) { return mData.data() + size_t(p) * mPageSize; }
 
  private:
   void zeroTables() override;

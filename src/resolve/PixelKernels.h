@@ -75,6 +75,21 @@ inline glm::vec4 sortAndComposite(uint64_t* keys, uint32_t n, uint64_t* scratch,
     std::sort(keys, keys + n);
   } else {
     // RBS: one block sorts in registers; deeper lists sort blocks, then merge as they blend.
+    // Deep image lists often arrive in order already (the thesis's hairball and planes are
+    // drawn sorted): one early-exit pass finds an ascending or descending list and skips the
+    // network, an adaptive step a CPU sort can afford and a GPU's lockstep lanes cannot.
+    if (n > 2) {
+      uint32_t i = 1;
+      while (i < n && keys[i - 1] <= keys[i]) ++i;
+      if (i == n) return compositeSorted(keys, n, cs);
+      if (i == 1) {
+        while (i < n && keys[i - 1] >= keys[i]) ++i;
+        if (i == n) {
+          std::reverse(keys, keys + n);
+          return compositeSorted(keys, n, cs);
+        }
+      }
+    }
     // On a CPU the registers of RS are SIMD registers: a block of up to 32 keys sorts in a
     // bitonic network (sort::blockSort), which measured 5-10x faster than the scalar unrolled
     // insertion network of listing 5.5 (sort::registerSort spills past 16 keys on x86-64).

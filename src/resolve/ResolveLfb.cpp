@@ -15,6 +15,7 @@
 
 #include "deepimage/Error.h"
 #include "deepimage/Technique.h"
+#include "resolve/InPlaceRbs.h"
 #include "resolve/PixelKernels.h"
 #include "resolve/Presort.h"
 
@@ -33,6 +34,12 @@ struct ThreadBuffers {
   std::vector<uint64_t> keys;
   std::vector<uint64_t> scratch;
   std::vector<uint64_t> overflow;  // a list longer than MAX_FRAGS, before truncation
+  // Cursors of the in-place merge on non-contiguous layouts (RBS-G).
+  std::vector<uint32_t> nodeCursors;
+  std::vector<resolve::LinkedPagesWalker::Pos> pageCursors;
+  std::vector<uint64_t> slotCursors;
+  std::vector<uint32_t> blockLeft;
+  std::vector<uint64_t> blockHeads;
   uint64_t droppedPixels = 0;
   uint64_t droppedFragments = 0;
   uint64_t presorted = 0;
@@ -47,7 +54,23 @@ struct Context {
   const resolve::PresortTemplates* presort;
   tbb::enumerable_thread_specific<ThreadBuffers>& buffers;
   Image& out;
+  // Set for the layouts whose lists RBS-G walks in place rather than addresses contiguously.
+  lfb::LinkedListLfb* linkedLists = nullptr;
+  lfb::LinkedPagesLfb* linkedPages = nullptr;
+  lfb::CoalescedLfb* coalesced = nullptr;
 };
+
+// RBS-G where the lists are not contiguous: sort and merge them where they lie.
+glm::vec4 resolveInPlace(const Context& ctx, size_t pixel, uint32_t n, ThreadBuffers& tb) {
+  if (ctx.linkedLists)
+    return resolve::inPlaceRbs(resolve::LinkedListWalker{*ctx.linkedLists, pixel}, n,
+                               ctx.composite, tb.nodeCursors, tb.blockLeft, tb.blockHeads);
+  if (ctx.linkedPages)
+    return resolve::inPlaceRbs(resolve::LinkedPagesWalker{*ctx.linkedPages, pixel}, n,
+                               ctx.composite, tb.pageCursors, tb.blockLeft, tb.blockHeads);
+  return resolve::inPlaceRbs(resolve::CoalescedWalker{*ctx.coalesced, pixel}, n, ctx.composite,
+                             tb.slotCursors, tb.blockLeft, tb.blockHeads);
+}
 
 // Loads a pixel's keys into buf (capacity >= min(count, maxFrags)), truncating to the nearest
 // maxFrags. Returns the number of keys to resolve.
@@ -79,6 +102,26 @@ void resolvePixel(const Context& ctx, size_t pixel, uint32_t count, uint64_t* bu
   if constexpr (kSort == SortKind::RegisterBlockGlobal) {
     // In place in LFB memory: truncation, block sort and merge all work there.
     keys = ctx.lfb.keysInPlace(pixel);
+    if (!keys) {
+      // Linked and strided lists: walked in place, unless a template must read them first or
+      // MAX_FRAGS must pick the nearest, which need the list in a local buffer.
+      ++tb.sorted;
+      if (!ctx.presort && count <= ctx.maxFrags) {
+        ctx.out.pixels[pixel] = resolveInPlace(ctx, pixel, count, tb);
+        return;
+      }
+      n = loadPixel(ctx, pixel, count, buf, tb);
+      if (ctx.presort && ctx.presort->apply(pixel, buf, n, tb.scratch.data())) {
+        ++tb.presorted;
+        ctx.out.pixels[pixel] = resolve::compositeSorted(tb.scratch.data(), n, ctx.composite);
+      } else if (count <= ctx.maxFrags) {
+        ctx.out.pixels[pixel] = resolveInPlace(ctx, pixel, count, tb);
+      } else {
+        ctx.out.pixels[pixel] = resolve::sortAndComposite<SortKind::RegisterBlockLocal, kMax>(
+            buf, n, tb.scratch.data(), ctx.composite);
+      }
+      return;
+    }
     n = count;
     if (n > ctx.maxFrags) {
       std::nth_element(keys, keys + ctx.maxFrags, keys + n);
@@ -200,11 +243,6 @@ void run(const Context& ctx, ResolveStats& stats, bool bma, uint32_t peak,
 Image resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options,
                  ResolveStats* statsOut) {
   const Technique& tech = options.technique;
-  if (tech.sort == SortKind::RegisterBlockGlobal && lfb.pixelCount() &&
-      lfb.keysInPlace(0) == nullptr)
-    throw Error(tech.name() + " sorts each list in place in LFB memory, which needs a layout "
-                "whose lists are contiguous (brute-force or linearized), not " +
-                std::string(toString(lfb.layout())));
   if (options.earlyExitVisibility > 0.0f && options.op == CompositeOperator::Over)
     throw Error("early exit needs front-to-back compositing (under); over runs back to front");
   if (options.earlyExitVisibility < 0.0f || options.earlyExitVisibility >= 1.0f)
@@ -243,7 +281,10 @@ Image resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options,
                       cap,
                       presort ? &*presort : nullptr,
                       buffers,
-                      out};
+                      out,
+                      dynamic_cast<lfb::LinkedListLfb*>(&lfb),
+                      dynamic_cast<lfb::LinkedPagesLfb*>(&lfb),
+                      dynamic_cast<lfb::CoalescedLfb*>(&lfb)};
     const bool bma = tech.allocation == Allocation::Bma;
     switch (tech.sort) {
       case SortKind::Insertion: run<SortKind::Insertion>(ctx, stats, bma, peak, counts); break;
