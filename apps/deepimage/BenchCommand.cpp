@@ -299,11 +299,12 @@ int runBench(const BenchOptions& o) {
         ro.threads = o.threads;
         std::vector<double> resolves;
         std::map<std::string, std::vector<double>> stageTimes;
+        Image image;  // kept across runs, as a renderer keeps its framebuffer
         Row row{sceneName, view.name, toString(layout), t.name()};
         for (int i = 0; i < o.warmup + o.repeat; ++i) {
           if (inPlace) capture();  // RBS-G sorted the last capture in place
           ResolveStats rs;
-          const Image image = resolveLfb(*lfb, scene.background, ro, &rs);
+          resolveLfb(*lfb, scene.background, ro, image, &rs);
           row.exact = row.exact && image.pixels == expected.pixels;
           if (i < o.warmup) continue;
           resolves.push_back(rs.totalMs());

@@ -1,4 +1,6 @@
 // deepimage: exact order-independent transparency and deep images from the command line.
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <map>
@@ -10,6 +12,11 @@
 
 int main(int argc, char** argv) {
   using namespace deepimage::cli;
+  // Frame-sized temporaries (tables, images, set-up buffers) come and go every frame; keep
+  // freed memory in the heap instead of returning it to the kernel, so the next frame does not
+  // pay a page fault for every 4 KiB again (expensive on virtual machines).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"deepimage: deep image rendering and exact order-independent transparency"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "deepimage 0.1.0");

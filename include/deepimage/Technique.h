@@ -63,6 +63,10 @@ struct ResolveStats {
 // and so modifies it. Throws Error for combinations that cannot run (named in the message).
 Image resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options,
                  ResolveStats* stats = nullptr);
+// The same into an image the caller keeps from frame to frame (resized when it must be), as a
+// renderer keeps its framebuffer.
+void resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options, Image& out,
+                ResolveStats* stats = nullptr);
 
 // Depth-complexity intervals of BMA: 1-8 is interval 0, 9-16 is 1, 17-32 is 2, ...
 inline uint32_t bmaInterval(uint32_t count) {

@@ -128,8 +128,8 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
           const int ty0 = int(tile / size_t(g.tilesX)) * kTileSize;
           const int tx1 = std::min(tx0 + kTileSize, g.width) - 1;
           const int ty1 = std::min(ty0 + kTileSize, g.height) - 1;
-          for (uint32_t index : g.bins[tile]) {
-            const SetupTriangle& t = g.triangles[index];
+          for (const SetupTriangle* triangle : g.bins[tile]) {
+            const SetupTriangle& t = *triangle;
             const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
             const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
             if (shade)
@@ -168,7 +168,7 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
     stats.trianglesSubmitted = g.stats.submitted;
     stats.trianglesRejected = g.stats.rejected;
     stats.trianglesClipped = g.stats.clipped;
-    stats.trianglesRasterized = g.triangles.size();
+    stats.trianglesRasterized = g.triangleCount;
 
     const raster::FragmentShader shader(scene, options.shading);
     const int passes = sink.passCount();

@@ -181,29 +181,22 @@ Geometry setupGeometry(const Scene& scene, const View& view, int width, int heig
     processChunk(scene, viewProj, viewMatrix, vp, cull, chunks[c], outputs[c]);
   });
 
-  std::vector<size_t> firsts(outputs.size() + 1, 0);
-  for (size_t c = 0; c < outputs.size(); ++c) {
-    firsts[c + 1] = firsts[c] + outputs[c].triangles.size();
-    g.stats.submitted += outputs[c].stats.submitted;
-    g.stats.rejected += outputs[c].stats.rejected;
-    g.stats.clipped += outputs[c].stats.clipped;
+  for (ChunkOutput& out : outputs) {
+    g.stats.submitted += out.stats.submitted;
+    g.stats.rejected += out.stats.rejected;
+    g.stats.clipped += out.stats.clipped;
+    g.triangleCount += out.triangles.size();
+    g.chunks.push_back(std::move(out.triangles));
   }
-  g.triangles.resize(firsts.back());
-  tbb::parallel_for(size_t(0), outputs.size(), [&](size_t c) {
-    std::copy(outputs[c].triangles.begin(), outputs[c].triangles.end(),
-              g.triangles.begin() + std::ptrdiff_t(firsts[c]));
-    std::vector<SetupTriangle>().swap(outputs[c].triangles);
-  });
 
-  // Binning in primitive order keeps every tile's list ascending, which is what makes each
-  // pixel's fragment order independent of the thread count.
+  // Binning in primitive order keeps every tile's list in submission order, which is what
+  // makes each pixel's fragment order independent of the thread count.
   g.bins.assign(size_t(g.tilesX) * size_t(g.tilesY), {});
-  for (uint32_t i = 0; i < g.triangles.size(); ++i) {
-    const SetupTriangle& t = g.triangles[i];
-    for (int ty = t.minY / kTileSize; ty <= t.maxY / kTileSize; ++ty)
-      for (int tx = t.minX / kTileSize; tx <= t.maxX / kTileSize; ++tx)
-        g.bins[size_t(ty) * size_t(g.tilesX) + size_t(tx)].push_back(i);
-  }
+  for (const std::vector<SetupTriangle>& chunk : g.chunks)
+    for (const SetupTriangle& t : chunk)
+      for (int ty = t.minY / kTileSize; ty <= t.maxY / kTileSize; ++ty)
+        for (int tx = t.minX / kTileSize; tx <= t.maxX / kTileSize; ++tx)
+          g.bins[size_t(ty) * size_t(g.tilesX) + size_t(tx)].push_back(&t);
   return g;
 }
 

@@ -40,8 +40,11 @@ struct Geometry {
   int height = 0;
   int tilesX = 0;
   int tilesY = 0;
-  std::vector<SetupTriangle> triangles;      // primitive order
-  std::vector<std::vector<uint32_t>> bins;   // per tile, ascending triangle indices
+  // Set-up triangles in chunks of submission order, kept where they were written: copying
+  // them into one array cost more (fresh pages) than everything else in the set-up.
+  std::vector<std::vector<SetupTriangle>> chunks;
+  std::vector<std::vector<const SetupTriangle*>> bins;  // per tile, in primitive order
+  uint64_t triangleCount = 0;
   GeometryStats stats;
 };
 

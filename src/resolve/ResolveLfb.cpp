@@ -242,6 +242,13 @@ void run(const Context& ctx, ResolveStats& stats, bool bma, uint32_t peak,
 
 Image resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options,
                  ResolveStats* statsOut) {
+  Image out;
+  resolveLfb(lfb, background, options, out, statsOut);
+  return out;
+}
+
+void resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options, Image& out,
+                ResolveStats* statsOut) {
   const Technique& tech = options.technique;
   if (options.earlyExitVisibility > 0.0f && options.op == CompositeOperator::Over)
     throw Error("early exit needs front-to-back compositing (under); over runs back to front");
@@ -249,7 +256,7 @@ Image resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options,
     throw Error("early-exit visibility must be in [0, 1)");
 
   ResolveStats stats;
-  Image out(lfb.width(), lfb.height());
+  if (out.width != lfb.width() || out.height != lfb.height()) out = Image(lfb.width(), lfb.height());
   const int threads = options.threads > 0 ? options.threads
                                           : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
@@ -307,7 +314,6 @@ Image resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options,
     }
   });
   if (statsOut) *statsOut = std::move(stats);
-  return out;
 }
 
 }  // namespace deepimage
