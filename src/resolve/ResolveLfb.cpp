@@ -162,71 +162,97 @@ void resolveBase(const Context& ctx, uint32_t arraySize, const std::vector<uint3
 // One BMA interval with its maximum known at compile time: the array lives on the stack.
 template <SortKind kSort, uint32_t kMax>
 void resolveInterval(const Context& ctx, const uint32_t* pixels, size_t n,
-                     const std::vector<uint32_t>& counts) {
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 512), [&](auto range) {
-    ThreadBuffers& tb = ctx.buffers.local();
-    ensure(tb.scratch, std::min(kMax, ctx.maxFrags));
-    alignas(64) uint64_t local[kMax <= 1024 ? kMax : 1];
-    uint64_t* buf = local;
-    if constexpr (kMax > 1024) {
-      ensure(tb.keys, kMax);
-      buf = tb.keys.data();
-    }
-    for (size_t i = range.begin(); i != range.end(); ++i)
-      resolvePixel<kSort, kMax>(ctx, pixels[i], counts[pixels[i]], buf, tb);
-  });
+                     const std::vector<uint32_t>& counts, ThreadBuffers& tb) {
+  ensure(tb.scratch, std::min(kMax, ctx.maxFrags));
+  alignas(64) uint64_t local[kMax <= 1024 ? kMax : 1];
+  uint64_t* buf = local;
+  if constexpr (kMax > 1024) {
+    ensure(tb.keys, kMax);
+    buf = tb.keys.data();
+  }
+  for (size_t i = 0; i < n; ++i) resolvePixel<kSort, kMax>(ctx, pixels[i], counts[pixels[i]], buf, tb);
 }
 
 template <SortKind kSort, uint32_t kMax = 8>
 void dispatchInterval(uint32_t interval, const Context& ctx, const uint32_t* pixels, size_t n,
-                      const std::vector<uint32_t>& counts) {
+                      const std::vector<uint32_t>& counts, ThreadBuffers& tb) {
   if constexpr (kMax < 4096) {
     if (bmaIntervalMax(interval) > kMax)
-      return dispatchInterval<kSort, kMax * 2>(interval, ctx, pixels, n, counts);
-    resolveInterval<kSort, kMax>(ctx, pixels, n, counts);
+      return dispatchInterval<kSort, kMax * 2>(interval, ctx, pixels, n, counts, tb);
+    resolveInterval<kSort, kMax>(ctx, pixels, n, counts, tb);
   } else {
     // Past 4096 no specialisation pays: the deepest lists share one dynamic kernel.
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16), [&](auto range) {
-      ThreadBuffers& tb = ctx.buffers.local();
-      for (size_t i = range.begin(); i != range.end(); ++i) {
-        const uint32_t p = pixels[i];
-        const uint32_t c = std::min(counts[p], ctx.maxFrags);
-        ensure(tb.keys, c);
-        ensure(tb.scratch, c);
-        resolvePixel<kSort, 0>(ctx, p, counts[p], tb.keys.data(), tb);
-      }
-    });
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t p = pixels[i];
+      const uint32_t c = std::min(counts[p], ctx.maxFrags);
+      ensure(tb.keys, c);
+      ensure(tb.scratch, c);
+      resolvePixel<kSort, 0>(ctx, p, counts[p], tb.keys.data(), tb);
+    }
   }
 }
 
+// Pixels per BMA group. The GPU groups the whole screen by interval with the stencil buffer
+// and still reads each pass in screen order; a CPU thread groups a run of pixels at a time, so
+// that every interval's kernel reads LFB memory and writes the image close to where the
+// previous one did (grouping the whole screen first measured 10-40% slower: scattered reads).
+constexpr size_t kBmaGroupPixels = 4096;
+constexpr uint32_t kIntervals = 32;  // 8 << 31 is beyond any 32-bit count
+
+struct GroupState {
+  std::vector<uint32_t> grouped;
+  std::vector<uint64_t> intervalPixels;
+  double groupMs = 0.0;
+};
+
 template <SortKind kSort>
 void resolveBma(const Context& ctx, ResolveStats& stats, const std::vector<uint32_t>& counts) {
-  // Group pixels by interval, keeping raster order within each (a counting sort).
-  auto t = Clock::now();
+  const auto t = Clock::now();
   const size_t pixels = counts.size();
-  uint32_t intervals = 0;
-  for (uint32_t c : counts)
-    if (c) intervals = std::max(intervals, bmaInterval(std::min(c, ctx.maxFrags)) + 1);
-  std::vector<uint64_t> starts(size_t(intervals) + 1, 0);
-  for (uint32_t c : counts)
-    if (c) ++starts[bmaInterval(std::min(c, ctx.maxFrags)) + 1];
-  for (uint32_t i = 0; i < intervals; ++i) starts[i + 1] += starts[i];
-  std::vector<uint32_t> grouped(starts.back());
-  std::vector<uint64_t> cursor(starts.begin(), starts.end() - 1);
-  for (size_t p = 0; p < pixels; ++p)
-    if (counts[p]) grouped[cursor[bmaInterval(std::min(counts[p], ctx.maxFrags))]++] = uint32_t(p);
-  stats.intervalPixels.assign(intervals, 0);
-  for (uint32_t i = 0; i < intervals; ++i) stats.intervalPixels[i] = starts[i + 1] - starts[i];
-  stats.stages.push_back({"group by interval", msSince(t)});
-
-  t = Clock::now();
-  // Empty pixels show the background: the stencil mask of the thesis skips them entirely.
-  for (size_t p = 0; p < pixels; ++p)
-    if (!counts[p]) ctx.out.pixels[p] = ctx.composite.background;
-  for (uint32_t i = 0; i < intervals; ++i)
-    dispatchInterval<kSort>(i, ctx, grouped.data() + starts[i], starts[i + 1] - starts[i],
-                            counts);
-  stats.stages.push_back({"sort + composite", msSince(t)});
+  tbb::enumerable_thread_specific<GroupState> groups;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, kBmaGroupPixels), [&](auto range) {
+    GroupState& g = groups.local();
+    if (g.intervalPixels.empty()) g.intervalPixels.assign(kIntervals, 0);
+    ThreadBuffers& tb = ctx.buffers.local();
+    const auto groupStart = Clock::now();
+    // A counting sort of this run's pixels by interval, raster order kept within each; empty
+    // pixels show the background (the thesis's stencil skips them entirely).
+    uint32_t starts[kIntervals + 1] = {};
+    for (size_t p = range.begin(); p != range.end(); ++p) {
+      if (counts[p]) ++starts[bmaInterval(std::min(counts[p], ctx.maxFrags)) + 1];
+      else ctx.out.pixels[p] = ctx.composite.background;
+    }
+    for (uint32_t i = 0; i < kIntervals; ++i) starts[i + 1] += starts[i];
+    g.grouped.resize(starts[kIntervals]);
+    uint32_t cursor[kIntervals];
+    std::copy(starts, starts + kIntervals, cursor);
+    for (size_t p = range.begin(); p != range.end(); ++p)
+      if (counts[p])
+        g.grouped[cursor[bmaInterval(std::min(counts[p], ctx.maxFrags))]++] = uint32_t(p);
+    g.groupMs += msSince(groupStart);
+    for (uint32_t i = 0; i < kIntervals; ++i) {
+      const uint32_t n = starts[i + 1] - starts[i];
+      if (!n) continue;
+      g.intervalPixels[i] += n;
+      dispatchInterval<kSort>(i, ctx, g.grouped.data() + starts[i], n, counts, tb);
+    }
+  });
+  // Grouping ran inside the threads: report its share of the wall time.
+  double groupMs = 0.0;
+  size_t threads = 0;
+  stats.intervalPixels.assign(kIntervals, 0);
+  for (const GroupState& g : groups) {
+    groupMs += g.groupMs;
+    ++threads;
+    for (uint32_t i = 0; i < g.intervalPixels.size(); ++i)
+      stats.intervalPixels[i] += g.intervalPixels[i];
+  }
+  while (!stats.intervalPixels.empty() && stats.intervalPixels.back() == 0)
+    stats.intervalPixels.pop_back();
+  const double totalMs = msSince(t);
+  const double groupShare = threads ? groupMs / double(threads) : 0.0;
+  stats.stages.push_back({"group by interval", groupShare});
+  stats.stages.push_back({"sort + composite", totalMs - groupShare});
 }
 
 template <SortKind kSort>
