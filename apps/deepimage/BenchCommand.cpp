@@ -145,7 +145,7 @@ std::string lfbTable(const std::vector<LfbColumn>& columns) {
   // The order of the algorithm, whichever layout came first.
   static const std::vector<std::string> kOrder = {
       "short-allocation renders", "zero tables", "geometry", "count render", "prefix sums",
-      "block max + prefix scan", "allocate", "main render"};
+      "block max + prefix scan", "allocate", "main render", "resolve (BMA-RBS-L)"};
   auto rank = [](const std::string& s) {
     const auto it = std::find(kOrder.begin(), kOrder.end(), s);
     return it == kOrder.end() ? kOrder.size() : size_t(it - kOrder.begin());
@@ -158,7 +158,7 @@ std::string lfbTable(const std::vector<LfbColumn>& columns) {
   }
   std::ostringstream md;
   char buf[64];
-  md << "LFB capture stages in ms (medians) and memory in MiB (Table 3.1 style)\n\n| stage |";
+  md << "LFB stages in ms (medians; capture, then one resolve) and memory in MiB (Table 3.1 style)\n\n| stage |";
   for (const LfbColumn& c : columns) md << " " << c.label << " |";
   md << "\n| --- |";
   for (size_t i = 0; i < columns.size(); ++i) md << " ---: |";
@@ -175,7 +175,7 @@ std::string lfbTable(const std::vector<LfbColumn>& columns) {
       std::snprintf(buf, sizeof buf, "%.2f", median(it->second));
       return buf;
     });
-  row("**capture total**", [&](const LfbColumn& c) {
+  row("**total**", [&](const LfbColumn& c) {
     double t = 0;
     for (const auto& [name, v] : c.stages) t += median(v);
     std::snprintf(buf, sizeof buf, "**%.1f**", t);
@@ -269,6 +269,7 @@ int runBench(const BenchOptions& o) {
       progress.stage("capturing " + label);
       for (int i = 0; i < o.warmup; ++i) capture();
       captures.clear();
+      Image resolveImage;
       if (o.table == "lfb") {
         // Stage by stage, with memory: each timed capture records its own stages.
         LfbColumn column;
@@ -281,6 +282,15 @@ int runBench(const BenchOptions& o) {
           }
           column.memory = st.memory;
           column.fragments = st.fragments;
+          // Reading the layout back is half of Table 3.1: resolve it once per capture.
+          ResolveOptions ro;
+          ro.technique = parseTechnique("BMA-RBS-L");
+          ro.threads = o.threads;
+          ResolveStats rs;
+          resolveLfb(*lfb, scene.background, ro, resolveImage, &rs);
+          const std::string name = "resolve (BMA-RBS-L)";
+          if (!column.stages.count(name)) column.stageOrder.push_back(name);
+          column.stages[name].push_back(rs.totalMs());
         }
         lfbColumns.push_back(column);
         continue;
