@@ -1,4 +1,5 @@
 # The two commands of the README, and the steps they are made of.
+MAKEFLAGS += --no-print-directory
 BUILD ?= build
 JOBS ?= $(shell nproc)
 DEEPIMAGE := $(BUILD)/apps/deepimage/deepimage

@@ -9,6 +9,7 @@ add_executable(deepimage_tests
   ReferenceResolveTest.cpp
   DeterminismTest.cpp
   DeepImageTest.cpp
+  DepthComplexityTest.cpp
   LfbTest.cpp
   LfbSceneTest.cpp
   SortKernelsTest.cpp

@@ -3,6 +3,7 @@
 #include "CommandSupport.h"
 #include "Commands.h"
 #include "Progress.h"
+#include "Report.h"
 #include "deepimage/Error.h"
 #include "deepimage/SceneLibrary.h"
 
@@ -19,7 +20,7 @@ CommandRun addScenesCommand(CLI::App& app) {
       for (const SceneInfo& info : sceneLibrary()) std::printf("%s\n", info.name.c_str());
       return 0;
     }
-    std::printf("%-11s %12s  %-16s %s\n", "scene", "triangles", "views", "description");
+    std::printf("%-11s %12s  %-22s %s\n", "scene", "triangles", "views", "description");
     Progress progress(true);
     for (const SceneInfo& info : sceneLibrary()) {
       progress.stage("building " + info.name);
@@ -27,12 +28,12 @@ CommandRun addScenesCommand(CLI::App& app) {
       for (const std::string& v : info.views) views += (views.empty() ? "" : " ") + v;
       std::string triangles;
       try {
-        triangles = std::to_string(makeLibraryScene(info.name, data).triangleCount());
+        triangles = withCommas(makeLibraryScene(info.name, data).triangleCount());
       } catch (const FileError& e) {
         triangles = "no data";
         views += " (" + e.path() + " missing)";
       }
-      std::printf("%-11s %12s  %-16s %s\n", info.name.c_str(), triangles.c_str(), views.c_str(),
+      std::printf("%-11s %12s  %-22s %s\n", info.name.c_str(), triangles.c_str(), views.c_str(),
                   info.description.c_str());
       std::fflush(stdout);
     }

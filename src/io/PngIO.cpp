@@ -39,6 +39,8 @@ void writePng(const std::filesystem::path& path, const Image& image) {
       ~Guard() { png_destroy_write_struct(&p, &i); }
     } guard{png, info};
     png_init_io(png, file.get());
+    // zlib's default level 6 took most of a 1080p render's write time for 1-2% smaller files.
+    png_set_compression_level(png, 3);
     png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8,
                  PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);

@@ -29,7 +29,7 @@ const std::vector<Entry>& entries() {
         false},
        procedural::makePlanes},
       {{"tori",
-        "the union of three interlocking tori (Fig 7.18a)",
+        "three interlocking tori, every surface kept (Fig 7.18a)",
         {"default", "front", "top"},
         false},
        procedural::makeTori},
