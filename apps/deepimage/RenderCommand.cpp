@@ -26,8 +26,8 @@ struct RenderOptions {
   std::string output;
   std::string statsJson;
   int threads = 0;
-  Shading shading = Shading::Lit;
-  CullMode cull = CullMode::None;
+  std::string shading = "lit";
+  std::string cull = "none";
   LfbCliOptions lfb;
   std::string technique = "BMA-RBS-L";
   bool presort = false;
@@ -81,8 +81,12 @@ int runRender(const RenderOptions& o) {
   raster.width = size ? size->width : scene.defaultWidth;
   raster.height = size ? size->height : scene.defaultHeight;
   raster.threads = o.threads;
-  raster.shading = o.shading;
-  raster.cull = o.cull;
+  raster.shading = o.shading == "unlit"  ? Shading::Unlit
+                   : o.shading == "uv"   ? Shading::Uv
+                   : o.shading == "normal" ? Shading::Normal
+                                           : Shading::Lit;
+  raster.cull = o.cull == "back" ? CullMode::Back : o.cull == "front" ? CullMode::Front
+                                                                      : CullMode::None;
   raster.progress = [&progress](double f) { progress.fraction(f); };
 
   progress.stage(std::string("capturing into the ") + toString(layout) + " LFB");
@@ -138,16 +142,10 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("-o,--output", o->output, "Output image, .png or .exr (default: none)");
-  const std::map<std::string, Shading> shadings{{"lit", Shading::Lit},
-                                                {"unlit", Shading::Unlit},
-                                                {"uv", Shading::Uv},
-                                                {"normal", Shading::Normal}};
-  cmd->add_option("--shading", o->shading, "Fragment colour: lit, unlit, uv or normal")
-      ->transform(CLI::CheckedTransformer(shadings, CLI::ignore_case));
-  const std::map<std::string, CullMode> culls{
-      {"none", CullMode::None}, {"back", CullMode::Back}, {"front", CullMode::Front}};
+  cmd->add_option("--shading", o->shading, "Fragment colour: lit (default), unlit, uv, normal")
+      ->check(CLI::IsMember({"lit", "unlit", "uv", "normal"}));
   cmd->add_option("--cull", o->cull, "Face culling: none (default), back or front")
-      ->transform(CLI::CheckedTransformer(culls, CLI::ignore_case));
+      ->check(CLI::IsMember({"none", "back", "front"}));
   o->lfb.add(*cmd);
   cmd->add_option("--technique", o->technique,
                   "Resolve technique: BASE-IS, BASE-IMS, BASE-RBS-L, RBS-G, BMA-IS, BMA-IMS, "
