@@ -118,8 +118,8 @@ TEST(Cli, StatsWritesHistogramAndFalseColour) {
 }
 
 TEST(Cli, RenderReportsTechniqueLayoutAndMemory) {
-  for (const char* lfb : {"brute-force", "linked-lists", "linked-pages", "linearized",
-                          "coalesced"}) {
+  for (const char* lfb :
+       {"brute-force", "linked-lists", "linked-pages", "linearized", "coalesced"}) {
     const Result r = run(std::string("render --scene tori --size 48x32 -q --stats --lfb ") + lfb +
                          " --technique RBS-G --predict 10");
     ASSERT_EQ(r.exitCode, 0) << r.output;
@@ -136,8 +136,10 @@ TEST(Cli, RenderReportsTechniqueLayoutAndMemory) {
 
 TEST(Cli, BenchPrintsTablesAndJson) {
   const fs::path json = tempDir() / "bench.json";
-  const Result r = run("bench --scene planes --view fwd,rev --size 48x32 --repeat 1 --warmup 0 "
-                       "-q --technique BASE-IS,BMA-RBS-L,RBS-G --json " + json.string());
+  const Result r =
+      run("bench --scene planes --view fwd,rev --size 48x32 --repeat 1 --warmup 0 "
+          "-q --technique BASE-IS,BMA-RBS-L,RBS-G --json " +
+          json.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("Speedup over BASE-IS"), std::string::npos) << r.output;
   std::ifstream in(json);
@@ -149,8 +151,8 @@ TEST(Cli, BenchPrintsTablesAndJson) {
 TEST(Cli, ScenesListsTheThesisSet) {
   const Result r = run("scenes --names");
   ASSERT_EQ(r.exitCode, 0);
-  for (const char* name : {"grids", "planes", "tori", "hairball", "smoke", "fence",
-                           "powerplant", "atrium", "dragon", "bunny"})
+  for (const char* name : {"grids", "planes", "tori", "hairball", "smoke", "fence", "powerplant",
+                           "atrium", "dragon", "bunny"})
     EXPECT_NE(r.output.find(name), std::string::npos) << name;
 }
 

@@ -33,9 +33,9 @@ TEST(Clipping, GroundPlaneThroughTheEyeIsCutAtNearAndFar) {
 
 TEST(Clipping, TrianglesBehindTheEyeOrBeyondFarVanish) {
   GroundPlane g;
-  EXPECT_EQ(captureAll(GroundPlane::quad(-50, 50, 10.0f, 1.0f), g.view(), g.kW, g.kH)
-                .fragmentCount(),
-            0u);
+  EXPECT_EQ(
+      captureAll(GroundPlane::quad(-50, 50, 10.0f, 1.0f), g.view(), g.kW, g.kH).fragmentCount(),
+      0u);
   EXPECT_EQ(captureAll(GroundPlane::quad(-50, 50, -150.0f, -300.0f), g.view(), g.kW, g.kH)
                 .fragmentCount(),
             0u);

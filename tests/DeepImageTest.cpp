@@ -17,8 +17,7 @@ TEST(DeepImage, KeyOrdersByDepthThenColour) {
 }
 
 TEST(DeepImage, SortsEachPixelAndSummarisesDepthComplexity) {
-  DeepImage img(3, 1, {0, 3, 3, 4},
-                {{1, 3.0f}, {2, 1.0f}, {3, 2.0f}, {4, 5.0f}});
+  DeepImage img(3, 1, {0, 3, 3, 4}, {{1, 3.0f}, {2, 1.0f}, {3, 2.0f}, {4, 5.0f}});
   img.sortPixels();
   const auto p0 = img.pixel(0);
   EXPECT_EQ(p0[0].depth, 1.0f);

@@ -25,9 +25,10 @@ Scene triangleSoup(int count, uint64_t seed) {
   // Several materials with different colours and alphas.
   s.materials.clear();
   for (int m = 0; m < 4; ++m)
-    s.materials.push_back(Material{"m", glm::vec4(rng.uniform(0, 1), rng.uniform(0, 1),
-                                                  rng.uniform(0, 1), rng.uniform(0.2f, 0.8f)),
-                                   1.0f, -1});
+    s.materials.push_back(Material{
+        "m",
+        glm::vec4(rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0.2f, 0.8f)),
+        1.0f, -1});
   Mesh whole = s.meshes[0];
   s.meshes.clear();
   s.instances.clear();

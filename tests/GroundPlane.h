@@ -39,8 +39,8 @@ struct GroundPlane {
   // A quad on the plane spanning x in [x0, x1] and z in [z0, z1] with uv mapping x and z
   // linearly onto [0, 1].
   static Scene quad(float x0, float x1, float z0, float z1) {
-    Scene s = triangleScene({{x0, -1, z0}, {x1, -1, z0}, {x1, -1, z1}, {x0, -1, z1}},
-                            {0, 1, 2, 0, 2, 3});
+    Scene s =
+        triangleScene({{x0, -1, z0}, {x1, -1, z0}, {x1, -1, z1}, {x0, -1, z1}}, {0, 1, 2, 0, 2, 3});
     s.meshes[0].uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     return s;
   }

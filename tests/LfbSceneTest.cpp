@@ -74,8 +74,8 @@ TEST_P(LfbScene, AllLayoutsAndTechniquesMatchTheReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ThesisScenes, LfbScene,
-                         ::testing::Values("grids", "planes", "tori", "hairball", "smoke",
-                                           "fence", "powerplant", "atrium", "dragon", "bunny"),
+                         ::testing::Values("grids", "planes", "tori", "hairball", "smoke", "fence",
+                                           "powerplant", "atrium", "dragon", "bunny"),
                          [](const auto& param) { return param.param; });
 
 }  // namespace

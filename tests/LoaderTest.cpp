@@ -1,10 +1,9 @@
 // Loaders: small valid OBJ/MTL, PLY (ASCII and binary), glTF/GLB and JSON scene files written
 // into a temporary folder and read back; then truncated and malformed versions of each, which
 // must fail with a FileError naming the file. Also DataPaths and the real meshes when present.
-#include "deepimage/SceneLoader.h"
-
 #include <gtest/gtest.h>
 #include <stb/stb_image_write.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
@@ -17,12 +16,12 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "deepimage/DataPaths.h"
 #include "deepimage/Error.h"
 #include "deepimage/SceneLibrary.h"
+#include "deepimage/SceneLoader.h"
 
 namespace deepimage {
 namespace {
@@ -32,13 +31,12 @@ namespace fs = std::filesystem;
 // ---- helpers ----
 
 std::string base64(const std::string& bytes) {
-  static const char* kAlphabet =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const uint32_t n = (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8) |
-                       uint8_t(bytes[i + 2]);
+    const uint32_t n =
+        (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8) | uint8_t(bytes[i + 2]);
     for (int k = 3; k >= 0; --k) out.push_back(kAlphabet[(n >> (6 * k)) & 63]);
   }
   if (i < bytes.size()) {
@@ -94,8 +92,7 @@ class LoaderTest : public ::testing::Test {
   void SetUp() override {
     static std::atomic<int> counter{0};
     mDir = fs::temp_directory_path() /
-           ("deepimage-loader-test-" + std::to_string(getpid()) + "-" +
-            std::to_string(counter++));
+           ("deepimage-loader-test-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
     fs::remove_all(mDir);
     fs::create_directories(mDir);
   }
@@ -227,8 +224,9 @@ TEST_F(LoaderTest, ObjWithMaterialsAndSharedTexture) {
 
 TEST_F(LoaderTest, ObjMissingTextureAndLibraryOnlyWarn) {
   write("a.mtl", "newmtl m\nKd 0.2 0.4 0.6\nmap_Kd nowhere.png\n");
-  const fs::path obj = write("a.obj", "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\n"
-                                      "f 1 2 3\n");
+  const fs::path obj = write("a.obj",
+                             "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\n"
+                             "f 1 2 3\n");
   testing::internal::CaptureStderr();
   const Scene scene = loadMeshFile(obj);
   const std::string err = testing::internal::GetCapturedStderr();
@@ -367,8 +365,7 @@ TEST_F(LoaderTest, PlyAsciiAndBinary) {
   expectQuadPly(loadMeshFile(write("little.ply", binaryPly(false))));
   expectQuadPly(loadMeshFile(write("big.ply", binaryPly(true))));
   // Polygons are triangulated.
-  const std::string quad = plyHeader("ascii", 4, 1) +
-                           "0 0 0\n2 0 0\n2 1 0\n0 1 0\n4 0 1 2 3\n";
+  const std::string quad = plyHeader("ascii", 4, 1) + "0 0 0\n2 0 0\n2 1 0\n0 1 0\n4 0 1 2 3\n";
   EXPECT_EQ(loadMeshFile(write("quad.ply", quad)).triangleCount(), 2u);
 }
 
@@ -380,11 +377,12 @@ TEST_F(LoaderTest, MalformedPlyIsRejected) {
       {"ascii-cut", {ascii.substr(0, ascii.size() - 6), "truncated"}},
       {"ascii-cut-in-vertices", {ascii.substr(0, ascii.find("2 1 0 1 1")), "ends in vertex 2"}},
       {"ascii-word", {plyHeader("ascii", 4, 2) + verts + "3 0 1 2\n3 0 x 3\n", "'x'"}},
-      {"ascii-two-corners", {plyHeader("ascii", 4, 2) + verts + "3 0 1 2\n2 0 2\n",
-                             "face 1 has 2 vertices"}},
+      {"ascii-two-corners",
+       {plyHeader("ascii", 4, 2) + verts + "3 0 1 2\n2 0 2\n", "face 1 has 2 vertices"}},
       {"ascii-range", {plyHeader("ascii", 4, 1) + verts + "3 0 1 4\n", "out of range"}},
-      {"ascii-nan", {plyHeader("ascii", 4, 1) + "0 0 0\nnan 0 0\n2 1 0\n0 1 0\n3 0 1 2\n",
-                     "not a finite number"}},
+      {"ascii-nan",
+       {plyHeader("ascii", 4, 1) + "0 0 0\nnan 0 0\n2 1 0\n0 1 0\n3 0 1 2\n",
+        "not a finite number"}},
       {"ascii-extra", {ascii + "1 2 3\n", "data continues"}},
       {"binary-cut", {binary.substr(0, binary.size() - 5), "truncated"}},
       {"binary-fewer-vertices", {binaryPly(false, 6), "truncated"}},
@@ -437,7 +435,8 @@ std::string quadGltfJson(size_t bufferLength, const std::string& bufferUri,
     textureRef = ",\"baseColorTexture\":{\"index\":0}";
   }
   return R"({"asset":{"version":"2.0"},
-  "buffers":[{"byteLength":)" + std::to_string(bufferLength) + uriField + R"(}],
+  "buffers":[{"byteLength":)" +
+         std::to_string(bufferLength) + uriField + R"(}],
   "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},
                  {"buffer":0,"byteOffset":48,"byteLength":32},
                  {"buffer":0,"byteOffset":80,"byteLength":12}],
@@ -446,14 +445,17 @@ std::string quadGltfJson(size_t bufferLength, const std::string& bufferUri,
                {"bufferView":1,"componentType":5126,"count":4,"type":"VEC2"},
                {"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}],
   "materials":[{"name":"glass","alphaMode":"BLEND",
-                "pbrMetallicRoughness":{"baseColorFactor":[0.2,0.4,0.6,0.5])" + textureRef +
+                "pbrMetallicRoughness":{"baseColorFactor":[0.2,0.4,0.6,0.5])" +
+         textureRef +
          R"(}}],
   "meshes":[{"name":"quad","primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1},
-             "indices":2,"material":0,"mode":)" + std::to_string(mode) + R"(}]}],
+             "indices":2,"material":0,"mode":)" +
+         std::to_string(mode) + R"(}]}],
   "nodes":[{"name":"root","translation":[1,2,3],"children":[1,2]},
            {"name":"big","mesh":0,"scale":[2,2,2]},
            {"name":"turned","mesh":0,"rotation":[0,0,0.70710678,0.70710678]}],
-  "scenes":[{"nodes":[0]}],"scene":0)" + images + "}";
+  "scenes":[{"nodes":[0]}],"scene":0)" +
+         images + "}";
 }
 
 std::string glb(const std::string& json, const std::string& bin) {
@@ -477,8 +479,8 @@ void expectQuadGltf(const Scene& scene) {
   EXPECT_EQ(scene.triangleCount(), 4u);
   const glm::mat4 root = glm::translate(glm::mat4(1.0f), glm::vec3(1, 2, 3));
   const glm::mat4 big = root * glm::scale(glm::mat4(1.0f), glm::vec3(2.0f));
-  const glm::mat4 turned = root * glm::rotate(glm::mat4(1.0f), glm::radians(90.0f),
-                                              glm::vec3(0, 0, 1));
+  const glm::mat4 turned =
+      root * glm::rotate(glm::mat4(1.0f), glm::radians(90.0f), glm::vec3(0, 0, 1));
   for (int c = 0; c < 4; ++c) {
     for (int r = 0; r < 4; ++r) {
       EXPECT_NEAR(scene.instances[0].transform[c][r], big[c][r], 1e-5f);
@@ -549,9 +551,7 @@ TEST_F(LoaderTest, MalformedGltfIsRejected) {
   const float nan = std::nanf("");
   std::memcpy(nanBuffer.data() + 4, &nan, 4);
   write("nan.bin", nanBuffer);
-  const auto withBuffer = [&](const std::string& uri) {
-    return quadGltfJson(buffer.size(), uri);
-  };
+  const auto withBuffer = [&](const std::string& uri) { return quadGltfJson(buffer.size(), uri); };
   const std::string shortData =
       "data:application/octet-stream;base64," + base64(buffer.substr(0, 40));
   const std::map<std::string, std::pair<std::string, std::string>> cases = {
@@ -731,28 +731,31 @@ TEST_F(JsonSceneTest, ErrorsNameTheFileAndTheJsonPath) {
   const std::map<std::string, std::pair<std::string, std::string>> cases = {
       {"unknown-top", {scene("", R"("colour": 1, )"), "colour: unknown key"}},
       {"unknown-object", {scene(R"(, "meshh": 1)"), "objects[1].meshh: unknown key"}},
-      {"scale", {scene(R"(, "transform": {"scale": [1, 2]})"),
-                 "objects[1].transform.scale: expected a number or 3 numbers"}},
+      {"scale",
+       {scene(R"(, "transform": {"scale": [1, 2]})"),
+        "objects[1].transform.scale: expected a number or 3 numbers"}},
       {"scale-zero", {scene(R"(, "transform": {"scale": 0})"), "zero scale"}},
       {"rotate", {scene(R"(, "transform": {"rotate": "up"})"), "objects[1].transform.rotate"}},
-      {"translate", {scene(R"(, "transform": {"translate": [1, "a", 3]})"),
-                     "objects[1].transform.translate: expected 3 numbers"}},
+      {"translate",
+       {scene(R"(, "transform": {"translate": [1, "a", 3]})"),
+        "objects[1].transform.translate: expected 3 numbers"}},
       {"matrix", {scene(R"(, "matrix": [1, 2, 3])"), "objects[1].matrix: expected 16 numbers"}},
       {"both", {scene(R"(, "transform": {}, "matrix": [])"), "not both"}},
       {"material", {scene(R"(, "material": "gold")"), "objects[1].material: no material"}},
       {"mesh-and-library", {scene(R"(, "library": "tori")"), "exactly one of"}},
       {"size", {scene("", R"("size": [640, -1], )"), "size[1]"}},
       {"background", {scene("", R"("background": [2, 0, 0], )"), "background[0]"}},
-      {"opacity", {scene("", R"("materials": [{"name": "a", "opacity": 2}], )"),
-                   "materials[0].opacity"}},
+      {"opacity",
+       {scene("", R"("materials": [{"name": "a", "opacity": 2}], )"), "materials[0].opacity"}},
       {"duplicate-material",
        {scene("", R"("materials": [{"name": "a"}, {"name": "a"}], )"), "materials[1].name"}},
-      {"view-key", {scene("", R"("views": [{"eye": [0, 0, 1], "fovy": 3}], )"),
-                    "views[0].fovy: unknown key"}},
-      {"view-projection", {scene("", R"("views": [{"projection": "fisheye"}], )"),
-                           "views[0].projection"}},
-      {"view-eye", {scene("", R"("views": [{"eye": [0, 0, 0], "target": [0, 0, 0]}], )"),
-                    "eye and target coincide"}},
+      {"view-key",
+       {scene("", R"("views": [{"eye": [0, 0, 1], "fovy": 3}], )"), "views[0].fovy: unknown key"}},
+      {"view-projection",
+       {scene("", R"("views": [{"projection": "fisheye"}], )"), "views[0].projection"}},
+      {"view-eye",
+       {scene("", R"("views": [{"eye": [0, 0, 0], "target": [0, 0, 0]}], )"),
+        "eye and target coincide"}},
       {"view-far", {scene("", R"("views": [{"near": 5, "far": 1}], )"), "views[0].far"}},
       {"no-objects", {R"({"name": "x"})", "objects: missing"}},
       {"empty-objects", {R"({"objects": []})", "objects: empty"}},
@@ -768,13 +771,11 @@ TEST_F(JsonSceneTest, ErrorsNameTheFileAndTheJsonPath) {
 }
 
 TEST_F(JsonSceneTest, MissingAndBrokenFilesAreNamed) {
-  const fs::path missing =
-      write("missing.json", R"({"objects": [{"mesh": "meshes/none.obj"}]})");
+  const fs::path missing = write("missing.json", R"({"objects": [{"mesh": "meshes/none.obj"}]})");
   expectFileError([&] { loadJsonScene(missing, mData); }, mDir / "meshes/none.obj",
                   "objects[0].mesh");
   write("meshes/broken.obj", "v 0 0 0\nv 1 0\n");
-  const fs::path broken =
-      write("broken.json", R"({"objects": [{"mesh": "meshes/broken.obj"}]})");
+  const fs::path broken = write("broken.json", R"({"objects": [{"mesh": "meshes/broken.obj"}]})");
   expectFileError([&] { loadJsonScene(broken, mData); }, mDir / "meshes/broken.obj",
                   "line 2: vertex with 2 numbers");
   const fs::path texture = write("texture.json", R"({

@@ -32,7 +32,8 @@ TEST(Rasterizer, FanCoversEachInteriorPixelExactlyOnce) {
     std::vector<glm::vec3> pos{glm::vec3(c, 0.0f)};
     std::vector<glm::vec2> ring;
     for (int i = 0; i < sides; ++i) {
-      const float a = 2.0f * std::numbers::pi_v<float> * float(i) / float(sides) + 0.1f * float(trial);
+      const float a =
+          2.0f * std::numbers::pi_v<float> * float(i) / float(sides) + 0.1f * float(trial);
       glm::vec2 v = c + radius * glm::vec2(std::cos(a), std::sin(a));
       if (trial == 0) v = glm::floor(v) + 0.5f;
       ring.push_back(v);
@@ -85,8 +86,10 @@ Scene jitteredGrid(int cells, float lo, float hi, uint64_t seed) {
     for (int i = 0; i < cells; ++i) {
       const uint32_t a = uint32_t(j * (cells + 1) + i), b = a + 1;
       const uint32_t c = a + uint32_t(cells + 1), d = c + 1;
-      if ((i + j) % 2) idx.insert(idx.end(), {a, b, d, a, d, c});
-      else idx.insert(idx.end(), {a, b, c, b, d, c});
+      if ((i + j) % 2)
+        idx.insert(idx.end(), {a, b, d, a, d, c});
+      else
+        idx.insert(idx.end(), {a, b, c, b, d, c});
     }
   return triangleScene(pos, idx);
 }
@@ -117,8 +120,7 @@ TEST(Rasterizer, PixelCentresAndTopLeftRule) {
   // An axis-aligned rectangle whose edges pass exactly through pixel centres: left and top
   // edges include those pixels, right and bottom edges exclude them.
   const float x0 = 10.5f, x1 = 20.5f, yb = 5.5f, yt = 15.5f;  // world y up
-  Scene s = triangleScene({{x0, yb, 0}, {x1, yb, 0}, {x1, yt, 0}, {x0, yt, 0}},
-                          {0, 1, 2, 0, 2, 3});
+  Scene s = triangleScene({{x0, yb, 0}, {x1, yb, 0}, {x1, yt, 0}, {x0, yt, 0}}, {0, 1, 2, 0, 2, 3});
   const DeepImage deep = captureAll(s, pixelView(kW, kH), kW, kH);
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x) {
@@ -144,9 +146,15 @@ TEST(Rasterizer, CullsOnlyWhenAsked) {
 }
 
 TEST(Rasterizer, DegenerateAndOffscreenTrianglesProduceNothing) {
-  Scene s = triangleScene({{10, 10, 0}, {20, 20, 0}, {30, 30, 0},  // zero area
-                           {-50, -50, 0}, {-10, -50, 0}, {-50, -10, 0},  // off screen
-                           {10, 10, 0}, {10, 10, 0}, {40, 12, 0}},  // repeated vertex
+  Scene s = triangleScene({{10, 10, 0},
+                           {20, 20, 0},
+                           {30, 30, 0},  // zero area
+                           {-50, -50, 0},
+                           {-10, -50, 0},
+                           {-50, -10, 0},  // off screen
+                           {10, 10, 0},
+                           {10, 10, 0},
+                           {40, 12, 0}},  // repeated vertex
                           {0, 1, 2, 3, 4, 5, 6, 7, 8});
   EXPECT_EQ(captureAll(s, pixelView(kW, kH), kW, kH).fragmentCount(), 0u);
 }

@@ -12,7 +12,7 @@ namespace deepimage::test {
 namespace {
 
 struct Layer {
-  float z;  // world z; the pixel camera sits at z = 10
+  float z;          // world z; the pixel camera sits at z = 10
   glm::vec4 color;  // exact multiples of 1/255 so RGBA8 packing is lossless
 };
 

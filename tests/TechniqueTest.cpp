@@ -39,8 +39,8 @@ std::vector<PixelFragment> adversarialImage(int& w, int& h) {
       l.push_back({uint32_t(rng.next()) | 0x10000000u, rng.uniform(0.1f, 100.0f)});
     return l;
   };
-  for (int n : {0, 1, 2, 3, 7, 8, 9, 15, 16, 17, 31, 32, 33, 63, 64, 65, 100, 127, 128, 129,
-                255, 256, 257, 511, 512, 513, 1000, 1023, 1024, 1025, 3000})
+  for (int n : {0,   1,   2,   3,   7,   8,   9,   15,  16,  17,  31,   32,   33,   63,   64,  65,
+                100, 127, 128, 129, 255, 256, 257, 511, 512, 513, 1000, 1023, 1024, 1025, 3000})
     lists.push_back(randomList(n));
   for (int n : {5, 33, 200, 1500}) {
     auto sorted = randomList(n);
@@ -70,8 +70,8 @@ Image reference(const Lfb& lfb, glm::vec4 bg, CompositeOperator op, uint32_t max
   for (size_t p = 0; p < d.pixelCount(); ++p) {
     auto list = d.pixel(p);
     if (maxFrags && list.size() > maxFrags) list = list.first(maxFrags);
-    out.pixels[p] = op == CompositeOperator::Over ? compositeOver(list, bg)
-                                                  : compositeUnder(list, bg);
+    out.pixels[p] =
+        op == CompositeOperator::Over ? compositeOver(list, bg) : compositeUnder(list, bg);
   }
   return out;
 }
@@ -119,8 +119,8 @@ TEST(Technique, MaxFragsKeepsTheNearestAndCountsTheRest) {
     uint64_t overPixels = 0, overFragments = 0;
     for (size_t p = 0; p < lfb->pixelCount(); ++p)
       if (lfb->count(p) > 64) ++overPixels, overFragments += lfb->count(p) - 64;
-    for (const char* name : {"BASE-IS", "BMA-IMS", "BMA-RBS-L", "RBS-G", "RBS-G+PRESORT",
-                             "BASE-RBS-L+PRESORT"}) {
+    for (const char* name :
+         {"BASE-IS", "BMA-IMS", "BMA-RBS-L", "RBS-G", "RBS-G+PRESORT", "BASE-RBS-L+PRESORT"}) {
       SCOPED_TRACE(std::string(toString(layout)) + " " + name);
       feed(*lfb, w, h, frags);  // RBS-G sorts in place: start from a fresh capture
       ResolveOptions ro;

@@ -30,8 +30,7 @@ class TestRandom {
 };
 
 // Renders and returns every fragment, in primitive order per pixel.
-DeepImage captureAll(const Scene& scene, const View& view, int width, int height,
-                     int threads = 0, Shading shading = Shading::Unlit,
-                     CullMode cull = CullMode::None);
+DeepImage captureAll(const Scene& scene, const View& view, int width, int height, int threads = 0,
+                     Shading shading = Shading::Unlit, CullMode cull = CullMode::None);
 
 }  // namespace deepimage::test

@@ -1,7 +1,5 @@
 // Texture: the mip chain's sizes and box-filtered values, and GL_LINEAR_MIPMAP_LINEAR sampling
 // with GL_REPEAT checked against values worked out by hand.
-#include "deepimage/Texture.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include "deepimage/Error.h"
+#include "deepimage/Texture.h"
 
 namespace deepimage {
 namespace {
@@ -162,8 +161,7 @@ TEST(TextureTest, LodSelectsAndBlendsLevels) {
   // Clamped to the chain.
   EXPECT_NEAR(t.sample(topLeft, -4.0f).r * 255.0f, 0.0f, 1e-3f);
   EXPECT_NEAR(t.sample(topLeft, 9.0f).r * 255.0f, 85.0f, 1e-3f);
-  EXPECT_NEAR(t.sample(topLeft, std::numeric_limits<float>::quiet_NaN()).r * 255.0f, 0.0f,
-              1e-3f);
+  EXPECT_NEAR(t.sample(topLeft, std::numeric_limits<float>::quiet_NaN()).r * 255.0f, 0.0f, 1e-3f);
   // A blend of the bilinear results of two levels of a bigger texture.
   Texture big = redTexture(4, 2, {10, 20, 30, 40, 50, 60, 70, 80});
   const glm::vec2 uv(0.3f, 0.4f);

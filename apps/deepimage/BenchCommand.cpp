@@ -144,8 +144,8 @@ std::string lfbTable(const std::vector<LfbColumn>& columns) {
   }
   // The order of the algorithm, whichever layout came first.
   static const std::vector<std::string> kOrder = {
-      "short-allocation renders", "zero tables", "geometry", "count render", "prefix sums",
-      "block max + prefix scan", "allocate", "main render", "resolve (BMA-RBS-L)"};
+      "short-allocation renders", "zero tables", "geometry",    "count render",       "prefix sums",
+      "block max + prefix scan",  "allocate",    "main render", "resolve (BMA-RBS-L)"};
   auto rank = [](const std::string& s) {
     const auto it = std::find(kOrder.begin(), kOrder.end(), s);
     return it == kOrder.end() ? kOrder.size() : size_t(it - kOrder.begin());
@@ -158,7 +158,8 @@ std::string lfbTable(const std::vector<LfbColumn>& columns) {
   }
   std::ostringstream md;
   char buf[64];
-  md << "LFB stages in ms (medians; capture, then one resolve) and memory in MiB (Table 3.1 style)\n\n| stage |";
+  md << "LFB stages in ms (medians; capture, then one resolve) and memory in MiB (Table 3.1 "
+        "style)\n\n| stage |";
   for (const LfbColumn& c : columns) md << " " << c.label << " |";
   md << "\n| --- |";
   for (size_t i = 0; i < columns.size(); ++i) md << " ---: |";
@@ -228,8 +229,10 @@ int runBench(const BenchOptions& o) {
   for (const std::string& t : o.techniques) techniques.push_back(parseTechnique(t));
   std::vector<LfbLayout> layouts;
   for (const std::string& l : o.layouts) {
-    if (l == "all") layouts.insert(layouts.end(), std::begin(kAllLfbLayouts), std::end(kAllLfbLayouts));
-    else layouts.push_back(parseLfbLayout(l));
+    if (l == "all")
+      layouts.insert(layouts.end(), std::begin(kAllLfbLayouts), std::end(kAllLfbLayouts));
+    else
+      layouts.push_back(parseLfbLayout(l));
   }
   for (const std::string& path : {o.json, o.markdown})
     if (!path.empty()) {
@@ -348,11 +351,16 @@ int runBench(const BenchOptions& o) {
     j["repeat"] = o.repeat;
     j["warmup"] = o.warmup;
     for (const Row& r : rows) {
-      nlohmann::json jr{{"scene", r.scene},         {"view", r.view},
-                        {"lfb", r.layout},          {"technique", r.technique},
-                        {"capture_ms", r.captureMs}, {"resolve_ms", r.resolveMs},
-                        {"total_ms", r.totalMs},     {"fragments", r.fragments},
-                        {"peak", r.peak},           {"exact", r.exact},
+      nlohmann::json jr{{"scene", r.scene},
+                        {"view", r.view},
+                        {"lfb", r.layout},
+                        {"technique", r.technique},
+                        {"capture_ms", r.captureMs},
+                        {"resolve_ms", r.resolveMs},
+                        {"total_ms", r.totalMs},
+                        {"fragments", r.fragments},
+                        {"peak", r.peak},
+                        {"exact", r.exact},
                         {"presort_share", r.presortShare}};
       for (const auto& [stage, ms] : r.resolveStages) jr["resolve_stages_ms"][stage] = ms;
       j["rows"].push_back(jr);

@@ -13,7 +13,9 @@ Progress::Progress(bool enabled) : mEnabled(enabled), mTerminal(isatty(STDERR_FI
   if (mEnabled) mThread = std::thread([this] { run(); });
 }
 
-Progress::~Progress() { done(); }
+Progress::~Progress() {
+  done();
+}
 
 void Progress::stage(const std::string& label) {
   std::lock_guard lock(mMutex);

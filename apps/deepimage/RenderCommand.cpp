@@ -81,12 +81,13 @@ int runRender(const RenderOptions& o) {
   raster.width = size ? size->width : scene.defaultWidth;
   raster.height = size ? size->height : scene.defaultHeight;
   raster.threads = o.threads;
-  raster.shading = o.shading == "unlit"  ? Shading::Unlit
-                   : o.shading == "uv"   ? Shading::Uv
+  raster.shading = o.shading == "unlit"    ? Shading::Unlit
+                   : o.shading == "uv"     ? Shading::Uv
                    : o.shading == "normal" ? Shading::Normal
                                            : Shading::Lit;
-  raster.cull = o.cull == "back" ? CullMode::Back : o.cull == "front" ? CullMode::Front
-                                                                      : CullMode::None;
+  raster.cull = o.cull == "back"    ? CullMode::Back
+                : o.cull == "front" ? CullMode::Front
+                                    : CullMode::None;
   raster.progress = [&progress](double f) { progress.fraction(f); };
 
   progress.stage(std::string("capturing into the ") + toString(layout) + " LFB");
@@ -131,11 +132,12 @@ int runRender(const RenderOptions& o) {
 }  // namespace
 
 CommandRun addRenderCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "render", "Render a scene view with exact order-independent transparency");
+  auto* cmd =
+      app.add_subcommand("render", "Render a scene view with exact order-independent transparency");
   auto o = std::make_shared<RenderOptions>();
-  cmd->add_option("--scene", o->scene, "A built-in scene (see `deepimage scenes`) or a file: "
-                                       "OBJ, PLY, glTF/GLB or a JSON scene")
+  cmd->add_option("--scene", o->scene,
+                  "A built-in scene (see `deepimage scenes`) or a file: "
+                  "OBJ, PLY, glTF/GLB or a JSON scene")
       ->required();
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");

@@ -37,14 +37,15 @@ void printDepthComplexity(const DepthComplexity& dc) {
 
 void printLfbNotes(const LfbStats& s) {
   if (s.rerenders)
-    std::printf("note: the predicted allocation was short; grew to %s fragments and rendered "
-                "%u more time%s\n",
-                withCommas(s.allocatedFragments).c_str(), s.rerenders,
-                s.rerenders == 1 ? "" : "s");
+    std::printf(
+        "note: the predicted allocation was short; grew to %s fragments and rendered "
+        "%u more time%s\n",
+        withCommas(s.allocatedFragments).c_str(), s.rerenders, s.rerenders == 1 ? "" : "s");
   if (s.droppedFragments)
-    std::printf("warning: brute force kept the nearest fragments and dropped %s fragments in %s "
-                "pixels (raise --layers)\n",
-                withCommas(s.droppedFragments).c_str(), withCommas(s.droppedPixels).c_str());
+    std::printf(
+        "warning: brute force kept the nearest fragments and dropped %s fragments in %s "
+        "pixels (raise --layers)\n",
+        withCommas(s.droppedFragments).c_str(), withCommas(s.droppedPixels).c_str());
 }
 
 void printResolveNotes(const ResolveStats& s, const Technique& technique) {
@@ -53,10 +54,10 @@ void printResolveNotes(const ResolveStats& s, const Technique& technique) {
                 withCommas(s.presortedPixels).c_str(), withCommas(s.sortedPixels).c_str(),
                 100.0 * double(s.presortedPixels) / double(s.sortedPixels));
   if (s.droppedFragments)
-    std::printf("warning: MAX_FRAGS %u kept the nearest fragments and dropped %s fragments in "
-                "%s pixels\n",
-                s.maxFrags, withCommas(s.droppedFragments).c_str(),
-                withCommas(s.droppedPixels).c_str());
+    std::printf(
+        "warning: MAX_FRAGS %u kept the nearest fragments and dropped %s fragments in "
+        "%s pixels\n",
+        s.maxFrags, withCommas(s.droppedFragments).c_str(), withCommas(s.droppedPixels).c_str());
 }
 
 DepthComplexity lfbDepthComplexity(const Lfb& lfb) {
@@ -95,7 +96,8 @@ void writeStatsJson(const std::string& path, const std::string& scene, const std
   j["dropped_pixels"] = lfb.droppedPixels;
   j["allocated_fragments"] = lfb.allocatedFragments;
   for (const StageTime& s : lfb.stages) j["lfb_stages_ms"][s.stage] = s.ms;
-  for (const StageTime& s : stages.rows()) j["stages_ms"].push_back({{"stage", s.stage}, {"ms", s.ms}});
+  for (const StageTime& s : stages.rows())
+    j["stages_ms"].push_back({{"stage", s.stage}, {"ms", s.ms}});
   for (const MemoryPart& m : lfb.memory) j["memory_bytes"][m.part] = m.bytes;
   j["memory_total_bytes"] = lfb.memoryBytes();
   io::writeAtomically(path, [&](const std::filesystem::path& temp) {

@@ -10,8 +10,9 @@
 namespace deepimage::cli {
 
 CommandRun addScenesCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("scenes", "List the built-in scenes with their views and "
-                                           "triangle counts");
+  auto* cmd = app.add_subcommand("scenes",
+                                 "List the built-in scenes with their views and "
+                                 "triangle counts");
   auto names = std::make_shared<bool>(false);
   cmd->add_flag("--names", *names, "Print only the names, without building the scenes");
   return [names] {

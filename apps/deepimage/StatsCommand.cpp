@@ -37,8 +37,8 @@ void printHistogram(const std::vector<uint64_t>& histogram) {
     const uint64_t hi = std::min<uint64_t>(2 * lo - 1, histogram.size() - 1);
     uint64_t n = 0;
     for (uint64_t i = lo; i <= hi; ++i) n += histogram[i];
-    rows.push_back({lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi),
-                    n});
+    rows.push_back(
+        {lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi), n});
   }
   for (auto& r : rows) most = std::max(most, r.second);
   for (auto& [label, n] : rows) {
@@ -89,8 +89,9 @@ int runStats(const StatsOptions& o) {
 }  // namespace
 
 CommandRun addStatsCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("stats", "Depth complexity of a scene view: totals, histogram, "
-                                          "false-colour image");
+  auto* cmd = app.add_subcommand("stats",
+                                 "Depth complexity of a scene view: totals, histogram, "
+                                 "false-colour image");
   auto o = std::make_shared<StatsOptions>();
   cmd->add_option("--scene", o->scene, "A built-in scene or a scene file")->required();
   cmd->add_option("--view", o->view, "A named view (default: the scene's first)");

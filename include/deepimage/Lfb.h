@@ -42,12 +42,12 @@ struct LfbStats {
   LfbLayout layout = LfbLayout::Linearized;
   std::vector<StageTime> stages;  // zero tables, geometry, count render, prefix sums, ...
   std::vector<MemoryPart> memory;
-  uint64_t fragments = 0;          // stored
-  uint64_t droppedFragments = 0;   // brute force beyond its layers
-  uint64_t droppedPixels = 0;      // pixels that lost fragments
-  uint32_t rerenders = 0;          // allocations that were short and rendered again
-  uint64_t allocatedFragments = 0; // capacity in fragments, including padding
-  RasterStats raster;              // of the last render
+  uint64_t fragments = 0;           // stored
+  uint64_t droppedFragments = 0;    // brute force beyond its layers
+  uint64_t droppedPixels = 0;       // pixels that lost fragments
+  uint32_t rerenders = 0;           // allocations that were short and rendered again
+  uint64_t allocatedFragments = 0;  // capacity in fragments, including padding
+  RasterStats raster;               // of the last render
 
   uint64_t memoryBytes() const;
   double totalMs() const;

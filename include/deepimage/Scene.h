@@ -14,8 +14,8 @@ namespace deepimage {
 
 struct Material {
   std::string name;
-  glm::vec4 baseColor{1.0f};  // linear RGBA in [0, 1]; alpha multiplies opacity
-  float opacity = 1.0f;       // the scene's transparency; fragments carry baseColor.a * opacity
+  glm::vec4 baseColor{1.0f};    // linear RGBA in [0, 1]; alpha multiplies opacity
+  float opacity = 1.0f;         // the scene's transparency; fragments carry baseColor.a * opacity
   int32_t diffuseTexture = -1;  // index into Scene::textures, or -1
 };
 

@@ -48,7 +48,7 @@ struct ResolveOptions {
 
 struct ResolveStats {
   std::vector<StageTime> stages;
-  uint32_t maxFrags = 0;       // the array size BASE used
+  uint32_t maxFrags = 0;  // the array size BASE used
   uint32_t peak = 0;
   uint64_t droppedPixels = 0;  // pixels over MAX_FRAGS
   uint64_t droppedFragments = 0;
@@ -74,6 +74,8 @@ inline uint32_t bmaInterval(uint32_t count) {
   for (uint32_t top = 8; top < count; top *= 2) ++i;
   return i;
 }
-inline uint32_t bmaIntervalMax(uint32_t interval) { return 8u << interval; }
+inline uint32_t bmaIntervalMax(uint32_t interval) {
+  return 8u << interval;
+}
 
 }  // namespace deepimage

@@ -10,7 +10,9 @@ namespace deepimage {
 
 DeepImage::DeepImage(int width, int height, std::vector<uint64_t> offsets,
                      std::vector<Fragment> fragments)
-    : mWidth(width), mHeight(height), mOffsets(std::move(offsets)),
+    : mWidth(width),
+      mHeight(height),
+      mOffsets(std::move(offsets)),
       mFragments(std::move(fragments)) {
   if (width < 0 || height < 0 || mOffsets.size() != pixelCount() + 1 || mOffsets.front() != 0 ||
       mOffsets.back() != mFragments.size())

@@ -4,8 +4,8 @@
 #include <atomic>
 #include <fstream>
 
-#include "deepimage/Error.h"
 #include "deepimage/AtomicFile.h"
+#include "deepimage/Error.h"
 
 namespace deepimage {
 
@@ -61,8 +61,10 @@ namespace {
 
 // A perceptually ordered ramp: dark blue, cyan, green, yellow, red.
 glm::vec3 ramp(float t) {
-  static const glm::vec3 kStops[] = {{0.05f, 0.05f, 0.45f}, {0.0f, 0.65f, 0.9f},
-                                     {0.1f, 0.8f, 0.2f},    {0.95f, 0.9f, 0.1f},
+  static const glm::vec3 kStops[] = {{0.05f, 0.05f, 0.45f},
+                                     {0.0f, 0.65f, 0.9f},
+                                     {0.1f, 0.8f, 0.2f},
+                                     {0.95f, 0.9f, 0.1f},
                                      {0.9f, 0.1f, 0.05f}};
   constexpr int kLast = int(std::size(kStops)) - 1;
   const float x = std::clamp(t, 0.0f, 1.0f) * float(kLast);

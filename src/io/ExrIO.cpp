@@ -2,9 +2,9 @@
 
 #include <vector>
 
+#include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
-#include "deepimage/AtomicFile.h"
 
 namespace deepimage {
 

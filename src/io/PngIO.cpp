@@ -4,9 +4,9 @@
 #include <memory>
 #include <vector>
 
+#include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
-#include "deepimage/AtomicFile.h"
 
 namespace deepimage {
 namespace {
@@ -29,9 +29,8 @@ void writePng(const std::filesystem::path& path, const Image& image) {
     const std::string name = path.string();
     std::unique_ptr<FILE, FileCloser> file(std::fopen(temp.c_str(), "wb"));
     if (!file) throw FileError(name, "cannot open for writing");
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING,
-                                              const_cast<std::string*>(&name), pngError,
-                                              pngWarning);
+    png_structp png = png_create_write_struct(
+        PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&name), pngError, pngWarning);
     png_infop info = png_create_info_struct(png);
     struct Guard {
       png_structp& p;
@@ -73,8 +72,8 @@ Image readPng(const std::filesystem::path& path) {
     throw FileError(path.string(), std::string("cannot read PNG: ") + img.message);
   Image out(int(img.width), int(img.height));
   for (size_t i = 0; i < out.pixels.size(); ++i)
-    out.pixels[i] = glm::vec4(data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]) /
-                    255.0f;
+    out.pixels[i] =
+        glm::vec4(data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]) / 255.0f;
   return out;
 }
 

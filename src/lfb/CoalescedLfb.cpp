@@ -45,9 +45,9 @@ void CoalescedLfb::afterPass(int pass) {
   mCounts.fill(0);
   addStage("block max + prefix scan", msSince(start));
   start = Clock::now();
-  checkBudget(mCounts.size() * sizeof(uint32_t) + blocks * sizeof(uint32_t) +
-                  mSlots * sizeof(Fragment),
-              std::to_string(mTotal) + " fragments padded to " + std::to_string(mSlots));
+  checkBudget(
+      mCounts.size() * sizeof(uint32_t) + blocks * sizeof(uint32_t) + mSlots * sizeof(Fragment),
+      std::to_string(mTotal) + " fragments padded to " + std::to_string(mSlots));
   mData.resize(mSlots);
   addStage("allocate", msSince(start));
 }

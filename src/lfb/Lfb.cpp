@@ -29,10 +29,11 @@ LfbLayout parseLfbLayout(const std::string& name) {
     const char* name;
     LfbLayout layout;
   };
-  static constexpr Alias kAliases[] = {
-      {"bf", LfbLayout::BruteForce}, {"ll", LfbLayout::LinkedLists},
-      {"lp", LfbLayout::LinkedPages}, {"l", LfbLayout::Linearized},
-      {"cl", LfbLayout::Coalesced}};
+  static constexpr Alias kAliases[] = {{"bf", LfbLayout::BruteForce},
+                                       {"ll", LfbLayout::LinkedLists},
+                                       {"lp", LfbLayout::LinkedPages},
+                                       {"l", LfbLayout::Linearized},
+                                       {"cl", LfbLayout::Coalesced}};
   for (LfbLayout l : kAllLfbLayouts)
     if (name == toString(l)) return l;
   for (const Alias& a : kAliases)
@@ -98,7 +99,8 @@ LfbStats captureLfb(Lfb& lfb, const Scene& scene, const View& view, const Raster
     ++stats.rerenders;
     for (const StageTime& s : stages) wasted += s.ms;
   }
-  if (stats.rerenders) stats.stages.insert(stats.stages.begin(), {"short-allocation renders", wasted});
+  if (stats.rerenders)
+    stats.stages.insert(stats.stages.begin(), {"short-allocation renders", wasted});
   lfb.finishCapture(stats);
   stats.memory = lfb.memory();
   return stats;

@@ -52,8 +52,7 @@ void LinearizedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 }
 
 std::vector<MemoryPart> LinearizedLfb::memoryFor(uint32_t fragmentBytes) const {
-  return {{"fragment data", mTotal * fragmentBytes},
-          {"offsets", pixelCount() * sizeof(uint32_t)}};
+  return {{"fragment data", mTotal * fragmentBytes}, {"offsets", pixelCount() * sizeof(uint32_t)}};
 }
 
 uint32_t LinearizedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

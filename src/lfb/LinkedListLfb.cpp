@@ -18,8 +18,8 @@ void LinkedListLfb::allocate(uint64_t nodes) {
 void LinkedListLfb::zeroTables() {
   if (mCapacity == 0) {
     // The first frame has nothing to go on: predict, or guess 8 fragments per pixel.
-    const uint64_t guess = mOptions.predictedFragments ? mOptions.predictedFragments
-                                                       : uint64_t(pixelCount()) * 8;
+    const uint64_t guess =
+        mOptions.predictedFragments ? mOptions.predictedFragments : uint64_t(pixelCount()) * 8;
     allocate(std::max<uint64_t>(guess, 1));
   }
   mHeads.resize(pixelCount());
@@ -61,8 +61,7 @@ uint32_t LinkedListLfb::count(size_t pixel) const {
 }
 
 void LinkedListLfb::load(size_t pixel, std::vector<Fragment>& out) const {
-  for (uint32_t node = mHeads[pixel]; node != kNull; node = mNext[node])
-    out.push_back(mData[node]);
+  for (uint32_t node = mHeads[pixel]; node != kNull; node = mNext[node]) out.push_back(mData[node]);
 }
 
 std::vector<MemoryPart> LinkedListLfb::memoryFor(uint32_t fragmentBytes) const {

@@ -27,8 +27,8 @@ void LinkedPagesLfb::allocate(uint64_t pages) {
 void LinkedPagesLfb::zeroTables() {
   if (mCapacityPages == 0) {
     // Pages run part empty: a pixel with n fragments takes ceil(n / pageSize) pages.
-    const uint64_t fragments = mOptions.predictedFragments ? mOptions.predictedFragments
-                                                           : uint64_t(pixelCount()) * 8;
+    const uint64_t fragments =
+        mOptions.predictedFragments ? mOptions.predictedFragments : uint64_t(pixelCount()) * 8;
     allocate(std::max<uint64_t>(fragments / mPageSize + pixelCount() / 4, 1));
   }
   const size_t pixels = pixelCount();

@@ -44,8 +44,7 @@ class FragmentShader {
   uint32_t shade(const ShadeMaterial& m, glm::vec2 uv, glm::vec2 dUvDx, glm::vec2 dUvDy,
                  glm::vec3 normal) const {
     switch (mShading) {
-      case Shading::Uv:
-        return packRgba8(glm::vec4(uv - glm::floor(uv), 0.0f, 1.0f));
+      case Shading::Uv: return packRgba8(glm::vec4(uv - glm::floor(uv), 0.0f, 1.0f));
       case Shading::Normal: {
         const glm::vec3 n = safeNormalize(normal);
         return packRgba8(glm::vec4(n * 0.5f + 0.5f, 1.0f));

@@ -56,8 +56,8 @@ inline int64_t edgeAt(int32_t ax, int32_t ay, int32_t bx, int32_t by, int64_t px
 }
 
 template <bool kShade>
-void rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int x0,
-                       int y0, int x1, int y1, int width, Batch& batch) {
+void rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int x0, int y0,
+                       int x1, int y1, int width, Batch& batch) {
   int64_t e[3], stepX[3], stepY[3];
   const int64_t px = int64_t(x0) * kSubPixel + kSubPixel / 2;
   const int64_t py = int64_t(y0) * kSubPixel + kSubPixel / 2;
@@ -151,8 +151,7 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
 
 RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions& options,
                       CaptureSink& sink) {
-  if (options.width <= 0 || options.height <= 0 || options.width > 16384 ||
-      options.height > 16384)
+  if (options.width <= 0 || options.height <= 0 || options.width > 16384 || options.height > 16384)
     throw Error("image size " + std::to_string(options.width) + "x" +
                 std::to_string(options.height) + " is out of range (1 to 16384 per side)");
   if (options.threads < 0) throw Error("thread count must be positive");

@@ -102,8 +102,7 @@ void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4
   const bool hasUvs = !mesh.uvs.empty();
   out.triangles.reserve(chunk.triangleCount);
 
-  for (uint32_t tri = chunk.firstTriangle; tri < chunk.firstTriangle + chunk.triangleCount;
-       ++tri) {
+  for (uint32_t tri = chunk.firstTriangle; tri < chunk.firstTriangle + chunk.triangleCount; ++tri) {
     ++out.stats.submitted;
     ClipVertex cv[3];
     glm::vec3 world[3];
@@ -156,8 +155,7 @@ void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4
 
 }  // namespace
 
-Geometry setupGeometry(const Scene& scene, const View& view, int width, int height,
-                       CullMode cull) {
+Geometry setupGeometry(const Scene& scene, const View& view, int width, int height, CullMode cull) {
   Geometry g;
   g.width = width;
   g.height = height;

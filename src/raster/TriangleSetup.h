@@ -19,7 +19,7 @@ inline constexpr float kGuardBandPixels = 16384.0f;
 // A triangle ready to rasterize. Window coordinates have y pointing down (row 0 at the top).
 // Edge i is the one opposite vertex i; its function is positive inside.
 struct SetupTriangle {
-  int32_t x[3], y[3];  // 24.8 fixed point
+  int32_t x[3], y[3];              // 24.8 fixed point
   int32_t minX, minY, maxX, maxY;  // inclusive pixel bounds, clamped to the viewport
   float invW[3];
   float eyeDepth[3];
@@ -48,7 +48,6 @@ struct Geometry {
   GeometryStats stats;
 };
 
-Geometry setupGeometry(const Scene& scene, const View& view, int width, int height,
-                       CullMode cull);
+Geometry setupGeometry(const Scene& scene, const View& view, int width, int height, CullMode cull);
 
 }  // namespace deepimage::raster

@@ -17,7 +17,9 @@
 
 namespace deepimage::resolve {
 
-inline uint64_t& keyAt(Fragment* f) { return *reinterpret_cast<uint64_t*>(f); }
+inline uint64_t& keyAt(Fragment* f) {
+  return *reinterpret_cast<uint64_t*>(f);
+}
 
 struct LinkedListWalker {
   lfb::LinkedListLfb& lfb;

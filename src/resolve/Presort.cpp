@@ -13,10 +13,10 @@ PresortTemplates::PresortTemplates(const Lfb& lfb, uint32_t maxCount)
   const size_t tiles = size_t(mTilesX) * size_t(tilesY);
   // The centre of each tile, clamped into the image for partial tiles at the edges.
   auto centre = [&](size_t tile) {
-    const int x = std::min(int(tile % size_t(mTilesX)) * kPresortTile + kPresortTile / 2,
-                           lfb.width() - 1);
-    const int y = std::min(int(tile / size_t(mTilesX)) * kPresortTile + kPresortTile / 2,
-                           lfb.height() - 1);
+    const int x =
+        std::min(int(tile % size_t(mTilesX)) * kPresortTile + kPresortTile / 2, lfb.width() - 1);
+    const int y =
+        std::min(int(tile / size_t(mTilesX)) * kPresortTile + kPresortTile / 2, lfb.height() - 1);
     return size_t(y) * size_t(lfb.width()) + size_t(x);
   };
   // Templates index with 16 bits; deeper centres simply get no template.

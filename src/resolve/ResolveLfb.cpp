@@ -63,8 +63,8 @@ struct Context {
 // RBS-G where the lists are not contiguous: sort and merge them where they lie.
 glm::vec4 resolveInPlace(const Context& ctx, size_t pixel, uint32_t n, ThreadBuffers& tb) {
   if (ctx.linkedLists)
-    return resolve::inPlaceRbs(resolve::LinkedListWalker{*ctx.linkedLists, pixel}, n,
-                               ctx.composite, tb.nodeCursors, tb.blockLeft, tb.blockHeads);
+    return resolve::inPlaceRbs(resolve::LinkedListWalker{*ctx.linkedLists, pixel}, n, ctx.composite,
+                               tb.nodeCursors, tb.blockLeft, tb.blockHeads);
   if (ctx.linkedPages)
     return resolve::inPlaceRbs(resolve::LinkedPagesWalker{*ctx.linkedPages, pixel}, n,
                                ctx.composite, tb.pageCursors, tb.blockLeft, tb.blockHeads);
@@ -170,7 +170,8 @@ void resolveInterval(const Context& ctx, const uint32_t* pixels, size_t n,
     ensure(tb.keys, kMax);
     buf = tb.keys.data();
   }
-  for (size_t i = 0; i < n; ++i) resolvePixel<kSort, kMax>(ctx, pixels[i], counts[pixels[i]], buf, tb);
+  for (size_t i = 0; i < n; ++i)
+    resolvePixel<kSort, kMax>(ctx, pixels[i], counts[pixels[i]], buf, tb);
 }
 
 template <SortKind kSort, uint32_t kMax = 8>
@@ -219,8 +220,10 @@ void resolveBma(const Context& ctx, ResolveStats& stats, const std::vector<uint3
     // pixels show the background (the thesis's stencil skips them entirely).
     uint32_t starts[kIntervals + 1] = {};
     for (size_t p = range.begin(); p != range.end(); ++p) {
-      if (counts[p]) ++starts[bmaInterval(std::min(counts[p], ctx.maxFrags)) + 1];
-      else ctx.out.pixels[p] = ctx.composite.background;
+      if (counts[p])
+        ++starts[bmaInterval(std::min(counts[p], ctx.maxFrags)) + 1];
+      else
+        ctx.out.pixels[p] = ctx.composite.background;
     }
     for (uint32_t i = 0; i < kIntervals; ++i) starts[i + 1] += starts[i];
     g.grouped.resize(starts[kIntervals]);
@@ -282,9 +285,10 @@ void resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options, I
     throw Error("early-exit visibility must be in [0, 1)");
 
   ResolveStats stats;
-  if (out.width != lfb.width() || out.height != lfb.height()) out = Image(lfb.width(), lfb.height());
-  const int threads = options.threads > 0 ? options.threads
-                                          : tbb::this_task_arena::max_concurrency();
+  if (out.width != lfb.width() || out.height != lfb.height())
+    out = Image(lfb.width(), lfb.height());
+  const int threads =
+      options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   arena.execute([&] {
     // Per-pixel counts: BMA groups by them and BASE sizes its array from their peak (the

@@ -60,8 +60,8 @@ Technique parseTechnique(const std::string& text) {
 
 std::vector<Technique> allTechniques(bool withPresort) {
   std::vector<Technique> all;
-  for (const char* n : {"BASE-IS", "BASE-IMS", "BASE-RBS-L", "RBS-G", "BMA-IS", "BMA-IMS",
-                        "BMA-RBS-L"}) {
+  for (const char* n :
+       {"BASE-IS", "BASE-IMS", "BASE-RBS-L", "RBS-G", "BMA-IS", "BMA-IMS", "BMA-RBS-L"}) {
     all.push_back(parseTechnique(n));
     if (withPresort) all.push_back(parseTechnique(std::string(n) + "+PRESORT"));
   }

@@ -4,7 +4,9 @@
 
 namespace deepimage {
 
-glm::mat4 Camera::viewMatrix() const { return glm::lookAt(eye, target, up); }
+glm::mat4 Camera::viewMatrix() const {
+  return glm::lookAt(eye, target, up);
+}
 
 glm::mat4 Camera::projectionMatrix(float aspect) const {
   if (projection == Projection::Orthographic) {

@@ -104,8 +104,8 @@ Texture::Texture(std::string name, int width, int height, std::vector<uint8_t> r
                 std::to_string(height));
   if (rgba.size() != static_cast<size_t>(width) * height * 4)
     throw Error("texture '" + mName + "': " + std::to_string(rgba.size()) +
-                " bytes of pixels for a " + std::to_string(width) + "x" +
-                std::to_string(height) + " RGBA8 image");
+                " bytes of pixels for a " + std::to_string(width) + "x" + std::to_string(height) +
+                " RGBA8 image");
   for (size_t i = 3; i < rgba.size(); i += 4) {
     if (rgba[i] != 255) {
       mHasAlpha = true;

@@ -2,12 +2,12 @@
 // aborts the process on some of it, so each file first passes a structural check of our own
 // (ObjCheck/PlyCheck/GltfCheck.cpp); what assimp returns is then checked again for the things
 // the renderer relies on: triangles only, indices in range, finite positions.
-#include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <iostream>
@@ -53,8 +53,8 @@ class MeshFileLoader {
     checkStructure();
     Assimp::Importer importer;
     // Point and line primitives are kept (no SortByPType) so that they can be reported.
-    unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure |
-                     aiProcess_GenSmoothNormals;
+    unsigned flags =
+        aiProcess_Triangulate | aiProcess_ValidateDataStructure | aiProcess_GenSmoothNormals;
     // Assimp's OBJ reader gives every face corner its own vertex; PLY and glTF are indexed
     // already, and joining costs seconds on the 871k-triangle dragon for nothing.
     if (lowerExtension(mPath) == ".obj") flags |= aiProcess_JoinIdenticalVertices;
@@ -83,8 +83,9 @@ class MeshFileLoader {
     if (!fs::is_regular_file(mPath, ec)) fail("not a regular file");
     const std::string ext = lowerExtension(mPath);
     if (ext == ".gz")
-      fail("gzipped files are not read directly; decompress it first (gunzip; "
-           "scripts/install-deps.sh does this for the Stanford dragon)");
+      fail(
+          "gzipped files are not read directly; decompress it first (gunzip; "
+          "scripts/install-deps.sh does this for the Stanford dragon)");
     if (ext != ".obj" && ext != ".ply" && ext != ".gltf" && ext != ".glb")
       fail("unsupported extension '" + mPath.extension().string() +
            "' (expected .obj, .ply, .gltf or .glb; .json for scenes)");
@@ -180,8 +181,8 @@ class MeshFileLoader {
     try {
       if (tex.mHeight == 0) {
         // Compressed (PNG/JPEG bytes), mWidth is the byte count.
-        mScene.textures.push_back(detail::decodeTexture(
-            name, reinterpret_cast<const uint8_t*>(tex.pcData), tex.mWidth));
+        mScene.textures.push_back(
+            detail::decodeTexture(name, reinterpret_cast<const uint8_t*>(tex.pcData), tex.mWidth));
       } else {
         std::vector<uint8_t> rgba(static_cast<size_t>(tex.mWidth) * tex.mHeight * 4);
         for (size_t i = 0; i < static_cast<size_t>(tex.mWidth) * tex.mHeight; ++i) {
@@ -207,13 +208,13 @@ class MeshFileLoader {
   void convertMeshes(const aiScene& ai) {
     for (unsigned i = 0; i < ai.mNumMeshes; ++i) {
       const aiMesh& src = *ai.mMeshes[i];
-      const std::string where = "mesh " + std::to_string(i) +
-                                (src.mName.length ? " '" + std::string(src.mName.C_Str()) + "'"
-                                                  : std::string());
+      const std::string where =
+          "mesh " + std::to_string(i) +
+          (src.mName.length ? " '" + std::string(src.mName.C_Str()) + "'" : std::string());
       Mesh mesh;
       mesh.name = src.mName.length ? src.mName.C_Str() : mScene.name + std::to_string(i);
-      mesh.material = std::min(src.mMaterialIndex,
-                               static_cast<unsigned>(mScene.materials.size() - 1));
+      mesh.material =
+          std::min(src.mMaterialIndex, static_cast<unsigned>(mScene.materials.size() - 1));
       mesh.positions.resize(src.mNumVertices);
       for (unsigned v = 0; v < src.mNumVertices; ++v) {
         const aiVector3D& p = src.mVertices[v];
@@ -235,8 +236,8 @@ class MeshFileLoader {
         mesh.uvs.resize(src.mNumVertices);
         for (unsigned v = 0; v < src.mNumVertices; ++v) {
           const aiVector3D& t = src.mTextureCoords[0][v];
-          mesh.uvs[v] = (std::isfinite(t.x) && std::isfinite(t.y)) ? glm::vec2(t.x, t.y)
-                                                                    : glm::vec2(0.0f);
+          mesh.uvs[v] =
+              (std::isfinite(t.x) && std::isfinite(t.y)) ? glm::vec2(t.x, t.y) : glm::vec2(0.0f);
         }
       }
       size_t notTriangles = 0;
@@ -281,6 +282,8 @@ class MeshFileLoader {
 
 }  // namespace
 
-Scene loadMeshFile(const fs::path& path) { return MeshFileLoader(path).load(); }
+Scene loadMeshFile(const fs::path& path) {
+  return MeshFileLoader(path).load();
+}
 
 }  // namespace deepimage

@@ -4,7 +4,6 @@
 // and column, checks the GLB container, that every buffer is present and long enough, that
 // views and accessors fit, and that triangle indices are in range.
 #include <nlohmann/json.hpp>
-
 #include <optional>
 #include <string>
 #include <system_error>
@@ -134,8 +133,9 @@ class GltfChecker {
   // ---- container and JSON ----
 
   std::string_view parseGlbContainer() {
-    if (mBytes.size() < 12) fail("truncated GLB: " + std::to_string(mBytes.size()) +
-                                 " bytes is shorter than the 12-byte header");
+    if (mBytes.size() < 12)
+      fail("truncated GLB: " + std::to_string(mBytes.size()) +
+           " bytes is shorter than the 12-byte header");
     if (readU32(mBytes, 0) != kGlbMagic) fail("not a GLB file (bad magic number)");
     const uint32_t version = readU32(mBytes, 4);
     if (version != 2) fail("GLB version " + std::to_string(version) + " (only 2 is supported)");
@@ -210,16 +210,15 @@ class GltfChecker {
       const uint64_t byteLength = uintField(buffers[i], "byteLength", where);
       std::string_view data;
       if (!buffers[i].contains("uri")) {
-        if (!mHasGlbBin || i != 0)
-          fail(where + ": no uri and no GLB binary chunk to refer to");
+        if (!mHasGlbBin || i != 0) fail(where + ": no uri and no GLB binary chunk to refer to");
         data = mGlbBin;
       } else {
         if (!buffers[i]["uri"].is_string()) fail(where + ".uri: expected a string");
         const std::string uri = buffers[i]["uri"].get<std::string>();
         if (uri.rfind("data:", 0) == 0) {
           const size_t comma = uri.find(',');
-          if (comma == std::string::npos || uri.substr(0, comma).find(";base64") ==
-                                                std::string::npos)
+          if (comma == std::string::npos ||
+              uri.substr(0, comma).find(";base64") == std::string::npos)
             fail(where + ".uri: only base64 data URIs are supported");
           if (!decodeBase64(std::string_view(uri).substr(comma + 1), mBuffers[i]))
             fail(where + ".uri: invalid base64 data");
@@ -250,8 +249,8 @@ class GltfChecker {
       const uint64_t size = mBufferData[buffer].size();
       if (offset > size || length > size - offset)
         fail(where + ": bytes " + std::to_string(offset) + ".." + std::to_string(offset + length) +
-             " lie outside buffer " + std::to_string(buffer) + " (" +
-             std::to_string(size) + " bytes)");
+             " lie outside buffer " + std::to_string(buffer) + " (" + std::to_string(size) +
+             " bytes)");
     }
   }
 
@@ -274,9 +273,9 @@ class GltfChecker {
       const uint64_t stride = uintField(views[view], "byteStride", "bufferViews", elemSize);
       const uint64_t viewLength = uintField(views[view], "byteLength", "bufferViews");
       // Written to avoid overflow: offset + (count - 1) * stride + elemSize <= viewLength.
-      const bool fits = count == 0 || (offset <= viewLength && elemSize <= viewLength - offset &&
-                                       (stride == 0 || count - 1 <= (viewLength - offset -
-                                                                     elemSize) / stride));
+      const bool fits =
+          count == 0 || (offset <= viewLength && elemSize <= viewLength - offset &&
+                         (stride == 0 || count - 1 <= (viewLength - offset - elemSize) / stride));
       if (!fits)
         fail(where + ": " + std::to_string(count) + " elements of " + std::to_string(elemSize) +
              " bytes do not fit bufferView " + std::to_string(view) + " (" +
@@ -296,8 +295,8 @@ class GltfChecker {
     const json& v = array("bufferViews")[a["bufferView"].get<uint64_t>()];
     const size_t size = componentSize(a["componentType"].get<uint64_t>());
     const uint64_t stride = v.contains("byteStride") ? v["byteStride"].get<uint64_t>() : size;
-    const uint64_t at = v.value("byteOffset", uint64_t{0}) + a.value("byteOffset", uint64_t{0}) +
-                        k * stride;
+    const uint64_t at =
+        v.value("byteOffset", uint64_t{0}) + a.value("byteOffset", uint64_t{0}) + k * stride;
     const std::string_view data = mBufferData[v["buffer"].get<uint64_t>()];
     uint64_t value = 0;
     for (size_t b = size; b-- > 0;) value = (value << 8) | static_cast<uint8_t>(data[at + b]);
@@ -316,8 +315,8 @@ class GltfChecker {
         const std::string where = meshWhere + ".primitives[" + std::to_string(p) + "]";
         const uint64_t mode = uintField(prims[p], "mode", where, 4);
         if (mode <= 3)
-          fail(where + ": mode " + std::to_string(mode) +
-               (mode == 0 ? " (points)" : " (lines)") + ": only triangles can be rendered");
+          fail(where + ": mode " + std::to_string(mode) + (mode == 0 ? " (points)" : " (lines)") +
+               ": only triangles can be rendered");
         if (mode > 6) fail(where + ".mode: " + std::to_string(mode) + " is not a glTF mode");
         if (!prims[p].contains("attributes") || !prims[p]["attributes"].is_object())
           fail(where + ": no attributes");
@@ -404,9 +403,9 @@ std::string describeJsonError(std::string_view text, size_t byte, const std::str
   if (colon != std::string::npos) reason = reason.substr(colon + 2);
   // Cut short: the parser ran out of input, or stopped at the last byte inside a token (an
   // unterminated string); not when the text went on after a complete value.
-  const bool truncated = reason.find("unexpected end of input") != std::string::npos ||
-                         (byte >= text.size() &&
-                          reason.find("expected end of input") == std::string::npos);
+  const bool truncated =
+      reason.find("unexpected end of input") != std::string::npos ||
+      (byte >= text.size() && reason.find("expected end of input") == std::string::npos);
   return std::string(truncated ? "truncated JSON" : "invalid JSON") + " at line " +
          std::to_string(line) + ", column " + std::to_string(column) + ": " + reason;
 }

@@ -2,14 +2,13 @@
 // with transforms, material overrides and named views. Every error names the JSON file and the
 // JSON path of the offending value, and unknown keys are errors so that typos do not pass
 // silently.
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <initializer_list>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <system_error>
@@ -151,8 +150,8 @@ class JsonSceneLoader {
     std::error_code ec;
     if (given.is_absolute()) {
       if (fs::exists(given, ec)) return given;
-      throw FileError(given.string(), "no such file (named by " + mPath.string() + " " + where +
-                                          ")");
+      throw FileError(given.string(),
+                      "no such file (named by " + mPath.string() + " " + where + ")");
     }
     const fs::path local = (mFolder / given).lexically_normal();
     if (fs::exists(local, ec)) return local;

@@ -22,11 +22,11 @@ namespace {
 // Every statement of the OBJ specification (geometry, free-form, grouping, display and
 // rendering attributes); anything else is a corrupted or truncated line.
 constexpr std::array<std::string_view, 39> kKnownStatements = {
-    "v",        "vt",       "vn",     "vp",     "f",      "l",          "p",         "o",
-    "g",        "s",        "mg",     "usemtl", "mtllib", "cstype",     "deg",       "bmat",
-    "step",     "curv",     "curv2",  "surf",   "parm",   "trim",       "hole",      "scrv",
-    "sp",       "end",      "con",    "bevel",  "lod",    "maplib",     "usemap",    "c_interp",
-    "d_interp", "ctech",    "stech",  "call",   "csh",    "shadow_obj", "trace_obj"};
+    "v",        "vt",    "vn",    "vp",     "f",      "l",          "p",        "o",
+    "g",        "s",     "mg",    "usemtl", "mtllib", "cstype",     "deg",      "bmat",
+    "step",     "curv",  "curv2", "surf",   "parm",   "trim",       "hole",     "scrv",
+    "sp",       "end",   "con",   "bevel",  "lod",    "maplib",     "usemap",   "c_interp",
+    "d_interp", "ctech", "stech", "call",   "csh",    "shadow_obj", "trace_obj"};
 
 bool isKnown(std::string_view keyword) {
   for (std::string_view k : kKnownStatements)
@@ -34,7 +34,9 @@ bool isKnown(std::string_view keyword) {
   return false;
 }
 
-inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool isSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 
 // Splits a line into whitespace-separated tokens without allocating per token.
 void tokenize(std::string_view line, std::vector<std::string_view>& out) {
@@ -98,8 +100,8 @@ class ObjChecker {
       ++mCounts.vn;
     } else if (kw == "f") {
       if (args < 3)
-        fail(lineNo, "face with " + std::to_string(args) +
-                         (args == 1 ? " vertex" : " vertices") + " (need at least 3)");
+        fail(lineNo, "face with " + std::to_string(args) + (args == 1 ? " vertex" : " vertices") +
+                         " (need at least 3)");
       for (size_t i = 1; i < mTokens.size(); ++i) checkFaceVertex(lineNo, mTokens[i]);
       ++mFaces;
     } else if (kw == "l" || kw == "p") {
@@ -134,8 +136,8 @@ class ObjChecker {
         fail(lineNo, std::string(what) + ": '" + std::string(mTokens[i].substr(0, 40)) +
                          "' is not a number");
       if (!std::isfinite(value))
-        fail(lineNo, std::string(what) + ": '" + std::string(mTokens[i]) +
-                         "' is not a finite number");
+        fail(lineNo,
+             std::string(what) + ": '" + std::string(mTokens[i]) + "' is not a finite number");
     }
   }
 
@@ -222,8 +224,8 @@ void checkObjFile(const fs::path& path, std::string_view bytes) {
     pos = end + 1;
     ++lineNo;
     if (line.find('\0') != std::string_view::npos)
-      throw FileError(path.string(), "line " + std::to_string(lineNo) +
-                                         ": binary data in a text OBJ file");
+      throw FileError(path.string(),
+                      "line " + std::to_string(lineNo) + ": binary data in a text OBJ file");
     std::string_view trimmed = line;
     while (!trimmed.empty() && isSpace(trimmed.back())) trimmed.remove_suffix(1);
     if (!trimmed.empty() && trimmed.back() == '\\') {

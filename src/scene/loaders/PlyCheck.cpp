@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <bit>
 #include <charconv>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <optional>
 #include <string>
@@ -53,7 +53,9 @@ size_t typeSize(Type t) {
   return 0;
 }
 
-bool isFloatType(Type t) { return t == Type::Float32 || t == Type::Float64; }
+bool isFloatType(Type t) {
+  return t == Type::Float32 || t == Type::Float64;
+}
 
 // What the check needs to know about a property besides its layout.
 enum class Role { Other, Position, FaceIndices };
@@ -105,8 +107,8 @@ class PlyChecker {
   // ---- header ----
 
   void parseHeader() {
-    if (mBytes.substr(0, 3) != "ply" || (mBytes.size() > 3 && mBytes[3] != '\n' &&
-                                         mBytes[3] != '\r'))
+    if (mBytes.substr(0, 3) != "ply" ||
+        (mBytes.size() > 3 && mBytes[3] != '\n' && mBytes[3] != '\r'))
       fail("not a PLY file (it does not start with 'ply')");
     if (mBytes.find("end_header") == std::string_view::npos)
       fail("truncated header (no end_header line)");
@@ -239,8 +241,8 @@ class PlyChecker {
     std::string declared;
     for (const Element& d : mElements)
       declared += (declared.empty() ? "" : ", ") + std::to_string(d.count) + " " + d.name;
-    fail("truncated: the header declares " + declared + " but the data ends in " + e.name +
-         " " + std::to_string(i));
+    fail("truncated: the header declares " + declared + " but the data ends in " + e.name + " " +
+         std::to_string(i));
   }
 
   // A binary file cut short can still parse to its end, misaligned; when the data is smaller
@@ -320,8 +322,8 @@ class PlyChecker {
             continue;
           }
           const double n = asciiNumber(e, i, p, true);
-          if (n < 0) note(e.name + " " + std::to_string(i) + ": negative list length" +
-                          lineSuffix());
+          if (n < 0)
+            note(e.name + " " + std::to_string(i) + ": negative list length" + lineSuffix());
           const auto count = static_cast<uint64_t>(std::max(n, 0.0));
           if (p.role == Role::FaceIndices) checkCornerCount(count, e, i);
           for (uint64_t k = 0; k < count; ++k) {

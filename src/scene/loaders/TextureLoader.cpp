@@ -45,8 +45,8 @@ Texture decodeTexture(const std::string& name, const uint8_t* bytes, size_t size
   if (size > static_cast<size_t>(INT_MAX)) throw FileError(name, "image file too large");
   int width = 0, height = 0, channels = 0;
   // Four channels whatever the file has, so every texture has the same layout.
-  stbi_uc* pixels = stbi_load_from_memory(bytes, static_cast<int>(size), &width, &height,
-                                          &channels, 4);
+  stbi_uc* pixels =
+      stbi_load_from_memory(bytes, static_cast<int>(size), &width, &height, &channels, 4);
   if (!pixels) throw FileError(name, "cannot decode image: " + stbReason());
   std::vector<uint8_t> rgba(pixels, pixels + static_cast<size_t>(width) * height * 4);
   stbi_image_free(pixels);
