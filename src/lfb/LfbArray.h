@@ -11,6 +11,10 @@
 #include <memory>
 #include <new>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace deepimage::lfb {
 
 template <class T>
@@ -22,7 +26,7 @@ class LfbArray {
   // Discards the contents; keeps the allocation when it is large enough.
   void resize(size_t size) {
     if (size > mCapacity) {
-      mData.reset(static_cast<T*>(std::malloc(std::max<size_t>(size, 1) * sizeof(T))));
+      mData.reset(allocate(std::max<size_t>(size, 1) * sizeof(T)));
       if (!mData) throw std::bad_alloc();
       mCapacity = size;
     }
@@ -48,6 +52,19 @@ class LfbArray {
   std::atomic_ref<T> atomic(size_t i) { return std::atomic_ref<T>(mData.get()[i]); }
 
  private:
+  // Large tables ask for transparent huge pages: a frame's LFB is written once, everywhere,
+  // and faulting it in 4 KiB at a time measured as a tenth of a capture on a virtual machine.
+  static T* allocate(size_t bytes) {
+    constexpr size_t kHuge = size_t(2) << 20;
+    if (bytes < 4 * kHuge) return static_cast<T*>(std::malloc(bytes));
+    const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    void* p = std::aligned_alloc(kHuge, rounded);
+#if defined(MADV_HUGEPAGE)
+    if (p) madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+    return static_cast<T*>(p);
+  }
+
   struct Free {
     void operator()(T* p) const { std::free(p); }
   };
