@@ -17,11 +17,13 @@ add_executable(deepimage_tests
   ProceduralScenesTest.cpp
   LoaderTest.cpp
   TextureTest.cpp
-  CliTest.cpp)
+  CliTest.cpp
+  DeepExrTest.cpp)
 target_include_directories(deepimage_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(deepimage_tests PRIVATE
   DEEPIMAGE_CLI="$<TARGET_FILE:deepimage>" DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(deepimage_tests PRIVATE deepimage::deepimage deepimage_sort deepimage_warnings
-                                              GTest::gtest_main nlohmann_json::nlohmann_json)
+                                              GTest::gtest_main nlohmann_json::nlohmann_json
+                                              OpenEXR::OpenEXR)
 add_dependencies(deepimage_tests deepimage)
 gtest_discover_tests(deepimage_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -148,6 +148,26 @@ TEST(Cli, BenchPrintsTablesAndJson) {
   EXPECT_EQ(text.find("\"exact\": false"), std::string::npos) << text;
 }
 
+TEST(Cli, DeepOutFlattensToTheRenderedImage) {
+  const fs::path dir = tempDir();
+  const fs::path exr = dir / "tori.exr", png = dir / "tori.png", flat = dir / "flat.png";
+  const Result r = run("render --scene tori --size 96x54 -q --technique RBS-G --deep-out " +
+                       exr.string() + " -o " + png.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  // The library scenes' background (MeshBuilder.cpp): dark grey, opaque.
+  const Result f =
+      run("flatten " + exr.string() + " " + flat.string() + " --background 0.12,0.12,0.13,1");
+  ASSERT_EQ(f.exitCode, 0) << f.output;
+  const deepimage::Image a = deepimage::readPng(png), b = deepimage::readPng(flat);
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    for (int c = 0; c < 4; ++c) ASSERT_NEAR(a.pixels[i][c], b.pixels[i][c], 1.01f / 255.0f) << i;
+  const Result bad =
+      run("render --scene tori --size 8x8 -q --deep-out " + (dir / "x.png").string());
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.output.find(".exr"), std::string::npos) << bad.output;
+}
+
 TEST(Cli, ScenesListsTheThesisSet) {
   const Result r = run("scenes --names");
   ASSERT_EQ(r.exitCode, 0);

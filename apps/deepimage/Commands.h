@@ -11,5 +11,7 @@ CommandRun addRenderCommand(CLI::App& app);
 CommandRun addScenesCommand(CLI::App& app);
 CommandRun addStatsCommand(CLI::App& app);
 CommandRun addBenchCommand(CLI::App& app);
+CommandRun addInfoCommand(CLI::App& app);
+CommandRun addFlattenCommand(CLI::App& app);
 
 }  // namespace deepimage::cli

@@ -10,6 +10,7 @@
 #include "LfbOptionsCli.h"
 #include "Progress.h"
 #include "Report.h"
+#include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
 #include "deepimage/Lfb.h"
@@ -25,6 +26,8 @@ struct RenderOptions {
   std::string size;
   std::string output;
   std::string statsJson;
+  std::string deepOut;
+  bool deepHalf = false;
   int threads = 0;
   std::string shading = "lit";
   std::string cull = "none";
@@ -54,6 +57,9 @@ int runRender(const RenderOptions& o) {
   // Check everything that can be checked before any work: a typo costs nothing, writes nothing.
   checkOutputPath(o.output, true);
   checkOutputPath(o.statsJson, false);
+  checkOutputPath(o.deepOut, false);
+  if (!o.deepOut.empty() && std::filesystem::path(o.deepOut).extension() != ".exr")
+    throw FileError(o.deepOut, "a deep image is written as OpenEXR: use the .exr extension");
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
   const LfbLayout layout = o.lfb.parsedLayout();
@@ -95,6 +101,16 @@ int runRender(const RenderOptions& o) {
   const LfbStats lfbStats = captureLfb(*lfb, scene, view, raster);
   for (const StageTime& s : lfbStats.stages) stages.add("capture: " + s.stage, s.ms);
 
+  if (!o.deepOut.empty()) {
+    // Before the resolve: RBS-G sorts the LFB in place, and the file is sorted anyway.
+    t = Clock::now();
+    progress.stage("writing " + o.deepOut);
+    DeepExrOptions deepOptions;
+    deepOptions.halfChannels = o.deepHalf;
+    writeDeepExr(o.deepOut, lfb->toDeepImage(), deepOptions);
+    stages.add("write deep image", ms(t));
+  }
+
   t = Clock::now();
   progress.stage("resolving with " + resolve.technique.name());
   ResolveStats rstats;
@@ -125,6 +141,7 @@ int runRender(const RenderOptions& o) {
     writeStatsJson(o.statsJson, scene.name, view.name, raster, lfbStats, dc, stages);
     std::printf("wrote %s\n", o.statsJson.c_str());
   }
+  if (!o.deepOut.empty()) std::printf("wrote %s\n", o.deepOut.c_str());
   if (!o.output.empty()) std::printf("wrote %s\n", o.output.c_str());
   return 0;
 }
@@ -163,6 +180,9 @@ CommandRun addRenderCommand(CLI::App& app) {
       ->check(CLI::Range(1u, 1u << 24));
   cmd->add_flag("--stats", o->stats, "Also print the LFB's memory by part");
   cmd->add_option("--stats-json", o->statsJson, "Write stages, memory and counts as JSON");
+  cmd->add_option("--deep-out", o->deepOut,
+                  "Also write every fragment as a deep OpenEXR file (premultiplied RGBA, Z)");
+  cmd->add_flag("--deep-half", o->deepHalf, "Half-float colour channels in --deep-out");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   return [o] { return runRender(*o); };
 }

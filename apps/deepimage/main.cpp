@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   add(addScenesCommand);
   add(addStatsCommand);
   add(addBenchCommand);
+  add(addInfoCommand);
+  add(addFlattenCommand);
 
   try {
     app.parse(argc, argv);

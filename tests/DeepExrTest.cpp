@@ -1,0 +1,418 @@
+// Deep OpenEXR files: round trips, files other tools write (tiled, unsorted, missing or extra
+// channels), and files that are broken or hostile, which must fail cleanly with the path.
+#include <ImfChannelList.h>
+#include <ImfDeepFrameBuffer.h>
+#include <ImfDeepScanLineOutputFile.h>
+#include <ImfDeepTiledOutputFile.h>
+#include <ImfHeader.h>
+#include <ImfPartType.h>
+#include <ImfTileDescription.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "deepimage/Composite.h"
+#include "deepimage/DeepExr.h"
+#include "deepimage/Error.h"
+#include "deepimage/ImageIO.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using deepimage::DeepImage;
+using deepimage::Fragment;
+
+struct Result {
+  int exitCode;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(DEEPIMAGE_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  Result r{-1, ""};
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path tempDir() {
+  const fs::path dir =
+      fs::temp_directory_path() / ("deepimage-deepexr-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Random fragments, some pixels empty, some with equal depths, some with alpha 0.
+DeepImage randomImage(int width, int height, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<uint64_t> offsets{0};
+  std::vector<Fragment> frags;
+  for (int p = 0; p < width * height; ++p) {
+    const int n = int(rng() % 7);
+    for (int i = 0; i < n; ++i) {
+      const float depth = rng() % 5 == 0 ? 2.5f : 0.1f + float(rng() % 100000) * 0.001f;
+      frags.push_back({uint32_t(rng()), depth});
+    }
+    offsets.push_back(frags.size());
+  }
+  return DeepImage(width, height, std::move(offsets), std::move(frags));
+}
+
+// What a premultiplied file can keep: colour under alpha 0 is gone.
+DeepImage expectedAfterRoundTrip(DeepImage image) {
+  std::vector<Fragment> frags = image.fragments();
+  for (Fragment& f : frags)
+    if ((f.rgba >> 24) == 0) f.rgba = 0;
+  DeepImage e(image.width(), image.height(), image.offsets(), std::move(frags));
+  e.sortPixels();
+  return e;
+}
+
+// A deep file as another tool might write it: the named float channels, samples[pixel] holds
+// each sample's channel values in that order, written as given (no sorting).
+void writeRaw(const fs::path& path, int width, int height, const std::vector<std::string>& names,
+              const std::vector<std::vector<std::vector<float>>>& samples, bool tiled,
+              int originX = 0, int originY = 0) {
+  const Imath::Box2i window({originX, originY}, {originX + width - 1, originY + height - 1});
+  Imf::Header header(window, window);
+  header.compression() = Imf::ZIPS_COMPRESSION;
+  for (const std::string& n : names) header.channels().insert(n, Imf::FLOAT);
+  const size_t pixels = size_t(width) * size_t(height);
+  std::vector<unsigned> counts(pixels);
+  std::vector<std::vector<float>> data(names.size());
+  std::vector<std::vector<float*>> ptrs(names.size(), std::vector<float*>(pixels));
+  for (size_t p = 0; p < pixels; ++p) {
+    counts[p] = unsigned(samples[p].size());
+    for (const auto& s : samples[p])
+      for (size_t c = 0; c < names.size(); ++c) data[c].push_back(s[c]);
+  }
+  for (size_t c = 0; c < names.size(); ++c) {
+    size_t at = 0;
+    for (size_t p = 0; p < pixels; ++p) {
+      ptrs[c][p] = data[c].data() + at;
+      at += counts[p];
+    }
+  }
+  // OpenEXR addresses pixels by data window coordinates: shift the bases by the origin.
+  const ptrdiff_t origin = ptrdiff_t(originX) + ptrdiff_t(originY) * width;
+  Imf::DeepFrameBuffer fb;
+  fb.insertSampleCountSlice(Imf::Slice(Imf::UINT, reinterpret_cast<char*>(counts.data() - origin),
+                                       sizeof(unsigned), sizeof(unsigned) * size_t(width)));
+  for (size_t c = 0; c < names.size(); ++c)
+    fb.insert(names[c],
+              Imf::DeepSlice(Imf::FLOAT, reinterpret_cast<char*>(ptrs[c].data() - origin),
+                             sizeof(float*), sizeof(float*) * size_t(width), sizeof(float)));
+  if (tiled) {
+    header.setType(Imf::DEEPTILE);
+    header.setTileDescription(Imf::TileDescription(16, 16, Imf::ONE_LEVEL));
+    Imf::DeepTiledOutputFile file(path.c_str(), header);
+    file.setFrameBuffer(fb);
+    file.writeTiles(0, file.numXTiles(0) - 1, 0, file.numYTiles(0) - 1);
+  } else {
+    header.setType(Imf::DEEPSCANLINE);
+    Imf::DeepScanLineOutputFile file(path.c_str(), header);
+    file.setFrameBuffer(fb);
+    file.writePixels(height);
+  }
+}
+
+// Premultiplied R, G, B, A, Z of a fragment, for writeRaw.
+std::vector<float> premultiplied(const Fragment& f) {
+  const glm::vec4 c = deepimage::unpackRgba8(f.rgba);
+  return {c.r * c.a, c.g * c.a, c.b * c.a, c.a, f.depth};
+}
+
+std::string readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void writeBytes(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+// readDeepExr on path must throw a FileError that names it (and nothing else, and not crash).
+void expectFileError(const fs::path& path, const std::string& what = "") {
+  try {
+    deepimage::readDeepExr(path);
+    ADD_FAILURE() << path << " was read";
+  } catch (const deepimage::FileError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    if (!what.empty()) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(DeepExr, FloatRoundTripIsExact) {
+  const fs::path path = tempDir() / "float.exr";
+  const DeepImage image = randomImage(37, 23, 1);
+  deepimage::writeDeepExr(path, image);
+  deepimage::DeepReadReport report;
+  const DeepImage back = deepimage::readDeepExr(path, &report);
+  const DeepImage expected = expectedAfterRoundTrip(image);
+  EXPECT_EQ(back.width(), 37);
+  EXPECT_EQ(back.height(), 23);
+  EXPECT_EQ(back.offsets(), expected.offsets());
+  EXPECT_EQ(back.fragments(), expected.fragments());
+  EXPECT_EQ(report.compression, "ZIPS");
+  EXPECT_EQ(report.deepImageState, "sorted");  // equal depths exist
+  EXPECT_TRUE(report.notes.empty());
+  EXPECT_EQ(report.channels.size(), 6u);
+}
+
+// Premultiplying in float and dividing again gives back every byte exactly: all 256 x 255
+// (colour, non-zero alpha) pairs go through a file.
+TEST(DeepExr, PremultiplyIsExactForEveryByte) {
+  const fs::path path = tempDir() / "bytes.exr";
+  std::vector<uint64_t> offsets{0};
+  std::vector<Fragment> frags;
+  for (uint32_t a = 1; a < 256; ++a)
+    for (uint32_t c = 0; c < 256; ++c) {
+      frags.push_back({c | ((255 - c) << 8) | (((c * 7 + a) & 255) << 16) | (a << 24), 1.0f});
+      offsets.push_back(frags.size());
+    }
+  const DeepImage image(256, 255, std::move(offsets), std::move(frags));
+  deepimage::writeDeepExr(path, image);
+  const DeepImage back = deepimage::readDeepExr(path);
+  EXPECT_EQ(back.fragments(), image.fragments());
+}
+
+TEST(DeepExr, HalfRoundTripWithinOneStep) {
+  const fs::path path = tempDir() / "half.exr";
+  const DeepImage image = randomImage(31, 17, 2);
+  deepimage::writeDeepExr(path, image, {.halfChannels = true});
+  deepimage::DeepReadReport report;
+  const DeepImage back = deepimage::readDeepExr(path, &report);
+  EXPECT_NE(report.channels[0].find("half"), std::string::npos);
+  const DeepImage expected = expectedAfterRoundTrip(image);
+  ASSERT_EQ(back.offsets(), expected.offsets());
+  for (size_t p = 0; p < back.pixelCount(); ++p) {
+    const auto got = back.pixel(p);
+    const auto want = expected.pixel(p);
+    for (size_t i = 0; i < got.size(); ++i) {
+      // Equal depths may swap when a colour changes by a step, so compare by depth only.
+      EXPECT_EQ(got[i].depth, want[i].depth);
+      if (i > 0 && got[i].depth == got[i - 1].depth) continue;
+      if (i + 1 < got.size() && got[i].depth == got[i + 1].depth) continue;
+      for (int shift = 0; shift < 32; shift += 8) {
+        const int a = int((got[i].rgba >> shift) & 255);
+        const int b = int((want[i].rgba >> shift) & 255);
+        EXPECT_LE(std::abs(a - b), 1) << "pixel " << p << " byte " << shift / 8;
+      }
+    }
+  }
+}
+
+TEST(DeepExr, TiledUnsortedFileIsReadAndSorted) {
+  const fs::path path = tempDir() / "tiled.exr";
+  const int width = 40, height = 30;
+  const DeepImage image = randomImage(width, height, 3);
+  std::vector<std::vector<std::vector<float>>> samples(image.pixelCount());
+  for (size_t p = 0; p < image.pixelCount(); ++p) {
+    const auto list = image.pixel(p);
+    for (size_t i = list.size(); i-- > 0;) samples[p].push_back(premultiplied(list[i]));
+  }
+  writeRaw(path, width, height, {"R", "G", "B", "A", "Z"}, samples, true);
+  deepimage::DeepReadReport report;
+  const DeepImage back = deepimage::readDeepExr(path, &report);
+  EXPECT_TRUE(report.tiled);
+  EXPECT_EQ(report.deepImageState, "none");
+  const DeepImage expected = expectedAfterRoundTrip(image);
+  EXPECT_EQ(back.offsets(), expected.offsets());
+  EXPECT_EQ(back.fragments(), expected.fragments());
+}
+
+TEST(DeepExr, OffsetDataWindowsAreRead) {
+  const int width = 21, height = 19;
+  const DeepImage image = randomImage(width, height, 9);
+  std::vector<std::vector<std::vector<float>>> samples(image.pixelCount());
+  for (size_t p = 0; p < image.pixelCount(); ++p)
+    for (const Fragment& f : image.pixel(p)) samples[p].push_back(premultiplied(f));
+  const DeepImage expected = expectedAfterRoundTrip(image);
+  for (bool tiled : {false, true}) {
+    SCOPED_TRACE(tiled);
+    const fs::path path = tempDir() / "offset.exr";
+    writeRaw(path, width, height, {"R", "G", "B", "A", "Z"}, samples, tiled, -5, 7);
+    const DeepImage back = deepimage::readDeepExr(path);
+    EXPECT_EQ(back.width(), width);
+    EXPECT_EQ(back.offsets(), expected.offsets());
+    EXPECT_EQ(back.fragments(), expected.fragments());
+  }
+}
+
+TEST(DeepExr, DistinctDepthsAreTidy) {
+  const fs::path path = tempDir() / "tidy.exr";
+  deepimage::writeDeepExr(path,
+                          DeepImage(2, 1, {0, 0, 2}, {{0xff0000ffu, 3.0f}, {0x80ff0000u, 1.0f}}));
+  deepimage::DeepReadReport report;
+  const DeepImage back = deepimage::readDeepExr(path, &report);
+  EXPECT_EQ(report.deepImageState, "tidy");
+  EXPECT_EQ(back.pixel(1)[0].depth, 1.0f);
+}
+
+TEST(DeepExr, MissingAlphaIsOpaqueAndExtraChannelsAreNoted) {
+  const fs::path path = tempDir() / "noalpha.exr";
+  // Two pixels: the far sample first, and an extra "id" channel.
+  writeRaw(path, 2, 1, {"R", "G", "B", "Z", "id"},
+           {{{0.0f, 0.0f, 1.0f, 5.0f, 7.0f}, {1.0f, 0.5f, 0.0f, 2.0f, 8.0f}}, {}}, false);
+  deepimage::DeepReadReport report;
+  const DeepImage back = deepimage::readDeepExr(path, &report);
+  ASSERT_EQ(back.fragmentCount(), 2u);
+  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({1.0f, 0.5f, 0.0f, 1.0f}), 2.0f}));
+  EXPECT_EQ(back.pixel(0)[1], (Fragment{deepimage::packRgba8({0.0f, 0.0f, 1.0f, 1.0f}), 5.0f}));
+  std::string notes;
+  for (const auto& n : report.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("ignored channels: id"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("no A channel"), std::string::npos) << notes;
+}
+
+TEST(DeepExr, VolumeSamplesAreKeptAtTheirFrontWithANote) {
+  const fs::path path = tempDir() / "volume.exr";
+  writeRaw(path, 1, 1, {"R", "G", "B", "A", "Z", "ZBack"},
+           {{{0.25f, 0.25f, 0.25f, 0.5f, 3.0f, 4.0f}}}, false);
+  deepimage::DeepReadReport report;
+  const DeepImage back = deepimage::readDeepExr(path, &report);
+  ASSERT_EQ(back.fragmentCount(), 1u);
+  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({0.5f, 0.5f, 0.5f, 0.5f}), 3.0f}));
+  ASSERT_EQ(report.notes.size(), 1u);
+  EXPECT_NE(report.notes[0].find("volume"), std::string::npos);
+}
+
+TEST(DeepExr, MissingZNanAndNegativeDepthsAreErrors) {
+  const fs::path dir = tempDir();
+  writeRaw(dir / "noz.exr", 1, 1, {"R", "G", "B", "A"}, {{{0.f, 0.f, 0.f, 1.f}}}, false);
+  expectFileError(dir / "noz.exr", "no Z channel");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  writeRaw(dir / "nan.exr", 3, 2, {"A", "Z"}, {{}, {}, {}, {}, {{1.f, 1.f}, {1.f, nan}}, {}},
+           false);
+  expectFileError(dir / "nan.exr", "pixel (1, 1) has a NaN depth");
+  writeRaw(dir / "neg.exr", 2, 1, {"A", "Z"}, {{}, {{1.f, -2.f}}}, false);
+  expectFileError(dir / "neg.exr", "pixel (1, 0) has a negative depth");
+}
+
+TEST(DeepExr, TruncatedFilesAreFileErrors) {
+  const fs::path dir = tempDir();
+  const fs::path good = dir / "good.exr";
+  deepimage::writeDeepExr(good, randomImage(64, 48, 4));
+  const std::string bytes = readBytes(good);
+  ASSERT_GT(bytes.size(), 1000u);
+  const fs::path bad = dir / "truncated.exr";
+  for (size_t size : {size_t(0), size_t(3), size_t(8), size_t(40), size_t(200), bytes.size() / 4,
+                      bytes.size() / 2, bytes.size() - 100, bytes.size() - 1}) {
+    SCOPED_TRACE(size);
+    writeBytes(bad, bytes.substr(0, size));
+    expectFileError(bad);
+  }
+  expectFileError(dir / "does-not-exist.exr");
+}
+
+TEST(DeepExr, CorruptFilesNeverCrash) {
+  const fs::path dir = tempDir();
+  const fs::path good = dir / "good2.exr";
+  deepimage::writeDeepExr(good, randomImage(32, 24, 5));
+  const std::string bytes = readBytes(good);
+  const fs::path bad = dir / "corrupt.exr";
+  std::mt19937 rng(6);
+  int failures = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string b = bytes;
+    const int flips = 1 + int(rng() % 8);
+    for (int i = 0; i < flips; ++i) b[rng() % b.size()] = char(rng());
+    writeBytes(bad, b);
+    // Corruption inside sample values can still make a readable image; anything else must be
+    // a FileError naming the file.
+    try {
+      const DeepImage image = deepimage::readDeepExr(bad);
+      EXPECT_LE(image.fragmentCount(), deepimage::kDeepExrMaxSamples);
+    } catch (const deepimage::FileError& e) {
+      ++failures;
+      EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GT(failures, 0);
+}
+
+// Overwrites the dataWindow attribute's box (xMin, yMin, xMax, yMax) in a written file.
+void patchDataWindow(std::string& bytes, int xMax, int yMax) {
+  const std::string tag("dataWindow\0box2i\0", 17);
+  const size_t at = bytes.find(tag);
+  ASSERT_NE(at, std::string::npos);
+  const size_t box = at + tag.size() + 4;  // after the attribute's size
+  std::memcpy(&bytes[box + 8], &xMax, 4);
+  std::memcpy(&bytes[box + 12], &yMax, 4);
+}
+
+TEST(DeepExr, HugeDataWindowIsRefused) {
+  const fs::path dir = tempDir();
+  const fs::path good = dir / "small.exr";
+  deepimage::writeDeepExr(good, randomImage(8, 8, 7));
+  const fs::path bad = dir / "huge.exr";
+  std::string bytes = readBytes(good);
+  patchDataWindow(bytes, 1000000, 7);
+  writeBytes(bad, bytes);
+  expectFileError(bad);
+  bytes = readBytes(good);
+  patchDataWindow(bytes, 7, 1000000);
+  writeBytes(bad, bytes);
+  expectFileError(bad);
+}
+
+TEST(DeepExr, CliInfoAndFlatten) {
+  const fs::path dir = tempDir();
+  const fs::path file = dir / "cli.exr";
+  const DeepImage image = randomImage(20, 10, 8);
+  deepimage::writeDeepExr(file, image);
+  Result r = run("info " + file.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("samples: " + std::to_string(image.fragmentCount())), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("20x10"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ZIPS"), std::string::npos) << r.output;
+
+  const fs::path png = dir / "flat.png";
+  r = run("flatten " + file.string() + " " + png.string() + " --background 0,0,0,1");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  // The same `over` arithmetic as the resolve techniques, then the PNG's 8 bits.
+  const deepimage::Image flat = deepimage::readPng(png);
+  const DeepImage sorted = expectedAfterRoundTrip(image);
+  ASSERT_EQ(flat.pixels.size(), sorted.pixelCount());
+  for (size_t p = 0; p < sorted.pixelCount(); ++p) {
+    const glm::vec4 want = deepimage::compositeOver(sorted.pixel(p), {0.0f, 0.0f, 0.0f, 1.0f});
+    for (int c = 0; c < 4; ++c)
+      EXPECT_NEAR(flat.pixels[p][c], std::clamp(want[c], 0.0f, 1.0f), 0.5f / 255.0f + 1e-6f)
+          << "pixel " << p;
+  }
+
+  const fs::path bad = dir / "bad.exr";
+  writeBytes(bad, readBytes(file).substr(0, 300));
+  const fs::path out = dir / "never.png";
+  fs::remove(out);
+  r = run("flatten " + bad.string() + " " + out.string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find(bad.string()), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  r = run("flatten " + file.string() + " " + out.string() + " --background 1,2");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+}
+
+}  // namespace
