@@ -8,34 +8,21 @@
 #include <fstream>
 #include <string>
 
+#include "CliRunner.h"
 #include "deepimage/ImageIO.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exitCode;
-  std::string output;  // stdout and stderr
-};
+using Result = deepimage::test::CliResult;
 
 Result run(const std::string& args) {
-  const std::string cmd = std::string(DEEPIMAGE_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  Result r{-1, ""};
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return deepimage::test::runCli(args);
 }
 
 fs::path tempDir() {
-  const fs::path dir = fs::temp_directory_path() / ("deepimage-cli-" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  return dir;
+  return deepimage::test::cliTempDir("cli");
 }
 
 TEST(Cli, HelpOnEveryCommand) {
