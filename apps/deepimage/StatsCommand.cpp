@@ -2,12 +2,14 @@
 // histogram on a log scale, a CSV of it and a false-colour picture.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "CommandSupport.h"
 #include "Commands.h"
 #include "Progress.h"
 #include "Report.h"
+#include "deepimage/DeepExr.h"
 #include "deepimage/DepthComplexity.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
@@ -53,24 +55,38 @@ int runStats(const StatsOptions& o) {
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
   Progress progress(!o.quiet);
-  progress.stage("loading " + o.scene);
-  const Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
-  const View& view = findView(scene, o.view);
-  RasterOptions raster;
-  raster.width = size ? size->width : scene.defaultWidth;
-  raster.height = size ? size->height : scene.defaultHeight;
-  raster.threads = o.threads;
-  raster.progress = [&progress](double f) { progress.fraction(f); };
-  progress.stage("counting fragments");
-  DepthComplexityCounter counter;
-  const RasterStats rs = rasterize(scene, view, raster, counter);
-  progress.done();
-
-  const DepthComplexity dc = summarizeDepthComplexity(counter.counts());
-  const std::vector<uint64_t> histogram = depthHistogram(counter.counts());
-  std::printf("scene %s, view %s, %dx%d\n", scene.name.c_str(), view.name.c_str(), raster.width,
-              raster.height);
-  printTriangles(rs);
+  std::vector<uint32_t> counts;
+  int width = 0, height = 0;
+  const std::filesystem::path asFile(o.scene);
+  if (asFile.extension() == ".exr") {
+    // A deep OpenEXR file: its sample counts are its depth complexity.
+    if (!o.view.empty() || size) throw Error("--view and --size do not apply to a deep file");
+    progress.stage("reading " + o.scene);
+    const DeepImage deep = readDeepExr(asFile);
+    progress.done();
+    counts = pixelCounts(deep);
+    width = deep.width();
+    height = deep.height();
+    std::printf("deep file %s, %dx%d\n", o.scene.c_str(), width, height);
+  } else {
+    progress.stage("loading " + o.scene);
+    const Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
+    const View& view = findView(scene, o.view);
+    RasterOptions raster;
+    raster.width = width = size ? size->width : scene.defaultWidth;
+    raster.height = height = size ? size->height : scene.defaultHeight;
+    raster.threads = o.threads;
+    raster.progress = [&progress](double f) { progress.fraction(f); };
+    progress.stage("counting fragments");
+    DepthComplexityCounter counter;
+    const RasterStats rs = rasterize(scene, view, raster, counter);
+    progress.done();
+    counts = counter.counts();
+    std::printf("scene %s, view %s, %dx%d\n", scene.name.c_str(), view.name.c_str(), width, height);
+    printTriangles(rs);
+  }
+  const DepthComplexity dc = summarizeDepthComplexity(counts);
+  const std::vector<uint64_t> histogram = depthHistogram(counts);
   printDepthComplexity(dc);
   printHistogram(histogram);
   if (!o.histogram.empty()) {
@@ -78,8 +94,7 @@ int runStats(const StatsOptions& o) {
     std::printf("wrote %s\n", o.histogram.c_str());
   }
   if (!o.dcImage.empty()) {
-    writeImage(o.dcImage,
-               depthComplexityImage(counter.counts(), raster.width, raster.height, o.scale));
+    writeImage(o.dcImage, depthComplexityImage(counts, width, height, o.scale));
     std::printf("wrote %s (false colour, 0 to %u fragments)\n", o.dcImage.c_str(),
                 o.scale ? o.scale : dc.peak);
   }
@@ -93,7 +108,9 @@ CommandRun addStatsCommand(CLI::App& app) {
                                  "Depth complexity of a scene view: totals, histogram, "
                                  "false-colour image");
   auto o = std::make_shared<StatsOptions>();
-  cmd->add_option("--scene", o->scene, "A built-in scene or a scene file")->required();
+  cmd->add_option("--scene", o->scene,
+                  "A built-in scene, a scene file, or a deep OpenEXR file (.exr)")
+      ->required();
   cmd->add_option("--view", o->view, "A named view (default: the scene's first)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
