@@ -28,3 +28,9 @@ target_link_libraries(deepimage_tests PRIVATE deepimage::deepimage deepimage_sor
                                               OpenEXR::OpenEXR)
 add_dependencies(deepimage_tests deepimage)
 gtest_discover_tests(deepimage_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The deep OpenEXR reader under libFuzzer (clang, ASan + UBSan) for a fixed 20 s.
+add_test(NAME DeepExrFuzz
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz-deep-exr.sh $<TARGET_FILE:deepimage>
+                 ${CMAKE_BINARY_DIR}/fuzz 20)
+set_tests_properties(DeepExrFuzz PROPERTIES TIMEOUT 600)

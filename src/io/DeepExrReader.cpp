@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -127,11 +129,95 @@ char* sliceBase(void* data, size_t elementSize, int minX, int y0, size_t w) {
          (ptrdiff_t(minX) + ptrdiff_t(y0) * ptrdiff_t(w)) * ptrdiff_t(elementSize);
 }
 
+// OpenEXR 3.1 allocates each header attribute at the size the file declares before reading
+// it, so a few corrupt bytes can ask for gigabytes (found by fuzz/DeepExrFuzzer.cpp). Walk
+// the headers first and refuse any attribute larger than the file itself.
+void checkHeaderSizes(const std::filesystem::path& path, uintmax_t fileSize) {
+  const std::string where = path.string();
+  std::ifstream in(path, std::ios::binary);
+  // Headers are small; 1 MiB covers any real one and bounds this scan.
+  std::vector<char> bytes(size_t(std::min<uintmax_t>(fileSize, 1 << 20)));
+  in.read(bytes.data(), std::streamsize(bytes.size()));
+  bytes.resize(size_t(in.gcount()));
+  if (bytes.size() < 8) throw FileError(where, "too short to be an OpenEXR file");
+  uint32_t version = 0;
+  std::memcpy(&version, bytes.data() + 4, 4);
+  const bool multipart = (version & 0x1000u) != 0;
+  size_t at = 8;
+  // Names and types longer than the format allows are read differently by OpenEXR (it stops
+  // at the limit), so this scan and the real parse would part ways: refuse them.
+  const size_t maxName = (version & 0x400u) ? 255 : 31;
+  auto cString = [&](std::string& out) {
+    const auto end = std::find(bytes.begin() + std::ptrdiff_t(at), bytes.end(), '\0');
+    if (end == bytes.end()) return false;
+    if (size_t(end - bytes.begin()) - at > maxName)
+      throw FileError(
+          where, "malformed header: a name longer than " + std::to_string(maxName) + " characters");
+    out.assign(bytes.begin() + std::ptrdiff_t(at), end);
+    at = size_t(end - bytes.begin()) + 1;
+    return true;
+  };
+  for (int headers = 0; headers < 1024; ++headers) {
+    std::string name, type;
+    for (;;) {
+      if (!cString(name)) return;  // beyond the scanned prefix: OpenEXR will judge the rest
+      if (name.empty()) break;     // end of this header
+      if (!cString(type) || at + 4 > bytes.size()) return;
+      int32_t size = 0;
+      std::memcpy(&size, bytes.data() + at, 4);
+      at += 4;
+      if (size < 0 || uintmax_t(size) > fileSize - std::min<uintmax_t>(fileSize, at))
+        throw FileError(where, "header attribute '" + name + "' claims " + std::to_string(size) +
+                                   " bytes, more than the file holds (" + std::to_string(fileSize) +
+                                   " bytes): corrupt");
+      // Fixed-size types are read at their own size whatever the file declares.
+      static const std::pair<const char*, int32_t> kFixed[] = {
+          {"int", 4},       {"float", 4},          {"double", 8},
+          {"box2i", 16},    {"box2f", 16},         {"v2i", 8},
+          {"v2f", 8},       {"v2d", 16},           {"v3i", 12},
+          {"v3f", 12},      {"v3d", 24},           {"compression", 1},
+          {"lineOrder", 1}, {"tiledesc", 9},       {"chromaticities", 32},
+          {"m33f", 36},     {"m44f", 64},          {"m33d", 72},
+          {"m44d", 128},    {"keycode", 28},       {"timecode", 8},
+          {"rational", 8},  {"deepImageState", 1}, {"envmap", 1}};
+      for (const auto& [fixedType, fixedSize] : kFixed)
+        if (type == fixedType && size != fixedSize)
+          throw FileError(where, "header attribute '" + name + "' of type " + type + " has " +
+                                     std::to_string(size) + " bytes, not " +
+                                     std::to_string(fixedSize) + ": corrupt");
+      if (type == "chlist" && at + size_t(size) <= bytes.size()) {
+        // OpenEXR reads channel names until an empty one, past the declared size if need be,
+        // and then misreads everything after it: the list must end inside its attribute.
+        size_t c = at;
+        const size_t end = at + size_t(size);
+        bool terminated = false;
+        while (c < end) {
+          if (bytes[c] == '\0') {
+            terminated = c + 1 == end;
+            break;
+          }
+          const auto nul = std::find(bytes.begin() + std::ptrdiff_t(c),
+                                     bytes.begin() + std::ptrdiff_t(end), '\0');
+          if (nul == bytes.begin() + std::ptrdiff_t(end)) break;
+          c = size_t(nul - bytes.begin()) + 1 + 16;  // type, pLinear + reserved, x/y sampling
+        }
+        if (!terminated)
+          throw FileError(where, "the channel list attribute '" + name + "' is malformed");
+      }
+      at += size_t(size);
+      if (at > bytes.size()) return;
+    }
+    // A multi-part file ends its list of headers with an empty one.
+    if (!multipart || at >= bytes.size() || bytes[at] == '\0') return;
+  }
+}
+
 DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
   const std::string where = path.string();
   std::error_code ec;
   const uintmax_t fileSize = std::filesystem::file_size(path, ec);
   if (ec) throw FileError(where, "cannot read: " + ec.message());
+  checkHeaderSizes(path, fileSize);
 
   Imf::MultiPartInputFile file(path.c_str());
   if (file.parts() < 1) throw FileError(where, "no image parts");
