@@ -56,23 +56,30 @@ class OiioInterop : public ::testing::Test {
     if (!haveOiiotool()) GTEST_SKIP() << "oiiotool not found: run scripts/install-deps.sh";
     mDir = deepimage::test::cliTempDir("oiio");
   }
+
+  // oiiotool and deepimage each flatten the deep file; the two images agree within 1/255.
+  void flattenBothAndCompare(const fs::path& deep) {
+    const fs::path ours = mDir / (deep.stem().string() + "-ours.exr");
+    const fs::path theirs = mDir / (deep.stem().string() + "-theirs.exr");
+    ASSERT_EQ(shell("oiiotool " + deep.string() + " --flatten --ch R,G,B,A -o " + theirs.string()),
+              0);
+    ASSERT_EQ(
+        runCli("flatten " + deep.string() + " " + ours.string() + " --background 0,0,0,0").exitCode,
+        0);
+    EXPECT_LE(maxDifference(ours, theirs), 1.0f / 255.0f);
+  }
+
   fs::path mDir;
 };
 
 TEST_F(OiioInterop, OiiotoolFlattensOurDeepFileLikeWeDo) {
-  const fs::path deep = mDir / "tori.exr", ours = mDir / "ours.exr", theirs = mDir / "theirs.exr";
+  const fs::path deep = mDir / "tori.exr";
   ASSERT_EQ(runCli("render --scene tori --size 96x54 -q --deep-out " + deep.string()).exitCode, 0);
-  ASSERT_EQ(shell("oiiotool " + deep.string() + " --flatten --ch R,G,B,A -o " + theirs.string()),
-            0);
-  ASSERT_EQ(
-      runCli("flatten " + deep.string() + " " + ours.string() + " --background 0,0,0,0").exitCode,
-      0);
-  EXPECT_LE(maxDifference(ours, theirs), 1.0f / 255.0f);
+  flattenBothAndCompare(deep);
 }
 
 TEST_F(OiioInterop, WeReadAndFlattenADeepFileOiiotoolWrote) {
-  const fs::path deep = mDir / "deepened.exr", ours = mDir / "ours2.exr",
-                 theirs = mDir / "theirs2.exr";
+  const fs::path deep = mDir / "deepened.exr";
   // A flat gradient with a Z channel, turned into a deep image by oiiotool. Colour stays at or
   // below alpha: deepimage keeps straight RGBA8, so emissive samples (colour > alpha) clamp.
   ASSERT_EQ(shell("oiiotool --pattern fill:top=0.1,0.2,0.3,0.4,2.0:bottom=0.5,0.4,0.1,0.8,5.0 "
@@ -82,12 +89,7 @@ TEST_F(OiioInterop, WeReadAndFlattenADeepFileOiiotoolWrote) {
   const auto info = runCli("info " + deep.string());
   ASSERT_EQ(info.exitCode, 0) << info.output;
   EXPECT_NE(info.output.find("samples: 2048"), std::string::npos) << info.output;
-  ASSERT_EQ(shell("oiiotool " + deep.string() + " --flatten --ch R,G,B,A -o " + theirs.string()),
-            0);
-  ASSERT_EQ(
-      runCli("flatten " + deep.string() + " " + ours.string() + " --background 0,0,0,0").exitCode,
-      0);
-  EXPECT_LE(maxDifference(ours, theirs), 1.0f / 255.0f);
+  flattenBothAndCompare(deep);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "deepimage/DepthComplexity.h"
 #include "deepimage/Error.h"
 
 namespace deepimage {
@@ -30,16 +31,7 @@ void DeepImage::sortPixels() {
 }
 
 DepthComplexity DeepImage::depthComplexity() const {
-  DepthComplexity dc;
-  dc.totalFragments = mFragments.size();
-  for (size_t p = 0; p < pixelCount(); ++p) {
-    const uint32_t n = count(p);
-    dc.peak = std::max(dc.peak, n);
-    dc.coveredPixels += n > 0;
-  }
-  dc.meanOverCovered =
-      dc.coveredPixels ? double(dc.totalFragments) / double(dc.coveredPixels) : 0.0;
-  return dc;
+  return summarizeDepthComplexity(pixelCounts(*this));
 }
 
 }  // namespace deepimage
