@@ -24,13 +24,20 @@ done
   --deep-half > /dev/null
 
 binary="$work/deep-exr-fuzzer"
-if [[ ! -x "$binary" || "$root/src/io/DeepExrReader.cpp" -nt "$binary" ||
-      "$root/fuzz/DeepExrFuzzer.cpp" -nt "$binary" ]]; then
+# The reader and what it links; the binary is rebuilt when any of them, or a header, changed.
+sources=("$root/fuzz/DeepExrFuzzer.cpp" "$root/src/io/DeepExrReader.cpp"
+         "$root/src/deep/DeepImage.cpp" "$root/src/deep/DepthComplexity.cpp"
+         "$root/src/io/AtomicFile.cpp")
+stale=0
+[[ -x "$binary" ]] || stale=1
+for f in "${sources[@]}" "$root"/include/deepimage/*.h "$root"/src/io/*.h; do
+  [[ -e "$f" && "$f" -nt "$binary" ]] && stale=1
+done
+if (( stale )); then
   # shellcheck disable=SC2046
   clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
     -I"$root/include" -I"$root/src" $(pkg-config --cflags OpenEXR) \
-    "$root/fuzz/DeepExrFuzzer.cpp" "$root/src/io/DeepExrReader.cpp" "$root/src/deep/DeepImage.cpp" \
-    $(pkg-config --libs OpenEXR) -ltbb -o "$binary"
+    "${sources[@]}" $(pkg-config --libs OpenEXR) -ltbb -o "$binary"
 fi
 
 # rss_limit_mb and malloc_limit_mb make an unbounded allocation a failure, not a slow machine.
