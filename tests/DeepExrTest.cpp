@@ -21,6 +21,7 @@
 #include <iterator>
 #include <limits>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -272,16 +273,86 @@ TEST(DeepExr, MissingAlphaIsOpaqueAndExtraChannelsAreNoted) {
   EXPECT_NE(notes.find("no A channel"), std::string::npos) << notes;
 }
 
-TEST(DeepExr, VolumeSamplesAreKeptAtTheirFrontWithANote) {
-  const fs::path path = tempDir() / "volume.exr";
-  writeRaw(path, 1, 1, {"R", "G", "B", "A", "Z", "ZBack"},
-           {{{0.25f, 0.25f, 0.25f, 0.5f, 3.0f, 4.0f}}}, false);
+// Straight colour and alpha of a pixel's fragments composited front to back.
+glm::vec4 flattenPixel(std::span<const Fragment> fragments) {
+  glm::vec3 colour(0.0f);
+  float alpha = 0.0f;
+  for (const Fragment& f : fragments) {
+    const glm::vec4 c = deepimage::unpackRgba8(f.rgba);
+    colour += (1.0f - alpha) * c.a * glm::vec3(c);
+    alpha += (1.0f - alpha) * c.a;
+  }
+  return {colour, alpha};
+}
+
+DeepImage readRawPixel(const std::string& name, const std::vector<std::vector<float>>& samples,
+                       deepimage::DeepReadReport* report = nullptr) {
+  const fs::path path = tempDir() / name;
+  writeRaw(path, 1, 1, {"R", "G", "B", "A", "Z", "ZBack"}, {samples}, false);
+  return deepimage::readDeepExr(path, report);
+}
+
+TEST(DeepExr, ALoneVolumeSampleIsOneFragmentAtItsFront) {
   deepimage::DeepReadReport report;
-  const DeepImage back = deepimage::readDeepExr(path, &report);
+  const DeepImage back =
+      readRawPixel("volume.exr", {{0.25f, 0.25f, 0.25f, 0.5f, 3.0f, 4.0f}}, &report);
   ASSERT_EQ(back.fragmentCount(), 1u);
   EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({0.5f, 0.5f, 0.5f, 0.5f}), 3.0f}));
   ASSERT_EQ(report.notes.size(), 1u);
-  EXPECT_NE(report.notes[0].find("volume"), std::string::npos);
+  EXPECT_NE(report.notes[0].find("1 volume samples"), std::string::npos) << report.notes[0];
+}
+
+TEST(DeepExr, AVolumeSplitByAPointSampleKeepsItsAlpha) {
+  // [1, 3] with alpha 0.75 cut at 2 by an invisible point: two halves of alpha 0.5 each.
+  const DeepImage back = readRawPixel(
+      "split.exr", {{0.0f, 0.0f, 0.0f, 0.0f, 2.0f, 2.0f}, {0.6f, 0.6f, 0.6f, 0.75f, 1.0f, 3.0f}});
+  ASSERT_EQ(back.fragmentCount(), 3u);
+  const auto px = back.pixel(0);
+  EXPECT_EQ(px[0].depth, 1.0f);
+  EXPECT_EQ(px[1].depth, 2.0f);  // the point
+  EXPECT_GT(px[2].depth, 2.0f);  // the back half, one float step behind the point
+  EXPECT_LT(px[2].depth, 2.0001f);
+  EXPECT_EQ(px[0].rgba >> 24, 128u);  // alpha 1 - 0.25^0.5 = 0.5
+  EXPECT_EQ(px[2].rgba >> 24, 128u);
+  EXPECT_NEAR(flattenPixel(px).a, 0.75f, 1.5f / 255.0f);
+}
+
+TEST(DeepExr, AnOpaquePointInsideAVolumeHidesItsBackPart) {
+  // Grey volume [1, 3], alpha 0.75; an opaque red point at 2 and another at the front of a
+  // second volume, which must stay in front of it.
+  const DeepImage back = readRawPixel(
+      "inside.exr", {{0.6f, 0.6f, 0.6f, 0.75f, 1.0f, 3.0f}, {1.0f, 0.0f, 0.0f, 1.0f, 2.0f, 2.0f}});
+  const glm::vec4 flat = flattenPixel(back.pixel(0));
+  // Front half: alpha 0.5, straight grey 0.8; then red through the remaining 0.5.
+  EXPECT_NEAR(flat.r, 0.5f * 0.8f + 0.5f, 1.5f / 255.0f);
+  EXPECT_NEAR(flat.g, 0.5f * 0.8f, 1.5f / 255.0f);
+  EXPECT_NEAR(flat.a, 1.0f, 1e-6f);
+
+  const DeepImage front = readRawPixel(
+      "front.exr", {{0.0f, 0.0f, 0.5f, 0.5f, 1.0f, 2.0f}, {0.0f, 1.0f, 0.0f, 1.0f, 1.0f, 1.0f}});
+  EXPECT_EQ(front.pixel(0)[0].rgba, deepimage::packRgba8({0.0f, 1.0f, 0.0f, 1.0f}));
+}
+
+TEST(DeepExr, CoincidentVolumeSamplesMergeByOpticalDepth) {
+  // Two alpha 0.5 volumes over [1, 2], red and blue: alpha 0.75, and with equal optical depths
+  // each contributes half the colour: premultiplied 0.375 each, straight 0.5.
+  const DeepImage back = readRawPixel(
+      "merge.exr", {{0.5f, 0.0f, 0.0f, 0.5f, 1.0f, 2.0f}, {0.0f, 0.0f, 0.5f, 0.5f, 1.0f, 2.0f}});
+  ASSERT_EQ(back.fragmentCount(), 1u);
+  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({0.5f, 0.0f, 0.5f, 0.75f}), 1.0f}));
+}
+
+TEST(DeepExr, OverlappingVolumesFlattenAsOneMedium) {
+  // Two grey volumes [1, 3] and [2, 4], alpha 0.75 each: pieces [1,2], [2,3] (merged), [3,4]
+  // of alpha 0.5, 0.75 and 0.5; total transmission 0.5 * 0.25 * 0.5.
+  const DeepImage back = readRawPixel("overlap.exr", {{0.3f, 0.3f, 0.3f, 0.75f, 2.0f, 4.0f},
+                                                      {0.6f, 0.6f, 0.6f, 0.75f, 1.0f, 3.0f}});
+  ASSERT_EQ(back.fragmentCount(), 3u);
+  const auto px = back.pixel(0);
+  EXPECT_EQ(px[0].depth, 1.0f);
+  EXPECT_EQ(px[1].depth, 2.0f);
+  EXPECT_EQ(px[2].depth, 3.0f);
+  EXPECT_NEAR(flattenPixel(px).a, 1.0f - 0.5f * 0.25f * 0.5f, 1.5f / 255.0f);
 }
 
 TEST(DeepExr, MissingZNanAndNegativeDepthsAreErrors) {

@@ -25,7 +25,7 @@ void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
                   DeepExrOptions options = {});
 
 // What reading a file found beyond the pixels: its header, for `deepimage info`, and notes on
-// anything the DeepImage could not keep exactly (extra channels, volume samples).
+// anything the reader changed or dropped (extra channels, split volume samples).
 struct DeepReadReport {
   std::vector<std::string> notes;
   std::vector<std::string> channels;  // every channel in the file, with its type ("R (half)")
@@ -41,9 +41,10 @@ inline constexpr uint64_t kDeepExrMaxSamples = uint64_t(1) << 31;
 // Reads a deep scanline or deep tiled OpenEXR file (level 0 of a tiled one) with its samples
 // in any order; returns them sorted front to back. R, G, B, A are taken as premultiplied and
 // made straight RGBA8 (alpha 0 gives colour 0); a missing A means opaque; Z is required;
-// other channels are ignored with a note. A volume sample (ZBack > Z) is kept as a point
-// fragment at Z with its whole alpha, an approximation noted in the report. Truncated,
-// corrupt or hostile files, NaN or negative depths throw FileError naming the path.
+// other channels are ignored with a note. Volume samples (ZBack > Z) are split and merged by
+// OpenEXR's rules until none overlap, each piece a fragment at its front depth, so flattening
+// the result is OpenEXR's flattening (a note counts them). Truncated, corrupt or hostile files,
+// NaN or negative depths throw FileError naming the path.
 DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report = nullptr);
 
 }  // namespace deepimage

@@ -17,11 +17,14 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
+#include "io/VolumeSamples.h"
 
 namespace deepimage {
 namespace {
@@ -77,6 +80,38 @@ uint32_t quantize(float v) {
   if (!(v > 0.0f)) return 0;
   if (v >= 1.0f) return 255;
   return uint32_t(v * 255.0f + 0.5f);
+}
+
+// A premultiplied sample as a straight RGBA8 fragment (alpha 0 gives colour 0).
+Fragment straightFragment(float r, float g, float b, float alpha, float depth) {
+  uint32_t rgba = quantize(alpha) << 24;
+  if (alpha > 0.0f)
+    rgba |= quantize(r / alpha) | quantize(g / alpha) << 8 | quantize(b / alpha) << 16;
+  return Fragment{rgba, depth};
+}
+
+// Swaps in new fragment lists for some pixels (in increasing pixel order), moving the rest.
+void replacePixels(std::vector<uint64_t>& offsets, std::vector<Fragment>& fragments,
+                   const std::vector<std::pair<size_t, std::vector<Fragment>>>& replaced) {
+  uint64_t total = fragments.size();
+  for (const auto& [p, list] : replaced)
+    total = total - (offsets[p + 1] - offsets[p]) + list.size();
+  std::vector<Fragment> out;
+  out.reserve(size_t(total));
+  std::vector<uint64_t> newOffsets(offsets.size(), 0);
+  size_t next = 0;
+  for (size_t p = 0; p + 1 < offsets.size(); ++p) {
+    if (next < replaced.size() && replaced[next].first == p) {
+      out.insert(out.end(), replaced[next].second.begin(), replaced[next].second.end());
+      ++next;
+    } else {
+      out.insert(out.end(), fragments.begin() + ptrdiff_t(offsets[p]),
+                 fragments.begin() + ptrdiff_t(offsets[p + 1]));
+    }
+    newOffsets[p + 1] = out.size();
+  }
+  offsets = std::move(newOffsets);
+  fragments = std::move(out);
 }
 
 // The deep part being read, scanline or tiled, as rows of pixels read a band at a time.
@@ -342,6 +377,8 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
   std::vector<float> channel[kChannels];
   std::vector<float*> pointers[kChannels];
   uint64_t volumeSamples = 0;
+  uint64_t splitSamples = 0;
+  std::vector<std::pair<size_t, std::vector<Fragment>>> tidied;  // pixels with volume samples
   for (const auto& [y0, y1] : dataBands) {
     const size_t p0 = size_t(y0 - dw.min.y) * w;
     const size_t p1 = size_t(y1 - dw.min.y) * w;
@@ -373,6 +410,7 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
     source->readPixels(y0, y1);
 
     for (size_t p = p0; p < p1; ++p) {
+      bool hasVolume = false;
       for (uint64_t s = offsets[p]; s < offsets[p + 1]; ++s) {
         const size_t i = size_t(s - s0);
         float depth = channel[Z][i];
@@ -381,22 +419,54 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
                                      ") has a " + (std::isnan(depth) ? "NaN" : "negative") +
                                      " depth (" + std::to_string(depth) + ")");
         if (depth == 0.0f) depth = 0.0f;  // -0 would sort after every positive depth by key
-        if (present[ZBack] && channel[ZBack][i] > depth) ++volumeSamples;
-        const float alpha = present[A] ? channel[A][i] : 1.0f;
-        const uint32_t a8 = quantize(alpha);
-        uint32_t rgba = a8 << 24;
-        if (alpha > 0.0f) {
-          for (int c = R; c <= B; ++c)
-            if (present[c]) rgba |= quantize(channel[c][i] / alpha) << (8 * c);
+        channel[Z][i] = depth;
+        if (present[ZBack] && channel[ZBack][i] > depth) {
+          hasVolume = true;
+          ++volumeSamples;
         }
-        fragments[size_t(s)] = Fragment{rgba, depth};
+        const float alpha = present[A] ? channel[A][i] : 1.0f;
+        fragments[size_t(s)] =
+            straightFragment(present[R] ? channel[R][i] : 0.0f, present[G] ? channel[G][i] : 0.0f,
+                             present[B] ? channel[B][i] : 0.0f, alpha, depth);
       }
+      if (!hasVolume) continue;
+      std::vector<io::DeepSample> pixelSamples;
+      for (uint64_t s = offsets[p]; s < offsets[p + 1]; ++s) {
+        const size_t i = size_t(s - s0);
+        const auto value = [&](int c, float otherwise) {
+          return present[c] ? channel[c][i] : otherwise;
+        };
+        const float z = channel[Z][i];
+        // A NaN or infinite ZBack cannot bound a volume: the sample stays a point.
+        const float back = std::isfinite(value(ZBack, z)) ? std::max(value(ZBack, z), z) : z;
+        pixelSamples.push_back(
+            {z, back, value(R, 0.0f), value(G, 0.0f), value(B, 0.0f), value(A, 1.0f)});
+      }
+      std::vector<io::DeepSample> tidy;
+      try {
+        tidy = io::tidyVolumeSamples(pixelSamples, kDeepExrMaxSamples - splitSamples);
+      } catch (const std::length_error&) {
+        throw FileError(where, "the volume samples of pixel (" + std::to_string(p % w) + ", " +
+                                   std::to_string(p / w) + ") split into more than " +
+                                   std::to_string(kDeepExrMaxSamples) + " pieces");
+      }
+      std::vector<Fragment> pieces;
+      pieces.reserve(tidy.size());
+      for (const io::DeepSample& t : tidy)
+        pieces.push_back(straightFragment(t.r, t.g, t.b, t.a, t.front));
+      splitSamples += pieces.size();
+      tidied.emplace_back(p, std::move(pieces));
     }
   }
-  if (volumeSamples)
-    report.notes.push_back(std::to_string(volumeSamples) +
-                           " volume samples (ZBack > Z) were kept as point fragments at Z with "
-                           "their whole alpha; OpenEXR would spread them over [Z, ZBack]");
+  if (volumeSamples) {
+    report.notes.push_back(std::to_string(volumeSamples) + " volume samples (ZBack > Z) in " +
+                           std::to_string(tidied.size()) +
+                           " pixels were split where samples overlap and merged where they "
+                           "coincide (the OpenEXR rules), each piece kept as a fragment at its "
+                           "front depth: " +
+                           std::to_string(splitSamples) + " fragments in those pixels");
+    replacePixels(offsets, fragments, tidied);
+  }
 
   DeepImage image(width, height, std::move(offsets), std::move(fragments));
   image.sortPixels();

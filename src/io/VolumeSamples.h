@@ -1,0 +1,28 @@
+#pragma once
+// Volume samples (ZBack > Z) of a deep OpenEXR pixel made into point samples by the rules of
+// "Interpreting OpenEXR Deep Pixels": every volume sample is split at every sample boundary
+// that falls inside it (alpha' = 1 - (1 - alpha)^r for a piece of relative length r, colour
+// scaled with alpha), and pieces that then cover the same interval are merged (their optical
+// depths -log(1 - alpha) add). What remains never overlaps, so compositing each piece at its
+// front depth, in depth order, flattens the pixel exactly as OpenEXR defines it.
+#include <cstdint>
+#include <vector>
+
+namespace deepimage::io {
+
+// One deep sample as a file holds it: premultiplied colour.
+struct DeepSample {
+  float front = 0.0f;  // Z
+  float back = 0.0f;   // ZBack; equal to front for a point sample
+  float r = 0.0f, g = 0.0f, b = 0.0f, a = 0.0f;
+  bool isVolume() const { return back > front; }
+};
+
+// Replaces the samples of one pixel by non-overlapping ones; point samples pass unchanged. A
+// piece that starts where a point sample sits is moved one float step back so the point stays
+// in front of it, as its ZBack puts it. Throws std::length_error when the pixel would split
+// into more than maxPieces pieces (a hostile file: n overlapping volumes can make n^2 pieces).
+std::vector<DeepSample> tidyVolumeSamples(const std::vector<DeepSample>& samples,
+                                          uint64_t maxPieces);
+
+}  // namespace deepimage::io
