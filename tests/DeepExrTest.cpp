@@ -355,6 +355,20 @@ TEST(DeepExr, OverlappingVolumesFlattenAsOneMedium) {
   EXPECT_NEAR(flattenPixel(px).a, 1.0f - 0.5f * 0.25f * 0.5f, 1.5f / 255.0f);
 }
 
+TEST(DeepExr, WhatStraightColourCannotHoldIsNoted) {
+  deepimage::DeepReadReport report;
+  const DeepImage back = readRawPixel(
+      "lossy.exr", {{0.2f, 0.0f, 0.0f, 0.0f, 1.0f, 1.0f}, {0.9f, 0.1f, 0.1f, 0.5f, 2.0f, 2.0f}},
+      &report);
+  ASSERT_EQ(back.fragmentCount(), 2u);
+  EXPECT_EQ(back.pixel(0)[0].rgba, 0u);  // emission has no straight colour
+  EXPECT_EQ(back.pixel(0)[1].rgba & 0xffu, 255u);
+  std::string notes;
+  for (const auto& n : report.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("1 samples with colour but alpha 0"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("1 samples with colour above alpha"), std::string::npos) << notes;
+}
+
 TEST(DeepExr, MissingZNanAndNegativeDepthsAreErrors) {
   const fs::path dir = tempDir();
   writeRaw(dir / "noz.exr", 1, 1, {"R", "G", "B", "A"}, {{{0.f, 0.f, 0.f, 1.f}}}, false);

@@ -25,6 +25,7 @@
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
 #include "io/VolumeSamples.h"
+#include "io/ExrThreads.h"
 
 namespace deepimage {
 namespace {
@@ -83,10 +84,21 @@ uint32_t quantize(float v) {
 }
 
 // A premultiplied sample as a straight RGBA8 fragment (alpha 0 gives colour 0).
-Fragment straightFragment(float r, float g, float b, float alpha, float depth) {
+// Fragments hold straight RGBA8: counted here is what that cannot keep, for the report.
+struct StraightLosses {
+  uint64_t emissive = 0;  // colour with alpha 0 (additive light) reads as colour 0
+  uint64_t clamped = 0;   // colour above alpha, or alpha above 1, clamps to 1
+};
+
+Fragment straightFragment(float r, float g, float b, float alpha, float depth,
+                          StraightLosses& losses) {
   uint32_t rgba = quantize(alpha) << 24;
-  if (alpha > 0.0f)
+  if (alpha > 0.0f) {
     rgba |= quantize(r / alpha) | quantize(g / alpha) << 8 | quantize(b / alpha) << 16;
+    if (alpha > 1.0f || r > alpha || g > alpha || b > alpha) ++losses.clamped;
+  } else if (r > 0.0f || g > 0.0f || b > 0.0f) {
+    ++losses.emissive;
+  }
   return Fragment{rgba, depth};
 }
 
@@ -254,6 +266,7 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
   if (ec) throw FileError(where, "cannot read: " + ec.message());
   checkHeaderSizes(path, fileSize);
 
+  io::useExrThreads();
   Imf::MultiPartInputFile file(path.c_str());
   if (file.parts() < 1) throw FileError(where, "no image parts");
   const Imf::Header& header = file.header(0);
@@ -378,6 +391,8 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
   std::vector<float*> pointers[kChannels];
   uint64_t volumeSamples = 0;
   uint64_t splitSamples = 0;
+  StraightLosses losses;
+  StraightLosses pieceLosses;  // not counted: the samples themselves already were
   std::vector<std::pair<size_t, std::vector<Fragment>>> tidied;  // pixels with volume samples
   for (const auto& [y0, y1] : dataBands) {
     const size_t p0 = size_t(y0 - dw.min.y) * w;
@@ -427,7 +442,7 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
         const float alpha = present[A] ? channel[A][i] : 1.0f;
         fragments[size_t(s)] =
             straightFragment(present[R] ? channel[R][i] : 0.0f, present[G] ? channel[G][i] : 0.0f,
-                             present[B] ? channel[B][i] : 0.0f, alpha, depth);
+                             present[B] ? channel[B][i] : 0.0f, alpha, depth, losses);
       }
       if (!hasVolume) continue;
       std::vector<io::DeepSample> pixelSamples;
@@ -453,7 +468,7 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
       std::vector<Fragment> pieces;
       pieces.reserve(tidy.size());
       for (const io::DeepSample& t : tidy)
-        pieces.push_back(straightFragment(t.r, t.g, t.b, t.a, t.front));
+        pieces.push_back(straightFragment(t.r, t.g, t.b, t.a, t.front, pieceLosses));
       splitSamples += pieces.size();
       tidied.emplace_back(p, std::move(pieces));
     }
@@ -467,6 +482,13 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
                            std::to_string(splitSamples) + " fragments in those pixels");
     replacePixels(offsets, fragments, tidied);
   }
+  if (losses.emissive)
+    report.notes.push_back(std::to_string(losses.emissive) +
+                           " samples with colour but alpha 0 (emission) read as colour 0: "
+                           "fragments hold straight colour");
+  if (losses.clamped)
+    report.notes.push_back(std::to_string(losses.clamped) +
+                           " samples with colour above alpha or alpha above 1 were clamped to 1");
 
   DeepImage image(width, height, std::move(offsets), std::move(fragments));
   image.sortPixels();

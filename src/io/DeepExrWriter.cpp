@@ -16,6 +16,7 @@
 #include "deepimage/AtomicFile.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
+#include "io/ExrThreads.h"
 
 namespace deepimage {
 namespace {
@@ -43,6 +44,7 @@ void writeFile(const std::filesystem::path& temp, const DeepImage& sorted, DeepE
   header.channels().insert("Z", Imf::FLOAT);
   header.channels().insert("ZBack", Imf::FLOAT);
   header.insert("deepImageState", Imf::DeepImageStateAttribute(stateOf(sorted)));
+  io::useExrThreads();
   Imf::DeepScanLineOutputFile file(temp.c_str(), header);
 
   const size_t w = size_t(width);

@@ -5,6 +5,7 @@
 #include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
+#include "io/ExrThreads.h"
 
 namespace deepimage {
 
@@ -16,6 +17,7 @@ void writeExr(const std::filesystem::path& path, const Image& image) {
       pixels[i] = Imf::Rgba(c.r, c.g, c.b, c.a);
     }
     try {
+      io::useExrThreads();
       Imf::RgbaOutputFile file(temp.c_str(), image.width, image.height, Imf::WRITE_RGBA);
       file.setFrameBuffer(pixels.data(), 1, size_t(image.width));
       file.writePixels(image.height);
