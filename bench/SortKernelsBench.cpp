@@ -162,6 +162,7 @@ void registerAll() {
     for (int n : sizes) {
       add("copy", order, n, [](uint64_t*, int, uint64_t*) {});
       add("std::sort", order, n, [](uint64_t* k, int m, uint64_t*) { std::sort(k, k + m); });
+      add("vqsort", order, n, [](uint64_t* k, int m, uint64_t*) { vqSort(k, m); });
       add("insertion", order, n, [](uint64_t* k, int m, uint64_t*) { insertionSort(k, m); });
       add("merge", order, n, [](uint64_t* k, int m, uint64_t* s) { mergeSort(k, m, s); });
       add("shell", order, n, [](uint64_t* k, int m, uint64_t*) { shellSort(k, m); });

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "TestScenes.h"
 #include "deepimage/DataPaths.h"
 #include "deepimage/Error.h"
 #include "deepimage/Lfb.h"
@@ -57,7 +58,7 @@ TEST_P(LfbScene, AllLayoutsAndTechniquesMatchTheReference) {
       ASSERT_TRUE(image.pixels == expected.pixels);
 
       int run = 0;
-      for (const Technique& t : allTechniques(true)) {
+      for (const Technique& t : test::exactTechniques()) {
         SCOPED_TRACE(t.name());
         ResolveOptions ro;
         ro.technique = t;

@@ -87,7 +87,7 @@ TEST(Technique, AdversarialListsResolveExactlyWithEveryTechniqueAndLayout) {
       auto lfb = makeLfb(layout, lo);
       feed(*lfb, w, h, frags);
       const Image expected = reference(*lfb, bg, op);
-      for (const Technique& t : allTechniques(true)) {
+      for (const Technique& t : test::exactTechniques()) {
         SCOPED_TRACE(std::string(toString(layout)) + " " + t.name());
         ResolveOptions ro;
         ro.technique = t;
@@ -152,7 +152,7 @@ TEST(Technique, EarlyExitIsOptInAndOnlyFrontToBack) {
 }
 
 TEST(Technique, NamesRoundTrip) {
-  for (const Technique& t : allTechniques(true)) EXPECT_EQ(parseTechnique(t.name()), t);
+  for (const Technique& t : test::exactTechniques()) EXPECT_EQ(parseTechnique(t.name()), t);
   EXPECT_EQ(parseTechnique("bma-rbs-l").name(), "BMA-RBS-L");
   EXPECT_THROW(parseTechnique("BMA-QS"), Error);
   EXPECT_EQ(bmaInterval(1), 0u);

@@ -7,6 +7,7 @@
 #include "deepimage/DeepImage.h"
 #include "deepimage/Rasterizer.h"
 #include "deepimage/Scene.h"
+#include "deepimage/Technique.h"
 
 namespace deepimage::test {
 
@@ -32,5 +33,13 @@ class TestRandom {
 // Renders and returns every fragment, in primitive order per pixel.
 DeepImage captureAll(const Scene& scene, const View& view, int width, int height, int threads = 0,
                      Shading shading = Shading::Unlit, CullMode cull = CullMode::None);
+
+// Every technique a user can select that must match the reference: the thesis's grid with and
+// without PRESORT, and the peers' sorts.
+inline std::vector<Technique> exactTechniques() {
+  std::vector<Technique> all = allTechniques(true);
+  for (const Technique& t : peerTechniques()) all.push_back(t);
+  return all;
+}
 
 }  // namespace deepimage::test

@@ -16,7 +16,8 @@
 namespace deepimage {
 
 enum class Allocation { Base, Bma };
-enum class SortKind { Insertion, InsertionMerge, RegisterBlockLocal, RegisterBlockGlobal, Std };
+// Vq is a peer, not a thesis technique: Highway's vqsort per pixel (BASE-VQ).
+enum class SortKind { Insertion, InsertionMerge, RegisterBlockLocal, RegisterBlockGlobal, Std, Vq };
 
 struct Technique {
   Allocation allocation = Allocation::Bma;
@@ -28,10 +29,13 @@ struct Technique {
 };
 
 // "BASE-IS", "BASE-IMS", "BASE-RBS-L", "RBS-G", "BMA-IS", "BMA-IMS", "BMA-RBS-L", "REFERENCE"
-// (std::sort per pixel), each optionally with "+PRESORT"; case-insensitive. Throws Error.
+// (std::sort per pixel), "BASE-VQ" (Highway's vqsort per pixel, a peer), each optionally with
+// "+PRESORT"; case-insensitive. Throws Error.
 Technique parseTechnique(const std::string& name);
 // The thesis's grid, in the order of its tables.
 std::vector<Technique> allTechniques(bool withPresort);
+// The peers' sorts in the same resolve: BASE-VQ.
+std::vector<Technique> peerTechniques();
 
 enum class CompositeOperator { Over, Under };
 

@@ -73,6 +73,8 @@ inline glm::vec4 sortAndComposite(uint64_t* keys, uint32_t n, uint64_t* scratch,
       sort::insertionMergeSort(keys, count, scratch);
   } else if constexpr (kSort == SortKind::Std) {
     std::sort(keys, keys + n);
+  } else if constexpr (kSort == SortKind::Vq) {
+    sort::vqSort(keys, count);
   } else {
     // RBS: one block sorts in registers; deeper lists sort blocks, then merge as they blend.
     // Deep image lists often arrive in order already (the thesis's hairball and planes are

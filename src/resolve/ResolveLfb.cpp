@@ -335,6 +335,7 @@ void resolveLfb(Lfb& lfb, glm::vec4 background, const ResolveOptions& options, I
         run<SortKind::RegisterBlockGlobal>(ctx, stats, false, peak, counts);
         break;
       case SortKind::Std: run<SortKind::Std>(ctx, stats, false, peak, counts); break;
+      case SortKind::Vq: run<SortKind::Vq>(ctx, stats, false, peak, counts); break;
     }
     for (const ThreadBuffers& tb : buffers) {
       stats.droppedPixels += tb.droppedPixels;

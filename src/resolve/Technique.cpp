@@ -11,6 +11,8 @@ std::string Technique::name() const {
   std::string n;
   if (sort == SortKind::Std) {
     n = "REFERENCE";
+  } else if (sort == SortKind::Vq) {
+    n = "BASE-VQ";
   } else if (sort == SortKind::RegisterBlockGlobal) {
     n = "RBS-G";  // sorts in LFB memory, so there is no local array for BMA to size
   } else {
@@ -46,6 +48,7 @@ Technique parseTechnique(const std::string& text) {
       {"BMA-IMS", Allocation::Bma, SortKind::InsertionMerge},
       {"BMA-RBS-L", Allocation::Bma, SortKind::RegisterBlockLocal},
       {"REFERENCE", Allocation::Base, SortKind::Std},
+      {"BASE-VQ", Allocation::Base, SortKind::Vq},
   };
   for (const Entry& e : kEntries)
     if (s == e.name) {
@@ -66,6 +69,10 @@ std::vector<Technique> allTechniques(bool withPresort) {
     if (withPresort) all.push_back(parseTechnique(std::string(n) + "+PRESORT"));
   }
   return all;
+}
+
+std::vector<Technique> peerTechniques() {
+  return {parseTechnique("BASE-VQ")};
 }
 
 double ResolveStats::totalMs() const {

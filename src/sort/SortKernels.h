@@ -9,9 +9,11 @@
 //    registers with run-time ISA dispatch, and blockMergeSort, which merges those blocks with
 //    SIMD pairwise merge passes (the thesis's future-work "hierarchical merge passes");
 //  - MergeBlocks.h: RBS's single k-way merge of the sorted blocks (listing 5.6), visiting keys
-//    in order without writing them, and rbsSort.
+//    in order without writing them, and rbsSort;
+//  - VqSort.h: the peer, Highway's vqsort, for comparison.
 // All sort 64-bit keys ascending (Fragment::key(): front to back), in place, without allocating.
 #include "sort/BlockSort.h"
 #include "sort/MergeBlocks.h"
 #include "sort/RegisterSort.h"
 #include "sort/ScalarSorts.h"
+#include "sort/VqSort.h"
