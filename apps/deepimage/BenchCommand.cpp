@@ -13,9 +13,12 @@
 #include "CommandSupport.h"
 #include "Commands.h"
 #include "LfbOptionsCli.h"
+#include "PlotScript.h"
 #include "Progress.h"
 #include "Report.h"
+#include "SortSweep.h"
 #include "deepimage/AtomicFile.h"
+#include "deepimage/DepthComplexity.h"
 #include "deepimage/Error.h"
 #include "deepimage/Technique.h"
 
@@ -36,17 +39,25 @@ struct BenchOptions {
   std::string markdown;
   LfbCliOptions lfb;
   std::string table = "techniques";
+  std::string out;  // report mode: every table, JSON and plots into this folder
   bool quiet = false;
 };
 
 // Table 3.1: per-stage capture times and memory of each LFB layout, one column a layout.
 struct LfbColumn {
   std::string label;
+  std::string scene, view, layout;
   std::vector<std::string> stageOrder;
   std::map<std::string, std::vector<double>> stages;
   std::vector<MemoryPart> memory;
   uint64_t fragments = 0;
   uint32_t rerenders = 0;
+};
+
+// Fig 4.6: pixels[n] = pixels holding n fragments, from the first layout's capture.
+struct Histogram {
+  std::string scene, view;
+  std::vector<uint64_t> pixels;
 };
 
 struct Row {
@@ -201,6 +212,49 @@ std::string lfbTable(const std::vector<LfbColumn>& columns) {
   return md.str();
 }
 
+std::string sortSweepTable(const std::vector<SortSweepPoint>& points) {
+  std::vector<std::string> kernels;
+  std::vector<int> sizes;
+  for (const SortSweepPoint& p : points) {
+    if (std::find(kernels.begin(), kernels.end(), p.kernel) == kernels.end())
+      kernels.push_back(p.kernel);
+    if (std::find(sizes.begin(), sizes.end(), p.n) == sizes.end()) sizes.push_back(p.n);
+  }
+  std::ostringstream md;
+  char buf[64];
+  md << "Sort kernels against depth complexity (Fig 3.12): ns per list of n random fragment "
+        "keys (medians)\n\n| kernel |";
+  for (int n : sizes) md << " " << n << " |";
+  md << "\n| --- |";
+  for (size_t i = 0; i < sizes.size(); ++i) md << " ---: |";
+  md << "\n";
+  for (const std::string& k : kernels) {
+    md << "| " << k << " |";
+    for (int n : sizes)
+      for (const SortSweepPoint& p : points)
+        if (p.kernel == k && p.n == n) {
+          std::snprintf(buf, sizeof buf, " %.0f |", p.nsPerList);
+          md << buf;
+        }
+    md << "\n";
+  }
+  return md.str();
+}
+
+std::string reportHeader(const BenchOptions& o, Size size) {
+  std::ostringstream md;
+  md << "# deepimage bench report\n\n"
+     << size.width << "x" << size.height << ", " << threadCount(o.threads) << " threads, "
+     << o.warmup << " warm-up + " << o.repeat << " timed runs per measurement; medians.\n\n";
+  return md.str();
+}
+
+std::string figureLinks() {
+  return "\n![techniques](techniques.png)\n\n![LFB time against fragments](lfb-time-vs-"
+         "fragments.png)\n\n![sort kernels](sort-kernels.png)\n\n![depth-complexity "
+         "histograms](depth-histograms.png)\n";
+}
+
 void writeText(const std::string& path, const std::string& text) {
   io::writeAtomically(path, [&](const std::filesystem::path& temp) {
     std::ofstream out(temp);
@@ -208,6 +262,37 @@ void writeText(const std::string& path, const std::string& text) {
     out.flush();
     if (!out) throw FileError(path, "cannot write");
   });
+}
+
+// One Table 3.1 column: each timed capture records its own stages, then one BMA-RBS-L resolve
+// reads the layout back (the other half of the table).
+LfbColumn measureLfbColumn(Lfb& lfb, const Scene& scene, const View& view,
+                           const RasterOptions& raster, const BenchOptions& o) {
+  LfbColumn column;
+  column.scene = scene.name;
+  column.view = view.name;
+  column.layout = toString(lfb.layout());
+  column.label = column.scene + " " + column.view + " " + column.layout;
+  Image resolveImage;
+  for (int i = 0; i < o.warmup + o.repeat; ++i) {
+    const LfbStats st = captureLfb(lfb, scene, view, raster);
+    ResolveOptions ro;
+    ro.technique = parseTechnique("BMA-RBS-L");
+    ro.threads = o.threads;
+    ResolveStats rs;
+    resolveLfb(lfb, scene.background, ro, resolveImage, &rs);
+    if (i < o.warmup) continue;
+    for (const StageTime& stage : st.stages) {
+      if (!column.stages.count(stage.stage)) column.stageOrder.push_back(stage.stage);
+      column.stages[stage.stage].push_back(stage.ms);
+    }
+    column.memory = st.memory;
+    column.fragments = st.fragments;
+    const std::string name = "resolve (BMA-RBS-L)";
+    if (!column.stages.count(name)) column.stageOrder.push_back(name);
+    column.stages[name].push_back(rs.totalMs());
+  }
+  return column;
 }
 
 int runBench(const BenchOptions& o) {
@@ -224,8 +309,20 @@ int runBench(const BenchOptions& o) {
       for (const std::string& v : o.views) views.push_back({s, v});
     }
   }
+  const bool report = !o.out.empty();
+  if (report) {
+    if (o.table != "techniques") throw Error("--out writes every table: leave out --table");
+    if (!o.json.empty() || !o.markdown.empty())
+      throw Error("--out writes bench.json and bench.md itself: leave out --json and --markdown");
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec || !std::filesystem::is_directory(o.out))
+      throw FileError(o.out, "cannot create the report folder");
+  }
   std::vector<Technique> techniques;
   if (o.techniques.empty()) techniques = allTechniques(false);
+  if (o.techniques.empty() && report)
+    for (const Technique& t : peerTechniques()) techniques.push_back(t);
   for (const std::string& t : o.techniques) techniques.push_back(parseTechnique(t));
   std::vector<LfbLayout> layouts;
   for (const std::string& l : o.layouts) {
@@ -247,6 +344,7 @@ int runBench(const BenchOptions& o) {
   const DataPaths data = DataPaths::fromEnvironment();
   std::vector<Row> rows;
   std::vector<LfbColumn> lfbColumns;
+  std::vector<Histogram> histograms;
   std::map<std::string, Scene> scenes;
   for (const auto& [sceneName, viewName] : views) {
     progress.stage("loading " + sceneName);
@@ -270,36 +368,19 @@ int runBench(const BenchOptions& o) {
                 .count());
       };
       progress.stage("capturing " + label);
-      for (int i = 0; i < o.warmup; ++i) capture();
-      captures.clear();
-      Image resolveImage;
       if (o.table == "lfb") {
-        // Stage by stage, with memory: each timed capture records its own stages.
-        LfbColumn column;
-        column.label = sceneName + " " + view.name + " " + toString(layout);
-        for (int i = 0; i < o.repeat; ++i) {
-          const LfbStats st = captureLfb(*lfb, scene, view, raster);
-          for (const StageTime& stage : st.stages) {
-            if (!column.stages.count(stage.stage)) column.stageOrder.push_back(stage.stage);
-            column.stages[stage.stage].push_back(stage.ms);
-          }
-          column.memory = st.memory;
-          column.fragments = st.fragments;
-          // Reading the layout back is half of Table 3.1: resolve it once per capture.
-          ResolveOptions ro;
-          ro.technique = parseTechnique("BMA-RBS-L");
-          ro.threads = o.threads;
-          ResolveStats rs;
-          resolveLfb(*lfb, scene.background, ro, resolveImage, &rs);
-          const std::string name = "resolve (BMA-RBS-L)";
-          if (!column.stages.count(name)) column.stageOrder.push_back(name);
-          column.stages[name].push_back(rs.totalMs());
-        }
-        lfbColumns.push_back(column);
+        lfbColumns.push_back(measureLfbColumn(*lfb, scene, view, raster, o));
         continue;
       }
+      for (int i = 0; i < o.warmup; ++i) capture();
+      captures.clear();
       for (int i = 0; i < o.repeat; ++i) capture();
       const DepthComplexity dc = lfbDepthComplexity(*lfb);
+      if (report && layout == layouts.front()) {
+        std::vector<uint32_t> counts(lfb->pixelCount());
+        for (size_t p = 0; p < counts.size(); ++p) counts[p] = lfb->count(p);
+        histograms.push_back({sceneName, view.name, depthHistogram(counts)});
+      }
       ResolveOptions ref;
       ref.technique = parseTechnique("REFERENCE");
       ref.threads = o.threads;
@@ -336,14 +417,32 @@ int runBench(const BenchOptions& o) {
         rows.push_back(row);
       }
     }
+    if (report) {
+      // Fig 3.11: every layout on this view, capture stages and one resolve.
+      for (LfbLayout layout : kAllLfbLayouts) {
+        progress.stage("capturing " + sceneName + " " + view.name + " " + toString(layout));
+        const auto lfb = makeLfb(layout, o.lfb.options());
+        lfbColumns.push_back(measureLfbColumn(*lfb, scene, view, raster, o));
+      }
+    }
+  }
+  std::vector<SortSweepPoint> sortSweep;
+  if (report) {
+    progress.stage("sort kernels against depth complexity");
+    sortSweep = measureSortKernels(std::max(3, o.repeat));
   }
   progress.done();
 
-  const std::string md = o.table == "lfb" ? lfbTable(lfbColumns) : markdownTables(rows);
+  std::string md = o.table == "lfb" ? lfbTable(lfbColumns) : markdownTables(rows);
+  if (report) md += "\n" + lfbTable(lfbColumns) + "\n" + sortSweepTable(sortSweep);
   std::printf("deepimage bench: %dx%d, %d threads, %d warm-up + %d timed runs each\n\n%s",
               size.width, size.height, threadCount(o.threads), o.warmup, o.repeat, md.c_str());
-  if (!o.markdown.empty()) writeText(o.markdown, md);
-  if (!o.json.empty()) {
+  const std::string jsonPath =
+      report ? (std::filesystem::path(o.out) / "bench.json").string() : o.json;
+  const std::string mdPath =
+      report ? (std::filesystem::path(o.out) / "bench.md").string() : o.markdown;
+  if (!mdPath.empty()) writeText(mdPath, report ? reportHeader(o, size) + md + figureLinks() : md);
+  if (!jsonPath.empty()) {
     nlohmann::json j;
     j["width"] = size.width;
     j["height"] = size.height;
@@ -366,14 +465,38 @@ int runBench(const BenchOptions& o) {
       j["rows"].push_back(jr);
     }
     for (const LfbColumn& c : lfbColumns) {
-      nlohmann::json jc{{"label", c.label}, {"fragments", c.fragments}};
+      nlohmann::json jc{{"label", c.label},
+                        {"scene", c.scene},
+                        {"view", c.view},
+                        {"lfb", c.layout},
+                        {"fragments", c.fragments}};
       for (const std::string& stage : c.stageOrder)
         jc["stages_ms"][stage] = median(c.stages.at(stage));
       for (const MemoryPart& m : c.memory) jc["memory_bytes"][m.part] = m.bytes;
       j["lfb_columns"].push_back(jc);
     }
-    writeText(o.json, j.dump(2) + "\n");
-    std::printf("\nwrote %s\n", o.json.c_str());
+    for (const LfbColumn& c : lfbColumns) {
+      // Fig 3.11's points: capture is every stage but the resolve.
+      double capture = 0, resolve = 0;
+      for (const auto& [name, v] : c.stages)
+        (name.rfind("resolve", 0) == 0 ? resolve : capture) += median(v);
+      j["lfb_points"].push_back({{"scene", c.scene},
+                                 {"view", c.view},
+                                 {"lfb", c.layout},
+                                 {"fragments", c.fragments},
+                                 {"capture_ms", capture},
+                                 {"resolve_ms", resolve}});
+    }
+    for (const Histogram& h : histograms)
+      j["histograms"].push_back({{"scene", h.scene}, {"view", h.view}, {"pixels", h.pixels}});
+    for (const SortSweepPoint& p : sortSweep)
+      j["sort_sweep"].push_back({{"kernel", p.kernel}, {"n", p.n}, {"ns_per_list", p.nsPerList}});
+    writeText(jsonPath, j.dump(2) + "\n");
+    std::printf("\nwrote %s\n", jsonPath.c_str());
+  }
+  if (report) {
+    std::printf("wrote %s\n", mdPath.c_str());
+    plotBenchReport(jsonPath, o.out);
   }
   for (const Row& r : rows)
     if (!r.exact) {
@@ -411,6 +534,10 @@ CommandRun addBenchCommand(CLI::App& app) {
   cmd->add_option("--table", o->table,
                   "techniques (Tables 5.2/5.3, default) or lfb (Table 3.1: capture stages and "
                   "memory per layout; use --layouts all)");
+  cmd->add_option("--out", o->out,
+                  "Report folder: bench.json, bench.md and PNG plots of every table (Tables "
+                  "5.2/5.3 with the peers, Fig 3.11 LFB time, Fig 3.12 sort kernels, Fig 4.6 "
+                  "histograms)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   return [o] { return runBench(*o); };
 }
