@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "CliRunner.h"
@@ -133,6 +135,41 @@ TEST(Cli, BenchPrintsTablesAndJson) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"resolve_ms\""), std::string::npos);
   EXPECT_EQ(text.find("\"exact\": false"), std::string::npos) << text;
+}
+
+TEST(Cli, BenchReportWritesTablesJsonAndPlots) {
+  const fs::path out = tempDir() / "report";
+  const Result r =
+      run("bench --scene planes --view rev --size 48x32 --repeat 1 --warmup 0 -q "
+          "--out " +
+          out.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::ifstream in(out / "bench.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  // The thesis's seven techniques and the vqsort peer, each exact.
+  std::set<std::string> techniques;
+  for (const auto& row : j.at("rows")) {
+    techniques.insert(row.at("technique").get<std::string>());
+    EXPECT_TRUE(row.at("exact").get<bool>()) << row.dump();
+  }
+  EXPECT_EQ(techniques.size(), 8u);
+  EXPECT_TRUE(techniques.count("BASE-VQ"));
+  // Fig 3.11: one point per layout; Fig 4.6: the histogram covers every pixel once.
+  EXPECT_EQ(j.at("lfb_points").size(), 5u);
+  uint64_t pixels = 0;
+  for (const auto& n : j.at("histograms").at(0).at("pixels")) pixels += n.get<uint64_t>();
+  EXPECT_EQ(pixels, 48u * 32u);
+  EXPECT_GE(j.at("sort_sweep").size(), 8u * 10u);
+  for (const char* png : {"techniques.png", "lfb-time-vs-fragments.png", "sort-kernels.png",
+                          "depth-histograms.png"}) {
+    std::ifstream f(out / png, std::ios::binary);
+    char magic[4] = {};
+    f.read(magic, 4);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
+  }
+  const Result both = run("bench --scene planes --size 8x8 -q --out " + out.string() + " --json " +
+                          (out / "x.json").string());
+  EXPECT_EQ(both.exitCode, 2) << both.output;
 }
 
 TEST(Cli, DeepOutFlattensToTheRenderedImage) {
