@@ -9,7 +9,7 @@ target_compile_definitions(deepimage_lib PRIVATE
 target_link_libraries(deepimage_lib
   PUBLIC glm::glm TBB::tbb
   PRIVATE deepimage_warnings assimp::assimp OpenEXR::OpenEXR nlohmann_json::nlohmann_json
-          PNG::PNG PkgConfig::STB)
+          PNG::PNG PkgConfig::STB embree)
 
 add_subdirectory(scene)
 add_subdirectory(raster)
@@ -18,3 +18,4 @@ add_subdirectory(sort)
 add_subdirectory(resolve)
 add_subdirectory(deep)
 add_subdirectory(io)
+add_subdirectory(embree)

@@ -9,6 +9,7 @@
 #include "Commands.h"
 #include "LfbOptionsCli.h"
 #include "Progress.h"
+#include "RenderEmbree.h"
 #include "Report.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
@@ -21,6 +22,7 @@ namespace deepimage::cli {
 namespace {
 
 struct RenderOptions {
+  std::string backend = "cpu";
   std::string scene;
   std::string view;
   std::string size;
@@ -73,6 +75,17 @@ int runRender(const RenderOptions& o) {
   resolve.threads = o.threads;
   if (o.earlyExit > 0.0f && resolve.op == CompositeOperator::Over)
     throw Error("--early-exit needs --composite under (front to back)");
+  const Shading shading = o.shading == "unlit"    ? Shading::Unlit
+                          : o.shading == "uv"     ? Shading::Uv
+                          : o.shading == "normal" ? Shading::Normal
+                                                  : Shading::Lit;
+  const CullMode cull = o.cull == "back"    ? CullMode::Back
+                        : o.cull == "front" ? CullMode::Front
+                                            : CullMode::None;
+  if (o.backend == "embree") {
+    return runRenderEmbree({o.scene, o.view, size, o.output, o.statsJson, o.deepOut, o.deepHalf,
+                            o.threads, shading, cull, resolve.op, o.earlyExit, o.quiet});
+  }
 
   Progress progress(!o.quiet);
   StageTable stages;
@@ -87,13 +100,8 @@ int runRender(const RenderOptions& o) {
   raster.width = size ? size->width : scene.defaultWidth;
   raster.height = size ? size->height : scene.defaultHeight;
   raster.threads = o.threads;
-  raster.shading = o.shading == "unlit"    ? Shading::Unlit
-                   : o.shading == "uv"     ? Shading::Uv
-                   : o.shading == "normal" ? Shading::Normal
-                                           : Shading::Lit;
-  raster.cull = o.cull == "back"    ? CullMode::Back
-                : o.cull == "front" ? CullMode::Front
-                                    : CullMode::None;
+  raster.shading = shading;
+  raster.cull = cull;
   raster.progress = [&progress](double f) { progress.fraction(f); };
 
   progress.stage(std::string("capturing into the ") + toString(layout) + " LFB");
@@ -156,6 +164,10 @@ CommandRun addRenderCommand(CLI::App& app) {
                   "A built-in scene (see `deepimage scenes`) or a file: "
                   "OBJ, PLY, glTF/GLB or a JSON scene")
       ->required();
+  cmd->add_option("--backend", o->backend,
+                  "cpu (default): rasterize into an LFB and resolve it; embree: the Embree peer, "
+                  "every hit of one ray per pixel")
+      ->check(CLI::IsMember({"cpu", "embree"}));
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
@@ -184,7 +196,10 @@ CommandRun addRenderCommand(CLI::App& app) {
                   "Also write every fragment as a deep OpenEXR file (premultiplied RGBA, Z)");
   cmd->add_flag("--deep-half", o->deepHalf, "Half-float colour channels in --deep-out");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
-  return [o] { return runRender(*o); };
+  return [o, cmd] {
+    if (o->backend == "embree") refuseLfbOnlyOptions(*cmd);
+    return runRender(*o);
+  };
 }
 
 }  // namespace deepimage::cli

@@ -1,0 +1,133 @@
+#include "RenderEmbree.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "Progress.h"
+#include "Report.h"
+#include "deepimage/AtomicFile.h"
+#include "deepimage/DeepExr.h"
+#include "deepimage/DepthComplexity.h"
+#include "deepimage/EmbreeRenderer.h"
+#include "deepimage/Error.h"
+#include "deepimage/ImageIO.h"
+
+namespace deepimage::cli {
+namespace {
+
+void writeEmbreeStatsJson(const std::string& path, const Scene& scene, const View& view,
+                          const EmbreeOptions& options, const EmbreeStats& stats,
+                          const DepthComplexity& dc, const StageTable& stages) {
+  nlohmann::json j;
+  j["scene"] = scene.name;
+  j["view"] = view.name;
+  j["backend"] = "embree";
+  j["width"] = options.width;
+  j["height"] = options.height;
+  j["threads"] = threadCount(options.threads);
+  j["build_quality"] = toString(options.buildQuality);
+  j["fragments"] = dc.totalFragments;
+  j["peak_depth_complexity"] = dc.peak;
+  j["mean_depth_complexity"] = dc.meanOverCovered;
+  j["covered_pixels"] = dc.coveredPixels;
+  j["triangles"] = stats.triangles;
+  j["render_wall_ms"] = stats.renderMs;
+  for (const StageTime& s : stages.rows())
+    j["stages_ms"].push_back({{"stage", s.stage}, {"ms", s.ms}});
+  io::writeAtomically(path, [&](const std::filesystem::path& temp) {
+    std::ofstream out(temp);
+    out << j.dump(2) << '\n';
+    out.flush();
+    if (!out) throw FileError(path, "cannot write");
+  });
+}
+
+}  // namespace
+
+void refuseLfbOnlyOptions(const CLI::App& render) {
+  for (const char* name : {"--lfb", "--technique", "--presort", "--max-memory", "--layers",
+                           "--page-size", "--predict", "--max-frags", "--stats"}) {
+    if (render.get_option(name)->count() > 0)
+      throw Error(std::string(name) +
+                  " does not apply to --backend embree: the Embree peer collects every hit of "
+                  "each ray and sorts it itself (no LFB, no technique, no MAX_FRAGS)");
+  }
+}
+
+int runRenderEmbree(const EmbreeRenderRequest& r) {
+  using Clock = std::chrono::steady_clock;
+  const auto ms = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
+  Progress progress(!r.quiet);
+  StageTable stages;
+  const auto total = Clock::now();
+  auto t = Clock::now();
+  progress.stage("loading " + r.scene);
+  const Scene scene = loadScene(r.scene, DataPaths::fromEnvironment());
+  const View& view = findView(scene, r.view);
+  stages.add("load scene", ms(t));
+
+  EmbreeOptions options;
+  options.width = r.size ? r.size->width : scene.defaultWidth;
+  options.height = r.size ? r.size->height : scene.defaultHeight;
+  options.threads = r.threads;
+  options.shading = r.shading;
+  options.cull = r.cull;
+  options.op = r.op;
+  options.earlyExitVisibility = r.earlyExit;
+  options.keepDeepImage = !r.deepOut.empty();
+  options.progress = [&progress](double f) { progress.fraction(f); };
+
+  progress.stage("building the Embree BVH");
+  const EmbreeScene embree(scene, options.buildQuality, options.threads);
+  stages.add("embree: build BVH", embree.buildMs());
+  progress.stage("tracing every hit with Embree");
+  const EmbreeResult result = embree.render(view, options);
+  const EmbreeStats& s = result.stats;
+  stages.add("embree: trace", s.traceMs);
+  stages.add("embree: shade", s.shadeMs);
+  stages.add("embree: sort", s.sortMs);
+  stages.add("embree: composite", s.compositeMs);
+
+  if (result.deep) {
+    t = Clock::now();
+    progress.stage("writing " + r.deepOut);
+    DeepExrOptions deepOptions;
+    deepOptions.halfChannels = r.deepHalf;
+    writeDeepExr(r.deepOut, *result.deep, deepOptions);
+    stages.add("write deep image", ms(t));
+  }
+  if (!r.output.empty()) {
+    t = Clock::now();
+    progress.stage("writing " + r.output);
+    writeImage(r.output, result.image);
+    stages.add("write", ms(t));
+  }
+  stages.add("total", ms(total));
+  progress.done();
+
+  const DepthComplexity dc = summarizeDepthComplexity(result.hitCounts);
+  const int threads = threadCount(r.threads);
+  std::printf("scene %s, view %s, %dx%d, %d thread%s, Embree peer (BVH build quality %s)\n",
+              scene.name.c_str(), view.name.c_str(), options.width, options.height, threads,
+              threads == 1 ? "" : "s", toString(options.buildQuality));
+  std::printf("triangles: %s in the BVH\n", withCommas(s.triangles).c_str());
+  printDepthComplexity(dc);
+  stages.print();
+  std::printf(
+      "embree frame: %.1f ms wall for trace, shade, sort and composite over %d worker%s (stage "
+      "times are worker time / workers); the BVH build is apart\n",
+      s.renderMs, s.workers, s.workers == 1 ? "" : "s");
+  if (!r.statsJson.empty()) {
+    writeEmbreeStatsJson(r.statsJson, scene, view, options, s, dc, stages);
+    std::printf("wrote %s\n", r.statsJson.c_str());
+  }
+  if (!r.deepOut.empty()) std::printf("wrote %s\n", r.deepOut.c_str());
+  if (!r.output.empty()) std::printf("wrote %s\n", r.output.c_str());
+  return 0;
+}
+
+}  // namespace deepimage::cli

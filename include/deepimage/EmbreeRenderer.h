@@ -1,0 +1,89 @@
+#pragma once
+// The Embree peer (issue 7): what a user who wants exact transparency on a CPU would write
+// today. One primary ray through each pixel centre collects every hit with an intersection
+// filter that records and rejects it, then each pixel's hits are shaded with the rasterizer's
+// FragmentShader, sorted by Fragment::key and composited with the same operator. Same scene,
+// view, shading and resolution as the rasterizer, so its image is an independent oracle for
+// ours and its cost is the baseline our techniques are measured against.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "deepimage/DeepImage.h"
+#include "deepimage/Image.h"
+#include "deepimage/Rasterizer.h"
+#include "deepimage/Scene.h"
+#include "deepimage/Technique.h"
+
+namespace deepimage {
+
+// MEDIUM is Embree's default; HIGH adds spatial splits, which report a triangle once per BVH
+// leaf that references it, so the peer then removes duplicate hits.
+enum class EmbreeBuildQuality { Low, Medium, High };
+
+struct EmbreeOptions {
+  int width = 0;
+  int height = 0;
+  int threads = 0;  // 0: every hardware thread
+  Shading shading = Shading::Lit;
+  CullMode cull = CullMode::None;  // by the triangle's winding as seen from the camera, like GL
+  CompositeOperator op = CompositeOperator::Over;
+  float earlyExitVisibility = 0.0f;  // under only; 0 = off (not exact)
+  EmbreeBuildQuality buildQuality = EmbreeBuildQuality::Medium;
+  bool keepDeepImage = false;  // also return every shaded hit as a DeepImage
+  std::function<void(double)> progress;  // fraction of tiles done, from any thread
+};
+
+// Stage times of a render. trace, shade, sort and composite run interleaved per tile; each is
+// the time worker threads spent in it, summed and divided by the number of workers, so they
+// add up to about renderMs, the wall time from the first ray to the last pixel.
+struct EmbreeStats {
+  double buildMs = 0.0;  // world-space vertices, Embree geometries and the BVH; reported apart
+  double traceMs = 0.0;  // rtcIntersect1 with the filter callback collecting the hits
+  double shadeMs = 0.0;
+  double sortMs = 0.0;
+  double compositeMs = 0.0;
+  double renderMs = 0.0;
+  uint64_t triangles = 0;
+  uint64_t totalHits = 0;
+  uint32_t maxHitsPerPixel = 0;
+  int workers = 0;  // threads that took part in the render
+};
+
+struct EmbreeResult {
+  Image image;
+  EmbreeStats stats;
+  std::vector<uint32_t> hitCounts;  // per pixel, row 0 at the top: the depth complexity
+  std::optional<DeepImage> deep;    // every shaded hit, when EmbreeOptions::keepDeepImage
+};
+
+// A scene's Embree BVH, built once and traced for any number of views: a benchmark times the
+// build apart from the frames. Not copyable; thread-safe to render from one thread at a time.
+class EmbreeScene {
+ public:
+  // Builds the BVH over every instance in world space. Throws Error when Embree fails.
+  EmbreeScene(const Scene& scene, EmbreeBuildQuality quality = EmbreeBuildQuality::Medium,
+              int threads = 0);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  double buildMs() const;
+  uint64_t triangleCount() const;
+  // The scene must be the one given to the constructor, alive and unchanged. stats.buildMs is
+  // this object's build time. Throws Error for a bad size or thread count.
+  EmbreeResult render(const View& view, const EmbreeOptions& options) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> mImpl;
+};
+
+// Builds the BVH (options.buildQuality, options.threads) and renders one view.
+EmbreeResult renderEmbree(const Scene& scene, const View& view, const EmbreeOptions& options);
+
+const char* toString(EmbreeBuildQuality quality);
+
+}  // namespace deepimage

@@ -1,0 +1,635 @@
+// The Embree peer: every hit along one primary ray per pixel centre, collected by a context
+// filter that records the hit and rejects it so traversal goes on to the next one. Hits are
+// stored compactly while tracing and shaded afterwards (shading inside the callback would run
+// with Embree's traversal state live and keep the inner loop large); each 16x16 tile is traced,
+// shaded, sorted and composited by one worker with buffers it reuses for every tile.
+//
+// What makes the image comparable with the rasterizer's, pixel for pixel:
+// - rays through (x + 0.5, y + 0.5) of the same view and projection matrices, row 0 at the top;
+// - the ray spans eye depth [near, far] and its parameter t is the eye depth, which is what the
+//   rasterizer interpolates into Fragment::depth, and what its near/far clipping bounds;
+// - Embree's barycentrics (u, v) on the world-space triangle are the perspective-correct ones,
+//   so uv and normals interpolate as in the rasterizer; the uv derivatives for the texture LOD
+//   are the same finite differences, the triangle's plane hit by the rays one pixel right and
+//   one pixel down;
+// - the same FragmentShader, Fragment::key order and overStep / UnderAccumulator.
+#include "deepimage/EmbreeRenderer.h"
+
+#include <embree3/rtcore.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <string>
+
+#include "deepimage/Composite.h"
+#include "deepimage/Error.h"
+#include "raster/FragmentShader.h"
+
+namespace deepimage {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kTile = 16;
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// A hit as the filter records it: 20 bytes, everything else is derived when shading.
+struct HitRecord {
+  float t;
+  float u, v;
+  uint32_t geomID;
+  uint32_t primID;
+};
+
+// What shading needs of an instance; its geometry ID in Embree is its index here.
+struct InstanceData {
+  const glm::vec3* world = nullptr;  // world-space positions, in Embree's vertex buffer
+  const uint32_t* indices = nullptr;
+  const glm::vec3* normals = nullptr;  // object space, or null: flat normals
+  const glm::vec2* uvs = nullptr;      // or null: (0, 0)
+  glm::mat3 normalMatrix{1.0f};
+  uint32_t material = 0;
+};
+
+// GL's coverage rule for a pixel centre on a triangle's edge, evaluated the way the rasterizer
+// does (24.8 fixed point, top-left rule): of two triangles sharing an edge through the centre,
+// exactly one covers it.
+class EdgeRule {
+ public:
+  EdgeRule(const glm::mat4& viewProj, int width, int height)
+      : mViewProj(viewProj), mWidth(float(width)), mHeight(float(height)) {}
+
+  // Whether the triangle covers pixel (px, py) by GL's rule; true (undecided) where the
+  // rasterizer would clip the triangle first, which moves its edges.
+  bool covers(const glm::vec3 p[3], int px, int py) const {
+    int64_t x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+      const glm::vec4 c = mViewProj * glm::vec4(p[i], 1.0f);
+      if (!(c.w > 0.0f) || c.z < -c.w || c.z > c.w) return true;
+      const float wx = (c.x / c.w * 0.5f + 0.5f) * mWidth;
+      const float wy = (0.5f - c.y / c.w * 0.5f) * mHeight;
+      if (std::abs(wx) > kGuard || std::abs(wy) > kGuard) return true;
+      x[i] = std::lround(wx * 256.0f);
+      y[i] = std::lround(wy * 256.0f);
+    }
+    const int64_t area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    if (area == 0) return false;  // the rasterizer drops it
+    if (area < 0) std::swap(x[1], x[2]), std::swap(y[1], y[2]);
+    const int64_t cx = int64_t(px) * 256 + 128, cy = int64_t(py) * 256 + 128;
+    for (int i = 0; i < 3; ++i) {
+      const int a = (i + 1) % 3, b = (i + 2) % 3;
+      const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+      const int64_t bias = ((dy == 0 && dx > 0) || dy < 0) ? 0 : 1;  // top or left edge: 0
+      if (dx * (cy - y[a]) - dy * (cx - x[a]) - bias < 0) return false;
+    }
+    return true;
+  }
+
+ private:
+  static constexpr float kGuard = 16384.0f;
+  glm::mat4 mViewProj;
+  float mWidth, mHeight;
+};
+
+// A hit this close to an edge, in barycentric terms, may be the same surface point reported
+// for a neighbouring triangle too: far wider than the float error of a ray through an edge.
+constexpr float kEdgeBand = 1e-4f;
+
+// The intersect context the filter receives: Embree's own first, then where hits go.
+struct CollectContext {
+  RTCIntersectContext base;
+  std::vector<HitRecord>* hits;
+  const InstanceData* instances;
+  CullMode cull;
+};
+static_assert(offsetof(CollectContext, base) == 0);
+
+// Culls like the rasterizer: a counter-clockwise triangle seen from the camera is front facing,
+// i.e. its right-handed normal points against the ray.
+bool culled(const CollectContext& ctx, const HitRecord& h, glm::vec3 dir) {
+  const InstanceData& in = ctx.instances[h.geomID];
+  const uint32_t* idx = in.indices + 3 * size_t(h.primID);
+  const glm::vec3 p0 = in.world[idx[0]], p1 = in.world[idx[1]], p2 = in.world[idx[2]];
+  const float facing = glm::dot(glm::cross(p1 - p0, p2 - p0), dir);
+  const bool front = facing < 0.0f;
+  return ctx.cull == CullMode::Back ? !front : front;
+}
+
+void collectHit(const RTCFilterFunctionNArguments* args) {
+  const auto& ctx = *reinterpret_cast<const CollectContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    // Rejecting keeps the ray's tfar, so traversal goes on and reports every hit.
+    args->valid[i] = 0;
+    const HitRecord h{RTCRayN_tfar(args->ray, args->N, i), RTCHitN_u(args->hit, args->N, i),
+                      RTCHitN_v(args->hit, args->N, i), RTCHitN_geomID(args->hit, args->N, i),
+                      RTCHitN_primID(args->hit, args->N, i)};
+    if (ctx.cull != CullMode::None) {
+      const glm::vec3 dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                          RTCRayN_dir_z(args->ray, args->N, i));
+      if (culled(ctx, h, dir)) continue;
+    }
+    ctx.hits->push_back(h);
+  }
+}
+
+// Primary rays of a view: one per pixel centre, with t equal to the eye depth.
+class RayGenerator {
+ public:
+  RayGenerator(const Camera& camera, int width, int height)
+      : mWidth(width), mHeight(height), mNear(camera.nearPlane), mFar(camera.farPlane) {
+    const glm::dmat4 toWorld = glm::inverse(glm::dmat4(camera.viewMatrix()));
+    mRight = glm::dvec3(toWorld[0]);
+    mUp = glm::dvec3(toWorld[1]);
+    mForward = -glm::dvec3(toWorld[2]);
+    mEye = glm::dvec3(toWorld[3]);
+    const glm::dmat4 p = glm::dmat4(camera.projectionMatrix(float(width) / float(height)));
+    mOrtho = camera.projection == Projection::Orthographic;
+    // Eye-space x, y from NDC: on the plane z = -1 (perspective) or anywhere (orthographic).
+    mScale = glm::dvec2(1.0 / p[0][0], 1.0 / p[1][1]);
+    mOffset = mOrtho ? glm::dvec2(-p[3][0], -p[3][1]) : glm::dvec2(p[2][0], p[2][1]);
+  }
+
+  // Through window point (px, py), y down, in pixels.
+  void ray(double px, double py, glm::vec3& origin, glm::vec3& dir) const {
+    const double ndcX = 2.0 * px / mWidth - 1.0;
+    const double ndcY = 1.0 - 2.0 * py / mHeight;
+    const double ex = (ndcX + mOffset.x) * mScale.x;
+    const double ey = (ndcY + mOffset.y) * mScale.y;
+    if (mOrtho) {
+      origin = glm::vec3(mEye + mRight * ex + mUp * ey);
+      dir = glm::vec3(mForward);
+    } else {
+      origin = glm::vec3(mEye);
+      dir = glm::vec3(mRight * ex + mUp * ey + mForward);  // eye-space z = -1: t is depth
+    }
+  }
+  float nearPlane() const { return mNear; }
+  float farPlane() const { return mFar; }
+
+ private:
+  int mWidth, mHeight;
+  float mNear, mFar;
+  bool mOrtho = false;
+  glm::dvec3 mEye, mRight, mUp, mForward;
+  glm::dvec2 mScale, mOffset;
+};
+
+// Where a ray meets the plane of (p0, p1, p2), as barycentrics (u, v) of p1 and p2; false when
+// the ray runs along the plane.
+bool planeBarycentrics(glm::vec3 o, glm::vec3 d, glm::vec3 p0, glm::vec3 p1, glm::vec3 p2,
+                       glm::vec2& uv) {
+  const glm::vec3 e1 = p1 - p0, e2 = p2 - p0;
+  const glm::vec3 pv = glm::cross(d, e2);
+  const float det = glm::dot(e1, pv);
+  if (det == 0.0f) return false;
+  const float inv = 1.0f / det;
+  const glm::vec3 tv = o - p0;
+  const glm::vec3 qv = glm::cross(tv, e1);
+  uv = glm::vec2(glm::dot(tv, pv), glm::dot(d, qv)) * inv;
+  return true;
+}
+
+bool nearEdge(const HitRecord& h) {
+  return std::min({h.u, h.v, 1.0f - h.u - h.v}) < kEdgeBand;
+}
+
+// A watertight ray test reports a ray through an edge or vertex shared by triangles of one
+// mesh on several of them, where GL's rule gives the pixel to exactly one. Such a group (hits
+// near an edge, one geometry, the same depth, a vertex in common) keeps the hits GL's rule
+// covers, or its first hit when the rule covers none of the ones Embree reported: a lone hit
+// is never dropped, since its neighbour may have been the one Embree left out.
+void resolveSharedEdges(std::vector<HitRecord>& hits, size_t first, const InstanceData* instances,
+                        const EdgeRule& rule, int px, int py, std::vector<uint32_t>& scratch) {
+  scratch.clear();
+  for (size_t i = first; i < hits.size(); ++i)
+    if (nearEdge(hits[i])) scratch.push_back(uint32_t(i));
+  if (scratch.size() < 2) return;
+  auto corners = [&](const HitRecord& h, glm::vec3 p[3]) {
+    const InstanceData& in = instances[h.geomID];
+    const uint32_t* idx = in.indices + 3 * size_t(h.primID);
+    for (int k = 0; k < 3; ++k) p[k] = in.world[idx[k]];
+  };
+  auto touching = [&](const HitRecord& a, const HitRecord& b) {
+    if (a.geomID != b.geomID || std::abs(a.t - b.t) > 1e-5f * std::max(a.t, b.t)) return false;
+    glm::vec3 pa[3], pb[3];
+    corners(a, pa);
+    corners(b, pb);
+    for (const glm::vec3& p : pa)
+      for (const glm::vec3& q : pb)
+        if (p == q) return true;
+    return false;
+  };
+  std::vector<bool> drop(scratch.size(), false);
+  std::vector<bool> grouped(scratch.size(), false);
+  for (size_t i = 0; i < scratch.size(); ++i) {
+    if (grouped[i]) continue;
+    // The group of hit i: everything touching a member, found by growing the group.
+    std::vector<size_t> group{i};
+    grouped[i] = true;
+    for (size_t g = 0; g < group.size(); ++g)
+      for (size_t j = i + 1; j < scratch.size(); ++j)
+        if (!grouped[j] && touching(hits[scratch[group[g]]], hits[scratch[j]])) {
+          grouped[j] = true;
+          group.push_back(j);
+        }
+    if (group.size() < 2) continue;
+    size_t covered = 0;
+    for (size_t m : group) {
+      glm::vec3 p[3];
+      corners(hits[scratch[m]], p);
+      drop[m] = !rule.covers(p, px, py);
+      covered += !drop[m];
+    }
+    if (covered == 0) drop[group[0]] = false;
+  }
+  size_t out = first, k = 0;
+  for (size_t i = first; i < hits.size(); ++i) {
+    if (k < scratch.size() && scratch[k] == i) {
+      if (drop[k++]) continue;
+    }
+    hits[out++] = hits[i];
+  }
+  hits.resize(out);
+}
+
+struct Worker {
+  std::vector<uint32_t> edgeScratch;
+  std::vector<HitRecord> hits;
+  std::vector<uint32_t> ends;  // per pixel of the tile: one past its last hit
+  std::vector<uint64_t> keys;
+  double traceMs = 0.0, shadeMs = 0.0, sortMs = 0.0, compositeMs = 0.0;
+  uint64_t totalHits = 0;
+  uint32_t maxHits = 0;
+};
+
+RTCBuildQuality toRtc(EmbreeBuildQuality q) {
+  switch (q) {
+    case EmbreeBuildQuality::Low: return RTC_BUILD_QUALITY_LOW;
+    case EmbreeBuildQuality::High: return RTC_BUILD_QUALITY_HIGH;
+    default: return RTC_BUILD_QUALITY_MEDIUM;
+  }
+}
+
+int workerThreads(int threads) {
+  if (threads < 0) throw Error("thread count must be positive");
+  return threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
+}
+
+}  // namespace
+
+struct EmbreeScene::Impl {
+  const Scene* scene = nullptr;
+  EmbreeBuildQuality quality = EmbreeBuildQuality::Medium;
+  RTCDevice device = nullptr;
+  RTCScene rtcScene = nullptr;
+  std::vector<InstanceData> instances;
+  double buildMs = 0.0;
+  uint64_t triangles = 0;
+  std::mutex errorMutex;
+  std::string error;
+
+  ~Impl() {
+    if (rtcScene) rtcReleaseScene(rtcScene);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  static void onError(void* user, RTCError code, const char* message) {
+    auto* self = static_cast<Impl*>(user);
+    const std::lock_guard lock(self->errorMutex);
+    if (self->error.empty())
+      self->error = "Embree error " + std::to_string(int(code)) + ": " + (message ? message : "");
+  }
+  void check(const char* what) {
+    const std::lock_guard lock(errorMutex);
+    if (!error.empty()) throw Error(std::string(what) + ": " + error);
+  }
+
+  void build(int threads);
+  EmbreeResult render(const View& view, const EmbreeOptions& options) const;
+};
+
+void EmbreeScene::Impl::build(int threads) {
+  const auto start = Clock::now();
+  device = rtcNewDevice(nullptr);
+  if (!device) throw Error("cannot create an Embree device (error " +
+                           std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+  rtcSetDeviceErrorFunction(device, &Impl::onError, this);
+  rtcScene = rtcNewScene(device);
+  // ROBUST: watertight traversal, so no hit is lost on shared edges between triangles; the
+  // context filter flag is what lets the per-ray context carry the collecting callback.
+  rtcSetSceneFlags(rtcScene, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST |
+                                           RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
+  rtcSetSceneBuildQuality(rtcScene, toRtc(quality));
+
+  // One Embree geometry per instance, in world space: one flat BVH over everything traces
+  // faster than instancing, and the scenes' instanced meshes are small.
+  instances.assign(scene->instances.size(), InstanceData{});
+  std::vector<RTCGeometry> geometries(scene->instances.size(), nullptr);
+  std::vector<glm::vec3*> vertexBuffers(scene->instances.size(), nullptr);
+  for (size_t i = 0; i < scene->instances.size(); ++i) {
+    const Instance& inst = scene->instances[i];
+    const Mesh& mesh = scene->meshes[inst.mesh];
+    const size_t tris = mesh.triangleCount();
+    if (tris == 0 || mesh.positions.empty()) continue;
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetGeometryBuildQuality(g, toRtc(quality));
+    vertexBuffers[i] = static_cast<glm::vec3*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                sizeof(glm::vec3), mesh.positions.size()));
+    // The scene outlives this object (documented), so Embree may read its indices in place.
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.indices.data(),
+                               0, 3 * sizeof(uint32_t), tris);
+    geometries[i] = g;
+    InstanceData& d = instances[i];
+    d.world = vertexBuffers[i];
+    d.indices = mesh.indices.data();
+    d.normals = mesh.normals.empty() ? nullptr : mesh.normals.data();
+    d.uvs = mesh.uvs.empty() ? nullptr : mesh.uvs.data();
+    d.normalMatrix = glm::transpose(glm::inverse(glm::mat3(inst.transform)));
+    d.material = inst.material.value_or(mesh.material);
+    triangles += tris;
+  }
+  check("setting up the Embree geometry");
+
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(size_t(0), geometries.size(), [&](size_t i) {
+      if (!geometries[i]) return;
+      const Instance& inst = scene->instances[i];
+      const Mesh& mesh = scene->meshes[inst.mesh];
+      for (size_t v = 0; v < mesh.positions.size(); ++v)
+        vertexBuffers[i][v] = glm::vec3(inst.transform * glm::vec4(mesh.positions[v], 1.0f));
+    });
+    for (size_t i = 0; i < geometries.size(); ++i) {
+      if (!geometries[i]) continue;
+      rtcCommitGeometry(geometries[i]);
+      rtcAttachGeometryByID(rtcScene, geometries[i], unsigned(i));
+      rtcReleaseGeometry(geometries[i]);  // the scene keeps its own reference
+    }
+    rtcCommitScene(rtcScene);
+  });
+  check("building the Embree BVH");
+  buildMs = msSince(start);
+}
+
+EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& options) const {
+  const int width = options.width, height = options.height;
+  if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
+    throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                " is out of range (1 to 16384 per side)");
+  if (options.earlyExitVisibility > 0.0f && options.op == CompositeOperator::Over)
+    throw Error("early exit needs the under operator (front to back)");
+  if (options.earlyExitVisibility < 0.0f || options.earlyExitVisibility >= 1.0f)
+    throw Error("early-exit visibility must be in [0, 1)");
+  const int threads = workerThreads(options.threads);
+
+  EmbreeResult result;
+  result.image = Image(width, height, scene->background);
+  result.hitCounts.assign(size_t(width) * size_t(height), 0);
+  result.stats.buildMs = buildMs;
+  result.stats.triangles = triangles;
+
+  const RayGenerator rays(view.camera, width, height);
+  const EdgeRule edgeRule(
+      view.camera.projectionMatrix(float(width) / float(height)) * view.camera.viewMatrix(), width,
+      height);
+  const raster::FragmentShader shader(*scene, options.shading);
+  const glm::vec4 background = scene->background;
+  const bool high = quality == EmbreeBuildQuality::High;
+  const int tilesX = (width + kTile - 1) / kTile;
+  const int tilesY = (height + kTile - 1) / kTile;
+  const size_t tiles = size_t(tilesX) * size_t(tilesY);
+  // Sorted keys of each tile, kept only for the deep image.
+  std::vector<std::vector<uint64_t>> tileKeys(options.keepDeepImage ? tiles : 0);
+  tbb::enumerable_thread_specific<Worker> workers;
+  std::atomic<size_t> done{0};
+
+  const auto start = Clock::now();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, tiles, 1),
+        [&](const tbb::blocked_range<size_t>& range) {
+          Worker& w = workers.local();
+          CollectContext ctx;
+          rtcInitIntersectContext(&ctx.base);
+          ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // primary rays of one tile
+          ctx.base.filter = &collectHit;
+          ctx.hits = &w.hits;
+          ctx.instances = instances.data();
+          ctx.cull = options.cull;
+          for (size_t tile = range.begin(); tile != range.end(); ++tile) {
+            const int x0 = int(tile % size_t(tilesX)) * kTile;
+            const int y0 = int(tile / size_t(tilesX)) * kTile;
+            const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+            const int tw = x1 - x0;
+            const size_t pixels = size_t(tw) * size_t(y1 - y0);
+
+            auto t = Clock::now();
+            w.hits.clear();
+            w.ends.resize(pixels);
+            for (int y = y0; y < y1; ++y) {
+              for (int x = x0; x < x1; ++x) {
+                const size_t first = w.hits.size();
+                glm::vec3 o, d;
+                rays.ray(x + 0.5, y + 0.5, o, d);
+                RTCRayHit rh;
+                rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+                rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+                rh.ray.tnear = rays.nearPlane();
+                rh.ray.tfar = rays.farPlane();
+                rh.ray.time = 0.0f;
+                rh.ray.mask = ~0u;
+                rh.ray.id = 0;
+                rh.ray.flags = 0;
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                rtcIntersect1(rtcScene, &ctx.base, &rh);
+                if (high) {
+                  // Spatial splits reference a triangle from several leaves: one hit each.
+                  auto b = w.hits.begin() + std::ptrdiff_t(first);
+                  std::sort(b, w.hits.end(), [](const HitRecord& a, const HitRecord& c) {
+                    return a.geomID != c.geomID ? a.geomID < c.geomID : a.primID < c.primID;
+                  });
+                  w.hits.erase(std::unique(b, w.hits.end(),
+                                           [](const HitRecord& a, const HitRecord& c) {
+                                             return a.geomID == c.geomID && a.primID == c.primID;
+                                           }),
+                               w.hits.end());
+                }
+                resolveSharedEdges(w.hits, first, instances.data(), edgeRule, x, y,
+                                   w.edgeScratch);
+                w.ends[size_t(y - y0) * size_t(tw) + size_t(x - x0)] = uint32_t(w.hits.size());
+              }
+            }
+            w.traceMs += msSince(t);
+
+            t = Clock::now();
+            w.keys.resize(w.hits.size());
+            size_t h = 0;
+            for (int y = y0; y < y1; ++y) {
+              for (int x = x0; x < x1; ++x) {
+                const size_t end = w.ends[size_t(y - y0) * size_t(tw) + size_t(x - x0)];
+                for (; h < end; ++h) {
+                  const HitRecord& hit = w.hits[h];
+                  const InstanceData& in = instances[hit.geomID];
+                  const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
+                  const glm::vec3 l(1.0f - hit.u - hit.v, hit.u, hit.v);
+                  const raster::ShadeMaterial& m = shader.material(in.material);
+                  glm::vec2 uv(0.0f), dx(0.0f), dy(0.0f);
+                  if (in.uvs) {
+                    const glm::vec2 a = in.uvs[idx[0]], b = in.uvs[idx[1]], c = in.uvs[idx[2]];
+                    uv = l.x * a + l.y * b + l.z * c;
+                    if (m.texture) {
+                      // The rasterizer's LOD: uv one pixel right and one down, on this plane.
+                      const glm::vec3 p0 = in.world[idx[0]], p1 = in.world[idx[1]],
+                                      p2 = in.world[idx[2]];
+                      glm::vec3 o, d;
+                      glm::vec2 bc;
+                      rays.ray(x + 1.5, y + 0.5, o, d);
+                      if (planeBarycentrics(o, d, p0, p1, p2, bc))
+                        dx = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
+                      rays.ray(x + 0.5, y + 1.5, o, d);
+                      if (planeBarycentrics(o, d, p0, p1, p2, bc))
+                        dy = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
+                    }
+                  }
+                  glm::vec3 n;
+                  if (in.normals) {
+                    n = in.normalMatrix * (l.x * in.normals[idx[0]] + l.y * in.normals[idx[1]] +
+                                           l.z * in.normals[idx[2]]);
+                  } else {
+                    const glm::vec3 p0 = in.world[idx[0]];
+                    n = glm::cross(in.world[idx[1]] - p0, in.world[idx[2]] - p0);
+                  }
+                  const uint32_t rgba = shader.shade(m, uv, dx, dy, n);
+                  w.keys[h] = Fragment{rgba, hit.t}.key();
+                }
+              }
+            }
+            w.shadeMs += msSince(t);
+
+            t = Clock::now();
+            uint32_t begin = 0;
+            for (size_t p = 0; p < pixels; ++p) {
+              std::sort(w.keys.begin() + begin, w.keys.begin() + w.ends[p]);
+              begin = w.ends[p];
+            }
+            w.sortMs += msSince(t);
+
+            t = Clock::now();
+            begin = 0;
+            for (int y = y0; y < y1; ++y) {
+              for (int x = x0; x < x1; ++x) {
+                const size_t p = size_t(y - y0) * size_t(tw) + size_t(x - x0);
+                const uint32_t end = w.ends[p];
+                const uint64_t* k = w.keys.data();
+                glm::vec4 c;
+                if (options.op == CompositeOperator::Over) {
+                  c = background;
+                  for (uint32_t i = end; i-- > begin;) c = overStep(c, uint32_t(k[i]));
+                } else {
+                  UnderAccumulator acc;
+                  for (uint32_t i = begin; i < end; ++i) {
+                    acc.add(uint32_t(k[i]));
+                    if (acc.visibility < options.earlyExitVisibility) break;
+                  }
+                  c = acc.finish(background);
+                }
+                const size_t pixel = size_t(y) * size_t(width) + size_t(x);
+                result.image.pixels[pixel] = c;
+                result.hitCounts[pixel] = end - begin;
+                w.maxHits = std::max(w.maxHits, end - begin);
+                begin = end;
+              }
+            }
+            w.compositeMs += msSince(t);
+            w.totalHits += w.hits.size();
+            if (options.keepDeepImage) tileKeys[tile] = w.keys;
+            const size_t finished = ++done;
+            if (options.progress) options.progress(double(finished) / double(tiles));
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  EmbreeStats& s = result.stats;
+  s.renderMs = msSince(start);
+  for (const Worker& w : workers) {
+    s.traceMs += w.traceMs;
+    s.shadeMs += w.shadeMs;
+    s.sortMs += w.sortMs;
+    s.compositeMs += w.compositeMs;
+    s.totalHits += w.totalHits;
+    s.maxHitsPerPixel = std::max(s.maxHitsPerPixel, w.maxHits);
+    ++s.workers;
+  }
+  if (s.workers > 1) {
+    const double n = double(s.workers);
+    s.traceMs /= n, s.shadeMs /= n, s.sortMs /= n, s.compositeMs /= n;
+  }
+
+  if (options.keepDeepImage) {
+    std::vector<uint64_t> offsets(result.hitCounts.size() + 1, 0);
+    for (size_t p = 0; p < result.hitCounts.size(); ++p)
+      offsets[p + 1] = offsets[p] + result.hitCounts[p];
+    std::vector<Fragment> fragments(offsets.back());
+    tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
+      const int x0 = int(tile % size_t(tilesX)) * kTile;
+      const int y0 = int(tile / size_t(tilesX)) * kTile;
+      const int x1 = std::min(x0 + kTile, width), y1 = std::min(y0 + kTile, height);
+      size_t k = 0;
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+          const size_t pixel = size_t(y) * size_t(width) + size_t(x);
+          for (uint64_t f = offsets[pixel]; f < offsets[pixel + 1]; ++f)
+            fragments[f] = Fragment::fromKey(tileKeys[tile][k++]);
+        }
+    });
+    result.deep.emplace(width, height, std::move(offsets), std::move(fragments));
+  }
+  return result;
+}
+
+EmbreeScene::EmbreeScene(const Scene& scene, EmbreeBuildQuality quality, int threads)
+    : mImpl(std::make_unique<Impl>()) {
+  mImpl->scene = &scene;
+  mImpl->quality = quality;
+  mImpl->build(workerThreads(threads));
+}
+
+EmbreeScene::~EmbreeScene() = default;
+
+double EmbreeScene::buildMs() const { return mImpl->buildMs; }
+
+uint64_t EmbreeScene::triangleCount() const { return mImpl->triangles; }
+
+EmbreeResult EmbreeScene::render(const View& view, const EmbreeOptions& options) const {
+  return mImpl->render(view, options);
+}
+
+EmbreeResult renderEmbree(const Scene& scene, const View& view, const EmbreeOptions& options) {
+  const EmbreeScene embree(scene, options.buildQuality, options.threads);
+  return embree.render(view, options);
+}
+
+const char* toString(EmbreeBuildQuality quality) {
+  switch (quality) {
+    case EmbreeBuildQuality::Low: return "low";
+    case EmbreeBuildQuality::Medium: return "medium";
+    case EmbreeBuildQuality::High: return "high";
+  }
+  return "?";
+}
+
+}  // namespace deepimage
