@@ -33,6 +33,10 @@ struct EmbreeOptions {
   float earlyExitVisibility = 0.0f;  // under only; 0 = off (not exact)
   EmbreeBuildQuality buildQuality = EmbreeBuildQuality::Medium;
   bool keepDeepImage = false;  // also return every shaded hit as a DeepImage
+  // Where in its pixel each ray goes: (0.5, 0.5) is the centre, the rasterizer's sample point.
+  // Tests move it by a fraction of the rasterizer's sub-pixel snapping to find pixels whose
+  // coverage depends on that snapping.
+  glm::vec2 sampleOffset{0.5f};
   std::function<void(double)> progress;  // fraction of tiles done, from any thread
 };
 

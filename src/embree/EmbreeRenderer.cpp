@@ -69,9 +69,9 @@ class EdgeRule {
   EdgeRule(const glm::mat4& viewProj, int width, int height)
       : mViewProj(viewProj), mWidth(float(width)), mHeight(float(height)) {}
 
-  // Whether the triangle covers pixel (px, py) by GL's rule; true (undecided) where the
-  // rasterizer would clip the triangle first, which moves its edges.
-  bool covers(const glm::vec3 p[3], int px, int py) const {
+  // Whether the triangle covers window point (px, py) (a pixel centre) by GL's rule; true
+  // (undecided) where the rasterizer would clip the triangle first, which moves its edges.
+  bool covers(const glm::vec3 p[3], double px, double py) const {
     int64_t x[3], y[3];
     for (int i = 0; i < 3; ++i) {
       const glm::vec4 c = mViewProj * glm::vec4(p[i], 1.0f);
@@ -85,7 +85,7 @@ class EdgeRule {
     const int64_t area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
     if (area == 0) return false;  // the rasterizer drops it
     if (area < 0) std::swap(x[1], x[2]), std::swap(y[1], y[2]);
-    const int64_t cx = int64_t(px) * 256 + 128, cy = int64_t(py) * 256 + 128;
+    const int64_t cx = std::llround(px * 256.0), cy = std::llround(py * 256.0);
     for (int i = 0; i < 3; ++i) {
       const int a = (i + 1) % 3, b = (i + 2) % 3;
       const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
@@ -135,7 +135,8 @@ void collectHit(const RTCFilterFunctionNArguments* args) {
                       RTCHitN_v(args->hit, args->N, i), RTCHitN_geomID(args->hit, args->N, i),
                       RTCHitN_primID(args->hit, args->N, i)};
     if (ctx.cull != CullMode::None) {
-      const glm::vec3 dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+      const glm::vec3 dir(RTCRayN_dir_x(args->ray, args->N, i),
+                          RTCRayN_dir_y(args->ray, args->N, i),
                           RTCRayN_dir_z(args->ray, args->N, i));
       if (culled(ctx, h, dir)) continue;
     }
@@ -210,7 +211,8 @@ bool nearEdge(const HitRecord& h) {
 // covers, or its first hit when the rule covers none of the ones Embree reported: a lone hit
 // is never dropped, since its neighbour may have been the one Embree left out.
 void resolveSharedEdges(std::vector<HitRecord>& hits, size_t first, const InstanceData* instances,
-                        const EdgeRule& rule, int px, int py, std::vector<uint32_t>& scratch) {
+                        const EdgeRule& rule, double px, double py,
+                        std::vector<uint32_t>& scratch) {
   scratch.clear();
   for (size_t i = first; i < hits.size(); ++i)
     if (nearEdge(hits[i])) scratch.push_back(uint32_t(i));
@@ -322,14 +324,15 @@ struct EmbreeScene::Impl {
 void EmbreeScene::Impl::build(int threads) {
   const auto start = Clock::now();
   device = rtcNewDevice(nullptr);
-  if (!device) throw Error("cannot create an Embree device (error " +
-                           std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+  if (!device)
+    throw Error("cannot create an Embree device (error " +
+                std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   rtcSetDeviceErrorFunction(device, &Impl::onError, this);
   rtcScene = rtcNewScene(device);
   // ROBUST: watertight traversal, so no hit is lost on shared edges between triangles; the
   // context filter flag is what lets the per-ray context carry the collecting callback.
-  rtcSetSceneFlags(rtcScene, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST |
-                                           RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
+  rtcSetSceneFlags(rtcScene,
+                   RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
   rtcSetSceneBuildQuality(rtcScene, toRtc(quality));
 
   // One Embree geometry per instance, in world space: one flat BVH over everything traces
@@ -344,9 +347,8 @@ void EmbreeScene::Impl::build(int threads) {
     if (tris == 0 || mesh.positions.empty()) continue;
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetGeometryBuildQuality(g, toRtc(quality));
-    vertexBuffers[i] = static_cast<glm::vec3*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                sizeof(glm::vec3), mesh.positions.size()));
+    vertexBuffers[i] = static_cast<glm::vec3*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, sizeof(glm::vec3), mesh.positions.size()));
     // The scene outlives this object (documented), so Embree may read its indices in place.
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.indices.data(),
                                0, 3 * sizeof(uint32_t), tris);
@@ -407,6 +409,7 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
   const raster::FragmentShader shader(*scene, options.shading);
   const glm::vec4 background = scene->background;
   const bool high = quality == EmbreeBuildQuality::High;
+  const double offX = options.sampleOffset.x, offY = options.sampleOffset.y;
   const int tilesX = (width + kTile - 1) / kTile;
   const int tilesY = (height + kTile - 1) / kTile;
   const size_t tiles = size_t(tilesX) * size_t(tilesY);
@@ -443,7 +446,8 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
               for (int x = x0; x < x1; ++x) {
                 const size_t first = w.hits.size();
                 glm::vec3 o, d;
-                rays.ray(x + 0.5, y + 0.5, o, d);
+                const double sx = x + offX, sy = y + offY;
+                rays.ray(sx, sy, o, d);
                 RTCRayHit rh;
                 rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
                 rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
@@ -468,7 +472,7 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
                                            }),
                                w.hits.end());
                 }
-                resolveSharedEdges(w.hits, first, instances.data(), edgeRule, x, y,
+                resolveSharedEdges(w.hits, first, instances.data(), edgeRule, sx, sy,
                                    w.edgeScratch);
                 w.ends[size_t(y - y0) * size_t(tw) + size_t(x - x0)] = uint32_t(w.hits.size());
               }
@@ -497,10 +501,10 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
                                       p2 = in.world[idx[2]];
                       glm::vec3 o, d;
                       glm::vec2 bc;
-                      rays.ray(x + 1.5, y + 0.5, o, d);
+                      rays.ray(x + 1.0 + offX, y + offY, o, d);
                       if (planeBarycentrics(o, d, p0, p1, p2, bc))
                         dx = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
-                      rays.ray(x + 0.5, y + 1.5, o, d);
+                      rays.ray(x + offX, y + 1.0 + offY, o, d);
                       if (planeBarycentrics(o, d, p0, p1, p2, bc))
                         dy = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
                     }
@@ -610,9 +614,13 @@ EmbreeScene::EmbreeScene(const Scene& scene, EmbreeBuildQuality quality, int thr
 
 EmbreeScene::~EmbreeScene() = default;
 
-double EmbreeScene::buildMs() const { return mImpl->buildMs; }
+double EmbreeScene::buildMs() const {
+  return mImpl->buildMs;
+}
 
-uint64_t EmbreeScene::triangleCount() const { return mImpl->triangles; }
+uint64_t EmbreeScene::triangleCount() const {
+  return mImpl->triangles;
+}
 
 EmbreeResult EmbreeScene::render(const View& view, const EmbreeOptions& options) const {
   return mImpl->render(view, options);
