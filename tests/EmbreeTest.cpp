@@ -240,18 +240,23 @@ TEST(Embree, DeepImageHoldsEveryHitAndResolvesToTheImage) {
   EXPECT_EQ(summarizeDepthComplexity(r.hitCounts).peak, r.stats.maxHitsPerPixel);
 }
 
-TEST(Embree, ResultDoesNotDependOnThreadsOrBuildQuality) {
+TEST(Embree, ResultDoesNotDependOnThreadsPacketsOrBuildQuality) {
   const Scene scene = makeLibraryScene("tori", DataPaths::fromEnvironment());
   EmbreeOptions o;
   o.width = 64;
   o.height = 36;
   o.threads = 1;
   const EmbreeResult one = renderEmbree(scene, scene.views[0], o);
+  o.packets = false;
+  const EmbreeResult single = renderEmbree(scene, scene.views[0], o);
   o.threads = 2;
+  o.packets = true;
   o.buildQuality = EmbreeBuildQuality::High;  // spatial splits: duplicate hits are removed
   const EmbreeResult two = renderEmbree(scene, scene.views[0], o);
   EXPECT_TRUE(one.image.pixels == two.image.pixels);
   EXPECT_EQ(one.hitCounts, two.hitCounts);
+  EXPECT_TRUE(one.image.pixels == single.image.pixels);
+  EXPECT_EQ(one.hitCounts, single.hitCounts);
 }
 
 TEST(Embree, RefusesABadSize) {

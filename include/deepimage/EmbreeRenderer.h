@@ -32,6 +32,7 @@ struct EmbreeOptions {
   CompositeOperator op = CompositeOperator::Over;
   float earlyExitVisibility = 0.0f;  // under only; 0 = off (not exact)
   EmbreeBuildQuality buildQuality = EmbreeBuildQuality::Medium;
+  bool packets = true;         // rtcIntersect16 over 4x4 pixels; false: rtcIntersect1 per pixel
   bool keepDeepImage = false;  // also return every shaded hit as a DeepImage
   // Where in its pixel each ray goes: (0.5, 0.5) is the centre, the rasterizer's sample point.
   // Tests move it by a fraction of the rasterizer's sub-pixel snapping to find pixels whose

@@ -1,7 +1,8 @@
 // The Embree peer: every hit along one primary ray per pixel centre, collected by a context
 // filter that records the hit and rejects it so traversal goes on to the next one. Hits are
 // stored compactly while tracing and shaded afterwards (shading inside the callback would run
-// with Embree's traversal state live and keep the inner loop large); each 16x16 tile is traced,
+// with Embree's traversal state live and keep the inner loop large); each 16x16 tile is traced
+// (rtcIntersect16 packets of 4x4 pixels by default, about twice as fast as rtcIntersect1 here),
 // shaded, sorted and composited by one worker with buffers it reuses for every tile.
 //
 // What makes the image comparable with the rasterizer's, pixel for pixel:
@@ -12,7 +13,11 @@
 //   so uv and normals interpolate as in the rasterizer; the uv derivatives for the texture LOD
 //   are the same finite differences, the triangle's plane hit by the rays one pixel right and
 //   one pixel down;
+// - a ray through an edge shared by two triangles hits both in a watertight test; GL's top-left
+//   rule, evaluated like the rasterizer's, keeps one (resolveSharedEdges);
 // - the same FragmentShader, Fragment::key order and overStep / UnderAccumulator.
+// What is left is the rasterizer's own quantization: it snaps vertices to 1/256 pixel, which
+// decides the coverage of pixel centres that close to an edge (see tests/EmbreeTest.cpp).
 #include "deepimage/EmbreeRenderer.h"
 
 #include <embree3/rtcore.h>
@@ -22,11 +27,11 @@
 
 #include <algorithm>
 #include <atomic>
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <mutex>
 #include <string>
+#include <utility>
 
 #include "deepimage/Composite.h"
 #include "deepimage/Error.h"
@@ -43,13 +48,17 @@ double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// A hit as the filter records it: 20 bytes, everything else is derived when shading.
+// A hit as the filter records it, with the tile-local pixel of its ray (the ray's id); the
+// shading pass fills in its fragment's key. 32 bytes: everything else is derived when shading.
 struct HitRecord {
   float t;
   float u, v;
   uint32_t geomID;
   uint32_t primID;
+  uint32_t pixel;
+  uint64_t key;
 };
+static_assert(sizeof(HitRecord) == 32);
 
 // What shading needs of an instance; its geometry ID in Embree is its index here.
 struct InstanceData {
@@ -131,9 +140,13 @@ void collectHit(const RTCFilterFunctionNArguments* args) {
     if (args->valid[i] == 0) continue;
     // Rejecting keeps the ray's tfar, so traversal goes on and reports every hit.
     args->valid[i] = 0;
-    const HitRecord h{RTCRayN_tfar(args->ray, args->N, i), RTCHitN_u(args->hit, args->N, i),
-                      RTCHitN_v(args->hit, args->N, i), RTCHitN_geomID(args->hit, args->N, i),
-                      RTCHitN_primID(args->hit, args->N, i)};
+    const HitRecord h{RTCRayN_tfar(args->ray, args->N, i),
+                      RTCHitN_u(args->hit, args->N, i),
+                      RTCHitN_v(args->hit, args->N, i),
+                      RTCHitN_geomID(args->hit, args->N, i),
+                      RTCHitN_primID(args->hit, args->N, i),
+                      RTCRayN_id(args->ray, args->N, i),
+                      0};
     if (ctx.cull != CullMode::None) {
       const glm::vec3 dir(RTCRayN_dir_x(args->ray, args->N, i),
                           RTCRayN_dir_y(args->ray, args->N, i),
@@ -210,13 +223,14 @@ bool nearEdge(const HitRecord& h) {
 // near an edge, one geometry, the same depth, a vertex in common) keeps the hits GL's rule
 // covers, or its first hit when the rule covers none of the ones Embree reported: a lone hit
 // is never dropped, since its neighbour may have been the one Embree left out.
-void resolveSharedEdges(std::vector<HitRecord>& hits, size_t first, const InstanceData* instances,
-                        const EdgeRule& rule, double px, double py,
-                        std::vector<uint32_t>& scratch) {
+// Returns the new hit count of the pixel's n hits, compacted in place.
+size_t resolveSharedEdges(HitRecord* hits, size_t n, const InstanceData* instances,
+                          const EdgeRule& rule, double px, double py,
+                          std::vector<uint32_t>& scratch) {
   scratch.clear();
-  for (size_t i = first; i < hits.size(); ++i)
+  for (size_t i = 0; i < n; ++i)
     if (nearEdge(hits[i])) scratch.push_back(uint32_t(i));
-  if (scratch.size() < 2) return;
+  if (scratch.size() < 2) return n;
   auto corners = [&](const HitRecord& h, glm::vec3 p[3]) {
     const InstanceData& in = instances[h.geomID];
     const uint32_t* idx = in.indices + 3 * size_t(h.primID);
@@ -255,20 +269,34 @@ void resolveSharedEdges(std::vector<HitRecord>& hits, size_t first, const Instan
     }
     if (covered == 0) drop[group[0]] = false;
   }
-  size_t out = first, k = 0;
-  for (size_t i = first; i < hits.size(); ++i) {
+  size_t out = 0, k = 0;
+  for (size_t i = 0; i < n; ++i) {
     if (k < scratch.size() && scratch[k] == i) {
       if (drop[k++]) continue;
     }
     hits[out++] = hits[i];
   }
-  hits.resize(out);
+  return out;
+}
+
+// Spatial splits (build quality HIGH) reference a triangle from several leaves, and the filter
+// sees it once per leaf: keep one hit per triangle. Returns the new count.
+size_t removeDuplicateHits(HitRecord* hits, size_t n) {
+  auto byPrim = [](const HitRecord& a, const HitRecord& c) {
+    return a.geomID != c.geomID ? a.geomID < c.geomID : a.primID < c.primID;
+  };
+  std::sort(hits, hits + n, byPrim);
+  auto same = [](const HitRecord& a, const HitRecord& c) {
+    return a.geomID == c.geomID && a.primID == c.primID;
+  };
+  return size_t(std::unique(hits, hits + n, same) - hits);
 }
 
 struct Worker {
   std::vector<uint32_t> edgeScratch;
-  std::vector<HitRecord> hits;
-  std::vector<uint32_t> ends;  // per pixel of the tile: one past its last hit
+  std::vector<HitRecord> staged;  // in the order Embree reported them
+  std::vector<HitRecord> hits;    // grouped by pixel
+  std::vector<uint32_t> ends;     // per pixel of the tile: one past its last hit
   std::vector<uint64_t> keys;
   double traceMs = 0.0, shadeMs = 0.0, sortMs = 0.0, compositeMs = 0.0;
   uint64_t totalHits = 0;
@@ -429,7 +457,7 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
           rtcInitIntersectContext(&ctx.base);
           ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // primary rays of one tile
           ctx.base.filter = &collectHit;
-          ctx.hits = &w.hits;
+          ctx.hits = &w.staged;
           ctx.instances = instances.data();
           ctx.cull = options.cull;
           for (size_t tile = range.begin(); tile != range.end(); ++tile) {
@@ -440,100 +468,126 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
             const size_t pixels = size_t(tw) * size_t(y1 - y0);
 
             auto t = Clock::now();
-            w.hits.clear();
-            w.ends.resize(pixels);
-            for (int y = y0; y < y1; ++y) {
-              for (int x = x0; x < x1; ++x) {
-                const size_t first = w.hits.size();
-                glm::vec3 o, d;
-                const double sx = x + offX, sy = y + offY;
-                rays.ray(sx, sy, o, d);
-                RTCRayHit rh;
-                rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
-                rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-                rh.ray.tnear = rays.nearPlane();
-                rh.ray.tfar = rays.farPlane();
-                rh.ray.time = 0.0f;
-                rh.ray.mask = ~0u;
-                rh.ray.id = 0;
-                rh.ray.flags = 0;
-                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-                rtcIntersect1(rtcScene, &ctx.base, &rh);
-                if (high) {
-                  // Spatial splits reference a triangle from several leaves: one hit each.
-                  auto b = w.hits.begin() + std::ptrdiff_t(first);
-                  std::sort(b, w.hits.end(), [](const HitRecord& a, const HitRecord& c) {
-                    return a.geomID != c.geomID ? a.geomID < c.geomID : a.primID < c.primID;
-                  });
-                  w.hits.erase(std::unique(b, w.hits.end(),
-                                           [](const HitRecord& a, const HitRecord& c) {
-                                             return a.geomID == c.geomID && a.primID == c.primID;
-                                           }),
-                               w.hits.end());
+            w.staged.clear();
+            if (options.packets) {
+              // 4x4 pixels a packet: coherent primary rays share their traversal steps.
+              for (int by = y0; by < y1; by += 4) {
+                for (int bx = x0; bx < x1; bx += 4) {
+                  alignas(64) int valid[16];
+                  alignas(64) RTCRayHit16 rh;
+                  for (int lane = 0; lane < 16; ++lane) {
+                    const int x = bx + (lane & 3), y = by + (lane >> 2);
+                    glm::vec3 o(0.0f), d(0.0f, 0.0f, -1.0f);
+                    valid[lane] = x < x1 && y < y1 ? -1 : 0;
+                    if (valid[lane]) rays.ray(x + offX, y + offY, o, d);
+                    rh.ray.org_x[lane] = o.x, rh.ray.org_y[lane] = o.y, rh.ray.org_z[lane] = o.z;
+                    rh.ray.dir_x[lane] = d.x, rh.ray.dir_y[lane] = d.y, rh.ray.dir_z[lane] = d.z;
+                    rh.ray.tnear[lane] = rays.nearPlane();
+                    rh.ray.tfar[lane] = rays.farPlane();
+                    rh.ray.time[lane] = 0.0f;
+                    rh.ray.mask[lane] = ~0u;
+                    rh.ray.id[lane] = uint32_t((y - y0) * tw + (x - x0));
+                    rh.ray.flags[lane] = 0;
+                    rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+                    rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+                  }
+                  rtcIntersect16(valid, rtcScene, &ctx.base, &rh);
                 }
-                resolveSharedEdges(w.hits, first, instances.data(), edgeRule, sx, sy,
-                                   w.edgeScratch);
-                w.ends[size_t(y - y0) * size_t(tw) + size_t(x - x0)] = uint32_t(w.hits.size());
+              }
+            } else {
+              for (int y = y0; y < y1; ++y) {
+                for (int x = x0; x < x1; ++x) {
+                  glm::vec3 o, d;
+                  rays.ray(x + offX, y + offY, o, d);
+                  RTCRayHit rh;
+                  rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+                  rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+                  rh.ray.tnear = rays.nearPlane();
+                  rh.ray.tfar = rays.farPlane();
+                  rh.ray.time = 0.0f;
+                  rh.ray.mask = ~0u;
+                  rh.ray.id = uint32_t((y - y0) * tw + (x - x0));
+                  rh.ray.flags = 0;
+                  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                  rtcIntersect1(rtcScene, &ctx.base, &rh);
+                }
               }
             }
             w.traceMs += msSince(t);
 
+            // Shading in the order Embree reported the hits: a packet reports a triangle for
+            // all the rays that hit it together, so its vertex data is fetched once for them.
             t = Clock::now();
-            w.keys.resize(w.hits.size());
-            size_t h = 0;
-            for (int y = y0; y < y1; ++y) {
-              for (int x = x0; x < x1; ++x) {
-                const size_t end = w.ends[size_t(y - y0) * size_t(tw) + size_t(x - x0)];
-                for (; h < end; ++h) {
-                  const HitRecord& hit = w.hits[h];
-                  const InstanceData& in = instances[hit.geomID];
-                  const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
-                  const glm::vec3 l(1.0f - hit.u - hit.v, hit.u, hit.v);
-                  const raster::ShadeMaterial& m = shader.material(in.material);
-                  glm::vec2 uv(0.0f), dx(0.0f), dy(0.0f);
-                  if (in.uvs) {
-                    const glm::vec2 a = in.uvs[idx[0]], b = in.uvs[idx[1]], c = in.uvs[idx[2]];
-                    uv = l.x * a + l.y * b + l.z * c;
-                    if (m.texture) {
-                      // The rasterizer's LOD: uv one pixel right and one down, on this plane.
-                      const glm::vec3 p0 = in.world[idx[0]], p1 = in.world[idx[1]],
-                                      p2 = in.world[idx[2]];
-                      glm::vec3 o, d;
-                      glm::vec2 bc;
-                      rays.ray(x + 1.0 + offX, y + offY, o, d);
-                      if (planeBarycentrics(o, d, p0, p1, p2, bc))
-                        dx = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
-                      rays.ray(x + offX, y + 1.0 + offY, o, d);
-                      if (planeBarycentrics(o, d, p0, p1, p2, bc))
-                        dy = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
-                    }
-                  }
-                  glm::vec3 n;
-                  if (in.normals) {
-                    n = in.normalMatrix * (l.x * in.normals[idx[0]] + l.y * in.normals[idx[1]] +
-                                           l.z * in.normals[idx[2]]);
-                  } else {
-                    const glm::vec3 p0 = in.world[idx[0]];
-                    n = glm::cross(in.world[idx[1]] - p0, in.world[idx[2]] - p0);
-                  }
-                  const uint32_t rgba = shader.shade(m, uv, dx, dy, n);
-                  w.keys[h] = Fragment{rgba, hit.t}.key();
+            for (HitRecord& hit : w.staged) {
+              const int x = x0 + int(hit.pixel % uint32_t(tw));
+              const int y = y0 + int(hit.pixel / uint32_t(tw));
+              const InstanceData& in = instances[hit.geomID];
+              const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
+              const glm::vec3 l(1.0f - hit.u - hit.v, hit.u, hit.v);
+              const raster::ShadeMaterial& m = shader.material(in.material);
+              glm::vec2 uv(0.0f), dx(0.0f), dy(0.0f);
+              if (in.uvs) {
+                const glm::vec2 a = in.uvs[idx[0]], b = in.uvs[idx[1]], c = in.uvs[idx[2]];
+                uv = l.x * a + l.y * b + l.z * c;
+                if (m.texture) {
+                  // The rasterizer's LOD: uv one pixel right and one down, on this plane.
+                  const glm::vec3 p0 = in.world[idx[0]], p1 = in.world[idx[1]],
+                                  p2 = in.world[idx[2]];
+                  glm::vec3 o, d;
+                  glm::vec2 bc;
+                  rays.ray(x + 1.0 + offX, y + offY, o, d);
+                  if (planeBarycentrics(o, d, p0, p1, p2, bc))
+                    dx = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
+                  rays.ray(x + offX, y + 1.0 + offY, o, d);
+                  if (planeBarycentrics(o, d, p0, p1, p2, bc))
+                    dy = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
                 }
               }
+              glm::vec3 n;
+              if (in.normals) {
+                n = in.normalMatrix * (l.x * in.normals[idx[0]] + l.y * in.normals[idx[1]] +
+                                       l.z * in.normals[idx[2]]);
+              } else {
+                const glm::vec3 p0 = in.world[idx[0]];
+                n = glm::cross(in.world[idx[1]] - p0, in.world[idx[2]] - p0);
+              }
+              hit.key = Fragment{shader.shade(m, uv, dx, dy, n), hit.t}.key();
             }
             w.shadeMs += msSince(t);
 
+            // Each pixel's hits together (a counting sort by pixel), the clean-ups that need a
+            // whole pixel (duplicates from spatial splits, shared edges), then each pixel's
+            // keys sorted.
             t = Clock::now();
-            uint32_t begin = 0;
+            w.ends.assign(pixels, 0);
+            for (const HitRecord& hit : w.staged) ++w.ends[hit.pixel];
+            uint32_t sum = 0;
+            for (uint32_t& e : w.ends) sum += std::exchange(e, sum);  // now: first of each
+            w.hits.resize(w.staged.size());
+            for (const HitRecord& hit : w.staged) w.hits[w.ends[hit.pixel]++] = hit;  // now: ends
+            w.keys.resize(w.hits.size());
+            size_t out = 0, from = 0;
             for (size_t p = 0; p < pixels; ++p) {
-              std::sort(w.keys.begin() + begin, w.keys.begin() + w.ends[p]);
-              begin = w.ends[p];
+              const size_t end = w.ends[p];
+              HitRecord* seg = w.hits.data() + from;
+              size_t n = end - from;
+              if (high) n = removeDuplicateHits(seg, n);
+              n = resolveSharedEdges(seg, n, instances.data(), edgeRule,
+                                     x0 + int(p % size_t(tw)) + offX,
+                                     y0 + int(p / size_t(tw)) + offY, w.edgeScratch);
+              uint64_t* keys = w.keys.data() + out;
+              for (size_t i = 0; i < n; ++i) keys[i] = seg[i].key;
+              std::sort(keys, keys + n);
+              out += n;
+              w.ends[p] = uint32_t(out);
+              from = end;
             }
+            w.keys.resize(out);
             w.sortMs += msSince(t);
 
             t = Clock::now();
-            begin = 0;
+            uint32_t begin = 0;
             for (int y = y0; y < y1; ++y) {
               for (int x = x0; x < x1; ++x) {
                 const size_t p = size_t(y - y0) * size_t(tw) + size_t(x - x0);
@@ -559,7 +613,7 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
               }
             }
             w.compositeMs += msSince(t);
-            w.totalHits += w.hits.size();
+            w.totalHits += w.keys.size();
             if (options.keepDeepImage) tileKeys[tile] = w.keys;
             const size_t finished = ++done;
             if (options.progress) options.progress(double(finished) / double(tiles));
