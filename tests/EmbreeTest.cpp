@@ -285,6 +285,10 @@ TEST(EmbreeCli, RendersAndRefusesLfbOptions) {
   }
   r = test::runCli("render --backend nosuch --scene grids --size 8x8");
   EXPECT_EQ(r.exitCode, 2) << r.output;
+  r = test::runCli("render --scene grids --size 8x8 --bvh-quality high");  // the CPU backend
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  r = test::runCli("render --backend embree --scene grids --size 8x8 -q --bvh-quality high");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
 }
 
 }  // namespace

@@ -23,6 +23,7 @@ namespace {
 
 struct RenderOptions {
   std::string backend = "cpu";
+  std::string bvhQuality = "medium";
   std::string scene;
   std::string view;
   std::string size;
@@ -84,7 +85,8 @@ int runRender(const RenderOptions& o) {
                                             : CullMode::None;
   if (o.backend == "embree") {
     return runRenderEmbree({o.scene, o.view, size, o.output, o.statsJson, o.deepOut, o.deepHalf,
-                            o.threads, shading, cull, resolve.op, o.earlyExit, o.quiet});
+                            o.threads, shading, cull, resolve.op, o.earlyExit, o.quiet,
+                            o.bvhQuality});
   }
 
   Progress progress(!o.quiet);
@@ -168,6 +170,10 @@ CommandRun addRenderCommand(CLI::App& app) {
                   "cpu (default): rasterize into an LFB and resolve it; embree: the Embree peer, "
                   "every hit of one ray per pixel")
       ->check(CLI::IsMember({"cpu", "embree"}));
+  cmd->add_option("--bvh-quality", o->bvhQuality,
+                  "--backend embree: Embree's BVH build quality, low, medium (default) or high "
+                  "(spatial splits)")
+      ->check(CLI::IsMember({"low", "medium", "high"}));
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
@@ -198,6 +204,8 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   return [o, cmd] {
     if (o->backend == "embree") refuseLfbOnlyOptions(*cmd);
+    if (o->backend != "embree" && cmd->get_option("--bvh-quality")->count() > 0)
+      throw Error("--bvh-quality applies to --backend embree only");
     return runRender(*o);
   };
 }

@@ -79,6 +79,9 @@ int runRenderEmbree(const EmbreeRenderRequest& r) {
   options.op = r.op;
   options.earlyExitVisibility = r.earlyExit;
   options.keepDeepImage = !r.deepOut.empty();
+  options.buildQuality = r.bvhQuality == "low"    ? EmbreeBuildQuality::Low
+                         : r.bvhQuality == "high" ? EmbreeBuildQuality::High
+                                                  : EmbreeBuildQuality::Medium;
   options.progress = [&progress](double f) { progress.fraction(f); };
 
   progress.stage("building the Embree BVH");

@@ -25,6 +25,7 @@ struct EmbreeRenderRequest {
   CompositeOperator op = CompositeOperator::Over;
   float earlyExit = 0.0f;
   bool quiet = false;
+  std::string bvhQuality = "medium";  // low, medium or high
 };
 
 // Throws Error naming the first option given on the command line that only the rasterizer's

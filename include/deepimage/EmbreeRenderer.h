@@ -45,7 +45,8 @@ struct EmbreeOptions {
 // the time worker threads spent in it, summed and divided by the number of workers, so they
 // add up to about renderMs, the wall time from the first ray to the last pixel.
 struct EmbreeStats {
-  double buildMs = 0.0;  // world-space vertices, Embree geometries and the BVH; reported apart
+  // World-space vertices, Embree geometries and the BVH (not the device); reported apart.
+  double buildMs = 0.0;
   double traceMs = 0.0;  // rtcIntersect1 with the filter callback collecting the hits
   double shadeMs = 0.0;
   double sortMs = 0.0;
