@@ -289,6 +289,10 @@ TEST(EmbreeCli, RendersAndRefusesLfbOptions) {
   EXPECT_EQ(r.exitCode, 2) << r.output;
   r = test::runCli("render --backend embree --scene grids --size 8x8 -q --bvh-quality high");
   EXPECT_EQ(r.exitCode, 0) << r.output;
+  r = test::runCli(
+      "bench --scene grids --size 32x18 --technique BASE-IS --embree --repeat 1 --warmup 0 -q");
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("| EMBREE |"), std::string::npos) << r.output;
 }
 
 }  // namespace

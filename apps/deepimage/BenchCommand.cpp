@@ -16,6 +16,7 @@
 #include "Progress.h"
 #include "Report.h"
 #include "deepimage/AtomicFile.h"
+#include "deepimage/EmbreeRenderer.h"
 #include "deepimage/Error.h"
 #include "deepimage/Technique.h"
 
@@ -36,6 +37,7 @@ struct BenchOptions {
   std::string markdown;
   LfbCliOptions lfb;
   std::string table = "techniques";
+  bool embree = false;
   bool quiet = false;
 };
 
@@ -107,6 +109,10 @@ std::string markdownTables(const std::vector<Row>& rows) {
     }
     md << "\n";
   }
+  if (std::find(techniques.begin(), techniques.end(), "EMBREE") != techniques.end())
+    md << "\nEMBREE: the Embree peer, every hit of one ray per pixel; T = BVH build + trace + "
+          "shade + sort + composite, R = sort + composite (its image is checked against the "
+          "reference by the tests, within a tolerance, not here)\n";
   if (std::find(techniques.begin(), techniques.end(), "BASE-IS") == techniques.end())
     return md.str();
   md << "\nSpeedup over BASE-IS (Table 5.3 style), T / R\n\n| technique |";
@@ -335,6 +341,31 @@ int runBench(const BenchOptions& o) {
         row.peak = dc.peak;
         rows.push_back(row);
       }
+      if (o.embree && layout == layouts.front()) {
+        // The peer row, in the first layout's column: a fresh BVH every run, as a renderer of
+        // a changing scene would build one every frame.
+        progress.stage(sceneName + " " + view.name + " EMBREE");
+        EmbreeOptions eo;
+        eo.width = size.width;
+        eo.height = size.height;
+        eo.threads = o.threads;
+        std::vector<double> totals, resolves;
+        EmbreeResult last;
+        for (int i = 0; i < o.warmup + o.repeat; ++i) {
+          last = renderEmbree(scene, view, eo);
+          if (i < o.warmup) continue;
+          const EmbreeStats& es = last.stats;
+          totals.push_back(es.buildMs + es.renderMs);
+          resolves.push_back(es.sortMs + es.compositeMs);
+        }
+        Row row{sceneName, view.name, toString(layout), "EMBREE"};
+        row.totalMs = median(totals);
+        row.resolveMs = median(resolves);
+        row.captureMs = row.totalMs - row.resolveMs;
+        row.fragments = last.stats.totalHits;
+        row.peak = last.stats.maxHitsPerPixel;
+        rows.push_back(row);
+      }
     }
   }
   progress.done();
@@ -411,6 +442,9 @@ CommandRun addBenchCommand(CLI::App& app) {
   cmd->add_option("--table", o->table,
                   "techniques (Tables 5.2/5.3, default) or lfb (Table 3.1: capture stages and "
                   "memory per layout; use --layouts all)");
+  cmd->add_flag("--embree", o->embree,
+                "--table techniques: add the Embree peer's row (EMBREE): every hit of one ray "
+                "per pixel, BVH build included");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   return [o] { return runBench(*o); };
 }
