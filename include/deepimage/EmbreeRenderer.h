@@ -47,9 +47,9 @@ struct EmbreeOptions {
 struct EmbreeStats {
   // World-space vertices, Embree geometries and the BVH (not the device); reported apart.
   double buildMs = 0.0;
-  double traceMs = 0.0;  // rtcIntersect1 with the filter callback collecting the hits
+  double traceMs = 0.0;  // rtcIntersect16/1 with the filter callback collecting the hits
   double shadeMs = 0.0;
-  double sortMs = 0.0;
+  double sortMs = 0.0;  // grouping the hits by pixel (and the shared-edge rule), then std::sort
   double compositeMs = 0.0;
   double renderMs = 0.0;
   uint64_t triangles = 0;
