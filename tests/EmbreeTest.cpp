@@ -259,6 +259,16 @@ TEST(Embree, ResultDoesNotDependOnThreadsPacketsOrBuildQuality) {
   EXPECT_EQ(one.hitCounts, single.hitCounts);
 }
 
+TEST(Embree, AnEmptySceneIsTheBackground) {
+  Scene s;
+  s.background = glm::vec4(0.25f, 0.5f, 0.75f, 1.0f);
+  s.meshes.push_back(Mesh{});  // no triangles: no Embree geometry
+  s.instances.push_back(Instance{});
+  const EmbreeResult r = renderEmbree(s, test::pixelView(8, 4), unlit(8, 4));
+  EXPECT_EQ(r.stats.totalHits, 0u);
+  for (const glm::vec4& p : r.image.pixels) EXPECT_EQ(p, s.background);
+}
+
 TEST(Embree, RefusesABadSize) {
   Scene s;
   addQuad(s, 0, 0, 8, 8, 0.0f, glm::vec4(1.0f));
