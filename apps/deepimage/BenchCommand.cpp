@@ -19,6 +19,7 @@
 #include "SortSweep.h"
 #include "deepimage/AtomicFile.h"
 #include "deepimage/DepthComplexity.h"
+#include "deepimage/EmbreeRenderer.h"
 #include "deepimage/Error.h"
 #include "deepimage/Technique.h"
 
@@ -40,6 +41,7 @@ struct BenchOptions {
   LfbCliOptions lfb;
   std::string table = "techniques";
   std::string out;  // report mode: every table, JSON and plots into this folder
+  bool embree = false;
   bool quiet = false;
 };
 
@@ -68,7 +70,20 @@ struct Row {
   uint32_t peak = 0;
   double presortShare = 0;
   bool exact = true;
+  // Peers (EMBREE) cannot be bit-identical: the share of pixels within 2/255 of the reference.
+  double agreement = -1.0;
 };
+
+// Share of pixels whose every channel is within 2/255 of the reference's.
+double agreementWithin2(const Image& a, const Image& b) {
+  if (a.pixels.size() != b.pixels.size() || a.pixels.empty()) return 0.0;
+  size_t agree = 0;
+  for (size_t p = 0; p < a.pixels.size(); ++p) {
+    const glm::vec4 d = glm::abs(a.pixels[p] - b.pixels[p]);
+    agree += std::max(std::max(d.r, d.g), std::max(d.b, d.a)) <= 2.0f / 255.0f + 1e-6f;
+  }
+  return double(agree) / double(a.pixels.size());
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -117,6 +132,26 @@ std::string markdownTables(const std::vector<Row>& rows) {
       md << buf << (r->exact ? "" : " (NOT EXACT)");
     }
     md << "\n";
+  }
+  if (std::find(techniques.begin(), techniques.end(), "EMBREE") != techniques.end()) {
+    md << "\nEMBREE: the Embree peer, every hit of one ray per pixel; T = BVH build + trace + "
+          "shade + sort + composite, R = sort + composite\n\nPeers: deepimage's fastest "
+          "technique against the Embree peer\n\n| view | fastest technique | T | EMBREE T | "
+          "EMBREE / fastest | EMBREE pixels within 2/255 |\n| --- | --- | ---: | ---: | ---: | "
+          "---: |\n";
+    for (const auto& c : columns) {
+      const Row* e = find("EMBREE", c);
+      const Row* best = nullptr;
+      for (const Row& r : rows)
+        if (r.agreement < 0.0 && r.exact &&
+            r.scene + " " + r.view + (r.layout != "linearized" ? " " + r.layout : "") == c &&
+            (!best || r.totalMs < best->totalMs))
+          best = &r;
+      if (!e || !best) continue;
+      std::snprintf(buf, sizeof buf, " %.1f | %.1f | %.2fx | %.2f%% |\n", best->totalMs, e->totalMs,
+                    e->totalMs / best->totalMs, 100.0 * e->agreement);
+      md << "| " << c << " | " << best->technique << " |" << buf;
+    }
   }
   if (std::find(techniques.begin(), techniques.end(), "BASE-IS") == techniques.end())
     return md.str();
@@ -416,6 +451,32 @@ int runBench(const BenchOptions& o) {
         row.peak = dc.peak;
         rows.push_back(row);
       }
+      if ((o.embree || report) && layout == layouts.front()) {
+        // The peer row, in the first layout's column: a fresh BVH every run, as a renderer of
+        // a changing scene would build one every frame.
+        progress.stage(sceneName + " " + view.name + " EMBREE");
+        EmbreeOptions eo;
+        eo.width = size.width;
+        eo.height = size.height;
+        eo.threads = o.threads;
+        std::vector<double> totals, resolves;
+        EmbreeResult last;
+        for (int i = 0; i < o.warmup + o.repeat; ++i) {
+          last = renderEmbree(scene, view, eo);
+          if (i < o.warmup) continue;
+          const EmbreeStats& es = last.stats;
+          totals.push_back(es.buildMs + es.renderMs);
+          resolves.push_back(es.sortMs + es.compositeMs);
+        }
+        Row row{sceneName, view.name, toString(layout), "EMBREE"};
+        row.totalMs = median(totals);
+        row.resolveMs = median(resolves);
+        row.captureMs = row.totalMs - row.resolveMs;
+        row.fragments = last.stats.totalHits;
+        row.peak = last.stats.maxHitsPerPixel;
+        row.agreement = agreementWithin2(last.image, expected);
+        rows.push_back(row);
+      }
     }
     if (report) {
       // Fig 3.11: every layout on this view, capture stages and one resolve.
@@ -461,6 +522,10 @@ int runBench(const BenchOptions& o) {
                         {"peak", r.peak},
                         {"exact", r.exact},
                         {"presort_share", r.presortShare}};
+      if (r.agreement >= 0.0) {
+        jr.erase("exact");
+        jr["agreement_within_2_255"] = r.agreement;
+      }
       for (const auto& [stage, ms] : r.resolveStages) jr["resolve_stages_ms"][stage] = ms;
       j["rows"].push_back(jr);
     }
@@ -538,6 +603,9 @@ CommandRun addBenchCommand(CLI::App& app) {
                   "Report folder: bench.json, bench.md and PNG plots of every table (Tables "
                   "5.2/5.3 with the peers, Fig 3.11 LFB time, Fig 3.12 sort kernels, Fig 4.6 "
                   "histograms)");
+  cmd->add_flag("--embree", o->embree,
+                "--table techniques: add the Embree peer's row (EMBREE): every hit of one ray "
+                "per pixel, BVH build included (always in --out reports)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   return [o] { return runBench(*o); };
 }

@@ -78,7 +78,7 @@ def histogram_figure(report, out):
 
 def technique_figure(report, out):
     """Tables 5.2/5.3 as bars: total time per technique, peers included, for each view."""
-    rows = report.get("rows", []) + report.get("peer_rows", [])
+    rows = report.get("rows", [])
     if not rows:
         return None
     views = list(dict.fromkeys(f'{r["scene"]} {r["view"]}' for r in rows))
