@@ -13,9 +13,10 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(BlockSortAvx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
   set(avx512_options -mavx512f -mavx512vl)
   # GCC 12's AVX-512 intrinsics initialise their "undefined" operand from itself, which its own
-  # -Wmaybe-uninitialized then reports inside the intrinsic headers (GCC bug 105593, fixed in 13).
+  # -Wmaybe-uninitialized (or, once inlined deeply enough, -Wuninitialized) then reports inside
+  # the intrinsic headers (GCC bug 105593, fixed in 13).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    list(APPEND avx512_options -Wno-maybe-uninitialized)
+    list(APPEND avx512_options -Wno-maybe-uninitialized -Wno-uninitialized)
   endif()
   set_source_files_properties(BlockSortAvx512.cpp PROPERTIES COMPILE_OPTIONS "${avx512_options}")
   target_compile_definitions(deepimage_sort PRIVATE DEEPIMAGE_SORT_X86=1)
