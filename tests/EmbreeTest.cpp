@@ -1,7 +1,5 @@
 // The Embree peer against the rasterizer's reference: on every view of the thesis scene set,
-// at the size LfbSceneTest uses, at least 99.5% of pixels agree within 2/255 per channel (of
-// the pixels whose coverage does not hang on the rasterizer's sub-pixel snapping, for the
-// scenes of sub-pixel geometry; see snappingDominated);
+// at the size LfbSceneTest uses, at least 99.5% of pixels agree within 2/255 per channel;
 // analytic quads give the exact composite; culling and the deep image match the rasterizer's;
 // the CLI renders with --backend embree and refuses LFB options.
 #include <gtest/gtest.h>
@@ -31,64 +29,24 @@ constexpr float kTolerance = 2.0f / 255.0f;
 struct Agreement {
   double fraction = 0.0;  // pixels with every channel within kTolerance
   float maxDiff = 0.0f;
-  double countFraction = 0.0;   // pixels with the same number of fragments
-  double stableFraction = 0.0;  // pixels whose coverage does not depend on snapping
-  double stableAgreeing = 0.0;  // of those, the fraction within kTolerance
+  double countFraction = 0.0;  // pixels with the same number of fragments
 };
 
 Agreement compare(const Image& a, const Image& b, const std::vector<uint32_t>& countsA,
-                  const std::vector<uint32_t>& countsB, const std::vector<bool>* stable = nullptr) {
+                  const std::vector<uint32_t>& countsB) {
   Agreement r;
-  size_t good = 0, sameCount = 0, stableCount = 0, stableGood = 0;
+  size_t good = 0, sameCount = 0;
   for (size_t i = 0; i < a.pixels.size(); ++i) {
     const glm::vec4 d = glm::abs(a.pixels[i] - b.pixels[i]);
     const float m = std::max({d.r, d.g, d.b, d.a});
     r.maxDiff = std::max(r.maxDiff, m);
     good += m <= kTolerance;
     sameCount += countsA[i] == countsB[i];
-    if (stable && (*stable)[i]) {
-      ++stableCount;
-      stableGood += m <= kTolerance;
-    }
   }
   const double n = double(a.pixels.size());
   r.fraction = double(good) / n;
   r.countFraction = double(sameCount) / n;
-  r.stableFraction = double(stableCount) / n;
-  r.stableAgreeing = stableCount ? double(stableGood) / double(stableCount) : 1.0;
   return r;
-}
-
-// The rasterizer snaps vertices to 1/256 pixel (24.8 fixed point, like GL hardware), which
-// moves triangle edges by up to about 1/360 pixel: a pixel centre that close to an edge may be
-// covered by one renderer and not the other, or by the neighbouring facet. A pixel is stable
-// when rays 1/128 pixel to either side of its centre, in x and in y, see as many hits as the
-// centre ray and composite to within 2/255 of it.
-std::vector<bool> stablePixels(const EmbreeScene& embree, const View& view,
-                               const EmbreeOptions& options, const EmbreeResult& centre) {
-  std::vector<bool> stable(centre.hitCounts.size(), true);
-  constexpr float kProbe = 1.0f / 64.0f;
-  for (glm::vec2 d :
-       {glm::vec2(kProbe, 0), glm::vec2(-kProbe, 0), glm::vec2(0, kProbe), glm::vec2(0, -kProbe)}) {
-    EmbreeOptions o = options;
-    o.sampleOffset = glm::vec2(0.5f) + d;
-    const EmbreeResult r = embree.render(view, o);
-    for (size_t i = 0; i < stable.size(); ++i) {
-      const glm::vec4 diff = glm::abs(r.image.pixels[i] - centre.image.pixels[i]);
-      if (r.hitCounts[i] != centre.hitCounts[i] ||
-          std::max({diff.r, diff.g, diff.b, diff.a}) > kTolerance)
-        stable[i] = false;
-    }
-  }
-  return stable;
-}
-
-// Scenes of thin, sub-pixel geometry at this size, where the rasterizer's snapping changes the
-// coverage of many pixels (measured: 92-99.7% of pixels keep their count, and with 14
-// sub-pixel bits instead of 8 every view of these scenes agrees on more than 99.6% of pixels).
-// They are held to 99.5% on stable pixels, and to what snapping leaves on all pixels.
-bool snappingDominated(const std::string& scene) {
-  return scene == "hairball" || scene == "powerplant" || scene == "atrium";
 }
 
 class EmbreePeer : public ::testing::TestWithParam<std::string> {};
@@ -114,17 +72,17 @@ TEST_P(EmbreePeer, AgreesWithTheReference) {
     const DeepImage reference = capture.finish();
     const Image expected = referenceResolve(reference, scene.background);
     const EmbreeResult result = embree.render(view, options);
-    const std::vector<bool> stable = stablePixels(embree, view, options, result);
-    const Agreement a =
-        compare(result.image, expected, result.hitCounts, pixelCounts(reference), &stable);
+    // What remains are pixel centres within about 1/30000 pixel of an edge, where the
+    // rasterizer's 1/16384-pixel snapping and the ray-triangle test disagree, and their hits'
+    // shading (with the 1/256 snapping of GL hardware, powerplant v1 agreed on 96%).
+    const Agreement a = compare(result.image, expected, result.hitCounts, pixelCounts(reference));
     std::printf(
-        "[ embree   ] %-10s %-8s within 2/255: %7.3f%% of pixels, %7.3f%% of the %6.2f%% "
-        "stable; max diff %.4f; same count %7.3f%%; hits %llu, fragments %llu\n",
-        GetParam().c_str(), view.name.c_str(), 100.0 * a.fraction, 100.0 * a.stableAgreeing,
-        100.0 * a.stableFraction, a.maxDiff, 100.0 * a.countFraction,
-        (unsigned long long)result.stats.totalHits, (unsigned long long)reference.fragmentCount());
-    EXPECT_GE(a.stableAgreeing, 0.995);
-    EXPECT_GE(a.fraction, snappingDominated(GetParam()) ? 0.95 : 0.995);
+        "[ embree   ] %-10s %-8s within 2/255: %7.3f%% of pixels; max diff %.4f; same count "
+        "%7.3f%%; hits %llu, fragments %llu\n",
+        GetParam().c_str(), view.name.c_str(), 100.0 * a.fraction, a.maxDiff,
+        100.0 * a.countFraction, (unsigned long long)result.stats.totalHits,
+        (unsigned long long)reference.fragmentCount());
+    EXPECT_GE(a.fraction, 0.995);
   }
 }
 

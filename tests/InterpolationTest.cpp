@@ -24,8 +24,8 @@ TEST(Interpolation, UvAndDepthArePerspectiveCorrect) {
       if (u < 0.01f || u > 0.99f || v < 0.01f || v > 0.99f) continue;
       const glm::vec4 c = unpackRgba8(frags[0].rgba);
       worstUv = std::max({worstUv, std::abs(c.r - u), std::abs(c.g - v)});
-      // Vertices snap to 1/256 pixel, which near the horizon moves depth measurably: accept
-      // the exact depth anywhere within that snapping distance of the pixel centre.
+      // Vertices snap to a sub-pixel grid, which near the horizon moves depth measurably:
+      // accept the exact depth anywhere within 1/256 pixel (more than the snapping).
       float lo = 1e30f, hi = 0.0f;
       for (float dy : {-1.0f / 256.0f, 0.0f, 1.0f / 256.0f}) {
         const auto h = GroundPlane::hit(x, y, dy);

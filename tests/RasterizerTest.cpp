@@ -53,7 +53,7 @@ TEST(Rasterizer, FanCoversEachInteriorPixelExactlyOnce) {
         }
         const uint32_t n = deep.count(size_t(y) * kW + size_t(x));
         ASSERT_LE(n, 1u) << "double coverage at " << x << "," << y << " trial " << trial;
-        // Vertices snap to 1/256 pixel, so only centres clear of that margin are decided.
+        // Vertices snap to a sub-pixel grid, so only centres clear of a margin are decided.
         if (inside > kSnapMargin) {
           ASSERT_EQ(n, 1u) << "gap at " << x << "," << y << " trial " << trial;
         }

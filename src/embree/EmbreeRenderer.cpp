@@ -16,7 +16,7 @@
 // - a ray through an edge shared by two triangles hits both in a watertight test; GL's top-left
 //   rule, evaluated like the rasterizer's, keeps one (resolveSharedEdges);
 // - the same FragmentShader, Fragment::key order and overStep / UnderAccumulator.
-// What is left is the rasterizer's own quantization: it snaps vertices to 1/256 pixel, which
+// What is left is the rasterizer's own quantization: it snaps vertices to 1/16384 pixel, which
 // decides the coverage of pixel centres that close to an edge (see tests/EmbreeTest.cpp).
 #include "deepimage/EmbreeRenderer.h"
 
@@ -36,6 +36,7 @@
 #include "deepimage/Composite.h"
 #include "deepimage/Error.h"
 #include "raster/FragmentShader.h"
+#include "raster/TriangleSetup.h"
 
 namespace deepimage {
 namespace {
@@ -71,7 +72,7 @@ struct InstanceData {
 };
 
 // GL's coverage rule for a pixel centre on a triangle's edge, evaluated the way the rasterizer
-// does (24.8 fixed point, top-left rule): of two triangles sharing an edge through the centre,
+// does (its fixed point, top-left rule): of two triangles sharing an edge through the centre,
 // exactly one covers it.
 class EdgeRule {
  public:
@@ -88,13 +89,14 @@ class EdgeRule {
       const float wx = (c.x / c.w * 0.5f + 0.5f) * mWidth;
       const float wy = (0.5f - c.y / c.w * 0.5f) * mHeight;
       if (std::abs(wx) > kGuard || std::abs(wy) > kGuard) return true;
-      x[i] = std::lround(wx * 256.0f);
-      y[i] = std::lround(wy * 256.0f);
+      x[i] = std::lround(wx * float(raster::kSubPixel));
+      y[i] = std::lround(wy * float(raster::kSubPixel));
     }
     const int64_t area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
     if (area == 0) return false;  // the rasterizer drops it
     if (area < 0) std::swap(x[1], x[2]), std::swap(y[1], y[2]);
-    const int64_t cx = std::llround(px * 256.0), cy = std::llround(py * 256.0);
+    const int64_t cx = std::llround(px * raster::kSubPixel);
+    const int64_t cy = std::llround(py * raster::kSubPixel);
     for (int i = 0; i < 3; ++i) {
       const int a = (i + 1) % 3, b = (i + 2) % 3;
       const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
@@ -105,7 +107,7 @@ class EdgeRule {
   }
 
  private:
-  static constexpr float kGuard = 16384.0f;
+  static constexpr float kGuard = raster::kGuardBandPixels;
   glm::mat4 mViewProj;
   float mWidth, mHeight;
 };

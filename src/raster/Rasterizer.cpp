@@ -50,7 +50,7 @@ class Batch {
   std::array<PixelFragment, kBatchSize> mData;
 };
 
-// Edge function of edge (a -> b) at point p, all in 24.8 fixed point; positive inside.
+// Edge function of edge (a -> b) at point p, all in sub-pixel fixed point; positive inside.
 inline int64_t edgeAt(int32_t ax, int32_t ay, int32_t bx, int32_t by, int64_t px, int64_t py) {
   return int64_t(bx - ax) * (py - ay) - int64_t(by - ay) * (px - ax);
 }

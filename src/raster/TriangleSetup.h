@@ -1,6 +1,7 @@
 #pragma once
-// Geometry stage of the CPU rasterizer: vertex transform, clipping, snapping to 24.8 fixed
-// point, edge set-up with the top-left rule, and binning into screen tiles in primitive order.
+// Geometry stage of the CPU rasterizer: vertex transform, clipping, snapping to fixed point
+// with 14 fractional bits, edge set-up with the top-left rule, and binning into screen tiles in
+// primitive order.
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <vector>
@@ -10,7 +11,11 @@
 
 namespace deepimage::raster {
 
-inline constexpr int kSubPixelBits = 8;
+// 14 sub-pixel bits, not GL hardware's usual 8: snapping to 1/256 pixel moved enough edges of
+// sub-pixel geometry to change 4% of the power plant's pixels at 128x72 against exact
+// ray-triangle tests (the Embree peer); at 1/16384 it changes 0.04-0.4%. Coordinates stay
+// below 2^29 (viewport plus guard band), so edge products fit in 64 bits.
+inline constexpr int kSubPixelBits = 14;
 inline constexpr int32_t kSubPixel = 1 << kSubPixelBits;
 inline constexpr int kTileSize = 64;
 // Window coordinates stay within this many pixels of the viewport (see Clipper.h).
@@ -19,7 +24,7 @@ inline constexpr float kGuardBandPixels = 16384.0f;
 // A triangle ready to rasterize. Window coordinates have y pointing down (row 0 at the top).
 // Edge i is the one opposite vertex i; its function is positive inside.
 struct SetupTriangle {
-  int32_t x[3], y[3];              // 24.8 fixed point
+  int32_t x[3], y[3];              // fixed point, kSubPixelBits fractional bits
   int32_t minX, minY, maxX, maxY;  // inclusive pixel bounds, clamped to the viewport
   float invW[3];
   float eyeDepth[3];
