@@ -9,6 +9,7 @@
 #include "Commands.h"
 #include "LfbOptionsCli.h"
 #include "Progress.h"
+#include "RenderGl.h"
 #include "Report.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
@@ -39,6 +40,7 @@ struct RenderOptions {
   uint32_t maxFrags = 0;
   bool stats = false;
   bool quiet = false;
+  std::string backend = "cpu";
 };
 
 void checkOutputPath(const std::string& path, bool image) {
@@ -73,6 +75,7 @@ int runRender(const RenderOptions& o) {
   resolve.threads = o.threads;
   if (o.earlyExit > 0.0f && resolve.op == CompositeOperator::Over)
     throw Error("--early-exit needs --composite under (front to back)");
+  if (o.backend == "gl") checkGlRenderOptions(layout, resolve, !o.deepOut.empty(), o.threads);
 
   Progress progress(!o.quiet);
   StageTable stages;
@@ -95,6 +98,12 @@ int runRender(const RenderOptions& o) {
                 : o.cull == "front" ? CullMode::Front
                                     : CullMode::None;
   raster.progress = [&progress](double f) { progress.fraction(f); };
+  if (o.backend == "gl") {
+    progress.done();
+    GlRenderOptions gl{raster.width, raster.height, raster.cull, raster.shading, layout,
+                       lfbOptions,   resolve};
+    return renderGl(scene, view, gl, {o.output, o.statsJson, o.stats, o.quiet}, stages);
+  }
 
   progress.stage(std::string("capturing into the ") + toString(layout) + " LFB");
   const auto lfb = makeLfb(layout, lfbOptions);
@@ -156,6 +165,8 @@ CommandRun addRenderCommand(CLI::App& app) {
                   "A built-in scene (see `deepimage scenes`) or a file: "
                   "OBJ, PLY, glTF/GLB or a JSON scene")
       ->required();
+  cmd->add_option("--backend", o->backend, "cpu (default) or gl (OpenGL 4.5, headless EGL)")
+      ->check(CLI::IsMember({"cpu", "gl"}));
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")

@@ -1,0 +1,64 @@
+#pragma once
+// The OpenGL 4.5 backend: a headless EGL context, the five LFB layouts as GPU data structures
+// filled by a capture shader, and the resolve techniques as fragment shaders (BMA through the
+// stencil buffer, RBS with generated register sorts). Reports the same structures as the CPU
+// backend (LfbStats, ResolveStats), with stage times from GL timer queries.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "deepimage/Image.h"
+#include "deepimage/Lfb.h"
+#include "deepimage/Rasterizer.h"
+#include "deepimage/Scene.h"
+#include "deepimage/Technique.h"
+
+namespace deepimage {
+
+struct GlRenderOptions {
+  int width = 0;
+  int height = 0;
+  CullMode cull = CullMode::None;
+  Shading shading = Shading::Lit;
+  LfbLayout layout = LfbLayout::Linearized;
+  LfbOptions lfb;
+  ResolveOptions resolve;
+};
+
+struct GlFrame {
+  Image image;                  // row 0 at the top, like the CPU's
+  LfbStats lfb;                 // GPU stage times, memory by part, counts
+  ResolveStats resolve;
+  std::vector<uint32_t> counts;  // stored fragments per pixel, row-major, row 0 at the top
+};
+
+// Throws Error when the GL backend cannot run this layout and resolve (named in the message).
+void checkGlSupport(LfbLayout layout, const ResolveOptions& resolve);
+
+class GlRenderer {
+ public:
+  // Creates the context; throws Error listing what was tried when there is none.
+  GlRenderer();
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+
+  // "EGL Mesa surfaceless platform, llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core ...)"
+  const std::string& description() const;
+
+  // Captures the view into the layout's LFB on the GPU and resolves it. Linked lists and pages
+  // allocate from a prediction and render again when short, as on the CPU.
+  GlFrame render(const Scene& scene, const View& view, const GlRenderOptions& options);
+
+  // Compiles every program the CLI can select for this layout, technique and size class
+  // (BASE with MAX_FRAGS up to maxFrags, BMA intervals up to it); returns how many exist.
+  size_t compilePermutations(LfbLayout layout, const LfbOptions& lfb, const ResolveOptions& resolve,
+                             Shading shading, uint32_t maxFrags);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> mImpl;
+};
+
+}  // namespace deepimage

@@ -1,0 +1,36 @@
+# The OpenGL 4.5 backend: headless EGL, libepoxy for function loading, shaders embedded at
+# build time from src/gl/shaders.
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+
+set(DEEPIMAGE_GL_SHADERS
+    common.glsl
+    lfb.glsl
+    shading.glsl
+    composite.glsl
+    capture.vert
+    capture.frag
+    fullscreen.vert
+    bma_mask.frag
+    resolve.frag
+    prefix_sum.comp
+    block_max.comp)
+set(shader_paths "")
+foreach(name IN LISTS DEEPIMAGE_GL_SHADERS)
+  list(APPEND shader_paths ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${name})
+endforeach()
+set(embedded ${CMAKE_CURRENT_BINARY_DIR}/EmbeddedShaders.cpp)
+add_custom_command(
+  OUTPUT ${embedded}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${embedded} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/shaders
+          "-DFILES=${DEEPIMAGE_GL_SHADERS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/EmbedShaders.cmake
+  DEPENDS ${shader_paths} ${CMAKE_CURRENT_SOURCE_DIR}/EmbedShaders.cmake
+  COMMENT "Embedding GLSL shaders"
+  VERBATIM)
+
+add_library(deepimage_gl STATIC EglContext.cpp ShaderLibrary.cpp ProgramCache.cpp
+                                RegisterSortGenerator.cpp GlRenderer.cpp ${embedded})
+add_library(deepimage::gl ALIAS deepimage_gl)
+target_include_directories(deepimage_gl PUBLIC ${PROJECT_SOURCE_DIR}/include
+                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(deepimage_gl PUBLIC deepimage::deepimage PRIVATE deepimage_warnings
+                                                                       PkgConfig::EPOXY)

@@ -1,0 +1,850 @@
+// The OpenGL backend's frame: capture (zero tables, count render, prefix sums on the GPU,
+// allocate, main render; linked layouts render again when their prediction was short), then
+// the resolve (BASE: one program sized for the peak; BMA: a stencil mask per depth-complexity
+// interval, then one program per interval under a stencil EQUAL test), then glReadPixels.
+#include "deepimage/GlRenderer.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <chrono>
+#include <glm/gtc/type_ptr.hpp>
+#include <map>
+
+#include "deepimage/Error.h"
+#include "gl/EglContext.h"
+#include "gl/ProgramCache.h"
+#include "gl/RegisterSortGenerator.h"
+#include "lfb/TilesIndex.h"
+
+namespace deepimage {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using gl::ProgramDesc;
+using gl::ShaderDefines;
+
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+constexpr uint32_t kNull = 0xffffffffu;
+constexpr uint32_t kScanBlock = 1024;
+
+enum Binding : GLuint { kCounts = 0, kData = 1, kOffsets = 2, kNext = 3, kLocks = 4 };
+
+// A buffer that grows to what a frame needs and is kept across frames.
+struct Buffer {
+  GLuint id = 0;
+  uint64_t bytes = 0;
+  Buffer() = default;
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+  // Returns true when it had to reallocate.
+  bool ensure(uint64_t need) {
+    need = std::max<uint64_t>(need, 16);
+    if (id && bytes >= need) return false;
+    if (id) glDeleteBuffers(1, &id);
+    glCreateBuffers(1, &id);
+    glNamedBufferData(id, GLsizeiptr(need), nullptr, GL_DYNAMIC_COPY);
+    if (glGetError() == GL_OUT_OF_MEMORY) {
+      glDeleteBuffers(1, &id);
+      id = 0;
+      bytes = 0;
+      throw Error("the GPU cannot allocate " + std::to_string(need >> 20) + " MiB");
+    }
+    bytes = need;
+    return true;
+  }
+  void fill(uint32_t value, uint64_t size) {
+    glClearNamedBufferSubData(id, GL_R32UI, 0, GLsizeiptr(size), GL_RED_INTEGER, GL_UNSIGNED_INT,
+                              &value);
+  }
+  ~Buffer() {
+    if (id) glDeleteBuffers(1, &id);
+  }
+};
+
+struct GpuMesh {
+  GLuint vao = 0, vbo = 0, ebo = 0;
+  GLsizei count = 0;
+  bool indexed = true;
+  bool flat = false;  // normals are face normals in object space
+};
+
+struct GpuScene {
+  const Scene* scene = nullptr;
+  std::string name;
+  size_t triangles = 0;
+  std::vector<GpuMesh> meshes;
+  std::vector<GLuint> textures;
+  void release() {
+    for (GpuMesh& m : meshes) {
+      glDeleteVertexArrays(1, &m.vao);
+      glDeleteBuffers(1, &m.vbo);
+      if (m.ebo) glDeleteBuffers(1, &m.ebo);
+    }
+    if (!textures.empty()) glDeleteTextures(GLsizei(textures.size()), textures.data());
+    meshes.clear();
+    textures.clear();
+    scene = nullptr;
+  }
+};
+
+// Stage times from pairs of GL_TIMESTAMP queries (GPU time between the stage's first and last
+// command); work done on the CPU (allocation, read-back) is measured there. Resolved at the end
+// of a frame, so the GPU never waits on the CPU mid-frame.
+class StageTimer {
+ public:
+  ~StageTimer() {
+    if (!mPool.empty()) glDeleteQueries(GLsizei(mPool.size()), mPool.data());
+  }
+  void begin(std::vector<StageTime>& out, std::string name) {
+    out.push_back({std::move(name), 0.0});
+    mPending.push_back({&out, out.size() - 1, query(), 0});
+    glQueryCounter(mPending.back().begin, GL_TIMESTAMP);
+  }
+  void end() {
+    mPending.back().end = query();
+    glQueryCounter(mPending.back().end, GL_TIMESTAMP);
+  }
+  // Waits for the queries and writes their times.
+  void resolve() {
+    for (const Pending& p : mPending) {
+      GLuint64 t0 = 0, t1 = 0;
+      glGetQueryObjectui64v(p.begin, GL_QUERY_RESULT, &t0);
+      glGetQueryObjectui64v(p.end, GL_QUERY_RESULT, &t1);
+      (*p.stages)[p.index].ms += t1 > t0 ? double(t1 - t0) * 1e-6 : 0.0;
+    }
+    mPending.clear();
+    mUsed = 0;
+  }
+
+ private:
+  GLuint query() {
+    if (mUsed == mPool.size()) {
+      GLuint q;
+      glGenQueries(1, &q);
+      mPool.push_back(q);
+    }
+    return mPool[mUsed++];
+  }
+  struct Pending {
+    std::vector<StageTime>* stages;
+    size_t index;
+    GLuint begin, end;
+  };
+  std::vector<GLuint> mPool;
+  size_t mUsed = 0;
+  std::vector<Pending> mPending;
+};
+
+int sortDefine(SortKind s) {
+  switch (s) {
+    case SortKind::Insertion: return 0;
+    case SortKind::InsertionMerge: return 1;
+    case SortKind::RegisterBlockLocal: return 2;
+    case SortKind::RegisterBlockGlobal: return 3;
+    case SortKind::Std: break;
+  }
+  throw Error("the GL backend has no REFERENCE technique (std::sort is CPU only)");
+}
+
+int shadingDefine(Shading s) {
+  switch (s) {
+    case Shading::Lit: return 0;
+    case Shading::Unlit: return 1;
+    case Shading::Uv: return 2;
+    case Shading::Normal: return 3;
+  }
+  return 0;
+}
+
+bool twoPass(LfbLayout l) { return l == LfbLayout::Linearized || l == LfbLayout::Coalesced; }
+bool addressable(LfbLayout l) {
+  return l == LfbLayout::BruteForce || l == LfbLayout::Linearized || l == LfbLayout::Coalesced;
+}
+
+}  // namespace
+
+void checkGlSupport(LfbLayout layout, const ResolveOptions& resolve) {
+  const Technique& t = resolve.technique;
+  if (t.sort == SortKind::Std)
+    throw Error("the GL backend has no REFERENCE technique (std::sort per pixel is CPU only)");
+  if (t.presort)
+    throw Error("the GL backend does not implement PRESORT yet; use --backend cpu for " +
+                t.name());
+  if (resolve.earlyExitVisibility > 0.0f)
+    throw Error("the GL backend does not implement --early-exit; use --backend cpu");
+  if (t.sort == SortKind::RegisterBlockGlobal) {
+    if (!addressable(layout))
+      throw Error(std::string("RBS-G on the GL backend sorts lists in place and needs a layout "
+                              "with addressable lists (brute-force, linearized, coalesced), not ") +
+                  toString(layout));
+    if (resolve.maxFrags)
+      throw Error("RBS-G on the GL backend sorts whole lists in place: --max-frags is not "
+                  "supported with it");
+  }
+}
+
+struct GlRenderer::Impl {
+  gl::EglContext context;
+  gl::ProgramCache programs{makeLibrary()};
+  GpuScene scene;
+  Buffer counts, data, offsets, next, locks, allocator, blockMax;
+  // One per level of the recursive prefix sum: 1024^6 elements is beyond any frame.
+  std::array<Buffer, 6> scanSums;
+  GLuint fbo = 0, colour = 0, stencil = 0;
+  int fboWidth = 0, fboHeight = 0;
+  GLuint emptyVao = 0;
+  StageTimer timer;
+  uint64_t capacity = 0;  // linked lists: nodes; linked pages: pages; kept across frames
+  LfbLayout capacityLayout = LfbLayout::Linearized;
+
+  static gl::ShaderLibrary makeLibrary() {
+    gl::ShaderLibrary lib;
+    lib.set(gl::kRegisterSortFile, gl::generateRegisterSort());
+    return lib;
+  }
+
+  Impl() {
+    glCreateVertexArrays(1, &emptyVao);
+    // Window row 0 at the top, as the CPU rasterizer's y-down window coordinates: the pixel
+    // index gl_FragCoord gives is then the CPU's, and glReadPixels returns rows top first.
+    glClipControl(GL_UPPER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+  }
+  ~Impl() {
+    scene.release();
+    if (fbo) glDeleteFramebuffers(1, &fbo);
+    if (colour) glDeleteTextures(1, &colour);
+    if (stencil) glDeleteRenderbuffers(1, &stencil);
+    glDeleteVertexArrays(1, &emptyVao);
+  }
+
+  void ensureFramebuffer(int w, int h) {
+    if (fbo && fboWidth == w && fboHeight == h) return;
+    if (fbo) glDeleteFramebuffers(1, &fbo);
+    if (colour) glDeleteTextures(1, &colour);
+    if (stencil) glDeleteRenderbuffers(1, &stencil);
+    glCreateTextures(GL_TEXTURE_2D, 1, &colour);
+    glTextureStorage2D(colour, 1, GL_RGBA32F, w, h);
+    glCreateRenderbuffers(1, &stencil);
+    glNamedRenderbufferStorage(stencil, GL_DEPTH24_STENCIL8, w, h);
+    glCreateFramebuffers(1, &fbo);
+    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, colour, 0);
+    glNamedFramebufferRenderbuffer(fbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, stencil);
+    if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw Error("the GL framebuffer is incomplete");
+    fboWidth = w;
+    fboHeight = h;
+  }
+
+  void upload(const Scene& s) {
+    if (scene.scene == &s && scene.name == s.name && scene.triangles == s.triangleCount()) return;
+    scene.release();
+    for (const Mesh& mesh : s.meshes) {
+      GpuMesh g;
+      g.flat = mesh.normals.empty();
+      std::vector<float> v;
+      auto push = [&v](glm::vec3 p, glm::vec3 n, glm::vec2 uv) {
+        v.insert(v.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
+      };
+      const bool hasUvs = !mesh.uvs.empty();
+      if (g.flat) {
+        // Face normals need one vertex per corner; the CPU computes them the same way.
+        g.indexed = false;
+        for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+          const uint32_t* idx = &mesh.indices[3 * t];
+          const glm::vec3 n =
+              glm::cross(mesh.positions[idx[1]] - mesh.positions[idx[0]],
+                         mesh.positions[idx[2]] - mesh.positions[idx[0]]);
+          for (int i = 0; i < 3; ++i)
+            push(mesh.positions[idx[i]], n, hasUvs ? mesh.uvs[idx[i]] : glm::vec2(0.0f));
+        }
+        g.count = GLsizei(mesh.triangleCount() * 3);
+      } else {
+        for (size_t i = 0; i < mesh.positions.size(); ++i)
+          push(mesh.positions[i], mesh.normals[i], hasUvs ? mesh.uvs[i] : glm::vec2(0.0f));
+        g.count = GLsizei(mesh.indices.size());
+      }
+      glCreateVertexArrays(1, &g.vao);
+      glCreateBuffers(1, &g.vbo);
+      glNamedBufferStorage(g.vbo, GLsizeiptr(std::max<size_t>(v.size(), 1) * sizeof(float)),
+                           v.empty() ? nullptr : v.data(), 0);
+      glVertexArrayVertexBuffer(g.vao, 0, g.vbo, 0, 8 * sizeof(float));
+      const GLuint attribOffsets[3] = {0, 3, 6};
+      const GLint sizes[3] = {3, 3, 2};
+      for (GLuint a = 0; a < 3; ++a) {
+        glEnableVertexArrayAttrib(g.vao, a);
+        glVertexArrayAttribFormat(g.vao, a, sizes[a], GL_FLOAT, GL_FALSE,
+                                  attribOffsets[a] * sizeof(float));
+        glVertexArrayAttribBinding(g.vao, a, 0);
+      }
+      if (g.indexed) {
+        glCreateBuffers(1, &g.ebo);
+        glNamedBufferStorage(g.ebo, GLsizeiptr(std::max<size_t>(mesh.indices.size(), 1) * 4),
+                             mesh.indices.empty() ? nullptr : mesh.indices.data(), 0);
+        glVertexArrayElementBuffer(g.vao, g.ebo);
+      }
+      scene.meshes.push_back(g);
+    }
+    for (const Texture& t : s.textures) {
+      GLuint tex;
+      glCreateTextures(GL_TEXTURE_2D, 1, &tex);
+      const auto& levels = t.levels();
+      glTextureStorage2D(tex, GLsizei(levels.size()), GL_RGBA8UI, t.width(), t.height());
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      for (size_t l = 0; l < levels.size(); ++l)
+        glTextureSubImage2D(tex, GLint(l), 0, 0, levels[l].width, levels[l].height,
+                            GL_RGBA_INTEGER, GL_UNSIGNED_BYTE, levels[l].rgba.data());
+      glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
+      glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      scene.textures.push_back(tex);
+    }
+    scene.scene = &s;
+    scene.name = s.name;
+    scene.triangles = s.triangleCount();
+  }
+
+  static ShaderDefines lfbDefines(LfbLayout layout, const LfbOptions& o) {
+    ShaderDefines d{{"LFB_LAYOUT", std::to_string(int(layout))}};
+    if (layout == LfbLayout::BruteForce) d.push_back({"BF_LAYERS", std::to_string(o.bruteForceLayers)});
+    if (layout == LfbLayout::LinkedPages) d.push_back({"PAGE_SIZE", std::to_string(o.pageSize)});
+    return d;
+  }
+
+  GLuint captureProgram(LfbLayout layout, const LfbOptions& o, Shading shading, int pass) {
+    ProgramDesc p{"capture.vert", "capture.frag", "", lfbDefines(layout, o)};
+    p.defines.push_back({"LFB_PASS", std::to_string(pass)});
+    p.defines.push_back({"SHADING", std::to_string(shadingDefine(shading))});
+    return programs.get(p);
+  }
+
+  GLuint resolveProgram(LfbLayout layout, const LfbOptions& o, const ResolveOptions& r,
+                        uint32_t maxFrags) {
+    ProgramDesc p{"fullscreen.vert", "resolve.frag", "", lfbDefines(layout, o)};
+    p.defines.push_back({"SORT", std::to_string(sortDefine(r.technique.sort))});
+    p.defines.push_back({"MAX_FRAGS", std::to_string(maxFrags)});
+    p.defines.push_back(
+        {"RS_BLOCK", std::to_string(std::min<uint32_t>(32, std::bit_ceil(maxFrags)))});
+    p.defines.push_back({"COMPOSITE", r.op == CompositeOperator::Over ? "0" : "1"});
+    return programs.get(p);
+  }
+
+  GLuint maskProgram(LfbLayout layout, const LfbOptions& o) {
+    return programs.get({"fullscreen.vert", "bma_mask.frag", "", lfbDefines(layout, o)});
+  }
+
+  GLuint computeProgram(const std::string& file, ShaderDefines defines = {}) {
+    return programs.get({"", "", file, std::move(defines)});
+  }
+
+  void bindLfb() {
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kCounts, counts.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kData, data.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kOffsets, offsets.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kNext, next.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLocks, locks.id);
+    glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, allocator.id);
+  }
+
+  static void setLfbUniforms(GLuint program, int w, int h, uint64_t cap) {
+    glProgramUniform2ui(program, glGetUniformLocation(program, "uLfbSize"), GLuint(w), GLuint(h));
+    if (const GLint loc = glGetUniformLocation(program, "uLfbCapacity"); loc >= 0)
+      glProgramUniform1ui(program, loc, GLuint(std::min<uint64_t>(cap, kNull)));
+  }
+
+  // Exclusive scan of n uints in buffer `in` into `out` (may be the same), recursively.
+  void prefixSum(GLuint in, GLuint out, uint32_t n, size_t level = 0) {
+    const uint32_t groups = (n + kScanBlock - 1) / kScanBlock;
+    if (level >= scanSums.size()) throw Error("prefix sum over too many elements");
+    scanSums[level].ensure(uint64_t(groups) * 4);
+    const GLuint scan = computeProgram("prefix_sum.comp", {{"SCAN_MODE", "0"}});
+    glUseProgram(scan);
+    glProgramUniform1ui(scan, glGetUniformLocation(scan, "uCount"), n);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, in);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, scanSums[level].id);
+    glDispatchCompute(groups, 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    if (groups == 1) return;
+    prefixSum(scanSums[level].id, scanSums[level].id, groups, level + 1);
+    const GLuint add = computeProgram("prefix_sum.comp", {{"SCAN_MODE", "1"}});
+    glUseProgram(add);
+    glProgramUniform1ui(add, glGetUniformLocation(add, "uCount"), n);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, scanSums[level].id);
+    glDispatchCompute(groups, 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+  }
+
+  void drawScene(const Scene& s, const View& view, GLuint program, int w, int h) {
+    glUseProgram(program);
+    const glm::mat4 viewMatrix = view.camera.viewMatrix();
+    const glm::mat4 viewProj = view.camera.projectionMatrix(float(w) / float(h)) * viewMatrix;
+    const GLint locMvp = glGetUniformLocation(program, "uModelViewProj");
+    const GLint locMv = glGetUniformLocation(program, "uModelView");
+    const GLint locNormal = glGetUniformLocation(program, "uNormalMatrix");
+    const GLint locColor = glGetUniformLocation(program, "uColor");
+    const GLint locTextured = glGetUniformLocation(program, "uTextured");
+    const GLint locTexels = glGetUniformLocation(program, "uTexelsPerUv");
+    const GLint locLevels = glGetUniformLocation(program, "uMipLevels");
+    const glm::vec3 toLight = -glm::normalize(s.light.direction);
+    glUniform3fv(glGetUniformLocation(program, "uToLight"), 1, glm::value_ptr(toLight));
+    glUniform3fv(glGetUniformLocation(program, "uLight"), 1, glm::value_ptr(s.light.color));
+    glUniform3fv(glGetUniformLocation(program, "uAmbient"), 1, glm::value_ptr(s.light.ambient));
+    for (const Instance& inst : s.instances) {
+      const Mesh& mesh = s.meshes[inst.mesh];
+      const GpuMesh& g = scene.meshes[inst.mesh];
+      if (g.count == 0) continue;
+      const glm::mat4 mvp = viewProj * inst.transform;
+      const glm::mat4 mv = viewMatrix * inst.transform;
+      glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(inst.transform)));
+      // Face normals from object-space corners turn with the normal matrix, and flip where the
+      // transform mirrors, to stay the world-space cross product the CPU takes.
+      if (g.flat && glm::determinant(glm::mat3(inst.transform)) < 0.0f) normalMatrix = -normalMatrix;
+      glUniformMatrix4fv(locMvp, 1, GL_FALSE, glm::value_ptr(mvp));
+      glUniformMatrix4fv(locMv, 1, GL_FALSE, glm::value_ptr(mv));
+      glUniformMatrix3fv(locNormal, 1, GL_FALSE, glm::value_ptr(normalMatrix));
+      // The material, as FragmentShader resolves it (an out-of-range index falls back to 0).
+      uint32_t mi = inst.material.value_or(mesh.material);
+      glm::vec4 color(1.0f);
+      int texture = -1;
+      if (!s.materials.empty()) {
+        const Material& m = s.materials[mi < s.materials.size() ? mi : 0];
+        color = glm::vec4(glm::vec3(m.baseColor), m.baseColor.a * m.opacity);
+        if (m.diffuseTexture >= 0 && size_t(m.diffuseTexture) < s.textures.size())
+          texture = m.diffuseTexture;
+      }
+      glUniform4fv(locColor, 1, glm::value_ptr(color));
+      glUniform1i(locTextured, texture >= 0);
+      if (texture >= 0) {
+        const Texture& t = s.textures[size_t(texture)];
+        glBindTextureUnit(0, scene.textures[size_t(texture)]);
+        glUniform2f(locTexels, float(t.width()), float(t.height()));
+        glUniform1i(locLevels, GLint(t.levels().size()));
+      }
+      glBindVertexArray(g.vao);
+      if (g.indexed)
+        glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+      else
+        glDrawArrays(GL_TRIANGLES, 0, g.count);
+    }
+    glBindVertexArray(0);
+  }
+
+  void drawFullscreen() {
+    glBindVertexArray(emptyVao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+
+  GlFrame render(const Scene& s, const View& view, const GlRenderOptions& o);
+  void capture(const Scene& s, const View& view, const GlRenderOptions& o, GlFrame& frame);
+  void resolve(const Scene& s, const GlRenderOptions& o, GlFrame& frame);
+};
+
+void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderOptions& o,
+                               GlFrame& frame) {
+  const int w = o.width, h = o.height;
+  const LfbLayout layout = o.layout;
+  const LfbOptions& lo = o.lfb;
+  const uint64_t pixels = uint64_t(w) * uint64_t(h);
+  LfbStats& stats = frame.lfb;
+  stats.layout = layout;
+  if (layout == LfbLayout::BruteForce && (lo.bruteForceLayers == 0 || lo.bruteForceLayers > 4096))
+    throw Error("brute force LFB layers must be between 1 and 4096, not " +
+                std::to_string(lo.bruteForceLayers));
+  if (layout == LfbLayout::LinkedPages && (lo.pageSize < 1 || lo.pageSize > 64))
+    throw Error("linked pages: page size must be between 1 and 64, not " +
+                std::to_string(lo.pageSize));
+  auto checkBudget = [&](uint64_t bytes, const std::string& what) {
+    if (lo.maxMemoryBytes && bytes > lo.maxMemoryBytes)
+      throw Error("the LFB needs " + std::to_string(bytes >> 20) + " MiB for " + what +
+                  ", over the --max-memory budget of " + std::to_string(lo.maxMemoryBytes >> 20) +
+                  " MiB");
+  };
+
+  auto t = Clock::now();
+  upload(s);
+  const double uploadMs = msSince(t);
+  ensureFramebuffer(w, h);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glViewport(0, 0, w, h);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_STENCIL_TEST);
+  glDisable(GL_BLEND);
+  if (o.cull == CullMode::None) {
+    glDisable(GL_CULL_FACE);
+  } else {
+    glEnable(GL_CULL_FACE);
+    glCullFace(o.cull == CullMode::Back ? GL_BACK : GL_FRONT);
+  }
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+
+  // Count slots: pixels, or tiled pixels padded to whole blocks of 32 for the coalesced LFB.
+  const lfb::TiledViewport tiled(w, h);
+  const uint64_t countSlots =
+      layout == LfbLayout::Coalesced
+          ? (tiled.pixels() + lfb::kBlockPixels - 1) / lfb::kBlockPixels * lfb::kBlockPixels
+          : pixels;
+  const uint64_t blocks = countSlots / lfb::kBlockPixels;
+  if (capacityLayout != layout) capacity = 0;
+  capacityLayout = layout;
+  if ((layout == LfbLayout::LinkedLists || layout == LfbLayout::LinkedPages) && capacity == 0) {
+    const uint64_t fragments = lo.predictedFragments ? lo.predictedFragments : pixels * 8;
+    capacity = layout == LfbLayout::LinkedLists
+                   ? std::max<uint64_t>(fragments, 1)
+                   : std::max<uint64_t>(fragments / lo.pageSize + pixels / 4, 1);
+  }
+
+  double wasted = 0.0;
+  uint64_t total = 0;
+  for (;;) {
+    std::vector<StageTime> stages;
+    t = Clock::now();
+    counts.ensure((countSlots + 1) * 4);
+    locks.ensure(layout == LfbLayout::BruteForce || layout == LfbLayout::LinkedPages ? pixels * 4
+                                                                                      : 4);
+    allocator.ensure(4);
+    switch (layout) {
+      case LfbLayout::BruteForce:
+        checkBudget(pixels * (4 + uint64_t(lo.bruteForceLayers) * 8) + pixels * 4,
+                    std::to_string(lo.bruteForceLayers) + " layers of " + std::to_string(pixels) +
+                        " pixels");
+        data.ensure(pixels * lo.bruteForceLayers * 8);
+        offsets.ensure(4);
+        next.ensure(4);
+        break;
+      case LfbLayout::LinkedLists:
+        if (capacity >= kNull)
+          throw Error("linked-lists LFB: " + std::to_string(capacity) + " nodes do not fit 32 bits");
+        checkBudget(pixels * 8 + capacity * 12,
+                    std::to_string(capacity) + " nodes");
+        data.ensure(capacity * 8);
+        next.ensure(capacity * 4);
+        offsets.ensure(pixels * 4);
+        break;
+      case LfbLayout::LinkedPages:
+        if (capacity >= kNull)
+          throw Error("linked-pages LFB: " + std::to_string(capacity) + " pages do not fit 32 bits");
+        checkBudget(pixels * 12 + capacity * (4 + uint64_t(lo.pageSize) * 8),
+                    std::to_string(capacity) + " pages of " + std::to_string(lo.pageSize) +
+                        " fragments");
+        data.ensure(capacity * lo.pageSize * 8);
+        next.ensure(capacity * 4);
+        offsets.ensure(pixels * 4);
+        break;
+      case LfbLayout::Linearized: offsets.ensure((pixels + 1) * 4); break;
+      case LfbLayout::Coalesced:
+        offsets.ensure((blocks + 1) * 4);
+        blockMax.ensure((blocks + 1) * 4);
+        break;
+    }
+    next.ensure(4);
+    data.ensure(8);
+    const double allocMs = msSince(t);
+
+    timer.begin(stages, "zero tables");
+    counts.fill(0, (countSlots + 1) * 4);
+    if (layout == LfbLayout::LinkedLists || layout == LfbLayout::LinkedPages)
+      offsets.fill(kNull, pixels * 4);
+    if (layout == LfbLayout::BruteForce || layout == LfbLayout::LinkedPages)
+      locks.fill(0, pixels * 4);
+    allocator.fill(0, 4);
+    glMemoryBarrier(GL_ALL_BARRIER_BITS);
+    timer.end();
+    stages.push_back({"geometry upload", uploadMs});
+    if (allocMs > 0.05) stages.push_back({"allocate tables", allocMs});
+    bindLfb();
+
+    if (twoPass(layout)) {
+      const GLuint countProgram = captureProgram(layout, lo, o.shading, 0);
+      setLfbUniforms(countProgram, w, h, capacity);
+      timer.begin(stages, "count render");
+      drawScene(s, view, countProgram, w, h);
+      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+      timer.end();
+
+      if (layout == LfbLayout::Linearized) {
+        timer.begin(stages, "prefix sums");
+        prefixSum(counts.id, offsets.id, uint32_t(pixels + 1));
+      } else {
+        timer.begin(stages, "block max + prefix scan");
+        const GLuint bm = computeProgram("block_max.comp");
+        glUseProgram(bm);
+        glProgramUniform1ui(bm, glGetUniformLocation(bm, "uBlocks"), GLuint(blocks));
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, counts.id);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, blockMax.id);
+        blockMax.fill(0, (blocks + 1) * 4);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        glDispatchCompute(GLuint((blocks + 255) / 256), 1, 1);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        prefixSum(blockMax.id, offsets.id, uint32_t(blocks + 1));
+      }
+      timer.end();
+      // The allocation needs the total on the CPU: the scan's last element.
+      t = Clock::now();
+      uint32_t last = 0;
+      const uint64_t lastIndex = layout == LfbLayout::Linearized ? pixels : blocks;
+      glGetNamedBufferSubData(offsets.id, GLintptr(lastIndex * 4), 4, &last);
+      const uint64_t slots =
+          layout == LfbLayout::Linearized ? uint64_t(last) : uint64_t(last) * lfb::kBlockPixels;
+      checkBudget(slots * 8 + (countSlots + blocks) * 4,
+                  std::to_string(slots) + " fragment slots");
+      data.ensure(slots * 8);
+      stats.allocatedFragments = slots;
+      stages.push_back({"allocate", msSince(t)});
+      bindLfb();
+
+      const GLuint fillProgram = captureProgram(layout, lo, o.shading, 1);
+      setLfbUniforms(fillProgram, w, h, capacity);
+      timer.begin(stages, "main render");
+      counts.fill(0, countSlots * 4);
+      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+      drawScene(s, view, fillProgram, w, h);
+      glMemoryBarrier(GL_ALL_BARRIER_BITS);
+      timer.end();
+      timer.resolve();
+      stats.stages = std::move(stages);
+      break;
+    }
+
+    const GLuint program = captureProgram(layout, lo, o.shading, 1);
+    setLfbUniforms(program, w, h, capacity);
+    timer.begin(stages, "main render");
+    drawScene(s, view, program, w, h);
+    glMemoryBarrier(GL_ALL_BARRIER_BITS);
+    timer.end();
+    if (layout == LfbLayout::BruteForce) {
+      stats.allocatedFragments = pixels * lo.bruteForceLayers;
+      timer.resolve();
+      stats.stages = std::move(stages);
+      break;
+    }
+    uint32_t needed = 0;
+    glGetNamedBufferSubData(allocator.id, 0, 4, &needed);
+    total = needed;
+    if (needed <= capacity) {
+      stats.allocatedFragments =
+          layout == LfbLayout::LinkedLists ? capacity : capacity * lo.pageSize;
+      timer.resolve();
+      stats.stages = std::move(stages);
+      break;
+    }
+    // Short: every node or page start was counted; grow to that and render again.
+    ++stats.rerenders;
+    capacity = needed;
+    timer.resolve();
+    for (const StageTime& st : stages) wasted += st.ms;
+  }
+  if (stats.rerenders) stats.stages.insert(stats.stages.begin(), {"short-allocation renders", wasted});
+
+  // Counts back to the CPU, in pixel order: stats, BMA's intervals, BASE's peak, tests.
+  t = Clock::now();
+  std::vector<uint32_t> raw(countSlots);
+  glGetNamedBufferSubData(counts.id, 0, GLsizeiptr(countSlots * 4), raw.data());
+  frame.counts.resize(pixels);
+  uint64_t stored = 0, dropped = 0, droppedPixels = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t p = size_t(y) * size_t(w) + size_t(x);
+      uint32_t c = layout == LfbLayout::Coalesced ? raw[lfb::tilesIndex(tiled, uint32_t(x),
+                                                                         uint32_t(y))]
+                                                  : raw[p];
+      if (layout == LfbLayout::BruteForce && c > lo.bruteForceLayers) {
+        dropped += c - lo.bruteForceLayers;
+        ++droppedPixels;
+        c = lo.bruteForceLayers;
+      }
+      frame.counts[p] = c;
+      stored += c;
+    }
+  }
+  stats.fragments = stored;
+  stats.droppedFragments = dropped;
+  stats.droppedPixels = droppedPixels;
+  stats.stages.push_back({"read counts", msSince(t)});
+  stats.raster.trianglesSubmitted = s.triangleCount();
+  stats.raster.fragmentsPerPass.assign(twoPass(layout) ? 2 : 1, stored + dropped);
+
+  // Memory by part, named as the CPU layouts name them; the GPU keeps per-pixel counts (and
+  // locks) in some layouts where the CPU does not.
+  const uint64_t f = 8;
+  auto& m = stats.memory;
+  switch (layout) {
+    case LfbLayout::BruteForce:
+      m = {{"fragment data", stored * f},
+           {"unused layers", (pixels * lo.bruteForceLayers - stored) * f},
+           {"counts", pixels * 4},
+           {"locks", pixels * 4}};
+      break;
+    case LfbLayout::LinkedLists:
+      m = {{"fragment data", stored * f},
+           {"next pointers", stored * 4},
+           {"head pointers", pixels * 4},
+           {"counts", pixels * 4},
+           {"unused allocation", (capacity - total) * (f + 4)}};
+      break;
+    case LfbLayout::LinkedPages: {
+      const uint64_t used = std::min<uint64_t>(total, capacity);
+      m = {{"fragment data", stored * f},
+           {"page padding", (used * lo.pageSize - stored) * f},
+           {"next pointers", used * 4},
+           {"head pointers", pixels * 4},
+           {"counts", pixels * 4},
+           {"semaphores", pixels * 4},
+           {"unused allocation", (capacity - used) * (lo.pageSize * f + 4)}};
+      break;
+    }
+    case LfbLayout::Linearized:
+      m = {{"fragment data", stored * f}, {"offsets", (pixels + 1) * 4}, {"counts", pixels * 4}};
+      break;
+    case LfbLayout::Coalesced:
+      m = {{"fragment data", stored * f},
+           {"block padding", (stats.allocatedFragments - stored) * f},
+           {"counts", countSlots * 4},
+           {"block offsets", (blocks + 1) * 4}};
+      break;
+  }
+}
+
+void GlRenderer::Impl::resolve(const Scene& s, const GlRenderOptions& o, GlFrame& frame) {
+  const int w = o.width, h = o.height;
+  const ResolveOptions& r = o.resolve;
+  ResolveStats& stats = frame.resolve;
+  auto t = Clock::now();
+  uint32_t peak = 0;
+  for (uint32_t c : frame.counts) peak = std::max(peak, c);
+  const uint32_t cap = r.maxFrags ? r.maxFrags : UINT32_MAX;
+  stats.peak = peak;
+  stats.maxFrags = r.maxFrags ? r.maxFrags : std::max(1u, std::bit_ceil(peak));
+  std::vector<uint64_t> intervals;
+  for (uint32_t c : frame.counts) {
+    if (!c) continue;
+    ++stats.sortedPixels;
+    if (c > cap) {
+      ++stats.droppedPixels;
+      stats.droppedFragments += c - cap;
+    }
+    const uint32_t i = bmaInterval(std::min(c, cap));
+    if (intervals.size() <= i) intervals.resize(i + 1, 0);
+    ++intervals[i];
+  }
+  stats.stages.push_back({"count fragments", msSince(t)});
+
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glViewport(0, 0, w, h);
+  glDisable(GL_CULL_FACE);
+  bindLfb();
+  const glm::vec4 bg = s.background;
+  auto setResolveUniforms = [&](GLuint program) {
+    setLfbUniforms(program, w, h, capacity);
+    glProgramUniform4f(program, glGetUniformLocation(program, "uBackground"), bg.r, bg.g, bg.b,
+                       bg.a);
+  };
+
+  if (r.technique.allocation == Allocation::Base || r.technique.sort == SortKind::RegisterBlockGlobal) {
+    const GLuint program = resolveProgram(o.layout, o.lfb, r, stats.maxFrags);
+    setResolveUniforms(program);
+    glUseProgram(program);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDisable(GL_STENCIL_TEST);
+    timer.begin(stats.stages, "sort + composite");
+    drawFullscreen();
+    timer.end();
+  } else {
+    // BMA (section 4.3): a mask pass per interval writes the interval into the stencil buffer,
+    // then one program per interval, specialised for its maximum, runs where stencil EQUALs it.
+    stats.intervalPixels = intervals;
+    const GLuint mask = maskProgram(o.layout, o.lfb);
+    setLfbUniforms(mask, w, h, capacity);
+    glProgramUniform1ui(mask, glGetUniformLocation(mask, "uMaxFrags"), cap);
+    const GLint locInterval = glGetUniformLocation(mask, "uInterval");
+    timer.begin(stats.stages, "stencil masks");
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glStencilMask(0xff);
+    glClearStencil(0);
+    glClear(GL_STENCIL_BUFFER_BIT);
+    glEnable(GL_STENCIL_TEST);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    glUseProgram(mask);
+    for (uint32_t i = 0; i < intervals.size(); ++i) {
+      if (!intervals[i]) continue;
+      if (i >= 255) throw Error("depth complexity beyond the stencil buffer's 255 intervals");
+      glProgramUniform1ui(mask, locInterval, i);
+      glStencilFunc(GL_ALWAYS, GLint(i + 1), 0xff);
+      drawFullscreen();
+    }
+    timer.end();
+    timer.begin(stats.stages, "sort + composite");
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClearColor(bg.r, bg.g, bg.b, bg.a);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    for (uint32_t i = 0; i < intervals.size(); ++i) {
+      if (!intervals[i]) continue;
+      const GLuint program =
+          resolveProgram(o.layout, o.lfb, r, std::min(bmaIntervalMax(i), cap));
+      setResolveUniforms(program);
+      glUseProgram(program);
+      glStencilFunc(GL_EQUAL, GLint(i + 1), 0xff);
+      drawFullscreen();
+    }
+    timer.end();
+    glDisable(GL_STENCIL_TEST);
+  }
+  glMemoryBarrier(GL_ALL_BARRIER_BITS);
+  timer.resolve();
+
+  t = Clock::now();
+  frame.image = Image(w, h);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, frame.image.pixels.data());
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw Error("OpenGL error 0x" + std::to_string(e) + " during the frame");
+  stats.stages.push_back({"read image", msSince(t)});
+}
+
+GlFrame GlRenderer::Impl::render(const Scene& s, const View& view, const GlRenderOptions& o) {
+  if (o.width <= 0 || o.height <= 0 || o.width > 16384 || o.height > 16384)
+    throw Error("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                " is out of range (1 to 16384 per side)");
+  checkGlSupport(o.layout, o.resolve);
+  context.makeCurrent();
+  GlFrame frame;
+  capture(s, view, o, frame);
+  resolve(s, o, frame);
+  return frame;
+}
+
+GlRenderer::GlRenderer() : mImpl(std::make_unique<Impl>()) {}
+GlRenderer::~GlRenderer() = default;
+
+const std::string& GlRenderer::description() const { return mImpl->context.description(); }
+
+GlFrame GlRenderer::render(const Scene& scene, const View& view, const GlRenderOptions& options) {
+  return mImpl->render(scene, view, options);
+}
+
+size_t GlRenderer::compilePermutations(LfbLayout layout, const LfbOptions& lfb,
+                                       const ResolveOptions& resolve, Shading shading,
+                                       uint32_t maxFrags) {
+  checkGlSupport(layout, resolve);
+  mImpl->context.makeCurrent();
+  for (int pass = twoPass(layout) ? 0 : 1; pass <= 1; ++pass)
+    mImpl->captureProgram(layout, lfb, shading, pass);
+  mImpl->computeProgram("prefix_sum.comp", {{"SCAN_MODE", "0"}});
+  mImpl->computeProgram("prefix_sum.comp", {{"SCAN_MODE", "1"}});
+  if (layout == LfbLayout::Coalesced) mImpl->computeProgram("block_max.comp");
+  const bool bma = resolve.technique.allocation == Allocation::Bma &&
+                   resolve.technique.sort != SortKind::RegisterBlockGlobal;
+  if (bma) mImpl->maskProgram(layout, lfb);
+  // BASE sizes MAX_FRAGS to powers of two; BMA intervals have maxima 8, 16, 32, ...
+  for (uint32_t m = bma ? 8 : 1; m <= maxFrags; m *= 2)
+    mImpl->resolveProgram(layout, lfb, resolve, m);
+  return mImpl->programs.size();
+}
+
+}  // namespace deepimage

@@ -1,0 +1,46 @@
+// Compositing as in Composite.h: straight RGBA8 fragments, `over` back to front (overStep) or
+// `under` front to back (UnderAccumulator), in float.
+#define COMPOSITE_OVER 0
+#define COMPOSITE_UNDER 1
+
+uniform vec4 uBackground;
+
+vec4 unpackRgba8(uint p) {
+  const float k = 1.0 / 255.0;
+  return vec4(float(p & 0xffu) * k, float((p >> 8) & 0xffu) * k, float((p >> 16) & 0xffu) * k,
+              float(p >> 24) * k);
+}
+
+struct Compositor {
+  vec4 c;            // over: colour so far
+  vec3 color;        // under: accumulated colour
+  float visibility;  // under: product of (1 - alpha)
+};
+
+Compositor compositorBegin() {
+  Compositor s;
+  s.c = uBackground;
+  s.color = vec3(0.0);
+  s.visibility = 1.0;
+  return s;
+}
+
+// Over takes fragments back to front, under front to back: the caller walks in that order.
+void compositorAdd(inout Compositor s, uint rgba) {
+  vec4 f = unpackRgba8(rgba);
+#if COMPOSITE == COMPOSITE_OVER
+  s.c = vec4(f.rgb * f.a + s.c.rgb * (1.0 - f.a), f.a + s.c.a * (1.0 - f.a));
+#else
+  s.color += f.rgb * (f.a * s.visibility);
+  s.visibility *= 1.0 - f.a;
+#endif
+}
+
+vec4 compositorFinish(Compositor s) {
+#if COMPOSITE == COMPOSITE_OVER
+  return s.c;
+#else
+  return vec4(s.color + uBackground.rgb * s.visibility,
+              1.0 - s.visibility * (1.0 - uBackground.a));
+#endif
+}

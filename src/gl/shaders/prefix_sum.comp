@@ -1,0 +1,44 @@
+// Exclusive prefix sum on the GPU, in blocks of 1024 (256 threads x 4): SCAN writes each
+// block's exclusive scan and its total; the totals are scanned the same way (recursively, by
+// the caller); ADD then adds each block's offset. In place is allowed.
+layout(local_size_x = 256) in;
+
+layout(std430, binding = 0) buffer ScanIn { uint scanIn[]; };
+layout(std430, binding = 1) buffer ScanOut { uint scanOut[]; };
+layout(std430, binding = 2) buffer ScanSums { uint scanSums[]; };
+uniform uint uCount;
+
+shared uint sTotals[256];
+
+void main() {
+  uint group = gl_WorkGroupID.x;
+  uint t = gl_LocalInvocationID.x;
+  uint base = group * 1024u + t * 4u;
+#if SCAN_MODE == 0
+  uint v[4];
+  uint sum = 0u;
+  for (uint i = 0u; i < 4u; ++i) {
+    v[i] = base + i < uCount ? scanIn[base + i] : 0u;
+    sum += v[i];
+  }
+  sTotals[t] = sum;
+  barrier();
+  // Hillis-Steele over the 256 thread totals.
+  for (uint offset = 1u; offset < 256u; offset *= 2u) {
+    uint add = t >= offset ? sTotals[t - offset] : 0u;
+    barrier();
+    sTotals[t] += add;
+    barrier();
+  }
+  uint running = sTotals[t] - sum;  // exclusive
+  for (uint i = 0u; i < 4u; ++i) {
+    if (base + i < uCount) scanOut[base + i] = running;
+    running += v[i];
+  }
+  if (t == 255u) scanSums[group] = sTotals[255];
+#else
+  uint add = scanSums[group];
+  for (uint i = 0u; i < 4u; ++i)
+    if (base + i < uCount) scanOut[base + i] += add;
+#endif
+}
