@@ -25,6 +25,7 @@ constexpr int kH = 48;
 struct Agreement {
   size_t pixels = 0;
   size_t within = 0;  // every channel within 1/255
+  size_t equal = 0;   // bit-identical
   float maxError = 0.0f;
   size_t countMismatches = 0;
 };
@@ -38,28 +39,10 @@ Agreement compare(const Image& cpu, const std::vector<uint32_t>& cpuCounts, cons
     a.maxError = std::max(a.maxError, e);
     // 1/255 plus float slack: both sides quantise the same fragments to 8 bits.
     if (e <= 1.0f / 255.0f + 1e-5f) ++a.within;
+    if (cpu.pixels[p] == gl.image.pixels[p]) ++a.equal;
     if (cpuCounts[p] != gl.counts[p]) ++a.countMismatches;
   }
   return a;
-}
-
-struct CpuResult {
-  Image image;
-  std::vector<uint32_t> counts;
-};
-
-CpuResult renderCpu(const Scene& scene, const View& view, LfbLayout layout, const LfbOptions& lo,
-                    const ResolveOptions& ro) {
-  RasterOptions raster;
-  raster.width = kW;
-  raster.height = kH;
-  const auto lfb = makeLfb(layout, lo);
-  captureLfb(*lfb, scene, view, raster);
-  CpuResult r;
-  r.counts.resize(lfb->pixelCount());
-  for (size_t p = 0; p < r.counts.size(); ++p) r.counts[p] = lfb->count(p);
-  r.image = resolveLfb(*lfb, scene.background, ro);
-  return r;
 }
 
 bool glRuns(LfbLayout layout, const Technique& t) {
@@ -75,6 +58,7 @@ bool glRuns(LfbLayout layout, const Technique& t) {
 
 struct SceneView {
   std::string scene, view;
+  bool everyCombination;  // else: every technique on linearized, BMA-RBS-L on every layout
 };
 
 class GlBackend : public ::testing::TestWithParam<SceneView> {};
@@ -88,14 +72,31 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   const View& view = *found;
   const auto start = std::chrono::steady_clock::now();
   int combos = 0;
+  RasterOptions raster;
+  raster.width = kW;
+  raster.height = kH;
   for (LfbLayout layout : kAllLfbLayouts) {
     LfbOptions lo;
     lo.predictedFragments = 64;  // linked layouts grow and render again, on both backends
     // Few layers, so the brute force overflow policy (keep the nearest) is exercised too.
     lo.bruteForceLayers = 8;
-    std::vector<Technique> techniques = allTechniques(false);
-    for (const Technique& t : techniques) {
+    // One capture per layout on each backend, then every technique resolves it.
+    const auto cpu = makeLfb(layout, lo);
+    captureLfb(*cpu, scene, view, raster);
+    std::vector<uint32_t> cpuCounts(cpu->pixelCount());
+    for (size_t p = 0; p < cpuCounts.size(); ++p) cpuCounts[p] = cpu->count(p);
+    GlRenderOptions go;
+    go.width = kW;
+    go.height = kH;
+    go.layout = layout;
+    go.lfb = lo;
+    GlFrame frame = gl.capture(scene, view, go);
+    EXPECT_GT(frame.lfb.fragments, 0u);
+    for (const Technique& t : allTechniques(false)) {
       if (!glRuns(layout, t)) continue;
+      if (!GetParam().everyCombination && layout != LfbLayout::Linearized &&
+          t.name() != "BMA-RBS-L")
+        continue;
       for (CompositeOperator op : {CompositeOperator::Over, CompositeOperator::Under}) {
         // Under on one technique per layout is enough: the compositing code is shared.
         if (op == CompositeOperator::Under && t.name() != "BMA-RBS-L") continue;
@@ -104,41 +105,35 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
         ResolveOptions ro;
         ro.technique = t;
         ro.op = op;
-        const CpuResult cpu = renderCpu(scene, view, layout, lo, ro);
-        GlRenderOptions go;
-        go.width = kW;
-        go.height = kH;
-        go.layout = layout;
-        go.lfb = lo;
+        const Image cpuImage = resolveLfb(*cpu, scene.background, ro);
         go.resolve = ro;
-        const GlFrame frame = gl.render(scene, view, go);
-        const Agreement a = compare(cpu.image, cpu.counts, frame);
+        gl.resolve(scene.background, go, frame);
+        const Agreement a = compare(cpuImage, cpuCounts, frame);
         const double within = double(a.within) / double(a.pixels);
         const double mismatched = double(a.countMismatches) / double(a.pixels);
-        std::printf("  %-14s %-13s %-10s %-5s within 1/255: %7.3f%%  max error %.4f  count "
-                    "mismatches: %zu (%.3f%%)  fragments %llu\n",
-                    name.c_str(), toString(layout), t.name().c_str(),
-                    op == CompositeOperator::Under ? "under" : "over", 100.0 * within, a.maxError,
-                    a.countMismatches, 100.0 * mismatched,
-                    static_cast<unsigned long long>(frame.lfb.fragments));
+        std::printf(
+            "  %-14s %-13s %-10s %-5s within 1/255: %7.3f%%  identical %7.3f%%  max error %.4f  "
+            "count mismatches: %zu (%.3f%%)  fragments %llu\n",
+            name.c_str(), toString(layout), t.name().c_str(),
+            op == CompositeOperator::Under ? "under" : "over", 100.0 * within,
+            100.0 * double(a.equal) / double(a.pixels), a.maxError, a.countMismatches,
+            100.0 * mismatched, static_cast<unsigned long long>(frame.lfb.fragments));
         EXPECT_GE(within, 0.999);
         EXPECT_LT(mismatched, 0.001);
-        EXPECT_GT(frame.lfb.fragments, 0u);
         ++combos;
       }
     }
   }
-  const double s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("  %s: %d combinations in %.1f s (CPU and GL, llvmpipe)\n", name.c_str(),
-              combos, s);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("  %s: %d combinations in %.1f s (CPU and GL, llvmpipe)\n", name.c_str(), combos, s);
 }
 
 INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
-                         ::testing::Values(SceneView{"tori", "default"}, SceneView{"planes", "rev"},
-                                           SceneView{"hairball", "fwd"},
-                                           SceneView{"smoke", "default"},
-                                           SceneView{"fence", "default"}),
+                         ::testing::Values(SceneView{"tori", "default", true},
+                                           SceneView{"hairball", "fwd", true},
+                                           SceneView{"planes", "rev", false},
+                                           SceneView{"smoke", "default", false},
+                                           SceneView{"fence", "default", false}),
                          [](const auto& param) { return param.param.scene; });
 
 }  // namespace

@@ -63,8 +63,9 @@ TEST(GlShaderPreprocessor, RegisterSortIsUnrolledForEveryBlockSize) {
 
 TEST(GlShaders, DriverErrorInAnIncludedFileNamesThatFileAndLine) {
   test::sharedGlRenderer();  // a current context
-  ShaderLibrary lib({{"main.comp", "layout(local_size_x = 1) in;\n#include \"helper.glsl\"\n"
-                                   "void main() { helper(); }\n"},
+  ShaderLibrary lib({{"main.comp",
+                      "layout(local_size_x = 1) in;\n#include \"helper.glsl\"\n"
+                      "void main() { helper(); }\n"},
                      {"helper.glsl", "// a helper\n\nvoid helper() { undeclaredThing = 1; }\n"}});
   gl::ProgramCache cache(lib);
   try {
@@ -101,8 +102,7 @@ TEST(GlShaders, EveryPermutationTheCliCanSelectCompiles) {
       }
     }
   }
-  const double s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("  %zu programs compiled and linked in %.1f s\n", programs, s);
   EXPECT_GT(programs, 100u);
 }

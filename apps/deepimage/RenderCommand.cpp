@@ -100,8 +100,8 @@ int runRender(const RenderOptions& o) {
   raster.progress = [&progress](double f) { progress.fraction(f); };
   if (o.backend == "gl") {
     progress.done();
-    GlRenderOptions gl{raster.width, raster.height, raster.cull, raster.shading, layout,
-                       lfbOptions,   resolve};
+    GlRenderOptions gl{raster.width, raster.height, raster.cull, raster.shading,
+                       layout,       lfbOptions,    resolve};
     return renderGl(scene, view, gl, {o.output, o.statsJson, o.stats, o.quiet}, stages);
   }
 

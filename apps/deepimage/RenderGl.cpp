@@ -14,7 +14,8 @@ void checkGlRenderOptions(LfbLayout layout, const ResolveOptions& resolve, bool 
                           int threads) {
   checkGlSupport(layout, resolve);
   if (deepOut) throw Error("--deep-out is not supported with --backend gl; use --backend cpu");
-  if (threads) throw Error("--threads sets CPU worker threads and has no meaning with --backend gl");
+  if (threads)
+    throw Error("--threads sets CPU worker threads and has no meaning with --backend gl");
 }
 
 int renderGl(const Scene& scene, const View& view, const GlRenderOptions& options,

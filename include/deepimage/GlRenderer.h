@@ -24,11 +24,16 @@ struct GlRenderOptions {
   LfbLayout layout = LfbLayout::Linearized;
   LfbOptions lfb;
   ResolveOptions resolve;
+  // Interpolate as the CPU rasterizer does, to the bit (a geometry shader passes each
+  // triangle's snapped vertices; the fragment shader evaluates the CPU's edge functions), so
+  // depth order and colours match the CPU's wherever both cover a pixel. Off: GL's own
+  // interpolation, cheaper, equal to within rounding.
+  bool exactInterpolation = true;
 };
 
 struct GlFrame {
-  Image image;                  // row 0 at the top, like the CPU's
-  LfbStats lfb;                 // GPU stage times, memory by part, counts
+  Image image;   // row 0 at the top, like the CPU's
+  LfbStats lfb;  // GPU stage times, memory by part, counts
   ResolveStats resolve;
   std::vector<uint32_t> counts;  // stored fragments per pixel, row-major, row 0 at the top
 };
@@ -50,6 +55,11 @@ class GlRenderer {
   // Captures the view into the layout's LFB on the GPU and resolves it. Linked lists and pages
   // allocate from a prediction and render again when short, as on the CPU.
   GlFrame render(const Scene& scene, const View& view, const GlRenderOptions& options);
+  // The two halves of render(): capture fills frame.lfb and frame.counts; resolve (any number
+  // of times, with any technique) reads the LFB the last capture left on the GPU, which must
+  // be this frame's, with the same size and layout. RBS-G leaves the lists sorted in place.
+  GlFrame capture(const Scene& scene, const View& view, const GlRenderOptions& options);
+  void resolve(glm::vec4 background, const GlRenderOptions& options, GlFrame& frame);
 
   // Compiles every program the CLI can select for this layout, technique and size class
   // (BASE with MAX_FRAGS up to maxFrags, BMA intervals up to it); returns how many exist.

@@ -8,6 +8,7 @@ set(DEEPIMAGE_GL_SHADERS
     shading.glsl
     composite.glsl
     capture.vert
+    capture.geom
     capture.frag
     fullscreen.vert
     bma_mask.frag

@@ -126,16 +126,18 @@ EglContext::EglContext() {
   // 1. Devices (EGL_EXT_platform_device): a GPU without any display server.
   if (hasExtension(clientExtensions, "EGL_EXT_platform_device") &&
       hasExtension(clientExtensions, "EGL_EXT_device_enumeration")) {
-    auto queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(
-        eglGetProcAddress("eglQueryDevicesEXT"));
+    auto queryDevices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
     EGLDeviceEXT devices[16];
     EGLint count = 0;
     if (queryDevices && queryDevices(16, devices, &count)) {
       for (EGLint i = 0; i < count && !ok; ++i) {
         display = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
         ok = tryDisplay(display, debug, context, why);
-        if (ok) mDescription = "EGL device platform, device " + std::to_string(i);
-        else tried.push_back("EGL device " + std::to_string(i) + ": " + why);
+        if (ok)
+          mDescription = "EGL device platform, device " + std::to_string(i);
+        else
+          tried.push_back("EGL device " + std::to_string(i) + ": " + why);
       }
       if (count == 0) tried.push_back("EGL device platform: no devices");
     } else {
@@ -147,11 +149,13 @@ EglContext::EglContext() {
   // 2. Mesa's surfaceless platform: llvmpipe or a Mesa GPU driver, no window system.
   if (!ok) {
     if (hasExtension(clientExtensions, "EGL_MESA_platform_surfaceless")) {
-      display = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY,
-                                         nullptr);
+      display =
+          eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
       ok = tryDisplay(display, debug, context, why);
-      if (ok) mDescription = "EGL Mesa surfaceless platform";
-      else tried.push_back("EGL_MESA_platform_surfaceless: " + why);
+      if (ok)
+        mDescription = "EGL Mesa surfaceless platform";
+      else
+        tried.push_back("EGL_MESA_platform_surfaceless: " + why);
     } else {
       tried.push_back("EGL_MESA_platform_surfaceless: not offered");
     }
@@ -160,8 +164,10 @@ EglContext::EglContext() {
   if (!ok) {
     display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
     ok = tryDisplay(display, debug, context, why);
-    if (ok) mDescription = "EGL default display";
-    else tried.push_back("EGL default display: " + why);
+    if (ok)
+      mDescription = "EGL default display";
+    else
+      tried.push_back("EGL default display: " + why);
   }
   if (!ok) {
     std::string message = "no headless OpenGL 4.5 core context could be made; tried:";
@@ -178,8 +184,8 @@ EglContext::EglContext() {
   mDisplay = display;
   mContext = context;
   mRenderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  mDescription += ", " + mRenderer + ", OpenGL " +
-                  reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  mDescription +=
+      ", " + mRenderer + ", OpenGL " + reinterpret_cast<const char*>(glGetString(GL_VERSION));
   if (debug) {
     glEnable(GL_DEBUG_OUTPUT);
     glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);

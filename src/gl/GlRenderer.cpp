@@ -162,7 +162,9 @@ int shadingDefine(Shading s) {
   return 0;
 }
 
-bool twoPass(LfbLayout l) { return l == LfbLayout::Linearized || l == LfbLayout::Coalesced; }
+bool twoPass(LfbLayout l) {
+  return l == LfbLayout::Linearized || l == LfbLayout::Coalesced;
+}
 bool addressable(LfbLayout l) {
   return l == LfbLayout::BruteForce || l == LfbLayout::Linearized || l == LfbLayout::Coalesced;
 }
@@ -174,8 +176,7 @@ void checkGlSupport(LfbLayout layout, const ResolveOptions& resolve) {
   if (t.sort == SortKind::Std)
     throw Error("the GL backend has no REFERENCE technique (std::sort per pixel is CPU only)");
   if (t.presort)
-    throw Error("the GL backend does not implement PRESORT yet; use --backend cpu for " +
-                t.name());
+    throw Error("the GL backend does not implement PRESORT yet; use --backend cpu for " + t.name());
   if (resolve.earlyExitVisibility > 0.0f)
     throw Error("the GL backend does not implement --early-exit; use --backend cpu");
   if (t.sort == SortKind::RegisterBlockGlobal) {
@@ -184,8 +185,9 @@ void checkGlSupport(LfbLayout layout, const ResolveOptions& resolve) {
                               "with addressable lists (brute-force, linearized, coalesced), not ") +
                   toString(layout));
     if (resolve.maxFrags)
-      throw Error("RBS-G on the GL backend sorts whole lists in place: --max-frags is not "
-                  "supported with it");
+      throw Error(
+          "RBS-G on the GL backend sorts whole lists in place: --max-frags is not "
+          "supported with it");
   }
 }
 
@@ -257,9 +259,8 @@ struct GlRenderer::Impl {
         g.indexed = false;
         for (size_t t = 0; t < mesh.triangleCount(); ++t) {
           const uint32_t* idx = &mesh.indices[3 * t];
-          const glm::vec3 n =
-              glm::cross(mesh.positions[idx[1]] - mesh.positions[idx[0]],
-                         mesh.positions[idx[2]] - mesh.positions[idx[0]]);
+          const glm::vec3 n = glm::cross(mesh.positions[idx[1]] - mesh.positions[idx[0]],
+                                         mesh.positions[idx[2]] - mesh.positions[idx[0]]);
           for (int i = 0; i < 3; ++i)
             push(mesh.positions[idx[i]], n, hasUvs ? mesh.uvs[idx[i]] : glm::vec2(0.0f));
         }
@@ -297,8 +298,8 @@ struct GlRenderer::Impl {
       glTextureStorage2D(tex, GLsizei(levels.size()), GL_RGBA8UI, t.width(), t.height());
       glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
       for (size_t l = 0; l < levels.size(); ++l)
-        glTextureSubImage2D(tex, GLint(l), 0, 0, levels[l].width, levels[l].height,
-                            GL_RGBA_INTEGER, GL_UNSIGNED_BYTE, levels[l].rgba.data());
+        glTextureSubImage2D(tex, GLint(l), 0, 0, levels[l].width, levels[l].height, GL_RGBA_INTEGER,
+                            GL_UNSIGNED_BYTE, levels[l].rgba.data());
       glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
       glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
       scene.textures.push_back(tex);
@@ -310,13 +311,17 @@ struct GlRenderer::Impl {
 
   static ShaderDefines lfbDefines(LfbLayout layout, const LfbOptions& o) {
     ShaderDefines d{{"LFB_LAYOUT", std::to_string(int(layout))}};
-    if (layout == LfbLayout::BruteForce) d.push_back({"BF_LAYERS", std::to_string(o.bruteForceLayers)});
+    if (layout == LfbLayout::BruteForce)
+      d.push_back({"BF_LAYERS", std::to_string(o.bruteForceLayers)});
     if (layout == LfbLayout::LinkedPages) d.push_back({"PAGE_SIZE", std::to_string(o.pageSize)});
     return d;
   }
 
-  GLuint captureProgram(LfbLayout layout, const LfbOptions& o, Shading shading, int pass) {
+  GLuint captureProgram(LfbLayout layout, const LfbOptions& o, Shading shading, int pass,
+                        bool exact) {
     ProgramDesc p{"capture.vert", "capture.frag", "", lfbDefines(layout, o)};
+    if (exact) p.geometry = "capture.geom";
+    p.defines.push_back({"EXACT_RASTER", exact ? "1" : "0"});
     p.defines.push_back({"LFB_PASS", std::to_string(pass)});
     p.defines.push_back({"SHADING", std::to_string(shadingDefine(shading))});
     return programs.get(p);
@@ -395,6 +400,13 @@ struct GlRenderer::Impl {
     glUniform3fv(glGetUniformLocation(program, "uToLight"), 1, glm::value_ptr(toLight));
     glUniform3fv(glGetUniformLocation(program, "uLight"), 1, glm::value_ptr(s.light.color));
     glUniform3fv(glGetUniformLocation(program, "uAmbient"), 1, glm::value_ptr(s.light.ambient));
+    if (const GLint loc = glGetUniformLocation(program, "uViewport"); loc >= 0) {
+      // The CPU's viewport and guard band (TriangleSetup.cpp: 16384 pixels each side).
+      constexpr float kGuardBandPixels = 16384.0f;
+      glUniform2f(loc, float(w), float(h));
+      glUniform2f(glGetUniformLocation(program, "uGuard"), 2.0f * kGuardBandPixels / float(w),
+                  2.0f * kGuardBandPixels / float(h));
+    }
     for (const Instance& inst : s.instances) {
       const Mesh& mesh = s.meshes[inst.mesh];
       const GpuMesh& g = scene.meshes[inst.mesh];
@@ -404,7 +416,8 @@ struct GlRenderer::Impl {
       glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(inst.transform)));
       // Face normals from object-space corners turn with the normal matrix, and flip where the
       // transform mirrors, to stay the world-space cross product the CPU takes.
-      if (g.flat && glm::determinant(glm::mat3(inst.transform)) < 0.0f) normalMatrix = -normalMatrix;
+      if (g.flat && glm::determinant(glm::mat3(inst.transform)) < 0.0f)
+        normalMatrix = -normalMatrix;
       glUniformMatrix4fv(locMvp, 1, GL_FALSE, glm::value_ptr(mvp));
       glUniformMatrix4fv(locMv, 1, GL_FALSE, glm::value_ptr(mv));
       glUniformMatrix3fv(locNormal, 1, GL_FALSE, glm::value_ptr(normalMatrix));
@@ -442,7 +455,7 @@ struct GlRenderer::Impl {
 
   GlFrame render(const Scene& s, const View& view, const GlRenderOptions& o);
   void capture(const Scene& s, const View& view, const GlRenderOptions& o, GlFrame& frame);
-  void resolve(const Scene& s, const GlRenderOptions& o, GlFrame& frame);
+  void resolve(glm::vec4 background, const GlRenderOptions& o, GlFrame& frame);
 };
 
 void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderOptions& o,
@@ -506,7 +519,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
     t = Clock::now();
     counts.ensure((countSlots + 1) * 4);
     locks.ensure(layout == LfbLayout::BruteForce || layout == LfbLayout::LinkedPages ? pixels * 4
-                                                                                      : 4);
+                                                                                     : 4);
     allocator.ensure(4);
     switch (layout) {
       case LfbLayout::BruteForce:
@@ -519,19 +532,20 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
         break;
       case LfbLayout::LinkedLists:
         if (capacity >= kNull)
-          throw Error("linked-lists LFB: " + std::to_string(capacity) + " nodes do not fit 32 bits");
-        checkBudget(pixels * 8 + capacity * 12,
-                    std::to_string(capacity) + " nodes");
+          throw Error("linked-lists LFB: " + std::to_string(capacity) +
+                      " nodes do not fit 32 bits");
+        checkBudget(pixels * 8 + capacity * 12, std::to_string(capacity) + " nodes");
         data.ensure(capacity * 8);
         next.ensure(capacity * 4);
         offsets.ensure(pixels * 4);
         break;
       case LfbLayout::LinkedPages:
         if (capacity >= kNull)
-          throw Error("linked-pages LFB: " + std::to_string(capacity) + " pages do not fit 32 bits");
-        checkBudget(pixels * 12 + capacity * (4 + uint64_t(lo.pageSize) * 8),
-                    std::to_string(capacity) + " pages of " + std::to_string(lo.pageSize) +
-                        " fragments");
+          throw Error("linked-pages LFB: " + std::to_string(capacity) +
+                      " pages do not fit 32 bits");
+        checkBudget(
+            pixels * 12 + capacity * (4 + uint64_t(lo.pageSize) * 8),
+            std::to_string(capacity) + " pages of " + std::to_string(lo.pageSize) + " fragments");
         data.ensure(capacity * lo.pageSize * 8);
         next.ensure(capacity * 4);
         offsets.ensure(pixels * 4);
@@ -560,7 +574,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
     bindLfb();
 
     if (twoPass(layout)) {
-      const GLuint countProgram = captureProgram(layout, lo, o.shading, 0);
+      const GLuint countProgram = captureProgram(layout, lo, o.shading, 0, o.exactInterpolation);
       setLfbUniforms(countProgram, w, h, capacity);
       timer.begin(stages, "count render");
       drawScene(s, view, countProgram, w, h);
@@ -591,14 +605,13 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
       glGetNamedBufferSubData(offsets.id, GLintptr(lastIndex * 4), 4, &last);
       const uint64_t slots =
           layout == LfbLayout::Linearized ? uint64_t(last) : uint64_t(last) * lfb::kBlockPixels;
-      checkBudget(slots * 8 + (countSlots + blocks) * 4,
-                  std::to_string(slots) + " fragment slots");
+      checkBudget(slots * 8 + (countSlots + blocks) * 4, std::to_string(slots) + " fragment slots");
       data.ensure(slots * 8);
       stats.allocatedFragments = slots;
       stages.push_back({"allocate", msSince(t)});
       bindLfb();
 
-      const GLuint fillProgram = captureProgram(layout, lo, o.shading, 1);
+      const GLuint fillProgram = captureProgram(layout, lo, o.shading, 1, o.exactInterpolation);
       setLfbUniforms(fillProgram, w, h, capacity);
       timer.begin(stages, "main render");
       counts.fill(0, countSlots * 4);
@@ -611,7 +624,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
       break;
     }
 
-    const GLuint program = captureProgram(layout, lo, o.shading, 1);
+    const GLuint program = captureProgram(layout, lo, o.shading, 1, o.exactInterpolation);
     setLfbUniforms(program, w, h, capacity);
     timer.begin(stages, "main render");
     drawScene(s, view, program, w, h);
@@ -639,7 +652,8 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
     timer.resolve();
     for (const StageTime& st : stages) wasted += st.ms;
   }
-  if (stats.rerenders) stats.stages.insert(stats.stages.begin(), {"short-allocation renders", wasted});
+  if (stats.rerenders)
+    stats.stages.insert(stats.stages.begin(), {"short-allocation renders", wasted});
 
   // Counts back to the CPU, in pixel order: stats, BMA's intervals, BASE's peak, tests.
   t = Clock::now();
@@ -650,9 +664,9 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * size_t(w) + size_t(x);
-      uint32_t c = layout == LfbLayout::Coalesced ? raw[lfb::tilesIndex(tiled, uint32_t(x),
-                                                                         uint32_t(y))]
-                                                  : raw[p];
+      uint32_t c = layout == LfbLayout::Coalesced
+                       ? raw[lfb::tilesIndex(tiled, uint32_t(x), uint32_t(y))]
+                       : raw[p];
       if (layout == LfbLayout::BruteForce && c > lo.bruteForceLayers) {
         dropped += c - lo.bruteForceLayers;
         ++droppedPixels;
@@ -710,9 +724,13 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   }
 }
 
-void GlRenderer::Impl::resolve(const Scene& s, const GlRenderOptions& o, GlFrame& frame) {
+void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& frame) {
   const int w = o.width, h = o.height;
   const ResolveOptions& r = o.resolve;
+  if (!fbo || fboWidth != w || fboHeight != h || frame.counts.size() != size_t(w) * size_t(h))
+    throw Error("GL resolve: the frame was not captured at this size");
+  checkGlSupport(o.layout, r);
+  frame.resolve = ResolveStats{};
   ResolveStats& stats = frame.resolve;
   auto t = Clock::now();
   uint32_t peak = 0;
@@ -738,14 +756,14 @@ void GlRenderer::Impl::resolve(const Scene& s, const GlRenderOptions& o, GlFrame
   glViewport(0, 0, w, h);
   glDisable(GL_CULL_FACE);
   bindLfb();
-  const glm::vec4 bg = s.background;
   auto setResolveUniforms = [&](GLuint program) {
     setLfbUniforms(program, w, h, capacity);
     glProgramUniform4f(program, glGetUniformLocation(program, "uBackground"), bg.r, bg.g, bg.b,
                        bg.a);
   };
 
-  if (r.technique.allocation == Allocation::Base || r.technique.sort == SortKind::RegisterBlockGlobal) {
+  if (r.technique.allocation == Allocation::Base ||
+      r.technique.sort == SortKind::RegisterBlockGlobal) {
     const GLuint program = resolveProgram(o.layout, o.lfb, r, stats.maxFrags);
     setResolveUniforms(program);
     glUseProgram(program);
@@ -785,8 +803,7 @@ void GlRenderer::Impl::resolve(const Scene& s, const GlRenderOptions& o, GlFrame
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
     for (uint32_t i = 0; i < intervals.size(); ++i) {
       if (!intervals[i]) continue;
-      const GLuint program =
-          resolveProgram(o.layout, o.lfb, r, std::min(bmaIntervalMax(i), cap));
+      const GLuint program = resolveProgram(o.layout, o.lfb, r, std::min(bmaIntervalMax(i), cap));
       setResolveUniforms(program);
       glUseProgram(program);
       glStencilFunc(GL_EQUAL, GLint(i + 1), 0xff);
@@ -815,14 +832,31 @@ GlFrame GlRenderer::Impl::render(const Scene& s, const View& view, const GlRende
   context.makeCurrent();
   GlFrame frame;
   capture(s, view, o, frame);
-  resolve(s, o, frame);
+  resolve(s.background, o, frame);
   return frame;
 }
 
 GlRenderer::GlRenderer() : mImpl(std::make_unique<Impl>()) {}
 GlRenderer::~GlRenderer() = default;
 
-const std::string& GlRenderer::description() const { return mImpl->context.description(); }
+GlFrame GlRenderer::capture(const Scene& scene, const View& view, const GlRenderOptions& o) {
+  if (o.width <= 0 || o.height <= 0 || o.width > 16384 || o.height > 16384)
+    throw Error("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                " is out of range (1 to 16384 per side)");
+  mImpl->context.makeCurrent();
+  GlFrame frame;
+  mImpl->capture(scene, view, o, frame);
+  return frame;
+}
+
+void GlRenderer::resolve(glm::vec4 background, const GlRenderOptions& o, GlFrame& frame) {
+  mImpl->context.makeCurrent();
+  mImpl->resolve(background, o, frame);
+}
+
+const std::string& GlRenderer::description() const {
+  return mImpl->context.description();
+}
 
 GlFrame GlRenderer::render(const Scene& scene, const View& view, const GlRenderOptions& options) {
   return mImpl->render(scene, view, options);
@@ -834,7 +868,7 @@ size_t GlRenderer::compilePermutations(LfbLayout layout, const LfbOptions& lfb,
   checkGlSupport(layout, resolve);
   mImpl->context.makeCurrent();
   for (int pass = twoPass(layout) ? 0 : 1; pass <= 1; ++pass)
-    mImpl->captureProgram(layout, lfb, shading, pass);
+    for (bool exact : {true, false}) mImpl->captureProgram(layout, lfb, shading, pass, exact);
   mImpl->computeProgram("prefix_sum.comp", {{"SCAN_MODE", "0"}});
   mImpl->computeProgram("prefix_sum.comp", {{"SCAN_MODE", "1"}});
   if (layout == LfbLayout::Coalesced) mImpl->computeProgram("block_max.comp");

@@ -12,7 +12,7 @@ namespace {
 std::string key(const ProgramDesc& d) {
   ShaderDefines defines = d.defines;
   std::sort(defines.begin(), defines.end());
-  std::string k = d.vertex + "|" + d.fragment + "|" + d.compute;
+  std::string k = d.vertex + "|" + d.geometry + "|" + d.fragment + "|" + d.compute;
   for (const auto& [name, value] : defines) k += "|" + name + "=" + value;
   return k;
 }
@@ -55,6 +55,8 @@ uint32_t ProgramCache::get(const ProgramDesc& desc) {
       shaders.push_back(compileStage(GL_COMPUTE_SHADER, desc.compute, desc.defines));
     } else {
       shaders.push_back(compileStage(GL_VERTEX_SHADER, desc.vertex, desc.defines));
+      if (!desc.geometry.empty())
+        shaders.push_back(compileStage(GL_GEOMETRY_SHADER, desc.geometry, desc.defines));
       shaders.push_back(compileStage(GL_FRAGMENT_SHADER, desc.fragment, desc.defines));
     }
   } catch (...) {

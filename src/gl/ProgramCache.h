@@ -10,10 +10,11 @@
 namespace deepimage::gl {
 
 struct ProgramDesc {
-  std::string vertex;    // file names; compute alone, or vertex + fragment
+  std::string vertex;  // file names; compute alone, or vertex (+ geometry) + fragment
   std::string fragment;
   std::string compute;
   ShaderDefines defines;
+  std::string geometry;
 };
 
 class ProgramCache {

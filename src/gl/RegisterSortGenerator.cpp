@@ -3,7 +3,9 @@
 namespace deepimage::gl {
 namespace {
 
-std::string reg(int i) { return "r" + std::to_string(i); }
+std::string reg(int i) {
+  return "r" + std::to_string(i);
+}
 
 std::string generateBlock(int k) {
   std::string s = "void rsSortBlock(uint base, uint n) {\n";

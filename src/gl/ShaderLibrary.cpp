@@ -92,8 +92,9 @@ std::string mapShaderLog(const std::string& log, const std::vector<std::string>&
     auto where = [&files](const std::string& source, const std::string& lineText) {
       const long n = std::stol(source), l = std::stol(lineText);
       const long file = n ? n : l / kLineStride;
-      const std::string name =
-          size_t(file) < files.size() ? files[size_t(file)] : "<source " + std::to_string(file) + ">";
+      const std::string name = size_t(file) < files.size()
+                                   ? files[size_t(file)]
+                                   : "<source " + std::to_string(file) + ">";
       return name + ":" + std::to_string(l % kLineStride);
     };
     if (std::regex_search(line, m, kMesa))

@@ -20,7 +20,7 @@ const std::vector<ShaderFile>& embeddedShaderFiles();
 using ShaderDefines = std::vector<std::pair<std::string, std::string>>;
 
 struct AssembledShader {
-  std::string text;                 // starts with #version
+  std::string text;                // starts with #version
   std::vector<std::string> files;  // source-string number -> file name; 0 is the defines
 };
 

@@ -1,18 +1,95 @@
 // Capture: every fragment into the LFB. No depth test, no colour writes; early fragment tests
 // stay off (the default) since nothing may be rejected before the shader stores.
+// With EXACT_RASTER the interpolation is the CPU rasterizer's, bit for bit: edge functions of
+// the snapped vertices at the pixel centre, converted to float, then glm's order of operations
+// without fused multiply-adds; divisions in double, which rounds to the same float.
 #include "lfb.glsl"
 #include "shading.glsl"
 
+#if EXACT_RASTER
+in vec3 gNormal;
+in vec2 gUv;
+in float gDepth;
+flat in int gExact;
+flat in ivec3 gX;
+flat in ivec3 gY;
+flat in vec3 gInvW;
+flat in vec3 gDepthW;
+flat in vec2 gUv0, gUv1, gUv2;
+flat in vec3 gN0, gN1, gN2;
+#define V_NORMAL gNormal
+#define V_UV gUv
+#define V_DEPTH gDepth
+#else
 in vec3 vNormal;
 in vec2 vUv;
 in float vDepth;
+#define V_NORMAL vNormal
+#define V_UV vUv
+#define V_DEPTH vDepth
+#endif
+
+#if EXACT_RASTER
+float dotCpu(vec3 a, vec3 b) {
+  precise vec3 t = a * b;
+  precise float r = t.x + t.y + t.z;
+  return r;
+}
+
+float divideCpu(float a, float b) {
+  return float(double(a) / double(b));
+}
+
+// The edge values of the CPU's triangle at pixel (px, py) in 24.8 fixed point, as floats.
+vec3 edgesAt(double px, double py) {
+  vec3 e;
+  for (int i = 0; i < 3; ++i) {
+    int a = (i + 1) % 3, b = (i + 2) % 3;
+    double v = double(gX[b] - gX[a]) * (py - double(gY[a])) -
+               double(gY[b] - gY[a]) * (px - double(gX[a]));
+    e[i] = float(v);
+  }
+  return e;
+}
+
+vec2 uvAt(vec3 b) {
+  precise vec3 uvw0 = vec3(gUv0.x, gUv1.x, gUv2.x) * gInvW;
+  precise vec3 vvw0 = vec3(gUv0.y, gUv1.y, gUv2.y) * gInvW;
+  float s = divideCpu(1.0, dotCpu(b, gInvW));
+  precise vec2 r = vec2(dotCpu(b, uvw0), dotCpu(b, vvw0)) * s;
+  return r;
+}
+#endif
 
 void main() {
   uint pixel = lfbPixel(ivec2(gl_FragCoord.xy));
+  float depth = V_DEPTH;
+  vec2 uv = V_UV;
+  vec3 normal = V_NORMAL;
+  vec2 dUvDx = dFdxFine(V_UV), dUvDy = dFdyFine(V_UV);
+#if EXACT_RASTER
+  if (gExact != 0) {
+    ivec2 p = ivec2(gl_FragCoord.xy);
+    double px = double(p.x) * 256.0lf + 128.0lf, py = double(p.y) * 256.0lf + 128.0lf;
+    vec3 b = edgesAt(px, py);
+    float perspective = dotCpu(b, gInvW);
+    depth = divideCpu(dotCpu(b, gDepthW), perspective);
+    float s = divideCpu(1.0, perspective);
+    precise vec3 l = b * gInvW * s;
+    precise vec2 u = l.x * gUv0 + l.y * gUv1 + l.z * gUv2;
+    precise vec3 n = l.x * gN0 + l.y * gN1 + l.z * gN2;
+    uv = u;
+    normal = n;
+    // Forward differences to the next pixel centre, as the CPU takes them.
+    precise vec2 dx = uvAt(edgesAt(px + 256.0lf, py)) - uv;
+    precise vec2 dy = uvAt(edgesAt(px, py + 256.0lf)) - uv;
+    dUvDx = dx;
+    dUvDy = dy;
+  }
+#endif
   uint rgba = 0u;
 #if LFB_PASS == 1 || (LFB_LAYOUT != LFB_LINEARIZED && LFB_LAYOUT != LFB_COALESCED)
-  // Forward differences to the next pixel, as the CPU takes them.
-  rgba = shadeFragment(vUv, dFdxFine(vUv), dFdyFine(vUv), vNormal);
+  rgba = shadeFragment(uv, dUvDx, dUvDy, normal);
 #endif
-  lfbAdd(pixel, uvec2(rgba, floatBitsToUint(vDepth)));
+  lfbAdd(pixel, uvec2(rgba, floatBitsToUint(depth)));
 }

@@ -1,5 +1,6 @@
-// Capture: transforms as the CPU's TriangleSetup does (clip = (viewProj * model) * p, eye depth
-// = -(view * model * p).z, normal = normal matrix * n), nothing else.
+// Capture: transforms as the CPU's TriangleSetup does, in glm's order of operations and with
+// `precise` (no fused multiply-adds), so that clip coordinates and eye depths are the CPU's to
+// the bit: clip = (viewProj * model) * p, eye depth = -(view * model * p).z.
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec2 aUv;
@@ -12,10 +13,21 @@ out vec3 vNormal;
 out vec2 vUv;
 out float vDepth;
 
+// glm's mat4 * vec4: (m0 x + m1 y) + (m2 z + m3 w).
+vec4 glmTransform(mat4 m, vec4 v) {
+  precise vec4 a = m[0] * v.x + m[1] * v.y;
+  precise vec4 b = m[2] * v.z + m[3] * v.w;
+  precise vec4 r = a + b;
+  return r;
+}
+
 void main() {
   vec4 p = vec4(aPosition, 1.0);
-  gl_Position = uModelViewProj * p;
-  vDepth = -(uModelView * p).z;
-  vNormal = uNormalMatrix * aNormal;
+  gl_Position = glmTransform(uModelViewProj, p);
+  precise float depth = -glmTransform(uModelView, p).z;
+  vDepth = depth;
+  precise vec3 n = uNormalMatrix[0] * aNormal.x + uNormalMatrix[1] * aNormal.y +
+                   uNormalMatrix[2] * aNormal.z;
+  vNormal = n;
   vUv = aUv;
 }
