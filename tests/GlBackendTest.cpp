@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "GlTestSupport.h"
+#include "TestScenes.h"
 #include "deepimage/DataPaths.h"
 #include "deepimage/Error.h"
 #include "deepimage/Lfb.h"
@@ -135,6 +136,80 @@ INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
                                            SceneView{"smoke", "default", false},
                                            SceneView{"fence", "default", false}),
                          [](const auto& param) { return param.param.scene; });
+
+// MAX_FRAGS keeps the nearest fragments on both backends, and early exit stops at the same
+// fragment, so even these inexact resolves agree.
+TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  const Scene scene = makeLibraryScene("smoke", DataPaths::fromEnvironment());
+  const View& view = scene.views.front();
+  RasterOptions raster;
+  raster.width = kW;
+  raster.height = kH;
+  const auto cpu = makeLfb(LfbLayout::Linearized);
+  captureLfb(*cpu, scene, view, raster);
+  std::vector<uint32_t> cpuCounts(cpu->pixelCount());
+  for (size_t p = 0; p < cpuCounts.size(); ++p) cpuCounts[p] = cpu->count(p);
+  GlRenderOptions go;
+  go.width = kW;
+  go.height = kH;
+  GlFrame frame = gl.capture(scene, view, go);
+  for (const char* name : {"BASE-IS", "BMA-IMS", "BMA-RBS-L"}) {
+    for (int variant = 0; variant < 2; ++variant) {
+      ResolveOptions ro;
+      ro.technique = parseTechnique(name);
+      if (variant == 0) {
+        ro.maxFrags = 20;
+      } else {
+        ro.op = CompositeOperator::Under;
+        ro.earlyExitVisibility = 0.2f;
+      }
+      SCOPED_TRACE(std::string(name) + (variant == 0 ? " max-frags 20" : " early exit 0.2"));
+      ResolveStats cpuStats;
+      const Image cpuImage = resolveLfb(*cpu, scene.background, ro, &cpuStats);
+      go.resolve = ro;
+      gl.resolve(scene.background, go, frame);
+      const Agreement a = compare(cpuImage, cpuCounts, frame);
+      std::printf("  smoke %-10s %-15s identical %7.3f%%  max error %.4f\n", name,
+                  variant == 0 ? "max-frags 20" : "early exit 0.2",
+                  100.0 * double(a.equal) / double(a.pixels), a.maxError);
+      EXPECT_GE(double(a.within) / double(a.pixels), 0.999);
+      if (variant == 0) {
+        EXPECT_GT(frame.resolve.droppedFragments, 0u);
+        // Counts agree exactly here, so the drops do too.
+        EXPECT_EQ(frame.resolve.droppedPixels, cpuStats.droppedPixels);
+      }
+    }
+  }
+}
+
+// Culling: a counter-clockwise (front-facing) triangle survives back-face culling and is
+// culled as a front face, on both backends (the GL backend flips window y with glClipControl).
+TEST(GlBackendOptions, CullingMatchesCpu) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  const Scene scene =
+      test::triangleScene({{4.0f, 4.0f, 0.0f}, {40.0f, 8.0f, 0.0f}, {20.0f, 40.0f, 0.0f}},
+                          {0, 1, 2}, glm::vec4(1.0f, 0.5f, 0.25f, 0.5f));
+  const View view = test::pixelView(kW, kH);
+  for (CullMode cull : {CullMode::None, CullMode::Back, CullMode::Front}) {
+    SCOPED_TRACE(toString(cull));
+    RasterOptions raster;
+    raster.width = kW;
+    raster.height = kH;
+    raster.cull = cull;
+    const auto cpu = makeLfb(LfbLayout::Linearized);
+    const LfbStats stats = captureLfb(*cpu, scene, view, raster);
+    GlRenderOptions go;
+    go.width = kW;
+    go.height = kH;
+    go.cull = cull;
+    const GlFrame frame = gl.render(scene, view, go);
+    EXPECT_EQ(frame.lfb.fragments, stats.fragments);
+    EXPECT_EQ(stats.fragments == 0, cull == CullMode::Front);
+    const Image cpuImage = resolveLfb(*cpu, scene.background, {});
+    EXPECT_TRUE(cpuImage.pixels == frame.image.pixels);
+  }
+}
 
 }  // namespace
 }  // namespace deepimage

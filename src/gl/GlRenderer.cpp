@@ -177,8 +177,10 @@ void checkGlSupport(LfbLayout layout, const ResolveOptions& resolve) {
     throw Error("the GL backend has no REFERENCE technique (std::sort per pixel is CPU only)");
   if (t.presort)
     throw Error("the GL backend does not implement PRESORT yet; use --backend cpu for " + t.name());
-  if (resolve.earlyExitVisibility > 0.0f)
-    throw Error("the GL backend does not implement --early-exit; use --backend cpu");
+  if (resolve.earlyExitVisibility > 0.0f && resolve.op == CompositeOperator::Over)
+    throw Error("early exit needs front-to-back compositing (under); over runs back to front");
+  if (resolve.earlyExitVisibility < 0.0f || resolve.earlyExitVisibility >= 1.0f)
+    throw Error("early-exit visibility must be in [0, 1)");
   if (t.sort == SortKind::RegisterBlockGlobal) {
     if (!addressable(layout))
       throw Error(std::string("RBS-G on the GL backend sorts lists in place and needs a layout "
@@ -760,6 +762,8 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
     setLfbUniforms(program, w, h, capacity);
     glProgramUniform4f(program, glGetUniformLocation(program, "uBackground"), bg.r, bg.g, bg.b,
                        bg.a);
+    if (const GLint loc = glGetUniformLocation(program, "uEarlyExit"); loc >= 0)
+      glProgramUniform1f(program, loc, r.earlyExitVisibility);
   };
 
   if (r.technique.allocation == Allocation::Base ||

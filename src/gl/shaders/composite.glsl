@@ -4,6 +4,7 @@
 #define COMPOSITE_UNDER 1
 
 uniform vec4 uBackground;
+uniform float uEarlyExit;  // under only: stop below this visibility (0: exact)
 
 vec4 unpackRgba8(uint p) {
   const float k = 1.0 / 255.0;
@@ -34,6 +35,11 @@ void compositorAdd(inout Compositor s, uint rgba) {
   s.color += f.rgb * (f.a * s.visibility);
   s.visibility *= 1.0 - f.a;
 #endif
+}
+
+// Under with early exit: the rest of the list is hidden enough to stop (not exact).
+bool compositorDone(Compositor s) {
+  return s.visibility < uEarlyExit;
 }
 
 vec4 compositorFinish(Compositor s) {

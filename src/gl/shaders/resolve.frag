@@ -52,8 +52,15 @@ bool loadFragments(uint pixel, out uint n) {
   for (; lfbValid(it); lfbNext(it)) {
     uvec2 k = lfbLoad(it);
     if (!keyLess(k, gFrags[n - 1u])) continue;
+    // Drop the farthest, insert k in order. (Loops test the index before reading the array:
+    // an && in a for condition miscompiled on Mesa 22.3 llvmpipe.)
     uint j = n - 1u;
-    for (; j > 0u && keyLess(k, gFrags[j - 1u]); --j) gFrags[j] = gFrags[j - 1u];
+    while (j > 0u) {
+      uvec2 prev = gFrags[j - 1u];
+      if (!keyLess(k, prev)) break;
+      gFrags[j] = prev;
+      --j;
+    }
     gFrags[j] = k;
   }
   return true;
@@ -65,7 +72,10 @@ vec4 compositeSorted(uint n) {
 #if COMPOSITE == COMPOSITE_OVER
   for (uint i = n; i-- > 0u;) compositorAdd(s, RS_LOAD(i).x);
 #else
-  for (uint i = 0u; i < n; ++i) compositorAdd(s, RS_LOAD(i).x);
+  for (uint i = 0u; i < n; ++i) {
+    compositorAdd(s, RS_LOAD(i).x);
+    if (compositorDone(s)) break;
+  }
 #endif
   return compositorFinish(s);
 }
@@ -138,6 +148,7 @@ vec4 mergeComposite(uint n) {
 #if COMPOSITE == COMPOSITE_OVER
     --heads[best];
 #else
+    if (compositorDone(s)) break;
     ++heads[best];
 #endif
   }
