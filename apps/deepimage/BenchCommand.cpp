@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "BenchGl.h"
 #include "CommandSupport.h"
 #include "Commands.h"
 #include "LfbOptionsCli.h"
@@ -37,6 +39,7 @@ struct BenchOptions {
   LfbCliOptions lfb;
   std::string table = "techniques";
   bool quiet = false;
+  std::string backend = "cpu";
 };
 
 // Table 3.1: per-stage capture times and memory of each LFB layout, one column a layout.
@@ -56,7 +59,8 @@ struct Row {
   uint64_t fragments = 0;
   uint32_t peak = 0;
   double presortShare = 0;
-  bool exact = true;
+  bool exact = true;      // GL: agrees with the CPU reference (>= 99.9% of pixels within 1/255)
+  double identical = -1;  // GL: fraction of pixels bit-identical to the CPU reference
 };
 
 double median(std::vector<double> v) {
@@ -243,6 +247,11 @@ int runBench(const BenchOptions& o) {
 
   if (o.table != "techniques" && o.table != "lfb")
     throw Error("--table '" + o.table + "': techniques or lfb");
+  std::unique_ptr<GlRenderer> gl;
+  if (o.backend == "gl") {
+    if (o.threads) throw Error("--threads has no meaning with --backend gl");
+    gl = std::make_unique<GlRenderer>();
+  }
   Progress progress(!o.quiet);
   const DataPaths data = DataPaths::fromEnvironment();
   std::vector<Row> rows;
@@ -261,6 +270,57 @@ int runBench(const BenchOptions& o) {
       const std::string label = sceneName + " " + view.name + " " + toString(layout);
       LfbOptions lo = o.lfb.options();
       const auto lfb = makeLfb(layout, lo);
+      if (gl) {
+        // The CPU's reference image, once per view and layout, checks every GL frame.
+        progress.stage("CPU reference for " + label);
+        captureLfb(*lfb, scene, view, raster);
+        const DepthComplexity dc = lfbDepthComplexity(*lfb);
+        ResolveOptions ref;
+        ref.technique = parseTechnique("REFERENCE");
+        const Image expected = resolveLfb(*lfb, scene.background, ref);
+        GlRenderOptions go;
+        go.width = size.width;
+        go.height = size.height;
+        go.layout = layout;
+        go.lfb = lo;
+        if (o.table == "lfb") {
+          progress.stage("GL " + label);
+          go.resolve.technique = parseTechnique("BMA-RBS-L");
+          const GlBenchResult g = benchGl(*gl, scene, view, go, o.warmup, o.repeat, expected);
+          LfbColumn column;
+          column.label = label;
+          column.stageOrder = g.stageOrder;
+          column.stages = g.stages;
+          column.memory = g.memory;
+          column.fragments = g.fragments;
+          lfbColumns.push_back(column);
+          continue;
+        }
+        for (const Technique& t : techniques) {
+          go.resolve = ResolveOptions{};
+          go.resolve.technique = t;
+          try {
+            checkGlSupport(layout, go.resolve);
+          } catch (const Error& e) {
+            std::fprintf(stderr, "note: skipping %s: %s\n", label.c_str(), e.what());
+            continue;
+          }
+          progress.stage("GL " + label + " " + t.name());
+          const GlBenchResult g = benchGl(*gl, scene, view, go, o.warmup, o.repeat, expected);
+          Row row{sceneName, view.name, toString(layout), t.name()};
+          row.captureMs = median(g.captureMs);
+          row.resolveMs = median(g.resolveMs);
+          row.totalMs = row.captureMs + row.resolveMs;
+          for (const auto& [stage, v] : g.stages)
+            if (stage.rfind("resolve: ", 0) == 0) row.resolveStages[stage.substr(9)] = median(v);
+          row.fragments = dc.totalFragments;
+          row.peak = dc.peak;
+          row.exact = g.withinFraction >= 0.999;
+          row.identical = g.identicalFraction;
+          rows.push_back(row);
+        }
+        continue;
+      }
       std::vector<double> captures;
       auto capture = [&] {
         const auto t = std::chrono::steady_clock::now();
@@ -340,14 +400,22 @@ int runBench(const BenchOptions& o) {
   progress.done();
 
   const std::string md = o.table == "lfb" ? lfbTable(lfbColumns) : markdownTables(rows);
-  std::printf("deepimage bench: %dx%d, %d threads, %d warm-up + %d timed runs each\n\n%s",
-              size.width, size.height, threadCount(o.threads), o.warmup, o.repeat, md.c_str());
+  if (gl)
+    std::printf("deepimage bench: %dx%d, GL backend (%s), %d warm-up + %d timed runs each\n\n%s",
+                size.width, size.height, gl->description().c_str(), o.warmup, o.repeat, md.c_str());
+  else
+    std::printf("deepimage bench: %dx%d, %d threads, %d warm-up + %d timed runs each\n\n%s",
+                size.width, size.height, threadCount(o.threads), o.warmup, o.repeat, md.c_str());
   if (!o.markdown.empty()) writeText(o.markdown, md);
   if (!o.json.empty()) {
     nlohmann::json j;
     j["width"] = size.width;
     j["height"] = size.height;
-    j["threads"] = threadCount(o.threads);
+    j["backend"] = o.backend;
+    if (gl)
+      j["device"] = gl->description();
+    else
+      j["threads"] = threadCount(o.threads);
     j["repeat"] = o.repeat;
     j["warmup"] = o.warmup;
     for (const Row& r : rows) {
@@ -363,6 +431,7 @@ int runBench(const BenchOptions& o) {
                         {"exact", r.exact},
                         {"presort_share", r.presortShare}};
       for (const auto& [stage, ms] : r.resolveStages) jr["resolve_stages_ms"][stage] = ms;
+      if (r.identical >= 0) jr["identical_to_cpu"] = r.identical;
       j["rows"].push_back(jr);
     }
     for (const LfbColumn& c : lfbColumns) {
@@ -377,8 +446,9 @@ int runBench(const BenchOptions& o) {
   }
   for (const Row& r : rows)
     if (!r.exact) {
-      std::fprintf(stderr, "deepimage: error: %s on %s %s is not exact\n", r.technique.c_str(),
-                   r.scene.c_str(), r.view.c_str());
+      std::fprintf(stderr, "deepimage: error: %s on %s %s is not exact%s\n", r.technique.c_str(),
+                   r.scene.c_str(), r.view.c_str(),
+                   gl ? " (the GL image disagrees with the CPU reference)" : "");
       return 1;
     }
   return 0;
@@ -411,6 +481,10 @@ CommandRun addBenchCommand(CLI::App& app) {
   cmd->add_option("--table", o->table,
                   "techniques (Tables 5.2/5.3, default) or lfb (Table 3.1: capture stages and "
                   "memory per layout; use --layouts all)");
+  cmd->add_option("--backend", o->backend,
+                  "cpu (default) or gl: time the OpenGL backend with GPU timer queries, each "
+                  "image checked against the CPU reference")
+      ->check(CLI::IsMember({"cpu", "gl"}));
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   return [o] { return runBench(*o); };
 }
