@@ -77,6 +77,8 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   raster.width = kW;
   raster.height = kH;
   for (LfbLayout layout : kAllLfbLayouts) {
+    // The deepest, heaviest scene runs on one layout; the others cover every combination.
+    if (!GetParam().everyCombination && layout != LfbLayout::Linearized) continue;
     LfbOptions lo;
     lo.predictedFragments = 64;  // linked layouts grow and render again, on both backends
     // Few layers, so the brute force overflow policy (keep the nearest) is exercised too.
@@ -129,13 +131,12 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   std::printf("  %s: %d combinations in %.1f s (CPU and GL, llvmpipe)\n", name.c_str(), combos, s);
 }
 
-INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
-                         ::testing::Values(SceneView{"tori", "default", true},
-                                           SceneView{"hairball", "fwd", true},
-                                           SceneView{"planes", "rev", false},
-                                           SceneView{"smoke", "default", false},
-                                           SceneView{"fence", "default", false}),
-                         [](const auto& param) { return param.param.scene; });
+INSTANTIATE_TEST_SUITE_P(
+    ThesisScenes, GlBackend,
+    ::testing::Values(SceneView{"tori", "default", true}, SceneView{"hairball", "fwd", false},
+                      SceneView{"planes", "rev", true}, SceneView{"smoke", "default", true},
+                      SceneView{"fence", "default", true}, SceneView{"powerplant", "v1", true}),
+    [](const auto& param) { return param.param.scene + "_" + param.param.view; });
 
 // MAX_FRAGS keeps the nearest fragments on both backends, and early exit stops at the same
 // fragment, so even these inexact resolves agree.

@@ -41,6 +41,7 @@ struct RenderOptions {
   bool stats = false;
   bool quiet = false;
   std::string backend = "cpu";
+  std::string glInterpolation = "exact";
 };
 
 void checkOutputPath(const std::string& path, bool image) {
@@ -101,7 +102,7 @@ int runRender(const RenderOptions& o) {
   if (o.backend == "gl") {
     progress.done();
     GlRenderOptions gl{raster.width, raster.height, raster.cull, raster.shading,
-                       layout,       lfbOptions,    resolve};
+                       layout,       lfbOptions,    resolve,     o.glInterpolation == "exact"};
     return renderGl(scene, view, gl, {o.output, o.statsJson, o.stats, o.quiet}, stages);
   }
 
@@ -167,6 +168,10 @@ CommandRun addRenderCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--backend", o->backend, "cpu (default) or gl (OpenGL 4.5, headless EGL)")
       ->check(CLI::IsMember({"cpu", "gl"}));
+  cmd->add_option("--gl-interpolation", o->glInterpolation,
+                  "GL only: exact (default; the CPU rasterizer's arithmetic, bit for bit) or "
+                  "native (GL's own interpolation, cheaper)")
+      ->check(CLI::IsMember({"exact", "native"}));
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")

@@ -213,12 +213,7 @@ struct GlRenderer::Impl {
     return lib;
   }
 
-  Impl() {
-    glCreateVertexArrays(1, &emptyVao);
-    // Window row 0 at the top, as the CPU rasterizer's y-down window coordinates: the pixel
-    // index gl_FragCoord gives is then the CPU's, and glReadPixels returns rows top first.
-    glClipControl(GL_UPPER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
-  }
+  Impl() { glCreateVertexArrays(1, &emptyVao); }
   ~Impl() {
     scene.release();
     if (fbo) glDeleteFramebuffers(1, &fbo);
@@ -387,7 +382,7 @@ struct GlRenderer::Impl {
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
   }
 
-  void drawScene(const Scene& s, const View& view, GLuint program, int w, int h) {
+  void drawScene(const Scene& s, const View& view, GLuint program, int w, int h, CullMode cull) {
     glUseProgram(program);
     const glm::mat4 viewMatrix = view.camera.viewMatrix();
     const glm::mat4 viewProj = view.camera.projectionMatrix(float(w) / float(h)) * viewMatrix;
@@ -402,6 +397,8 @@ struct GlRenderer::Impl {
     glUniform3fv(glGetUniformLocation(program, "uToLight"), 1, glm::value_ptr(toLight));
     glUniform3fv(glGetUniformLocation(program, "uLight"), 1, glm::value_ptr(s.light.color));
     glUniform3fv(glGetUniformLocation(program, "uAmbient"), 1, glm::value_ptr(s.light.ambient));
+    if (const GLint loc = glGetUniformLocation(program, "uCull"); loc >= 0)
+      glUniform1i(loc, cull == CullMode::Back ? 1 : cull == CullMode::Front ? 2 : 0);
     if (const GLint loc = glGetUniformLocation(program, "uViewport"); loc >= 0) {
       // The CPU's viewport and guard band (TriangleSetup.cpp: 16384 pixels each side).
       constexpr float kGuardBandPixels = 16384.0f;
@@ -490,7 +487,12 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_STENCIL_TEST);
   glDisable(GL_BLEND);
-  if (o.cull == CullMode::None) {
+  // The capture shaders negate clip y, so window row 0 (memory row 0, gl_FragCoord.y = 0.5) is
+  // the CPU's top row and glReadPixels returns rows top first. Negating y rather than choosing
+  // GL_UPPER_LEFT keeps llvmpipe's edge tie rule the CPU's top-left rule. It also turns
+  // counter-clockwise faces clockwise. The CPU-exact path culls in its geometry shader.
+  glFrontFace(GL_CW);
+  if (o.cull == CullMode::None || o.exactInterpolation) {
     glDisable(GL_CULL_FACE);
   } else {
     glEnable(GL_CULL_FACE);
@@ -579,7 +581,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
       const GLuint countProgram = captureProgram(layout, lo, o.shading, 0, o.exactInterpolation);
       setLfbUniforms(countProgram, w, h, capacity);
       timer.begin(stages, "count render");
-      drawScene(s, view, countProgram, w, h);
+      drawScene(s, view, countProgram, w, h, o.cull);
       glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
       timer.end();
 
@@ -618,7 +620,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
       timer.begin(stages, "main render");
       counts.fill(0, countSlots * 4);
       glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-      drawScene(s, view, fillProgram, w, h);
+      drawScene(s, view, fillProgram, w, h, o.cull);
       glMemoryBarrier(GL_ALL_BARRIER_BITS);
       timer.end();
       timer.resolve();
@@ -629,7 +631,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
     const GLuint program = captureProgram(layout, lo, o.shading, 1, o.exactInterpolation);
     setLfbUniforms(program, w, h, capacity);
     timer.begin(stages, "main render");
-    drawScene(s, view, program, w, h);
+    drawScene(s, view, program, w, h, o.cull);
     glMemoryBarrier(GL_ALL_BARRIER_BITS);
     timer.end();
     if (layout == LfbLayout::BruteForce) {

@@ -13,6 +13,7 @@ in float gDepth;
 flat in int gExact;
 flat in ivec3 gX;
 flat in ivec3 gY;
+flat in ivec3 gBias;
 flat in vec3 gInvW;
 flat in vec3 gDepthW;
 flat in vec2 gUv0, gUv1, gUv2;
@@ -41,15 +42,21 @@ float divideCpu(float a, float b) {
 }
 
 // The edge values of the CPU's triangle at pixel (px, py) in 24.8 fixed point, as floats.
+double edgeAt(int i, double px, double py) {
+  int a = (i + 1) % 3, b = (i + 2) % 3;
+  return double(gX[b] - gX[a]) * (py - double(gY[a])) -
+         double(gY[b] - gY[a]) * (px - double(gX[a]));
+}
+
 vec3 edgesAt(double px, double py) {
-  vec3 e;
-  for (int i = 0; i < 3; ++i) {
-    int a = (i + 1) % 3, b = (i + 2) % 3;
-    double v = double(gX[b] - gX[a]) * (py - double(gY[a])) -
-               double(gY[b] - gY[a]) * (px - double(gX[a]));
-    e[i] = float(v);
-  }
-  return e;
+  return vec3(float(edgeAt(0, px, py)), float(edgeAt(1, px, py)), float(edgeAt(2, px, py)));
+}
+
+// The CPU's coverage test: inside every edge, and on an edge only if it is a top or left one.
+bool cpuCovers(double px, double py) {
+  for (int i = 0; i < 3; ++i)
+    if (edgeAt(i, px, py) - double(gBias[i]) < 0.0lf) return false;
+  return true;
 }
 
 vec2 uvAt(vec3 b) {
@@ -71,6 +78,8 @@ void main() {
   if (gExact != 0) {
     ivec2 p = ivec2(gl_FragCoord.xy);
     double px = double(p.x) * 256.0lf + 128.0lf, py = double(p.y) * 256.0lf + 128.0lf;
+    // GL rasterized the triangle grown a little: keep exactly the CPU's pixels.
+    if (!cpuCovers(px, py)) discard;
     vec3 b = edgesAt(px, py);
     float perspective = dotCpu(b, gInvW);
     depth = divideCpu(dotCpu(b, gDepthW), perspective);

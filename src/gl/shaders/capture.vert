@@ -23,7 +23,12 @@ vec4 glmTransform(mat4 m, vec4 v) {
 
 void main() {
   vec4 p = vec4(aPosition, 1.0);
+  // The CPU's clip position; the geometry shader (or, without EXACT_RASTER, the line below)
+  // flips y for GL's lower-left window origin.
   gl_Position = glmTransform(uModelViewProj, p);
+#if !EXACT_RASTER
+  gl_Position.y = -gl_Position.y;
+#endif
   precise float depth = -glmTransform(uModelView, p).z;
   vDepth = depth;
   precise vec3 n = uNormalMatrix[0] * aNormal.x + uNormalMatrix[1] * aNormal.y +
