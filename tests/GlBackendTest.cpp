@@ -67,7 +67,12 @@ class GlBackend : public ::testing::TestWithParam<SceneView> {};
 TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   GlRenderer& gl = test::sharedGlRenderer();
   const std::string name = GetParam().scene + " " + GetParam().view;
-  const Scene scene = makeLibraryScene(GetParam().scene, DataPaths::fromEnvironment());
+  Scene scene;
+  try {
+    scene = makeLibraryScene(GetParam().scene, DataPaths::fromEnvironment());
+  } catch (const FileError& e) {
+    GTEST_SKIP() << "data missing: " << e.what();  // the real-mesh scenes need the data set
+  }
   const View* found = scene.findView(GetParam().view);
   ASSERT_NE(found, nullptr);
   const View& view = *found;

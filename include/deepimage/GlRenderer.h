@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "deepimage/DeepImage.h"
 #include "deepimage/Image.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/Rasterizer.h"
@@ -60,6 +61,9 @@ class GlRenderer {
   // be this frame's, with the same size and layout. RBS-G leaves the lists sorted in place.
   GlFrame capture(const Scene& scene, const View& view, const GlRenderOptions& options);
   void resolve(glm::vec4 background, const GlRenderOptions& options, GlFrame& frame);
+  // Every fragment of the last capture, read back from the GPU in the layout's storage order
+  // (before any RBS-G resolve sorts them in place).
+  DeepImage readDeepImage(const GlRenderOptions& options, const GlFrame& frame);
 
   // Compiles every program the CLI can select for this layout, technique and size class
   // (BASE with MAX_FRAGS up to maxFrags, BMA intervals up to it); returns how many exist.

@@ -14,7 +14,8 @@ set(DEEPIMAGE_GL_SHADERS
     bma_mask.frag
     resolve.frag
     prefix_sum.comp
-    block_max.comp)
+    block_max.comp
+    lfb_export.comp)
 set(shader_paths "")
 foreach(name IN LISTS DEEPIMAGE_GL_SHADERS)
   list(APPEND shader_paths ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${name})

@@ -10,6 +10,7 @@
 #include <array>
 #include <bit>
 #include <chrono>
+#include <cstring>
 #include <glm/gtc/type_ptr.hpp>
 #include <map>
 
@@ -79,16 +80,19 @@ struct GpuScene {
   std::string name;
   size_t triangles = 0;
   std::vector<GpuMesh> meshes;
-  std::vector<GLuint> textures;
+  std::vector<int> textureLevels;  // per texture: index of its level 0 in the level table
+  GLuint texels = 0, levels = 0;
   void release() {
     for (GpuMesh& m : meshes) {
       glDeleteVertexArrays(1, &m.vao);
       glDeleteBuffers(1, &m.vbo);
       if (m.ebo) glDeleteBuffers(1, &m.ebo);
     }
-    if (!textures.empty()) glDeleteTextures(GLsizei(textures.size()), textures.data());
+    if (texels) glDeleteBuffers(1, &texels);
+    if (levels) glDeleteBuffers(1, &levels);
+    texels = levels = 0;
     meshes.clear();
-    textures.clear();
+    textureLevels.clear();
     scene = nullptr;
   }
 };
@@ -288,19 +292,25 @@ struct GlRenderer::Impl {
       }
       scene.meshes.push_back(g);
     }
+    // Every level of every texture in one buffer of RGBA8 texels, and a table of levels.
+    std::vector<uint32_t> texels;
+    std::vector<uint32_t> levels;  // offset, width, height, 0 per level
     for (const Texture& t : s.textures) {
-      GLuint tex;
-      glCreateTextures(GL_TEXTURE_2D, 1, &tex);
-      const auto& levels = t.levels();
-      glTextureStorage2D(tex, GLsizei(levels.size()), GL_RGBA8UI, t.width(), t.height());
-      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-      for (size_t l = 0; l < levels.size(); ++l)
-        glTextureSubImage2D(tex, GLint(l), 0, 0, levels[l].width, levels[l].height, GL_RGBA_INTEGER,
-                            GL_UNSIGNED_BYTE, levels[l].rgba.data());
-      glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
-      glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      scene.textures.push_back(tex);
+      scene.textureLevels.push_back(int(levels.size() / 4));
+      for (const MipLevel& l : t.levels()) {
+        levels.insert(levels.end(),
+                      {uint32_t(texels.size()), uint32_t(l.width), uint32_t(l.height), 0u});
+        const size_t n = size_t(l.width) * size_t(l.height);
+        texels.resize(texels.size() + n);
+        std::memcpy(texels.data() + texels.size() - n, l.rgba.data(), n * 4);
+      }
     }
+    texels.push_back(0);
+    levels.insert(levels.end(), {0u, 1u, 1u, 0u});
+    glCreateBuffers(1, &scene.texels);
+    glNamedBufferStorage(scene.texels, GLsizeiptr(texels.size() * 4), texels.data(), 0);
+    glCreateBuffers(1, &scene.levels);
+    glNamedBufferStorage(scene.levels, GLsizeiptr(levels.size() * 4), levels.data(), 0);
     scene.scene = &s;
     scene.name = s.name;
     scene.triangles = s.triangleCount();
@@ -393,6 +403,9 @@ struct GlRenderer::Impl {
     const GLint locTextured = glGetUniformLocation(program, "uTextured");
     const GLint locTexels = glGetUniformLocation(program, "uTexelsPerUv");
     const GLint locLevels = glGetUniformLocation(program, "uMipLevels");
+    const GLint locBase = glGetUniformLocation(program, "uTextureLevels");
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, scene.texels);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, scene.levels);
     const glm::vec3 toLight = -glm::normalize(s.light.direction);
     glUniform3fv(glGetUniformLocation(program, "uToLight"), 1, glm::value_ptr(toLight));
     glUniform3fv(glGetUniformLocation(program, "uLight"), 1, glm::value_ptr(s.light.color));
@@ -434,7 +447,7 @@ struct GlRenderer::Impl {
       glUniform1i(locTextured, texture >= 0);
       if (texture >= 0) {
         const Texture& t = s.textures[size_t(texture)];
-        glBindTextureUnit(0, scene.textures[size_t(texture)]);
+        glUniform1i(locBase, scene.textureLevels[size_t(texture)]);
         glUniform2f(locTexels, float(t.width()), float(t.height()));
         glUniform1i(locLevels, GLint(t.levels().size()));
       }
@@ -860,6 +873,38 @@ void GlRenderer::resolve(glm::vec4 background, const GlRenderOptions& o, GlFrame
   mImpl->resolve(background, o, frame);
 }
 
+DeepImage GlRenderer::readDeepImage(const GlRenderOptions& o, const GlFrame& frame) {
+  Impl& m = *mImpl;
+  m.context.makeCurrent();
+  const size_t pixels = size_t(o.width) * size_t(o.height);
+  if (frame.counts.size() != pixels) throw Error("GL read-back: the frame is not this size");
+  std::vector<uint64_t> offsets(pixels + 1, 0);
+  std::vector<uint32_t> offsets32(pixels);
+  for (size_t p = 0; p < pixels; ++p) {
+    offsets32[p] = uint32_t(offsets[p]);
+    offsets[p + 1] = offsets[p] + frame.counts[p];
+  }
+  if (offsets.back() >= kNull) throw Error("GL read-back: too many fragments for 32-bit offsets");
+  Buffer in, out;
+  in.ensure(pixels * 4);
+  glNamedBufferSubData(in.id, 0, GLsizeiptr(pixels * 4), offsets32.data());
+  out.ensure(offsets.back() * 8);
+  const GLuint program =
+      m.programs.get({"", "", "lfb_export.comp", Impl::lfbDefines(o.layout, o.lfb)});
+  Impl::setLfbUniforms(program, o.width, o.height, m.capacity);
+  glUseProgram(program);
+  m.bindLfb();
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, in.id);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, out.id);
+  glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+  glDispatchCompute(GLuint((pixels + 255) / 256), 1, 1);
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
+  std::vector<Fragment> fragments(offsets.back());
+  if (!fragments.empty())
+    glGetNamedBufferSubData(out.id, 0, GLsizeiptr(fragments.size() * 8), fragments.data());
+  return DeepImage(o.width, o.height, std::move(offsets), std::move(fragments));
+}
+
 const std::string& GlRenderer::description() const {
   return mImpl->context.description();
 }
@@ -878,6 +923,7 @@ size_t GlRenderer::compilePermutations(LfbLayout layout, const LfbOptions& lfb,
   mImpl->computeProgram("prefix_sum.comp", {{"SCAN_MODE", "0"}});
   mImpl->computeProgram("prefix_sum.comp", {{"SCAN_MODE", "1"}});
   if (layout == LfbLayout::Coalesced) mImpl->computeProgram("block_max.comp");
+  mImpl->programs.get({"", "", "lfb_export.comp", Impl::lfbDefines(layout, lfb)});
   const bool bma = resolve.technique.allocation == Allocation::Bma &&
                    resolve.technique.sort != SortKind::RegisterBlockGlobal;
   if (bma) mImpl->maskProgram(layout, lfb);

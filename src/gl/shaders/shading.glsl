@@ -10,62 +10,93 @@ uniform vec4 uColor;  // rgb, alpha already multiplied by opacity
 uniform bool uTextured;
 uniform vec2 uTexelsPerUv;
 uniform int uMipLevels;
+uniform int uTextureLevels;  // index of this texture's level 0 in texLevels
 uniform vec3 uToLight;
 uniform vec3 uLight;
 uniform vec3 uAmbient;
-// The CPU's mip chain, as integers so that filtering runs in the same float arithmetic.
-layout(binding = 0) uniform usampler2D uTexture;
+// The CPU's mip chains, RGBA8 texels in one buffer with a table of levels (offset, width,
+// height): filtering runs in the CPU's float arithmetic and each lane reads its own level
+// (texelFetch from a mipmapped texture returned zeros for some lanes on llvmpipe when the lanes
+// of a quad wanted different levels).
+layout(std430, binding = 7) readonly buffer TexelData { uint texels[]; };
+layout(std430, binding = 8) readonly buffer TexLevels { uvec4 texLevels[]; };
+
+vec4 texel(uvec4 level, int x, int y) {
+  uint t = texels[level.x + uint(y) * level.y + uint(x)];
+  return vec4(float(t & 0xffu), float((t >> 8) & 0xffu), float((t >> 16) & 0xffu),
+              float(t >> 24));
+}
 
 uint packRgba8(vec4 c) {
-  uvec4 q = uvec4(clamp(c, 0.0, 1.0) * 255.0 + 0.5);
+  precise vec4 v = clamp(c, 0.0, 1.0) * 255.0 + 0.5;
+  uvec4 q = uvec4(v);
   return q.r | (q.g << 8) | (q.b << 16) | (q.a << 24);
 }
 
 vec3 safeNormalize(vec3 n) {
-  float len2 = dot(n, n);
-  return len2 > 0.0 ? n * (1.0 / sqrt(len2)) : vec3(0.0, 0.0, 1.0);
+  precise float len2 = dot(n, n);
+  precise vec3 r = len2 > 0.0 ? n * (1.0 / sqrt(len2)) : vec3(0.0, 0.0, 1.0);
+  return r;
+}
+
+// NaN and max/clamp with the C++ library's semantics: compilers may fold isnan() away and GLSL
+// leaves max(NaN, y) undefined, while std::max(NaN, y) is NaN and std::clamp(NaN, ..) is NaN.
+bool isNanBits(float x) {
+  return (floatBitsToUint(x) & 0x7fffffffu) > 0x7f800000u;
+}
+float cpuMax(float a, float b) {
+  return a < b ? b : a;
+}
+float cpuClamp(float v, float lo, float hi) {
+  return v < lo ? lo : (hi < v ? hi : v);
 }
 
 float cpuFract(float x) {
-  if (!(abs(x) < 8388608.0)) return 0.0;
-  return x - floor(x);
+  if (isNanBits(x) || !(abs(x) < 8388608.0)) return 0.0;
+  precise float r = x - floor(x);
+  return r;
 }
 
 // GL_REPEAT texel pair along one axis, as wrapPair() in Texture.cpp.
 void wrapPair(float t, int size, out int i0, out int i1, out float frac) {
   int i = int(floor(t));
-  frac = t - float(i);
+  precise float f = t - float(i);
+  frac = f;
   if (i < 0) i += size;
   if (i >= size) i -= size;
   i0 = i;
   i1 = (i + 1 == size) ? 0 : i + 1;
 }
 
-vec4 sampleLevel(int level, vec2 uv) {
-  ivec2 size = textureSize(uTexture, level);
+vec4 sampleLevel(int l, vec2 uv) {
+  uvec4 level = texLevels[uTextureLevels + l];
+  ivec2 size = ivec2(level.yz);
   // Texel centres at (i + 0.5) / size; v = 0 is the bottom row, stored rows run top down.
-  float x = cpuFract(uv.x) * float(size.x) - 0.5;
-  float y = cpuFract(1.0 - uv.y) * float(size.y) - 0.5;
+  precise float x = cpuFract(uv.x) * float(size.x) - 0.5;
+  precise float y = cpuFract(1.0 - uv.y) * float(size.y) - 0.5;
   int x0, x1, y0, y1;
   float fx, fy;
   wrapPair(x, size.x, x0, x1, fx);
   wrapPair(y, size.y, y0, y1, fy);
-  vec4 acc = vec4(texelFetch(uTexture, ivec2(x0, y0), level)) * ((1.0 - fx) * (1.0 - fy));
-  acc += vec4(texelFetch(uTexture, ivec2(x1, y0), level)) * (fx * (1.0 - fy));
-  acc += vec4(texelFetch(uTexture, ivec2(x0, y1), level)) * ((1.0 - fx) * fy);
-  acc += vec4(texelFetch(uTexture, ivec2(x1, y1), level)) * (fx * fy);
-  return acc * (1.0 / 255.0);
+  // The CPU's order of operations, without fused multiply-adds (`precise`).
+  precise vec4 acc = texel(level, x0, y0) * ((1.0 - fx) * (1.0 - fy));
+  acc += texel(level, x1, y0) * (fx * (1.0 - fy));
+  acc += texel(level, x0, y1) * ((1.0 - fx) * fy);
+  acc += texel(level, x1, y1) * (fx * fy);
+  precise vec4 r = acc * (1.0 / 255.0);
+  return r;
 }
 
 vec4 sampleTexture(vec2 uv, float lod) {
   float maxLod = float(uMipLevels - 1);
-  lod = isnan(lod) ? 0.0 : clamp(lod, 0.0, maxLod);
+  lod = isNanBits(lod) ? 0.0 : cpuClamp(lod, 0.0, maxLod);
   int l0 = int(lod);
   float t = lod - float(l0);
   vec4 a = sampleLevel(l0, uv);
   if (t <= 0.0 || l0 + 1 >= uMipLevels) return a;
   vec4 b = sampleLevel(l0 + 1, uv);
-  return a + (b - a) * t;
+  precise vec4 r = a + (b - a) * t;
+  return r;
 }
 
 uint shadeFragment(vec2 uv, vec2 dUvDx, vec2 dUvDy, vec3 normal) {
@@ -74,15 +105,15 @@ uint shadeFragment(vec2 uv, vec2 dUvDx, vec2 dUvDy, vec3 normal) {
 #elif SHADING == SHADING_NORMAL
   return packRgba8(vec4(safeNormalize(normal) * 0.5 + 0.5, 1.0));
 #else
-  vec4 c = uColor;
+  precise vec4 c = uColor;
   if (uTextured) {
-    vec2 dx = dUvDx * uTexelsPerUv;
-    vec2 dy = dUvDy * uTexelsPerUv;
-    float rho2 = max(dot(dx, dx), dot(dy, dy));
+    precise vec2 dx = dUvDx * uTexelsPerUv;
+    precise vec2 dy = dUvDy * uTexelsPerUv;
+    precise float rho2 = cpuMax(dot(dx, dx), dot(dy, dy));
     c *= sampleTexture(uv, rho2 > 0.0 ? 0.5 * log2(rho2) : 0.0);
   }
 #if SHADING == SHADING_LIT
-  float diffuse = abs(dot(safeNormalize(normal), uToLight));
+  precise float diffuse = abs(dot(safeNormalize(normal), uToLight));
   c = vec4(c.rgb * (uAmbient + uLight * diffuse), c.a);
 #endif
   return packRgba8(c);
