@@ -140,7 +140,8 @@ INSTANTIATE_TEST_SUITE_P(
     ThesisScenes, GlBackend,
     ::testing::Values(SceneView{"tori", "default", true}, SceneView{"hairball", "fwd", false},
                       SceneView{"planes", "rev", true}, SceneView{"smoke", "default", true},
-                      SceneView{"fence", "default", true}, SceneView{"powerplant", "v1", true}),
+                      SceneView{"fence", "default", true}, SceneView{"powerplant", "v1", true},
+                      SceneView{"atrium", "v1", false}),
     [](const auto& param) { return param.param.scene + "_" + param.param.view; });
 
 // MAX_FRAGS keeps the nearest fragments on both backends, and early exit stops at the same
@@ -186,6 +187,35 @@ TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
         EXPECT_EQ(frame.resolve.droppedPixels, cpuStats.droppedPixels);
       }
     }
+  }
+}
+
+// GL's own rasterization and interpolation (--gl-interpolation native): equal to within
+// rounding, and coverage equal except at edge ties.
+TEST(GlBackendOptions, NativeInterpolationIsWithinTolerance) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  for (const char* name : {"tori", "smoke", "planes"}) {
+    const Scene scene = makeLibraryScene(name, DataPaths::fromEnvironment());
+    const View& view = scene.views.back();
+    RasterOptions raster;
+    raster.width = kW;
+    raster.height = kH;
+    const auto cpu = makeLfb(LfbLayout::Linearized);
+    captureLfb(*cpu, scene, view, raster);
+    std::vector<uint32_t> cpuCounts(cpu->pixelCount());
+    for (size_t p = 0; p < cpuCounts.size(); ++p) cpuCounts[p] = cpu->count(p);
+    GlRenderOptions go;
+    go.width = kW;
+    go.height = kH;
+    go.exactInterpolation = false;
+    const GlFrame frame = gl.render(scene, view, go);
+    const Agreement a = compare(resolveLfb(*cpu, scene.background, {}), cpuCounts, frame);
+    std::printf(
+        "  native %-8s %-8s within 1/255: %7.3f%%  identical %7.3f%%  count mismatches %zu\n", name,
+        view.name.c_str(), 100.0 * double(a.within) / double(a.pixels),
+        100.0 * double(a.equal) / double(a.pixels), a.countMismatches);
+    EXPECT_GE(double(a.within) / double(a.pixels), 0.99) << name;
+    EXPECT_LT(double(a.countMismatches) / double(a.pixels), 0.01) << name;
   }
 }
 

@@ -7,10 +7,6 @@
 #include "shading.glsl"
 
 #if EXACT_RASTER
-in vec3 gNormal;
-in vec2 gUv;
-in float gDepth;
-flat in int gExact;
 flat in ivec3 gX;
 flat in ivec3 gY;
 flat in ivec3 gBias;
@@ -18,16 +14,10 @@ flat in vec3 gInvW;
 flat in vec3 gDepthW;
 flat in vec2 gUv0, gUv1, gUv2;
 flat in vec3 gN0, gN1, gN2;
-#define V_NORMAL gNormal
-#define V_UV gUv
-#define V_DEPTH gDepth
 #else
 in vec3 vNormal;
 in vec2 vUv;
 in float vDepth;
-#define V_NORMAL vNormal
-#define V_UV vUv
-#define V_DEPTH vDepth
 #endif
 
 #if EXACT_RASTER
@@ -70,31 +60,26 @@ vec2 uvAt(vec3 b) {
 
 void main() {
   uint pixel = lfbPixel(ivec2(gl_FragCoord.xy));
-  float depth = V_DEPTH;
-  vec2 uv = V_UV;
-  vec3 normal = V_NORMAL;
-  vec2 dUvDx = dFdxFine(V_UV), dUvDy = dFdyFine(V_UV);
 #if EXACT_RASTER
-  if (gExact != 0) {
-    ivec2 p = ivec2(gl_FragCoord.xy);
-    double px = double(p.x) * 256.0lf + 128.0lf, py = double(p.y) * 256.0lf + 128.0lf;
-    // GL rasterized the triangle grown a little: keep exactly the CPU's pixels.
-    if (!cpuCovers(px, py)) discard;
-    vec3 b = edgesAt(px, py);
-    float perspective = dotCpu(b, gInvW);
-    depth = divideCpu(dotCpu(b, gDepthW), perspective);
-    float s = divideCpu(1.0, perspective);
-    precise vec3 l = b * gInvW * s;
-    precise vec2 u = l.x * gUv0 + l.y * gUv1 + l.z * gUv2;
-    precise vec3 n = l.x * gN0 + l.y * gN1 + l.z * gN2;
-    uv = u;
-    normal = n;
-    // Forward differences to the next pixel centre, as the CPU takes them.
-    precise vec2 dx = uvAt(edgesAt(px + 256.0lf, py)) - uv;
-    precise vec2 dy = uvAt(edgesAt(px, py + 256.0lf)) - uv;
-    dUvDx = dx;
-    dUvDy = dy;
-  }
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  double px = double(p.x) * 256.0lf + 128.0lf, py = double(p.y) * 256.0lf + 128.0lf;
+  // GL rasterized the triangle grown a little: keep exactly the CPU's pixels.
+  if (!cpuCovers(px, py)) discard;
+  vec3 b = edgesAt(px, py);
+  float perspective = dotCpu(b, gInvW);
+  float depth = divideCpu(dotCpu(b, gDepthW), perspective);
+  float s = divideCpu(1.0, perspective);
+  precise vec3 l = b * gInvW * s;
+  precise vec2 uv = l.x * gUv0 + l.y * gUv1 + l.z * gUv2;
+  precise vec3 normal = l.x * gN0 + l.y * gN1 + l.z * gN2;
+  // Forward differences to the next pixel centre, as the CPU takes them.
+  precise vec2 dUvDx = uvAt(edgesAt(px + 256.0lf, py)) - uv;
+  precise vec2 dUvDy = uvAt(edgesAt(px, py + 256.0lf)) - uv;
+#else
+  float depth = vDepth;
+  vec2 uv = vUv;
+  vec3 normal = vNormal;
+  vec2 dUvDx = dFdxFine(vUv), dUvDy = -dFdyFine(vUv);  // window y points up here
 #endif
   uint rgba = 0u;
 #if LFB_PASS == 1 || (LFB_LAYOUT != LFB_LINEARIZED && LFB_LAYOUT != LFB_COALESCED)

@@ -1,22 +1,20 @@
-// Capture, CPU-exact rasterization: the CPU's triangle set-up (TriangleSetup.cpp) once per
-// triangle. Window coordinates snapped to 24.8 fixed point, the CPU's culling, vertices ordered
-// so the interior is on the positive side, the top-left rule's edge biases, 1/w and depth/w per
-// vertex, all passed flat: the fragment shader then evaluates the CPU's edge functions, keeps
-// exactly the pixels the CPU covers and interpolates as it does. GL rasterizes the triangle
-// grown by a fraction of a pixel, so that every pixel the CPU covers gets an invocation despite
-// GL's own snapping and tie rules. Triangles the CPU would clip (near, far, guard band) go
-// through GL's own rasterization and interpolation instead.
+// Capture, CPU-exact rasterization: the CPU's clipping (Clipper.cpp) and triangle set-up
+// (TriangleSetup.cpp) once per triangle, in its order of operations without fused
+// multiply-adds. Triangles wholly outside the viewport are dropped; those crossing the near or
+// far plane or the guard band are clipped in clip space and fanned, as the CPU does. Each
+// resulting triangle is snapped to 24.8 fixed point, culled by the CPU's rule, ordered so the
+// interior is on the positive side, and its edge biases (top-left rule), 1/w and depth/w per
+// vertex are passed flat: the fragment shader evaluates the CPU's edge functions, keeps exactly
+// the pixels the CPU covers and interpolates as it does. GL rasterizes each triangle grown by a
+// fraction of a pixel, so that every pixel the CPU covers gets an invocation despite GL's own
+// snapping and tie rules.
 layout(triangles) in;
-layout(triangle_strip, max_vertices = 3) out;
+layout(triangle_strip, max_vertices = 21) out;  // a clipped polygon of 9 vertices: 7 triangles
 
 in vec3 vNormal[];
 in vec2 vUv[];
 in float vDepth[];
 
-out vec3 gNormal;
-out vec2 gUv;
-out float gDepth;
-flat out int gExact;
 flat out ivec3 gX;
 flat out ivec3 gY;
 flat out ivec3 gBias;
@@ -34,13 +32,47 @@ uniform int uCull;       // 0 none, 1 back, 2 front
 const float kDilatePixels = 1.0 / 64.0;
 const float kMaxGrowth = 4.0;
 
-float lroundCpu(float v) {
-  return sign(v) * floor(abs(v) + 0.5);
+struct ClipVertex {
+  vec4 clip;
+  vec3 normal;
+  vec2 uv;
+  float depth;
+};
+
+// Clipper.cpp's planes, in its bit order: near, far, left, right, bottom, top.
+float planeDistance(int plane, vec4 c, vec2 guard) {
+  precise float d;
+  if (plane == 0) d = c.z + c.w;
+  else if (plane == 1) d = c.w - c.z;
+  else if (plane == 2) d = c.x + guard.x * c.w;
+  else if (plane == 3) d = guard.x * c.w - c.x;
+  else if (plane == 4) d = c.y + guard.y * c.w;
+  else d = guard.y * c.w - c.y;
+  return d;
 }
 
-bool needsClip(vec4 c) {
-  return c.z + c.w < 0.0 || c.w - c.z < 0.0 || c.x + uGuard.x * c.w < 0.0 ||
-         uGuard.x * c.w - c.x < 0.0 || c.y + uGuard.y * c.w < 0.0 || uGuard.y * c.w - c.y < 0.0;
+uint outcode(vec4 c, vec2 guard) {
+  uint code = 0u;
+  for (int plane = 0; plane < 6; ++plane)
+    if (planeDistance(plane, c, guard) < 0.0) code |= 1u << uint(plane);
+  return code;
+}
+
+ClipVertex lerpVertex(ClipVertex a, ClipVertex b, float t) {
+  ClipVertex r;
+  precise vec4 clip = a.clip + (b.clip - a.clip) * t;
+  precise vec3 normal = a.normal + (b.normal - a.normal) * t;
+  precise vec2 uv = a.uv + (b.uv - a.uv) * t;
+  precise float depth = a.depth + (b.depth - a.depth) * t;
+  r.clip = clip;
+  r.normal = normal;
+  r.uv = uv;
+  r.depth = depth;
+  return r;
+}
+
+float lroundCpu(float v) {
+  return sign(v) * floor(abs(v) + 0.5);
 }
 
 // The clip position GL rasterizes for CPU window position (in pixels, y down) at this w; y is
@@ -50,34 +82,12 @@ vec4 toGlClip(vec2 window, vec4 clip) {
   return vec4(ndc.x * clip.w, -ndc.y * clip.w, clip.z, clip.w);
 }
 
-void emitNative() {
-  if (uCull != 0) {
-    // Facing from the homogeneous determinant: valid before clipping, whatever the signs of w.
-    vec4 c0 = gl_in[0].gl_Position, c1 = gl_in[1].gl_Position, c2 = gl_in[2].gl_Position;
-    float det = determinant(mat3(c0.xyw, c1.xyw, c2.xyw));
-    bool front = det > 0.0;
-    if ((uCull == 1 && !front) || (uCull == 2 && front)) return;
-  }
-  gExact = 0;
-  for (int i = 0; i < 3; ++i) {
-    gl_Position = vec4(gl_in[i].gl_Position.x, -gl_in[i].gl_Position.y, gl_in[i].gl_Position.zw);
-    gNormal = vNormal[i];
-    gUv = vUv[i];
-    gDepth = vDepth[i];
-    EmitVertex();
-  }
-  EndPrimitive();
-}
-
-void main() {
+// TriangleSetup.cpp's setupTriangle, then the grown triangle for GL to rasterize.
+void emitTriangle(ClipVertex v[3]) {
   ivec3 x, y;
   vec3 invW;
   for (int i = 0; i < 3; ++i) {
-    vec4 c = gl_in[i].gl_Position;
-    if (needsClip(c)) {
-      emitNative();
-      return;
-    }
+    vec4 c = v[i].clip;
     precise float iw = 1.0 / c.w;
     precise float ndcX = c.x * iw;
     precise float ndcY = c.y * iw;
@@ -97,24 +107,17 @@ void main() {
   if ((uCull == 1 && !front) || (uCull == 2 && front)) return;
   // The CPU swaps vertices 1 and 2 of those, so the interior is on the positive side.
   ivec3 order = front ? ivec3(0, 2, 1) : ivec3(0, 1, 2);
-  gExact = 1;
-  gX = ivec3(x[order.x], x[order.y], x[order.z]);
-  gY = ivec3(y[order.x], y[order.y], y[order.z]);
+  ivec3 X = ivec3(x[order.x], x[order.y], x[order.z]);
+  ivec3 Y = ivec3(y[order.x], y[order.y], y[order.z]);
+  ivec3 bias;
   for (int i = 0; i < 3; ++i) {
     int a = (i + 1) % 3, b = (i + 2) % 3;
-    int dx = gX[b] - gX[a], dy = gY[b] - gY[a];
+    int dx = X[b] - X[a], dy = Y[b] - Y[a];
     // Top-left rule: top edges run in +x, left edges in -y (y down).
-    gBias[i] = ((dy == 0 && dx > 0) || dy < 0) ? 0 : 1;
+    bias[i] = ((dy == 0 && dx > 0) || dy < 0) ? 0 : 1;
   }
-  gInvW = vec3(invW[order.x], invW[order.y], invW[order.z]);
-  precise vec3 depthW = vec3(vDepth[order.x], vDepth[order.y], vDepth[order.z]) * gInvW;
-  gDepthW = depthW;
-  gUv0 = vUv[order.x];
-  gUv1 = vUv[order.y];
-  gUv2 = vUv[order.z];
-  gN0 = vNormal[order.x];
-  gN1 = vNormal[order.y];
-  gN2 = vNormal[order.z];
+  vec3 iw = vec3(invW[order.x], invW[order.y], invW[order.z]);
+  precise vec3 depthW = vec3(v[order.x].depth, v[order.y].depth, v[order.z].depth) * iw;
 
   // Grow the triangle about its incentre: every edge moves out by the same distance.
   vec2 p[3];
@@ -125,11 +128,66 @@ void main() {
   float inradius = abs(float(area)) / 65536.0 / perimeter;
   float growth = min((inradius + kDilatePixels) / max(inradius, 1e-20), kMaxGrowth);
   for (int i = 0; i < 3; ++i) {
-    gl_Position = toGlClip(incentre + (p[i] - incentre) * growth, gl_in[i].gl_Position);
-    gNormal = vNormal[i];
-    gUv = vUv[i];
-    gDepth = vDepth[i];
+    // Flat outputs are set for every vertex: whichever is the provoking one carries them.
+    gX = X;
+    gY = Y;
+    gBias = bias;
+    gInvW = iw;
+    gDepthW = depthW;
+    gUv0 = v[order.x].uv;
+    gUv1 = v[order.y].uv;
+    gUv2 = v[order.z].uv;
+    gN0 = v[order.x].normal;
+    gN1 = v[order.y].normal;
+    gN2 = v[order.z].normal;
+    gl_Position = toGlClip(incentre + (p[i] - incentre) * growth, v[i].clip);
     EmitVertex();
   }
   EndPrimitive();
+}
+
+void main() {
+  ClipVertex src[9];
+  for (int i = 0; i < 3; ++i) {
+    src[i].clip = gl_in[i].gl_Position;
+    src[i].normal = vNormal[i];
+    src[i].uv = vUv[i];
+    src[i].depth = vDepth[i];
+  }
+  // Outside the viewport altogether: rejected. Inside the guard band: whole.
+  if ((outcode(src[0].clip, vec2(1.0)) & outcode(src[1].clip, vec2(1.0)) &
+       outcode(src[2].clip, vec2(1.0))) != 0u)
+    return;
+  uint mask = outcode(src[0].clip, uGuard) | outcode(src[1].clip, uGuard) |
+              outcode(src[2].clip, uGuard);
+  int count = 3;
+  // Sutherland-Hodgman in clip space, interpolating from the inside vertex as the CPU does.
+  ClipVertex dst[9];
+  for (int plane = 0; plane < 6 && count > 0; ++plane) {
+    if ((mask & (1u << uint(plane))) == 0u) continue;
+    int n = 0;
+    for (int i = 0; i < count; ++i) {
+      ClipVertex a = src[i];
+      ClipVertex b = src[(i + 1) % count];
+      float da = planeDistance(plane, a.clip, uGuard);
+      float db = planeDistance(plane, b.clip, uGuard);
+      if (da >= 0.0) dst[n++] = a;
+      if ((da >= 0.0) != (db >= 0.0)) {
+        precise float denomA = da - db;
+        precise float denomB = db - da;
+        // Divisions in double round to the same float as the CPU's.
+        dst[n++] = da >= 0.0 ? lerpVertex(a, b, float(double(da) / double(denomA)))
+                             : lerpVertex(b, a, float(double(db) / double(denomB)));
+      }
+    }
+    count = n;
+    for (int i = 0; i < count; ++i) src[i] = dst[i];
+  }
+  ClipVertex t[3];
+  for (int i = 1; i + 1 < count; ++i) {
+    t[0] = src[0];
+    t[1] = src[i];
+    t[2] = src[i + 1];
+    emitTriangle(t);
+  }
 }
