@@ -76,7 +76,7 @@ int runRender(const RenderOptions& o) {
   resolve.threads = o.threads;
   if (o.earlyExit > 0.0f && resolve.op == CompositeOperator::Over)
     throw Error("--early-exit needs --composite under (front to back)");
-  if (o.backend == "gl") checkGlRenderOptions(layout, resolve, !o.deepOut.empty(), o.threads);
+  if (o.backend == "gl") checkGlRenderOptions(layout, resolve, o.threads);
 
   Progress progress(!o.quiet);
   StageTable stages;
@@ -103,7 +103,8 @@ int runRender(const RenderOptions& o) {
     progress.done();
     GlRenderOptions gl{raster.width, raster.height, raster.cull, raster.shading,
                        layout,       lfbOptions,    resolve,     o.glInterpolation == "exact"};
-    return renderGl(scene, view, gl, {o.output, o.statsJson, o.stats, o.quiet}, stages);
+    return renderGl(scene, view, gl,
+                    {o.output, o.statsJson, o.deepOut, o.deepHalf, o.stats, o.quiet}, stages);
   }
 
   progress.stage(std::string("capturing into the ") + toString(layout) + " LFB");

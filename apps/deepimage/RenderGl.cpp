@@ -4,16 +4,15 @@
 #include <cstdio>
 
 #include "Progress.h"
+#include "deepimage/DeepExr.h"
 #include "deepimage/DepthComplexity.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
 
 namespace deepimage::cli {
 
-void checkGlRenderOptions(LfbLayout layout, const ResolveOptions& resolve, bool deepOut,
-                          int threads) {
+void checkGlRenderOptions(LfbLayout layout, const ResolveOptions& resolve, int threads) {
   checkGlSupport(layout, resolve);
-  if (deepOut) throw Error("--deep-out is not supported with --backend gl; use --backend cpu");
   if (threads)
     throw Error("--threads sets CPU worker threads and has no meaning with --backend gl");
 }
@@ -33,8 +32,18 @@ int renderGl(const Scene& scene, const View& view, const GlRenderOptions& option
   progress.stage(std::string("rendering into the ") + toString(options.layout) + " LFB on the GPU");
   // Programs compile on first use, on the CPU, outside the GPU timer queries; the wall total
   // includes them.
-  const GlFrame frame = renderer.render(scene, view, options);
+  GlFrame frame = renderer.capture(scene, view, options);
   for (const StageTime& s : frame.lfb.stages) stages.add("capture: " + s.stage, s.ms);
+  if (!outputs.deepOut.empty()) {
+    // Before the resolve: RBS-G sorts the lists in place, and the file is sorted anyway.
+    t = Clock::now();
+    progress.stage("writing " + outputs.deepOut);
+    DeepExrOptions deepOptions;
+    deepOptions.halfChannels = outputs.deepHalf;
+    writeDeepExr(outputs.deepOut, renderer.readDeepImage(options, frame), deepOptions);
+    stages.add("write deep image (read back from the GPU)", ms(t));
+  }
+  renderer.resolve(scene.background, options, frame);
   for (const StageTime& s : frame.resolve.stages) stages.add("resolve: " + s.stage, s.ms);
   if (!outputs.image.empty()) {
     t = Clock::now();
@@ -65,6 +74,7 @@ int renderGl(const Scene& scene, const View& view, const GlRenderOptions& option
     writeStatsJson(outputs.statsJson, scene.name, view.name, raster, frame.lfb, dc, stages);
     std::printf("wrote %s\n", outputs.statsJson.c_str());
   }
+  if (!outputs.deepOut.empty()) std::printf("wrote %s\n", outputs.deepOut.c_str());
   if (!outputs.image.empty()) std::printf("wrote %s\n", outputs.image.c_str());
   return 0;
 }
