@@ -1,0 +1,51 @@
+// deepimage render and bench with --backend gl, as a user runs them: the same report as the
+// CPU path, the same image file, and clear refusals (exit 2) for what the GL backend lacks.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "CliRunner.h"
+#include "deepimage/ImageIO.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using deepimage::test::runCli;
+
+TEST(GlCli, RenderWritesTheSameImageAsTheCpu) {
+  const fs::path dir = deepimage::test::cliTempDir("GlCli");
+  const std::string common = " --scene smoke --size 64x48 -q --technique BMA-IMS --lfb lp";
+  const auto gl =
+      runCli("render --backend gl" + common + " --stats -o " + (dir / "gl.png").string());
+  ASSERT_EQ(gl.exitCode, 0) << gl.output;
+  for (const char* expected : {"GL backend (", "fragments:", "capture: main render",
+                               "resolve: sort + composite", "head pointers"})
+    EXPECT_NE(gl.output.find(expected), std::string::npos) << expected << "\n" << gl.output;
+  const auto cpu = runCli("render" + common + " -o " + (dir / "cpu.png").string());
+  ASSERT_EQ(cpu.exitCode, 0) << cpu.output;
+  const deepimage::Image a = deepimage::readPng(dir / "gl.png");
+  const deepimage::Image b = deepimage::readPng(dir / "cpu.png");
+  EXPECT_TRUE(a.pixels == b.pixels);
+}
+
+TEST(GlCli, RefusesWhatTheGlBackendCannotDo) {
+  for (const char* args : {"--technique REFERENCE", "--technique BMA-IS+PRESORT",
+                           "--lfb ll --technique RBS-G", "--threads 2", "--backend vulkan"}) {
+    const auto r = runCli(std::string("render --backend gl --scene tori --size 16x16 -q ") + args);
+    EXPECT_EQ(r.exitCode, 2) << args << ": " << r.output;
+  }
+}
+
+TEST(GlCli, BenchChecksEveryFrameAgainstTheCpu) {
+  const fs::path json = deepimage::test::cliTempDir("GlCli") / "bench.json";
+  const auto r = runCli(
+      "bench --backend gl --scene planes --view rev --size 48x32 --repeat 1 "
+      "--warmup 0 -q --technique BASE-IS,BMA-RBS-L --json " +
+      json.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("GL backend"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| BMA-RBS-L |"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(json));
+}
+
+}  // namespace
