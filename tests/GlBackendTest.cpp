@@ -100,8 +100,14 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
     go.lfb = lo;
     GlFrame frame = gl.capture(scene, view, go);
     EXPECT_GT(frame.lfb.fragments, 0u);
-    for (const Technique& t : allTechniques(false)) {
+    bool sortedInPlace = false;
+    for (const Technique& t : allTechniques(true)) {
       if (!glRuns(layout, t)) continue;
+      // PRESORT on every layout of tori and the linearized layout of smoke (shader compiles
+      // dominate the time on llvmpipe).
+      if (t.presort && GetParam().scene != "tori" &&
+          (GetParam().scene != "smoke" || layout != LfbLayout::Linearized))
+        continue;
       if (!GetParam().everyCombination && layout != LfbLayout::Linearized &&
           t.name() != "BMA-RBS-L")
         continue;
@@ -128,6 +134,14 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
             100.0 * mismatched, static_cast<unsigned long long>(frame.lfb.fragments));
         EXPECT_GE(within, 0.999);
         EXPECT_LT(mismatched, 0.001);
+        // Until RBS-G sorts the lists in place (on each backend its own way), the templates
+        // see the same lists and sort the same pixels.
+        if (t.presort && !sortedInPlace) {
+          ResolveStats cpuStats;
+          resolveLfb(*cpu, scene.background, ro, &cpuStats);
+          EXPECT_EQ(frame.resolve.presortedPixels, cpuStats.presortedPixels);
+        }
+        sortedInPlace = sortedInPlace || t.sort == SortKind::RegisterBlockGlobal;
         ++combos;
       }
     }

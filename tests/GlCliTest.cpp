@@ -29,8 +29,8 @@ TEST(GlCli, RenderWritesTheSameImageAsTheCpu) {
 }
 
 TEST(GlCli, RefusesWhatTheGlBackendCannotDo) {
-  for (const char* args : {"--technique REFERENCE", "--technique BMA-IS+PRESORT",
-                           "--lfb ll --technique RBS-G", "--threads 2", "--backend vulkan"}) {
+  for (const char* args : {"--technique REFERENCE", "--lfb ll --technique RBS-G",
+                           "--technique RBS-G --max-frags 8", "--threads 2", "--backend vulkan"}) {
     const auto r = runCli(std::string("render --backend gl --scene tori --size 16x16 -q ") + args);
     EXPECT_EQ(r.exitCode, 2) << args << ": " << r.output;
   }

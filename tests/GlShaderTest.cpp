@@ -83,7 +83,7 @@ TEST(GlShaders, EveryPermutationTheCliCanSelectCompiles) {
   const auto start = std::chrono::steady_clock::now();
   size_t programs = 0;
   for (LfbLayout layout : kAllLfbLayouts) {
-    for (const Technique& t : allTechniques(false)) {
+    for (const Technique& t : allTechniques(true)) {
       for (CompositeOperator op : {CompositeOperator::Over, CompositeOperator::Under}) {
         ResolveOptions ro;
         ro.technique = t;
@@ -96,9 +96,12 @@ TEST(GlShaders, EveryPermutationTheCliCanSelectCompiles) {
         SCOPED_TRACE(std::string(toString(layout)) + " " + t.name());
         // MAX_FRAGS up to 128 covers BASE's powers of two and BMA's first five intervals;
         // larger sizes differ only in array lengths.
+        // PRESORT variants differ from the plain ones only in the template code: sizes to 8.
         for (Shading shading : {Shading::Lit, Shading::Unlit, Shading::Uv, Shading::Normal})
           programs = gl.compilePermutations(layout, LfbOptions{}, ro, shading,
-                                            shading == Shading::Lit ? 128 : 1);
+                                            shading != Shading::Lit ? 1
+                                            : t.presort             ? 8
+                                                                    : 128);
       }
     }
   }

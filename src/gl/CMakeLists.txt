@@ -15,7 +15,8 @@ set(DEEPIMAGE_GL_SHADERS
     resolve.frag
     prefix_sum.comp
     block_max.comp
-    lfb_export.comp)
+    lfb_export.comp
+    presort_templates.comp)
 set(shader_paths "")
 foreach(name IN LISTS DEEPIMAGE_GL_SHADERS)
   list(APPEND shader_paths ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${name})

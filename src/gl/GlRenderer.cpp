@@ -179,8 +179,6 @@ void checkGlSupport(LfbLayout layout, const ResolveOptions& resolve) {
   const Technique& t = resolve.technique;
   if (t.sort == SortKind::Std)
     throw Error("the GL backend has no REFERENCE technique (std::sort per pixel is CPU only)");
-  if (t.presort)
-    throw Error("the GL backend does not implement PRESORT yet; use --backend cpu for " + t.name());
   if (resolve.earlyExitVisibility > 0.0f && resolve.op == CompositeOperator::Over)
     throw Error("early exit needs front-to-back compositing (under); over runs back to front");
   if (resolve.earlyExitVisibility < 0.0f || resolve.earlyExitVisibility >= 1.0f)
@@ -202,6 +200,7 @@ struct GlRenderer::Impl {
   gl::ProgramCache programs{makeLibrary()};
   GpuScene scene;
   Buffer counts, data, offsets, next, locks, allocator, blockMax;
+  Buffer presortOffsets, presortKeys, presortPerm, presortStats;
   // One per level of the recursive prefix sum: 1024^6 elements is beyond any frame.
   std::array<Buffer, 6> scanSums;
   GLuint fbo = 0, colour = 0, stencil = 0;
@@ -342,6 +341,7 @@ struct GlRenderer::Impl {
     p.defines.push_back(
         {"RS_BLOCK", std::to_string(std::min<uint32_t>(32, std::bit_ceil(maxFrags)))});
     p.defines.push_back({"COMPOSITE", r.op == CompositeOperator::Over ? "0" : "1"});
+    p.defines.push_back({"PRESORT", r.technique.presort ? "1" : "0"});
     return programs.get(p);
   }
 
@@ -773,12 +773,49 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   glViewport(0, 0, w, h);
   glDisable(GL_CULL_FACE);
   bindLfb();
+  const GLuint tilesX = GLuint((w + 15) / 16), tilesY = GLuint((h + 15) / 16);
+  if (r.technique.presort) {
+    // Templates from each tile's centre pixel (Presort.cpp): offsets on the CPU from the
+    // counts, the sorts on the GPU.
+    t = Clock::now();
+    const uint32_t limit = std::min<uint32_t>(std::min(peak, cap), 65535);
+    std::vector<uint32_t> tileOffsets(size_t(tilesX) * tilesY + 1, 0);
+    for (GLuint tile = 0; tile < tilesX * tilesY; ++tile) {
+      const int x = std::min(int(tile % tilesX) * 16 + 8, w - 1);
+      const int y = std::min(int(tile / tilesX) * 16 + 8, h - 1);
+      const uint32_t n = frame.counts[size_t(y) * size_t(w) + size_t(x)];
+      tileOffsets[tile + 1] = tileOffsets[tile] + (n <= limit ? n : 0);
+    }
+    presortOffsets.ensure(tileOffsets.size() * 4);
+    glNamedBufferSubData(presortOffsets.id, 0, GLsizeiptr(tileOffsets.size() * 4),
+                         tileOffsets.data());
+    presortKeys.ensure(uint64_t(tileOffsets.back()) * 8);
+    presortPerm.ensure(uint64_t(tileOffsets.back()) * 4);
+    presortStats.ensure(4);
+    presortStats.fill(0, 4);
+    stats.stages.push_back({"presort offsets", msSince(t)});
+    const GLuint program =
+        programs.get({"", "", "presort_templates.comp", lfbDefines(o.layout, o.lfb)});
+    setLfbUniforms(program, w, h, capacity);
+    glProgramUniform2ui(program, glGetUniformLocation(program, "uTiles"), tilesX, tilesY);
+    glUseProgram(program);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, presortOffsets.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 10, presortKeys.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, presortPerm.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, presortStats.id);
+    timer.begin(stats.stages, "presort templates");
+    glDispatchCompute((tilesX * tilesY + 63) / 64, 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    timer.end();
+  }
   auto setResolveUniforms = [&](GLuint program) {
     setLfbUniforms(program, w, h, capacity);
     glProgramUniform4f(program, glGetUniformLocation(program, "uBackground"), bg.r, bg.g, bg.b,
                        bg.a);
     if (const GLint loc = glGetUniformLocation(program, "uEarlyExit"); loc >= 0)
       glProgramUniform1f(program, loc, r.earlyExitVisibility);
+    if (const GLint loc = glGetUniformLocation(program, "uTiles"); loc >= 0)
+      glProgramUniform2ui(program, loc, tilesX, tilesY);
   };
 
   if (r.technique.allocation == Allocation::Base ||
@@ -833,6 +870,11 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   }
   glMemoryBarrier(GL_ALL_BARRIER_BITS);
   timer.resolve();
+  if (r.technique.presort) {
+    uint32_t presorted = 0;
+    glGetNamedBufferSubData(presortStats.id, 0, 4, &presorted);
+    stats.presortedPixels = presorted;
+  }
 
   t = Clock::now();
   frame.image = Image(w, h);
@@ -924,6 +966,8 @@ size_t GlRenderer::compilePermutations(LfbLayout layout, const LfbOptions& lfb,
   mImpl->computeProgram("prefix_sum.comp", {{"SCAN_MODE", "1"}});
   if (layout == LfbLayout::Coalesced) mImpl->computeProgram("block_max.comp");
   mImpl->programs.get({"", "", "lfb_export.comp", Impl::lfbDefines(layout, lfb)});
+  if (resolve.technique.presort)
+    mImpl->programs.get({"", "", "presort_templates.comp", Impl::lfbDefines(layout, lfb)});
   const bool bma = resolve.technique.allocation == Allocation::Bma &&
                    resolve.technique.sort != SortKind::RegisterBlockGlobal;
   if (bma) mImpl->maskProgram(layout, lfb);

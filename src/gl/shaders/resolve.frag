@@ -12,6 +12,10 @@
 #define SORT_RBS_G 3
 
 layout(location = 0) out vec4 outColor;
+// BMA's stencil test must run before the shader: an invocation that stores (RBS-G sorts in
+// place, PRESORT counts) would otherwise make the driver test late, after running every
+// interval's program on every pixel.
+layout(early_fragment_tests) in;
 
 #if SORT == SORT_RBS_G
 #ifndef LFB_ADDRESSABLE
@@ -157,6 +161,42 @@ vec4 mergeComposite(uint n) {
 #endif
 
 
+#if PRESORT
+// PRESORT: apply the tile's template and check it, abandoning at the first inversion; only
+// pixels whose count matches the template's and whose order holds skip the sort.
+layout(std430, binding = 9) readonly buffer PresortOffsets { uint presortOffsets[]; };
+layout(std430, binding = 11) readonly buffer PresortPerm { uint presortPerm[]; };
+layout(std430, binding = 12) buffer PresortStats { uint presortedPixels; };
+uniform uvec2 uTiles;
+
+bool templateFits(uint pixel, uint n, out uint begin) {
+  uint x = pixel % uLfbSize.x, y = pixel / uLfbSize.x;
+  uint tile = (y / 16u) * uTiles.x + x / 16u;
+  begin = presortOffsets[tile];
+  if (presortOffsets[tile + 1u] - begin != n || n < 2u) return false;
+  uvec2 previous = RS_LOAD(presortPerm[begin]);
+  for (uint i = 1u; i < n; ++i) {
+    uvec2 k = RS_LOAD(presortPerm[begin + i]);
+    if (keyLess(k, previous)) return false;
+    previous = k;
+  }
+  return true;
+}
+
+vec4 compositeTemplate(uint begin, uint n) {
+  Compositor s = compositorBegin();
+#if COMPOSITE == COMPOSITE_OVER
+  for (uint i = n; i-- > 0u;) compositorAdd(s, RS_LOAD(presortPerm[begin + i]).x);
+#else
+  for (uint i = 0u; i < n; ++i) {
+    compositorAdd(s, RS_LOAD(presortPerm[begin + i]).x);
+    if (compositorDone(s)) break;
+  }
+#endif
+  return compositorFinish(s);
+}
+#endif
+
 void main() {
   uint pixel = lfbPixel(ivec2(gl_FragCoord.xy));
   uint count = lfbCount(pixel);
@@ -171,6 +211,14 @@ void main() {
 #else
   uint n;
   bool sorted = loadFragments(pixel, n);
+#endif
+#if PRESORT
+  uint begin;
+  if (!sorted && templateFits(pixel, n, begin)) {
+    atomicAdd(presortedPixels, 1u);
+    outColor = compositeTemplate(begin, n);
+    return;
+  }
 #endif
   if (!sorted) {
 #if SORT == SORT_IS
