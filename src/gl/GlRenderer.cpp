@@ -99,24 +99,41 @@ struct GpuScene {
 
 // Stage times from pairs of GL_TIMESTAMP queries (GPU time between the stage's first and last
 // command); work done on the CPU (allocation, read-back) is measured there. Resolved at the end
-// of a frame, so the GPU never waits on the CPU mid-frame.
+// of a frame, so the GPU never waits on the CPU mid-frame. A software renderer (llvmpipe)
+// defers its draws to a flush yet stamps queries as they are submitted, so there each stage is
+// timed on the CPU clock between two glFinish calls instead ("synchronous").
 class StageTimer {
  public:
   ~StageTimer() {
     if (!mPool.empty()) glDeleteQueries(GLsizei(mPool.size()), mPool.data());
   }
+  void setSynchronous(bool sync) { mSync = sync; }
+  bool synchronous() const { return mSync; }
   void begin(std::vector<StageTime>& out, std::string name) {
     out.push_back({std::move(name), 0.0});
-    mPending.push_back({&out, out.size() - 1, query(), 0});
+    mPending.push_back({&out, out.size() - 1, 0, 0, {}});
+    if (mSync) {
+      glFinish();
+      mPending.back().start = Clock::now();
+      return;
+    }
+    mPending.back().begin = query();
     glQueryCounter(mPending.back().begin, GL_TIMESTAMP);
   }
   void end() {
-    mPending.back().end = query();
-    glQueryCounter(mPending.back().end, GL_TIMESTAMP);
+    Pending& p = mPending.back();
+    if (mSync) {
+      glFinish();
+      (*p.stages)[p.index].ms += msSince(p.start);
+      return;
+    }
+    p.end = query();
+    glQueryCounter(p.end, GL_TIMESTAMP);
   }
   // Waits for the queries and writes their times.
   void resolve() {
     for (const Pending& p : mPending) {
+      if (mSync) continue;
       GLuint64 t0 = 0, t1 = 0;
       glGetQueryObjectui64v(p.begin, GL_QUERY_RESULT, &t0);
       glGetQueryObjectui64v(p.end, GL_QUERY_RESULT, &t1);
@@ -139,10 +156,12 @@ class StageTimer {
     std::vector<StageTime>* stages;
     size_t index;
     GLuint begin, end;
+    Clock::time_point start;
   };
   std::vector<GLuint> mPool;
   size_t mUsed = 0;
   std::vector<Pending> mPending;
+  bool mSync = false;
 };
 
 int sortDefine(SortKind s) {
@@ -216,7 +235,13 @@ struct GlRenderer::Impl {
     return lib;
   }
 
-  Impl() { glCreateVertexArrays(1, &emptyVao); }
+  Impl() {
+    glCreateVertexArrays(1, &emptyVao);
+    const std::string& r = context.renderer();
+    timer.setSynchronous(r.find("llvmpipe") != std::string::npos ||
+                         r.find("softpipe") != std::string::npos ||
+                         r.find("swrast") != std::string::npos);
+  }
   ~Impl() {
     scene.release();
     if (fbo) glDeleteFramebuffers(1, &fbo);
