@@ -57,9 +57,17 @@ bool glRuns(LfbLayout layout, const Technique& t) {
   }
 }
 
+// How much of the layout x technique grid a view runs. Shader compiles dominate on llvmpipe
+// and grow with MAX_FRAGS, so shallow views run the whole grid and deep ones a cross of it.
+enum class Coverage {
+  Every,       // every layout x every technique
+  Cross,       // every technique on linearized, BMA-RBS-L on every layout
+  Linearized,  // every technique on linearized (the heaviest capture)
+};
+
 struct SceneView {
   std::string scene, view;
-  bool everyCombination;  // else: every technique on linearized, BMA-RBS-L on every layout
+  Coverage coverage;
 };
 
 class GlBackend : public ::testing::TestWithParam<SceneView> {};
@@ -82,8 +90,8 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   raster.width = kW;
   raster.height = kH;
   for (LfbLayout layout : kAllLfbLayouts) {
-    // The deepest, heaviest scene runs on one layout; the others cover every combination.
-    if (!GetParam().everyCombination && layout != LfbLayout::Linearized) continue;
+    const Coverage coverage = GetParam().coverage;
+    if (coverage == Coverage::Linearized && layout != LfbLayout::Linearized) continue;
     LfbOptions lo;
     lo.predictedFragments = 64;  // linked layouts grow and render again, on both backends
     // Few layers, so the brute force overflow policy (keep the nearest) is exercised too.
@@ -103,13 +111,11 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
     bool sortedInPlace = false;
     for (const Technique& t : allTechniques(true)) {
       if (!glRuns(layout, t)) continue;
-      // PRESORT on every layout of tori and the linearized layout of smoke (shader compiles
-      // dominate the time on llvmpipe).
+      // PRESORT on every layout of tori and the linearized layout of planes.
       if (t.presort && GetParam().scene != "tori" &&
-          (GetParam().scene != "smoke" || layout != LfbLayout::Linearized))
+          (GetParam().scene != "planes" || layout != LfbLayout::Linearized))
         continue;
-      if (!GetParam().everyCombination && layout != LfbLayout::Linearized &&
-          t.name() != "BMA-RBS-L")
+      if (coverage != Coverage::Every && layout != LfbLayout::Linearized && t.name() != "BMA-RBS-L")
         continue;
       for (CompositeOperator op : {CompositeOperator::Over, CompositeOperator::Under}) {
         // Under on one technique per layout is enough: the compositing code is shared.
@@ -150,13 +156,17 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   std::printf("  %s: %d combinations in %.1f s (CPU and GL, llvmpipe)\n", name.c_str(), combos, s);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ThesisScenes, GlBackend,
-    ::testing::Values(SceneView{"tori", "default", true}, SceneView{"hairball", "fwd", false},
-                      SceneView{"planes", "rev", true}, SceneView{"smoke", "default", true},
-                      SceneView{"fence", "default", true}, SceneView{"powerplant", "v1", true},
-                      SceneView{"atrium", "v1", false}),
-    [](const auto& param) { return param.param.scene + "_" + param.param.view; });
+INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
+                         ::testing::Values(SceneView{"tori", "default", Coverage::Every},
+                                           SceneView{"grids", "oblique", Coverage::Every},
+                                           SceneView{"fence", "default", Coverage::Every},
+                                           SceneView{"atrium", "v1", Coverage::Every},
+                                           SceneView{"planes", "rev", Coverage::Cross},
+                                           SceneView{"powerplant", "v1", Coverage::Cross},
+                                           SceneView{"hairball", "fwd", Coverage::Linearized}),
+                         [](const auto& param) {
+                           return param.param.scene + "_" + param.param.view;
+                         });
 
 // MAX_FRAGS keeps the nearest fragments on both backends, and early exit stops at the same
 // fragment, so even these inexact resolves agree.
