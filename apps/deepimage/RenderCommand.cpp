@@ -10,6 +10,7 @@
 #include "LfbOptionsCli.h"
 #include "Progress.h"
 #include "RenderEmbree.h"
+#include "RenderGl.h"
 #include "Report.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
@@ -42,6 +43,7 @@ struct RenderOptions {
   uint32_t maxFrags = 0;
   bool stats = false;
   bool quiet = false;
+  std::string glInterpolation = "exact";
 };
 
 void checkOutputPath(const std::string& path, bool image) {
@@ -88,6 +90,7 @@ int runRender(const RenderOptions& o) {
                             o.threads, shading, cull, resolve.op, o.earlyExit, o.quiet,
                             o.bvhQuality});
   }
+  if (o.backend == "gl") checkGlRenderOptions(layout, resolve, o.threads);
 
   Progress progress(!o.quiet);
   StageTable stages;
@@ -105,6 +108,13 @@ int runRender(const RenderOptions& o) {
   raster.shading = shading;
   raster.cull = cull;
   raster.progress = [&progress](double f) { progress.fraction(f); };
+  if (o.backend == "gl") {
+    progress.done();
+    GlRenderOptions gl{raster.width, raster.height, raster.cull, raster.shading,
+                       layout,       lfbOptions,    resolve,     o.glInterpolation == "exact"};
+    return renderGl(scene, view, gl,
+                    {o.output, o.statsJson, o.deepOut, o.deepHalf, o.stats, o.quiet}, stages);
+  }
 
   progress.stage(std::string("capturing into the ") + toString(layout) + " LFB");
   const auto lfb = makeLfb(layout, lfbOptions);
@@ -167,13 +177,18 @@ CommandRun addRenderCommand(CLI::App& app) {
                   "OBJ, PLY, glTF/GLB or a JSON scene")
       ->required();
   cmd->add_option("--backend", o->backend,
-                  "cpu (default): rasterize into an LFB and resolve it; embree: the Embree peer, "
-                  "every hit of one ray per pixel")
-      ->check(CLI::IsMember({"cpu", "embree"}));
+                  "cpu (default): rasterize into an LFB and resolve it; gl: the same on OpenGL "
+                  "4.5 through headless EGL; embree: the Embree peer, every hit of one ray per "
+                  "pixel")
+      ->check(CLI::IsMember({"cpu", "gl", "embree"}));
   cmd->add_option("--bvh-quality", o->bvhQuality,
                   "--backend embree: Embree's BVH build quality, low, medium (default) or high "
                   "(spatial splits)")
       ->check(CLI::IsMember({"low", "medium", "high"}));
+  cmd->add_option("--gl-interpolation", o->glInterpolation,
+                  "GL only: exact (default; the CPU rasterizer's arithmetic, bit for bit) or "
+                  "native (GL's own interpolation, cheaper)")
+      ->check(CLI::IsMember({"exact", "native"}));
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
@@ -206,6 +221,8 @@ CommandRun addRenderCommand(CLI::App& app) {
     if (o->backend == "embree") refuseLfbOnlyOptions(*cmd);
     if (o->backend != "embree" && cmd->get_option("--bvh-quality")->count() > 0)
       throw Error("--bvh-quality applies to --backend embree only");
+    if (o->backend != "gl" && cmd->get_option("--gl-interpolation")->count() > 0)
+      throw Error("--gl-interpolation applies to --backend gl only");
     return runRender(*o);
   };
 }

@@ -1,0 +1,276 @@
+// The GL backend against the CPU backend on small views of thesis scenes, for every layout and
+// technique the GL backend runs: images agree (>= 99.9% of pixels within 1/255 per channel)
+// and per-pixel fragment counts are equal except where the two rasterizers' sub-pixel edge
+// decisions differ (< 0.1% of pixels). Figures are printed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "GlTestSupport.h"
+#include "TestScenes.h"
+#include "deepimage/DataPaths.h"
+#include "deepimage/Error.h"
+#include "deepimage/Lfb.h"
+#include "deepimage/SceneLibrary.h"
+#include "deepimage/Technique.h"
+
+namespace deepimage {
+namespace {
+
+constexpr int kW = 64;
+constexpr int kH = 48;
+
+struct Agreement {
+  size_t pixels = 0;
+  size_t within = 0;  // every channel within 1/255
+  size_t equal = 0;   // bit-identical
+  float maxError = 0.0f;
+  size_t countMismatches = 0;
+};
+
+Agreement compare(const Image& cpu, const std::vector<uint32_t>& cpuCounts, const GlFrame& gl) {
+  Agreement a;
+  a.pixels = cpu.pixels.size();
+  for (size_t p = 0; p < a.pixels; ++p) {
+    float e = 0.0f;
+    for (int c = 0; c < 4; ++c) e = std::max(e, std::abs(cpu.pixels[p][c] - gl.image.pixels[p][c]));
+    a.maxError = std::max(a.maxError, e);
+    // 1/255 plus float slack: both sides quantise the same fragments to 8 bits.
+    if (e <= 1.0f / 255.0f + 1e-5f) ++a.within;
+    if (cpu.pixels[p] == gl.image.pixels[p]) ++a.equal;
+    if (cpuCounts[p] != gl.counts[p]) ++a.countMismatches;
+  }
+  return a;
+}
+
+bool glRuns(LfbLayout layout, const Technique& t) {
+  ResolveOptions ro;
+  ro.technique = t;
+  try {
+    checkGlSupport(layout, ro);
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+// How much of the layout x technique grid a view runs. Shader compiles dominate on llvmpipe
+// and grow with MAX_FRAGS, so shallow views run the whole grid and deep ones a cross of it.
+enum class Coverage {
+  Every,       // every layout x every technique
+  Cross,       // every technique on linearized, BMA-RBS-L on every layout
+  Linearized,  // every technique on linearized (the heaviest capture)
+};
+
+struct SceneView {
+  std::string scene, view;
+  Coverage coverage;
+};
+
+class GlBackend : public ::testing::TestWithParam<SceneView> {};
+
+TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  const std::string name = GetParam().scene + " " + GetParam().view;
+  Scene scene;
+  try {
+    scene = makeLibraryScene(GetParam().scene, DataPaths::fromEnvironment());
+  } catch (const FileError& e) {
+    GTEST_SKIP() << "data missing: " << e.what();  // the real-mesh scenes need the data set
+  }
+  const View* found = scene.findView(GetParam().view);
+  ASSERT_NE(found, nullptr);
+  const View& view = *found;
+  const auto start = std::chrono::steady_clock::now();
+  int combos = 0;
+  RasterOptions raster;
+  raster.width = kW;
+  raster.height = kH;
+  for (LfbLayout layout : kAllLfbLayouts) {
+    const Coverage coverage = GetParam().coverage;
+    if (coverage == Coverage::Linearized && layout != LfbLayout::Linearized) continue;
+    LfbOptions lo;
+    lo.predictedFragments = 64;  // linked layouts grow and render again, on both backends
+    // Few layers, so the brute force overflow policy (keep the nearest) is exercised too.
+    lo.bruteForceLayers = 8;
+    // One capture per layout on each backend, then every technique resolves it.
+    const auto cpu = makeLfb(layout, lo);
+    captureLfb(*cpu, scene, view, raster);
+    std::vector<uint32_t> cpuCounts(cpu->pixelCount());
+    for (size_t p = 0; p < cpuCounts.size(); ++p) cpuCounts[p] = cpu->count(p);
+    GlRenderOptions go;
+    go.width = kW;
+    go.height = kH;
+    go.layout = layout;
+    go.lfb = lo;
+    GlFrame frame = gl.capture(scene, view, go);
+    EXPECT_GT(frame.lfb.fragments, 0u);
+    bool sortedInPlace = false;
+    for (const Technique& t : allTechniques(true)) {
+      if (!glRuns(layout, t)) continue;
+      // PRESORT on every layout of tori and the linearized layout of planes.
+      if (t.presort && GetParam().scene != "tori" &&
+          (GetParam().scene != "planes" || layout != LfbLayout::Linearized))
+        continue;
+      if (coverage != Coverage::Every && layout != LfbLayout::Linearized && t.name() != "BMA-RBS-L")
+        continue;
+      for (CompositeOperator op : {CompositeOperator::Over, CompositeOperator::Under}) {
+        // Under on one technique per layout is enough: the compositing code is shared.
+        if (op == CompositeOperator::Under && t.name() != "BMA-RBS-L") continue;
+        SCOPED_TRACE(std::string(toString(layout)) + " " + t.name() +
+                     (op == CompositeOperator::Under ? " under" : " over"));
+        ResolveOptions ro;
+        ro.technique = t;
+        ro.op = op;
+        const Image cpuImage = resolveLfb(*cpu, scene.background, ro);
+        go.resolve = ro;
+        gl.resolve(scene.background, go, frame);
+        const Agreement a = compare(cpuImage, cpuCounts, frame);
+        const double within = double(a.within) / double(a.pixels);
+        const double mismatched = double(a.countMismatches) / double(a.pixels);
+        std::printf(
+            "  %-14s %-13s %-10s %-5s within 1/255: %7.3f%%  identical %7.3f%%  max error %.4f  "
+            "count mismatches: %zu (%.3f%%)  fragments %llu\n",
+            name.c_str(), toString(layout), t.name().c_str(),
+            op == CompositeOperator::Under ? "under" : "over", 100.0 * within,
+            100.0 * double(a.equal) / double(a.pixels), a.maxError, a.countMismatches,
+            100.0 * mismatched, static_cast<unsigned long long>(frame.lfb.fragments));
+        EXPECT_GE(within, 0.999);
+        EXPECT_LT(mismatched, 0.001);
+        // Until RBS-G sorts the lists in place (on each backend its own way), the templates
+        // see the same lists and sort the same pixels.
+        if (t.presort && !sortedInPlace) {
+          ResolveStats cpuStats;
+          resolveLfb(*cpu, scene.background, ro, &cpuStats);
+          EXPECT_EQ(frame.resolve.presortedPixels, cpuStats.presortedPixels);
+        }
+        sortedInPlace = sortedInPlace || t.sort == SortKind::RegisterBlockGlobal;
+        ++combos;
+      }
+    }
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("  %s: %d combinations in %.1f s (CPU and GL, llvmpipe)\n", name.c_str(), combos, s);
+}
+
+INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
+                         ::testing::Values(SceneView{"tori", "default", Coverage::Every},
+                                           SceneView{"grids", "oblique", Coverage::Every},
+                                           SceneView{"fence", "default", Coverage::Every},
+                                           SceneView{"atrium", "v1", Coverage::Every},
+                                           SceneView{"planes", "rev", Coverage::Cross},
+                                           SceneView{"powerplant", "v1", Coverage::Cross},
+                                           SceneView{"hairball", "fwd", Coverage::Linearized}),
+                         [](const auto& param) {
+                           return param.param.scene + "_" + param.param.view;
+                         });
+
+// MAX_FRAGS keeps the nearest fragments on both backends, and early exit stops at the same
+// fragment, so even these inexact resolves agree.
+TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  const Scene scene = makeLibraryScene("smoke", DataPaths::fromEnvironment());
+  const View& view = scene.views.front();
+  RasterOptions raster;
+  raster.width = kW;
+  raster.height = kH;
+  const auto cpu = makeLfb(LfbLayout::Linearized);
+  captureLfb(*cpu, scene, view, raster);
+  std::vector<uint32_t> cpuCounts(cpu->pixelCount());
+  for (size_t p = 0; p < cpuCounts.size(); ++p) cpuCounts[p] = cpu->count(p);
+  GlRenderOptions go;
+  go.width = kW;
+  go.height = kH;
+  GlFrame frame = gl.capture(scene, view, go);
+  for (const char* name : {"BASE-IS", "BMA-IMS", "BMA-RBS-L"}) {
+    for (int variant = 0; variant < 2; ++variant) {
+      ResolveOptions ro;
+      ro.technique = parseTechnique(name);
+      if (variant == 0) {
+        ro.maxFrags = 20;
+      } else {
+        ro.op = CompositeOperator::Under;
+        ro.earlyExitVisibility = 0.2f;
+      }
+      SCOPED_TRACE(std::string(name) + (variant == 0 ? " max-frags 20" : " early exit 0.2"));
+      ResolveStats cpuStats;
+      const Image cpuImage = resolveLfb(*cpu, scene.background, ro, &cpuStats);
+      go.resolve = ro;
+      gl.resolve(scene.background, go, frame);
+      const Agreement a = compare(cpuImage, cpuCounts, frame);
+      std::printf("  smoke %-10s %-15s identical %7.3f%%  max error %.4f\n", name,
+                  variant == 0 ? "max-frags 20" : "early exit 0.2",
+                  100.0 * double(a.equal) / double(a.pixels), a.maxError);
+      EXPECT_GE(double(a.within) / double(a.pixels), 0.999);
+      if (variant == 0) {
+        EXPECT_GT(frame.resolve.droppedFragments, 0u);
+        // Counts agree exactly here, so the drops do too.
+        EXPECT_EQ(frame.resolve.droppedPixels, cpuStats.droppedPixels);
+      }
+    }
+  }
+}
+
+// GL's own rasterization and interpolation (--gl-interpolation native): equal to within
+// rounding, and coverage equal except near edges, where GL snaps vertices to 1/256 pixel and
+// the CPU to 1/16384 (smoke's overlapping billboards: 1% of pixels at 64x48).
+TEST(GlBackendOptions, NativeInterpolationIsWithinTolerance) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  for (const char* name : {"tori", "smoke", "planes"}) {
+    const Scene scene = makeLibraryScene(name, DataPaths::fromEnvironment());
+    const View& view = scene.views.back();
+    RasterOptions raster;
+    raster.width = kW;
+    raster.height = kH;
+    const auto cpu = makeLfb(LfbLayout::Linearized);
+    captureLfb(*cpu, scene, view, raster);
+    std::vector<uint32_t> cpuCounts(cpu->pixelCount());
+    for (size_t p = 0; p < cpuCounts.size(); ++p) cpuCounts[p] = cpu->count(p);
+    GlRenderOptions go;
+    go.width = kW;
+    go.height = kH;
+    go.exactInterpolation = false;
+    const GlFrame frame = gl.render(scene, view, go);
+    const Agreement a = compare(resolveLfb(*cpu, scene.background, {}), cpuCounts, frame);
+    std::printf(
+        "  native %-8s %-8s within 1/255: %7.3f%%  identical %7.3f%%  count mismatches %zu\n", name,
+        view.name.c_str(), 100.0 * double(a.within) / double(a.pixels),
+        100.0 * double(a.equal) / double(a.pixels), a.countMismatches);
+    EXPECT_GE(double(a.within) / double(a.pixels), 0.99) << name;
+    EXPECT_LT(double(a.countMismatches) / double(a.pixels), 0.02) << name;
+  }
+}
+
+// Culling: a counter-clockwise (front-facing) triangle survives back-face culling and is
+// culled as a front face, on both backends (the GL backend flips window y with glClipControl).
+TEST(GlBackendOptions, CullingMatchesCpu) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  const Scene scene =
+      test::triangleScene({{4.0f, 4.0f, 0.0f}, {40.0f, 8.0f, 0.0f}, {20.0f, 40.0f, 0.0f}},
+                          {0, 1, 2}, glm::vec4(1.0f, 0.5f, 0.25f, 0.5f));
+  const View view = test::pixelView(kW, kH);
+  for (CullMode cull : {CullMode::None, CullMode::Back, CullMode::Front}) {
+    SCOPED_TRACE(toString(cull));
+    RasterOptions raster;
+    raster.width = kW;
+    raster.height = kH;
+    raster.cull = cull;
+    const auto cpu = makeLfb(LfbLayout::Linearized);
+    const LfbStats stats = captureLfb(*cpu, scene, view, raster);
+    GlRenderOptions go;
+    go.width = kW;
+    go.height = kH;
+    go.cull = cull;
+    const GlFrame frame = gl.render(scene, view, go);
+    EXPECT_EQ(frame.lfb.fragments, stats.fragments);
+    EXPECT_EQ(stats.fragments == 0, cull == CullMode::Front);
+    const Image cpuImage = resolveLfb(*cpu, scene.background, {});
+    EXPECT_TRUE(cpuImage.pixels == frame.image.pixels);
+  }
+}
+
+}  // namespace
+}  // namespace deepimage
