@@ -12,6 +12,8 @@
 #   GPU_BENCH_REPEAT [3] GPU_BENCH_WARMUP [1]
 #   GPU_BENCH_BUILD_DIR [build-gpu] GPU_BENCH_BUDGET_S [480]
 #   GPU_BENCH_ALLOW_SOFTWARE [0]    1: run on a software renderer (llvmpipe) too
+#   GPU_BENCH_CLI                   a deepimage binary built elsewhere: skip the build (device
+#                                   machines start bare, without a compiler or the libraries)
 #   GPU_BENCH_SCENES                override the grid: "scene:view,view scene:view ..."
 set -euo pipefail
 
@@ -47,15 +49,21 @@ OUT=$(cd "$OUT" && pwd)
 cd "$ROOT"
 
 # ---- build ----
-log "building $BUILD (Release)"
-if ! within_budget cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DDEEPIMAGE_BUILD_TESTS=OFF \
-  >"$OUT/build.log" 2>&1 ||
-  ! within_budget cmake --build "$BUILD" -j"$(nproc)" --target deepimage >>"$OUT/build.log" 2>&1; then
-  tail -20 "$OUT/build.log" >&2
-  log "build failed; see $OUT/build.log"
-  exit 1
+if [[ -n ${GPU_BENCH_CLI:-} ]]; then
+  CLI=$GPU_BENCH_CLI
+  [[ -x $CLI ]] || { log "GPU_BENCH_CLI=$CLI is not an executable"; exit 2; }
+  log "using $CLI (no build)"
+else
+  log "building $BUILD (Release)"
+  if ! within_budget cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DDEEPIMAGE_BUILD_TESTS=OFF \
+    >"$OUT/build.log" 2>&1 ||
+    ! within_budget cmake --build "$BUILD" -j"$(nproc)" --target deepimage >>"$OUT/build.log" 2>&1; then
+    tail -20 "$OUT/build.log" >&2
+    log "build failed; see $OUT/build.log"
+    exit 1
+  fi
+  CLI=$BUILD/apps/deepimage/deepimage
 fi
-CLI=$BUILD/apps/deepimage/deepimage
 
 # ---- device ----
 within_budget "$CLI" render --backend gl --scene tori --size 16x16 -q >"$OUT/device-probe.txt" 2>&1 || {
