@@ -12,6 +12,7 @@
 #include "GlTestSupport.h"
 #include "TestScenes.h"
 #include "deepimage/DataPaths.h"
+#include "deepimage/DepthComplexity.h"
 #include "deepimage/Error.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/SceneLibrary.h"
@@ -99,8 +100,7 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
     // One capture per layout on each backend, then every technique resolves it.
     const auto cpu = makeLfb(layout, lo);
     captureLfb(*cpu, scene, view, raster);
-    std::vector<uint32_t> cpuCounts(cpu->pixelCount());
-    for (size_t p = 0; p < cpuCounts.size(); ++p) cpuCounts[p] = cpu->count(p);
+    const std::vector<uint32_t> cpuCounts = pixelCounts(*cpu);
     GlRenderOptions go;
     go.width = kW;
     go.height = kH;
@@ -179,8 +179,7 @@ TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
   raster.height = kH;
   const auto cpu = makeLfb(LfbLayout::Linearized);
   captureLfb(*cpu, scene, view, raster);
-  std::vector<uint32_t> cpuCounts(cpu->pixelCount());
-  for (size_t p = 0; p < cpuCounts.size(); ++p) cpuCounts[p] = cpu->count(p);
+  const std::vector<uint32_t> cpuCounts = pixelCounts(*cpu);
   GlRenderOptions go;
   go.width = kW;
   go.height = kH;
@@ -227,8 +226,7 @@ TEST(GlBackendOptions, NativeInterpolationIsWithinTolerance) {
     raster.height = kH;
     const auto cpu = makeLfb(LfbLayout::Linearized);
     captureLfb(*cpu, scene, view, raster);
-    std::vector<uint32_t> cpuCounts(cpu->pixelCount());
-    for (size_t p = 0; p < cpuCounts.size(); ++p) cpuCounts[p] = cpu->count(p);
+    const std::vector<uint32_t> cpuCounts = pixelCounts(*cpu);
     GlRenderOptions go;
     go.width = kW;
     go.height = kH;

@@ -473,12 +473,10 @@ int runBench(const BenchOptions& o) {
       for (int i = 0; i < o.warmup; ++i) capture();
       captures.clear();
       for (int i = 0; i < o.repeat; ++i) capture();
-      const DepthComplexity dc = lfbDepthComplexity(*lfb);
-      if (report && layout == layouts.front()) {
-        std::vector<uint32_t> counts(lfb->pixelCount());
-        for (size_t p = 0; p < counts.size(); ++p) counts[p] = lfb->count(p);
+      const std::vector<uint32_t> counts = pixelCounts(*lfb);
+      const DepthComplexity dc = summarizeDepthComplexity(counts);
+      if (report && layout == layouts.front())
         histograms.push_back({sceneName, view.name, depthHistogram(counts)});
-      }
       ResolveOptions ref;
       ref.technique = parseTechnique("REFERENCE");
       ref.threads = o.threads;

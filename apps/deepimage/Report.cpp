@@ -61,9 +61,7 @@ void printResolveNotes(const ResolveStats& s, const Technique& technique) {
 }
 
 DepthComplexity lfbDepthComplexity(const Lfb& lfb) {
-  std::vector<uint32_t> counts(lfb.pixelCount());
-  for (size_t p = 0; p < counts.size(); ++p) counts[p] = lfb.count(p);
-  return summarizeDepthComplexity(counts);
+  return summarizeDepthComplexity(pixelCounts(lfb));
 }
 
 void printMemory(const std::vector<MemoryPart>& memory) {

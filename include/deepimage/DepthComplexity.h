@@ -12,6 +12,8 @@
 
 namespace deepimage {
 
+class Lfb;
+
 // Counts fragments per pixel with atomic increments; no colour is computed.
 class DepthComplexityCounter final : public CaptureSink {
  public:
@@ -30,6 +32,8 @@ class DepthComplexityCounter final : public CaptureSink {
 };
 
 std::vector<uint32_t> pixelCounts(const DeepImage& image);
+// The same of an LFB, as it holds its capture now.
+std::vector<uint32_t> pixelCounts(const Lfb& lfb);
 DepthComplexity summarizeDepthComplexity(std::span<const uint32_t> counts);
 
 // histogram[n] = number of pixels holding exactly n fragments, n = 0 .. peak.

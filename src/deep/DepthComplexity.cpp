@@ -6,6 +6,7 @@
 
 #include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
+#include "deepimage/Lfb.h"
 
 namespace deepimage {
 
@@ -23,6 +24,12 @@ void DepthComplexityCounter::capture(int, std::span<const PixelFragment> batch) 
 std::vector<uint32_t> pixelCounts(const DeepImage& image) {
   std::vector<uint32_t> counts(image.pixelCount());
   for (size_t p = 0; p < counts.size(); ++p) counts[p] = image.count(p);
+  return counts;
+}
+
+std::vector<uint32_t> pixelCounts(const Lfb& lfb) {
+  std::vector<uint32_t> counts(lfb.pixelCount());
+  for (size_t p = 0; p < counts.size(); ++p) counts[p] = lfb.count(p);
   return counts;
 }
 
