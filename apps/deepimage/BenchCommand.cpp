@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -19,7 +18,6 @@
 #include "Progress.h"
 #include "Report.h"
 #include "SortSweep.h"
-#include "deepimage/AtomicFile.h"
 #include "deepimage/DepthComplexity.h"
 #include "deepimage/EmbreeRenderer.h"
 #include "deepimage/Error.h"
@@ -294,15 +292,6 @@ std::string figureLinks() {
          "histograms](depth-histograms.png)\n";
 }
 
-void writeText(const std::string& path, const std::string& text) {
-  io::writeAtomically(path, [&](const std::filesystem::path& temp) {
-    std::ofstream out(temp);
-    out << text;
-    out.flush();
-    if (!out) throw FileError(path, "cannot write");
-  });
-}
-
 // One Table 3.1 column: each timed capture records its own stages, then one BMA-RBS-L resolve
 // reads the layout back (the other half of the table).
 LfbColumn measureLfbColumn(Lfb& lfb, const Scene& scene, const View& view,
@@ -383,8 +372,9 @@ int runBench(const BenchOptions& o) {
   if (o.backend == "gl") {
     if (o.threads) throw Error("--threads has no meaning with --backend gl");
     if (report || o.embree)
-      throw Error("--out and --embree report the CPU backend beside its peers; with --backend "
-                  "gl use --json and --markdown");
+      throw Error(
+          "--out and --embree report the CPU backend beside its peers; with --backend "
+          "gl use --json and --markdown");
     gl = std::make_unique<GlRenderer>();
   }
   Progress progress(!o.quiet);
@@ -567,7 +557,8 @@ int runBench(const BenchOptions& o) {
       report ? (std::filesystem::path(o.out) / "bench.json").string() : o.json;
   const std::string mdPath =
       report ? (std::filesystem::path(o.out) / "bench.md").string() : o.markdown;
-  if (!mdPath.empty()) writeText(mdPath, report ? reportHeader(o, size) + md + figureLinks() : md);
+  if (!mdPath.empty())
+    writeTextFile(mdPath, report ? reportHeader(o, size) + md + figureLinks() : md);
   if (!jsonPath.empty()) {
     nlohmann::json j;
     j["width"] = size.width;
@@ -626,7 +617,7 @@ int runBench(const BenchOptions& o) {
       j["histograms"].push_back({{"scene", h.scene}, {"view", h.view}, {"pixels", h.pixels}});
     for (const SortSweepPoint& p : sortSweep)
       j["sort_sweep"].push_back({{"kernel", p.kernel}, {"n", p.n}, {"ns_per_list", p.nsPerList}});
-    writeText(jsonPath, j.dump(2) + "\n");
+    writeTextFile(jsonPath, j.dump(2) + "\n");
     std::printf("\nwrote %s\n", jsonPath.c_str());
   }
   if (report) {

@@ -123,12 +123,9 @@ int runRender(const RenderOptions& o) {
 
   if (!o.deepOut.empty()) {
     // Before the resolve: RBS-G sorts the LFB in place, and the file is sorted anyway.
-    t = Clock::now();
     progress.stage("writing " + o.deepOut);
-    DeepExrOptions deepOptions;
-    deepOptions.halfChannels = o.deepHalf;
-    writeDeepExr(o.deepOut, lfb->toDeepImage(), deepOptions);
-    stages.add("write deep image", ms(t));
+    stages.timed("write deep image",
+                 [&] { writeDeepExr(o.deepOut, lfb->toDeepImage(), DeepExrOptions{o.deepHalf}); });
   }
 
   t = Clock::now();
@@ -138,10 +135,8 @@ int runRender(const RenderOptions& o) {
   for (const StageTime& st : rstats.stages) stages.add("resolve: " + st.stage, st.ms);
 
   if (!o.output.empty()) {
-    t = Clock::now();
     progress.stage("writing " + o.output);
-    writeImage(o.output, image);
-    stages.add("write", ms(t));
+    stages.timed("write", [&] { writeImage(o.output, image); });
   }
   stages.add("total", ms(total));
   progress.done();

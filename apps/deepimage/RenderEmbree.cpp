@@ -2,12 +2,10 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "Progress.h"
 #include "Report.h"
-#include "deepimage/AtomicFile.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/DepthComplexity.h"
 #include "deepimage/EmbreeRenderer.h"
@@ -36,12 +34,7 @@ void writeEmbreeStatsJson(const std::string& path, const Scene& scene, const Vie
   j["render_wall_ms"] = stats.renderMs;
   for (const StageTime& s : stages.rows())
     j["stages_ms"].push_back({{"stage", s.stage}, {"ms", s.ms}});
-  io::writeAtomically(path, [&](const std::filesystem::path& temp) {
-    std::ofstream out(temp);
-    out << j.dump(2) << '\n';
-    out.flush();
-    if (!out) throw FileError(path, "cannot write");
-  });
+  writeTextFile(path, j.dump(2) + "\n");
 }
 
 }  // namespace
@@ -96,18 +89,13 @@ int runRenderEmbree(const EmbreeRenderRequest& r) {
   stages.add("embree: composite", s.compositeMs);
 
   if (result.deep) {
-    t = Clock::now();
     progress.stage("writing " + r.deepOut);
-    DeepExrOptions deepOptions;
-    deepOptions.halfChannels = r.deepHalf;
-    writeDeepExr(r.deepOut, *result.deep, deepOptions);
-    stages.add("write deep image", ms(t));
+    stages.timed("write deep image",
+                 [&] { writeDeepExr(r.deepOut, *result.deep, DeepExrOptions{r.deepHalf}); });
   }
   if (!r.output.empty()) {
-    t = Clock::now();
     progress.stage("writing " + r.output);
-    writeImage(r.output, result.image);
-    stages.add("write", ms(t));
+    stages.timed("write", [&] { writeImage(r.output, result.image); });
   }
   stages.add("total", ms(total));
   progress.done();

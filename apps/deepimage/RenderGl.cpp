@@ -36,20 +36,17 @@ int renderGl(const Scene& scene, const View& view, const GlRenderOptions& option
   for (const StageTime& s : frame.lfb.stages) stages.add("capture: " + s.stage, s.ms);
   if (!outputs.deepOut.empty()) {
     // Before the resolve: RBS-G sorts the lists in place, and the file is sorted anyway.
-    t = Clock::now();
     progress.stage("writing " + outputs.deepOut);
-    DeepExrOptions deepOptions;
-    deepOptions.halfChannels = outputs.deepHalf;
-    writeDeepExr(outputs.deepOut, renderer.readDeepImage(options, frame), deepOptions);
-    stages.add("write deep image (read back from the GPU)", ms(t));
+    stages.timed("write deep image (read back from the GPU)", [&] {
+      writeDeepExr(outputs.deepOut, renderer.readDeepImage(options, frame),
+                   DeepExrOptions{outputs.deepHalf});
+    });
   }
   renderer.resolve(scene.background, options, frame);
   for (const StageTime& s : frame.resolve.stages) stages.add("resolve: " + s.stage, s.ms);
   if (!outputs.image.empty()) {
-    t = Clock::now();
     progress.stage("writing " + outputs.image);
-    writeImage(outputs.image, frame.image);
-    stages.add("write", ms(t));
+    stages.timed("write", [&] { writeImage(outputs.image, frame.image); });
   }
   stages.add("total (wall)", ms(total));
   progress.done();

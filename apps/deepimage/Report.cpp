@@ -98,9 +98,13 @@ void writeStatsJson(const std::string& path, const std::string& scene, const std
     j["stages_ms"].push_back({{"stage", s.stage}, {"ms", s.ms}});
   for (const MemoryPart& m : lfb.memory) j["memory_bytes"][m.part] = m.bytes;
   j["memory_total_bytes"] = lfb.memoryBytes();
+  writeTextFile(path, j.dump(2) + "\n");
+}
+
+void writeTextFile(const std::string& path, const std::string& text) {
   io::writeAtomically(path, [&](const std::filesystem::path& temp) {
     std::ofstream out(temp);
-    out << j.dump(2) << '\n';
+    out << text;
     out.flush();
     if (!out) throw FileError(path, "cannot write");
   });
