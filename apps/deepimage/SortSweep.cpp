@@ -19,6 +19,8 @@ constexpr size_t kKeysPerMeasure = size_t(1) << 19;
 
 using Kernel = std::function<void(uint64_t*, int, uint64_t*)>;
 
+volatile uint64_t gSink = 0;
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -40,8 +42,8 @@ double timeLists(const std::vector<uint64_t>& pool, int n, const Kernel& kernel,
   }
   const double ns =
       std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t).count();
-  // Keeps the sorts from being optimised away: the sink is never zero in practice.
-  if (sink == 0x5eed) std::memset(work.data(), 0, sizeof(uint64_t));
+  // A volatile store of a sorted key keeps the sorts from being optimised away.
+  gSink = sink;
   return ns / double(lists);
 }
 
