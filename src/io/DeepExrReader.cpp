@@ -24,8 +24,8 @@
 
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
-#include "io/VolumeSamples.h"
 #include "io/ExrThreads.h"
+#include "io/VolumeSamples.h"
 
 namespace deepimage {
 namespace {
@@ -424,39 +424,38 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
         throw FileError(where, "sample counts changed while reading");
     source->readPixels(y0, y1);
 
+    // Sample s of pixel p as the file holds it, its depth checked (-0 read as +0, which would
+    // otherwise sort after every positive depth by key). A NaN or infinite ZBack cannot bound
+    // a volume: such a sample stays a point.
+    const auto sampleAt = [&](size_t p, uint64_t s) {
+      const size_t i = size_t(s - s0);
+      const auto value = [&](int c, float otherwise) {
+        return present[c] ? channel[c][i] : otherwise;
+      };
+      float depth = channel[Z][i];
+      if (std::isnan(depth) || depth < 0.0f)
+        throw FileError(where, "pixel (" + std::to_string(p % w) + ", " + std::to_string(p / w) +
+                                   ") has a " + (std::isnan(depth) ? "NaN" : "negative") +
+                                   " depth (" + std::to_string(depth) + ")");
+      if (depth == 0.0f) depth = 0.0f;
+      const float back = value(ZBack, depth);
+      return io::DeepSample{depth,          std::isfinite(back) ? std::max(back, depth) : depth,
+                            value(R, 0.0f), value(G, 0.0f),
+                            value(B, 0.0f), value(A, 1.0f)};
+    };
     for (size_t p = p0; p < p1; ++p) {
       bool hasVolume = false;
       for (uint64_t s = offsets[p]; s < offsets[p + 1]; ++s) {
-        const size_t i = size_t(s - s0);
-        float depth = channel[Z][i];
-        if (std::isnan(depth) || depth < 0.0f)
-          throw FileError(where, "pixel (" + std::to_string(p % w) + ", " + std::to_string(p / w) +
-                                     ") has a " + (std::isnan(depth) ? "NaN" : "negative") +
-                                     " depth (" + std::to_string(depth) + ")");
-        if (depth == 0.0f) depth = 0.0f;  // -0 would sort after every positive depth by key
-        channel[Z][i] = depth;
-        if (present[ZBack] && channel[ZBack][i] > depth) {
+        const io::DeepSample d = sampleAt(p, s);
+        if (d.isVolume()) {
           hasVolume = true;
           ++volumeSamples;
         }
-        const float alpha = present[A] ? channel[A][i] : 1.0f;
-        fragments[size_t(s)] =
-            straightFragment(present[R] ? channel[R][i] : 0.0f, present[G] ? channel[G][i] : 0.0f,
-                             present[B] ? channel[B][i] : 0.0f, alpha, depth, losses);
+        fragments[size_t(s)] = straightFragment(d.r, d.g, d.b, d.a, d.front, losses);
       }
       if (!hasVolume) continue;
       std::vector<io::DeepSample> pixelSamples;
-      for (uint64_t s = offsets[p]; s < offsets[p + 1]; ++s) {
-        const size_t i = size_t(s - s0);
-        const auto value = [&](int c, float otherwise) {
-          return present[c] ? channel[c][i] : otherwise;
-        };
-        const float z = channel[Z][i];
-        // A NaN or infinite ZBack cannot bound a volume: the sample stays a point.
-        const float back = std::isfinite(value(ZBack, z)) ? std::max(value(ZBack, z), z) : z;
-        pixelSamples.push_back(
-            {z, back, value(R, 0.0f), value(G, 0.0f), value(B, 0.0f), value(A, 1.0f)});
-      }
+      for (uint64_t s = offsets[p]; s < offsets[p + 1]; ++s) pixelSamples.push_back(sampleAt(p, s));
       std::vector<io::DeepSample> tidy;
       try {
         tidy = io::tidyVolumeSamples(pixelSamples, kDeepExrMaxSamples - splitSamples);
