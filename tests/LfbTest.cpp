@@ -22,9 +22,18 @@ LfbStats feed(Lfb& lfb, int w, int h, const std::vector<PixelFragment>& frags) {
     lfb.prepare(w, h, stages);
     for (int pass = 0; pass < lfb.passCount(); ++pass) {
       lfb.beginPass(pass, w, h);
-      // Several small batches, as several threads would deliver them.
-      for (size_t i = 0; i < frags.size(); i += 7)
-        lfb.capture(pass, std::span(frags).subspan(i, std::min<size_t>(7, frags.size() - i)));
+      // Several small batches, as several threads would deliver them; a counting pass gets
+      // one-pixel runs.
+      for (size_t i = 0; i < frags.size(); i += 7) {
+        const auto batch = std::span(frags).subspan(i, std::min<size_t>(7, frags.size() - i));
+        if (lfb.passCountsOnly(pass)) {
+          std::vector<PixelRun> runs;
+          for (const PixelFragment& pf : batch) runs.push_back({pf.pixel, 1});
+          lfb.countRuns(pass, runs);
+        } else {
+          lfb.capture(pass, batch);
+        }
+      }
       lfb.endPass(pass);
     }
     if (!lfb.needsRerender()) break;

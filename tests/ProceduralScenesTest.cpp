@@ -284,7 +284,7 @@ TEST(ProceduralScenes, PowerPlantUsesInstancing) {
 // Counts every fragment a pixel receives: its depth complexity (no culling, nothing rejected).
 class DepthComplexitySink : public CaptureSink {
  public:
-  bool passNeedsShading(int /*pass*/) const override { return false; }
+  bool passCountsOnly(int /*pass*/) const override { return true; }
   void beginPass(int /*pass*/, int width, int height) override {
     mCounts = std::vector<std::atomic<uint32_t>>(static_cast<size_t>(width) * height);
   }

@@ -14,12 +14,13 @@ namespace deepimage {
 
 class Lfb;
 
-// Counts fragments per pixel with atomic increments; no colour is computed.
+// Counts fragments per pixel; nothing is shaded.
 class DepthComplexityCounter final : public CaptureSink {
  public:
-  bool passNeedsShading(int) const override { return false; }
+  bool passCountsOnly(int) const override { return true; }
   void beginPass(int pass, int width, int height) override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
+  void countRuns(int pass, std::span<const PixelRun> runs) override;
 
   int width() const { return mWidth; }
   int height() const { return mHeight; }

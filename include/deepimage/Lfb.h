@@ -1,8 +1,10 @@
 #pragma once
 // The layered fragment buffer (thesis chapter 3 and section 6.4): the deep image in memory while
-// it is captured. Five layouts behind one interface. Each is a real concurrent data structure
-// fed by the rasterizer's worker threads: atomic counters, atomic exchanges, per-pixel locks,
-// count and pack passes with a parallel prefix sum, exactly as the thesis builds them on a GPU.
+// it is captured. Five layouts behind one interface. Each is a concurrent data structure fed by
+// the rasterizer's worker threads, as the thesis builds them on a GPU: atomic global counters,
+// per-pixel locks (linked pages), count and pack passes with a parallel prefix sum. Where the
+// GPU needs a per-pixel atomic (a list head, an offset) the CPU does not: each pixel belongs
+// to one thread per pass (CaptureSink.h), and a plain increment measured faster.
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 // The CPU rasterizer. It follows OpenGL's rasterization rules: pixel centres at +0.5, a
-// top-left fill rule on fixed-point coordinates with 14 sub-pixel bits (shared edges cover each pixel
-// exactly once), homogeneous clipping against the near and far planes, perspective-correct
+// top-left fill rule on fixed-point coordinates with 14 sub-pixel bits (shared edges cover each
+// pixel exactly once), homogeneous clipping against the near and far planes, perspective-correct
 // attributes, no culling unless asked. Work is binned into screen tiles that worker threads
 // take whole, so every pixel receives its fragments in primitive order whatever the thread
 // count: the output is deterministic.

@@ -16,9 +16,14 @@ void DepthComplexityCounter::beginPass(int, int width, int height) {
   mCounts.assign(size_t(width) * size_t(height), 0);
 }
 
+// A pixel belongs to one thread per pass (CaptureSink.h): plain increments do.
 void DepthComplexityCounter::capture(int, std::span<const PixelFragment> batch) {
-  for (const PixelFragment& f : batch)
-    std::atomic_ref<uint32_t>(mCounts[f.pixel]).fetch_add(1, std::memory_order_relaxed);
+  for (const PixelFragment& f : batch) ++mCounts[f.pixel];
+}
+
+void DepthComplexityCounter::countRuns(int, std::span<const PixelRun> runs) {
+  for (const PixelRun& run : runs)
+    for (uint32_t i = 0; i < run.length; ++i) ++mCounts[run.first + i];
 }
 
 std::vector<uint32_t> pixelCounts(const DeepImage& image) {

@@ -25,15 +25,15 @@ void BruteForceLfb::zeroTables() {
 
 void BruteForceLfb::capture(int, std::span<const PixelFragment> batch) {
   for (const PixelFragment& pf : batch) {
-    const uint32_t slot = mCounts.atomic(pf.pixel).fetch_add(1, std::memory_order_relaxed);
+    // A pixel belongs to one thread per pass (CaptureSink.h): no atomic needed.
+    const uint32_t slot = mCounts[pf.pixel]++;
     Fragment* layers = mData.data() + size_t(pf.pixel) * mLayers;
     if (slot < mLayers) {
       layers[slot] = pf.fragment;
       continue;
     }
-    // Full: keep the nearest. The CPU rasterizer gives each tile, and so each pixel, to one
-    // thread at a time, so this read-modify-write of the pixel's layers cannot race (a GPU
-    // version would take a per-pixel lock here).
+    // Full: keep the nearest. For the same reason this read-modify-write of the pixel's
+    // layers cannot race (a GPU version would take a per-pixel lock here).
     uint32_t farthest = 0;
     for (uint32_t i = 1; i < mLayers; ++i)
       if (layers[i].key() > layers[farthest].key()) farthest = i;

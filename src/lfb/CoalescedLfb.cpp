@@ -18,12 +18,23 @@ void CoalescedLfb::zeroTables() {
   mTotal = mSlots = 0;
 }
 
+// A pixel belongs to one thread per pass (CaptureSink.h), so its count needs no atomic.
 void CoalescedLfb::capture(int pass, std::span<const PixelFragment> batch) {
   const uint32_t width = uint32_t(mWidth);
+  uint32_t* counts = mCounts.data();
   for (const PixelFragment& pf : batch) {
     const uint32_t q = tilesIndex(mViewport, pf.pixel % width, pf.pixel / width);
-    const uint32_t i = mCounts.atomic(q).fetch_add(1, std::memory_order_relaxed);
+    const uint32_t i = counts[q]++;
     if (pass == 1) mData[base(q) + uint64_t(i) * kBlockPixels] = pf.fragment;
+  }
+}
+
+void CoalescedLfb::countRuns(int, std::span<const PixelRun> runs) {
+  const uint32_t width = uint32_t(mWidth);
+  uint32_t* counts = mCounts.data();
+  for (const PixelRun& run : runs) {
+    const uint32_t x = run.first % width, y = run.first / width;
+    for (uint32_t i = 0; i < run.length; ++i) ++counts[tilesIndex(mViewport, x + i, y)];
   }
 }
 

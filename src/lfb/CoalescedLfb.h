@@ -16,13 +16,14 @@ class CoalescedLfb final : public LfbBase {
 
   LfbLayout layout() const override { return LfbLayout::Coalesced; }
   int passCount() const override { return 2; }
-  bool passNeedsShading(int pass) const override { return pass == 1; }
+  bool passCountsOnly(int pass) const override { return pass == 0; }
   uint32_t count(size_t pixel) const override { return mCounts[tiled(pixel)]; }
   void load(size_t pixel, std::vector<Fragment>& out) const override;
   uint32_t loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const override;
   uint64_t fragmentCount() const override { return mTotal; }
   std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
+  void countRuns(int pass, std::span<const PixelRun> runs) override;
   void finishCapture(LfbStats& stats) override;
 
   uint32_t tiled(size_t pixel) const {

@@ -13,16 +13,21 @@ void LinearizedLfb::zeroTables() {
   mTotal = 0;
 }
 
+// A pixel belongs to one thread per pass (CaptureSink.h), so its offset needs no atomic.
 void LinearizedLfb::capture(int pass, std::span<const PixelFragment> batch) {
+  uint32_t* offsets = mOffsets.data();
   if (pass == 0) {
-    for (const PixelFragment& pf : batch)
-      mOffsets.atomic(pf.pixel).fetch_add(1, std::memory_order_relaxed);
+    for (const PixelFragment& pf : batch) ++offsets[pf.pixel];
     return;
   }
-  for (const PixelFragment& pf : batch) {
-    const uint32_t slot = mOffsets.atomic(pf.pixel).fetch_add(1, std::memory_order_relaxed);
-    mData[slot] = pf.fragment;
-  }
+  Fragment* data = mData.data();
+  for (const PixelFragment& pf : batch) data[offsets[pf.pixel]++] = pf.fragment;
+}
+
+void LinearizedLfb::countRuns(int, std::span<const PixelRun> runs) {
+  uint32_t* offsets = mOffsets.data();
+  for (const PixelRun& run : runs)
+    for (uint32_t i = 0; i < run.length; ++i) ++offsets[run.first + i];
 }
 
 void LinearizedLfb::afterPass(int pass) {

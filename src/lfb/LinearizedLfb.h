@@ -1,8 +1,10 @@
 #pragma once
 // The linearized LFB (thesis section 3.4): zero the offset table, count each pixel's fragments
 // in a first render pass, turn the counts into offsets with a parallel prefix sum, allocate
-// exactly, then pack in a second pass where each fragment takes its slot from an atomic
-// increment of its pixel's offset. Afterwards offsets[p] marks the end of pixel p's list.
+// exactly, then pack in a second pass where each fragment takes its slot from an increment of
+// its pixel's offset (the thesis's atomicAdd; on the CPU a pixel belongs to one thread per
+// pass, see CaptureSink.h, so a plain increment does). Afterwards offsets[p] marks the end of pixel
+// p's list.
 #include "lfb/LfbArray.h"
 #include "lfb/LfbBase.h"
 
@@ -14,7 +16,7 @@ class LinearizedLfb final : public LfbBase {
 
   LfbLayout layout() const override { return LfbLayout::Linearized; }
   int passCount() const override { return 2; }
-  bool passNeedsShading(int pass) const override { return pass == 1; }
+  bool passCountsOnly(int pass) const override { return pass == 0; }
   uint32_t count(size_t pixel) const override { return end(pixel) - begin(pixel); }
   void load(size_t pixel, std::vector<Fragment>& out) const override;
   uint32_t loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const override;
@@ -24,6 +26,7 @@ class LinearizedLfb final : public LfbBase {
   uint64_t fragmentCount() const override { return mTotal; }
   std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
+  void countRuns(int pass, std::span<const PixelRun> runs) override;
   void finishCapture(LfbStats& stats) override;
 
   uint32_t begin(size_t pixel) const { return pixel ? mOffsets[pixel - 1] : 0; }

@@ -1,5 +1,7 @@
 #include "lfb/LinkedListLfb.h"
 
+#include <utility>
+
 #include "deepimage/Error.h"
 
 namespace deepimage::lfb {
@@ -37,7 +39,8 @@ void LinkedListLfb::capture(int, std::span<const PixelFragment> batch) {
     const uint32_t node = uint32_t(first + i);
     const PixelFragment& pf = batch[i];
     mData[node] = pf.fragment;
-    mNext[node] = mHeads.atomic(pf.pixel).exchange(node, std::memory_order_relaxed);
+    // The thesis's atomicExchange; a pixel belongs to one thread per pass (CaptureSink.h).
+    mNext[node] = std::exchange(mHeads[pf.pixel], node);
   }
 }
 

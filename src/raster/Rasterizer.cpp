@@ -3,9 +3,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <type_traits>
 
 #include "deepimage/Error.h"
 #include "raster/FragmentShader.h"
@@ -26,28 +28,31 @@ double msSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-// Collects a tile's fragments and hands them to the sink in batches.
+// Collects a tile's fragments, or its runs of covered pixels in a counting pass, and hands
+// them to the sink in batches.
+template <class T>
 class Batch {
  public:
   Batch(CaptureSink& sink, int pass) : mSink(sink), mPass(pass) {}
   ~Batch() { flush(); }
-  void push(uint32_t pixel, Fragment f) {
-    mData[mSize++] = {pixel, f};
+  void push(const T& item) {
+    mData[mSize++] = item;
     if (mSize == kBatchSize) flush();
   }
   void flush() {
-    if (mSize) mSink.capture(mPass, std::span<const PixelFragment>(mData.data(), mSize));
-    mTotal += mSize;
+    if (!mSize) return;
+    if constexpr (std::is_same_v<T, PixelRun>)
+      mSink.countRuns(mPass, std::span<const PixelRun>(mData.data(), mSize));
+    else
+      mSink.capture(mPass, std::span<const PixelFragment>(mData.data(), mSize));
     mSize = 0;
   }
-  uint64_t total() const { return mTotal + mSize; }
 
  private:
   CaptureSink& mSink;
   int mPass;
   size_t mSize = 0;
-  uint64_t mTotal = 0;
-  std::array<PixelFragment, kBatchSize> mData;
+  std::array<T, kBatchSize> mData;
 };
 
 // Edge function of edge (a -> b) at point p, all in sub-pixel fixed point; positive inside.
@@ -55,9 +60,50 @@ inline int64_t edgeAt(int32_t ax, int32_t ay, int32_t bx, int32_t by, int64_t px
   return int64_t(bx - ax) * (py - ay) - int64_t(by - ay) * (px - ax);
 }
 
-template <bool kShade>
-void rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int x0, int y0,
-                       int x1, int y1, int width, Batch& batch) {
+// Bounds narrower than this are scanned; wider ones are solved row by row (see below).
+constexpr int kScanWidth = 8;
+
+// Narrows [first, last] to the steps k where value + k * step >= 0: the pixels of a row on the
+// inside of one edge (value already has the edge's top-left bias subtracted). Exact integer
+// arithmetic, so the span is the same set of pixels that testing each one would give.
+inline void narrowSpan(int64_t value, int64_t step, int64_t& first, int64_t& last) {
+  if (step > 0) {
+    if (value < 0) first = std::max(first, (-value + step - 1) / step);
+  } else if (step < 0) {
+    if (value < 0)
+      last = -1;
+    else
+      last = std::min(last, value / -step);
+  } else if (value < 0) {
+    last = -1;
+  }
+}
+
+// Pixels whose centres lie inside one row's span of the edges (scanned when narrow, solved
+// otherwise) from x0 + first to x0 + last; empty when first > last. A triangle meets a row in
+// one interval, so the span is all there is to find.
+inline void rowSpan(const int64_t e[3], const int64_t stepX[3], const uint8_t bias[3], int x0,
+                    int x1, int64_t& first, int64_t& last) {
+  first = 0;
+  last = x1 - x0;
+  if (x1 - x0 < kScanWidth) {
+    int64_t r0 = e[0] - bias[0], r1 = e[1] - bias[1], r2 = e[2] - bias[2];
+    int64_t k = 0;
+    // Top-left rule: a pixel centre exactly on an edge belongs to the triangle only when the
+    // edge is a top or left edge (bias 0); otherwise the edge value must be strictly positive.
+    for (; k <= last && (r0 | r1 | r2) < 0; ++k) r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+    first = k;
+    for (; k <= last && (r0 | r1 | r2) >= 0; ++k) r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+    last = k - 1;
+    return;
+  }
+  for (int i = 0; i < 3 && first <= last; ++i) narrowSpan(e[i] - bias[i], stepX[i], first, last);
+}
+
+// Returns the number of fragments: pixels covered within [x0, x1] x [y0, y1].
+template <bool kShade, class Out>
+uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int x0,
+                           int y0, int x1, int y1, int width, Out& out) {
   int64_t e[3], stepX[3], stepY[3];
   const int64_t px = int64_t(x0) * kSubPixel + kSubPixel / 2;
   const int64_t py = int64_t(y0) * kSubPixel + kSubPixel / 2;
@@ -81,41 +127,52 @@ void rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader& sha
     return glm::vec2(glm::dot(b, uvw0), glm::dot(b, vvw0)) * s;
   };
 
+  // Inlined on purpose: called per fragment, and GCC otherwise leaves the call in the loop.
+  [[maybe_unused]] auto shadeAt = [&](int64_t r0, int64_t r1, int64_t r2)
+      __attribute__((always_inline)) {
+    const glm::vec3 b{float(r0), float(r1), float(r2)};
+    const float perspective = glm::dot(b, invW);
+    const float depth = glm::dot(b, depthW) / perspective;
+    const float s = 1.0f / perspective;
+    const glm::vec3 l = b * invW * s;  // perspective-correct barycentrics
+    const glm::vec2 uv = l.x * t.uv[0] + l.y * t.uv[1] + l.z * t.uv[2];
+    const glm::vec3 n = l.x * t.normal[0] + l.y * t.normal[1] + l.z * t.normal[2];
+    glm::vec2 dx(0.0f), dy(0.0f);
+    if (textured) {
+      const glm::vec3 bx(float(r0 + stepX[0]), float(r1 + stepX[1]), float(r2 + stepX[2]));
+      const glm::vec3 by(float(r0 + stepY[0]), float(r1 + stepY[1]), float(r2 + stepY[2]));
+      dx = uvAt(bx) - uv;
+      dy = uvAt(by) - uv;
+    }
+    return Fragment{shader.shade(material, uv, dx, dy, n), depth};
+  };
+
+  uint64_t fragments = 0;
   for (int y = y0; y <= y1; ++y) {
-    int64_t r0 = e[0], r1 = e[1], r2 = e[2];
-    for (int x = x0; x <= x1; ++x) {
-      // Top-left rule: a pixel centre exactly on an edge belongs to the triangle only when the
-      // edge is a top or left edge (bias 0); otherwise the edge value must be strictly positive.
-      if (((r0 - t.edgeBias[0]) | (r1 - t.edgeBias[1]) | (r2 - t.edgeBias[2])) >= 0) {
-        const glm::vec3 b{float(r0), float(r1), float(r2)};
-        const float perspective = glm::dot(b, invW);
-        const float depth = glm::dot(b, depthW) / perspective;
-        uint32_t rgba = 0;
-        if constexpr (kShade) {
-          const float s = 1.0f / perspective;
-          const glm::vec3 l = b * invW * s;  // perspective-correct barycentrics
-          const glm::vec2 uv = l.x * t.uv[0] + l.y * t.uv[1] + l.z * t.uv[2];
-          const glm::vec3 n = l.x * t.normal[0] + l.y * t.normal[1] + l.z * t.normal[2];
-          glm::vec2 dx(0.0f), dy(0.0f);
-          if (textured) {
-            const glm::vec3 bx(float(r0 + stepX[0]), float(r1 + stepX[1]), float(r2 + stepX[2]));
-            const glm::vec3 by(float(r0 + stepY[0]), float(r1 + stepY[1]), float(r2 + stepY[2]));
-            dx = uvAt(bx) - uv;
-            dy = uvAt(by) - uv;
-          }
-          rgba = shader.shade(material, uv, dx, dy, n);
+    int64_t first, last;
+    rowSpan(e, stepX, t.edgeBias, x0, x1, first, last);
+    if (first <= last) {
+      const uint32_t row = uint32_t(y) * uint32_t(width);
+      fragments += uint64_t(last - first + 1);
+      if constexpr (!kShade) {
+        out.push(PixelRun{row + uint32_t(x0 + first), uint32_t(last - first + 1)});
+      } else {
+        int64_t r0 = e[0] + first * stepX[0], r1 = e[1] + first * stepX[1],
+                r2 = e[2] + first * stepX[2];
+        for (int x = x0 + int(first); x <= x0 + int(last); ++x) {
+          out.push(PixelFragment{row + uint32_t(x), shadeAt(r0, r1, r2)});
+          r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
         }
-        batch.push(uint32_t(y) * uint32_t(width) + uint32_t(x), Fragment{rgba, depth});
       }
-      r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
     }
     e[0] += stepY[0], e[1] += stepY[1], e[2] += stepY[2];
   }
+  return fragments;
 }
 
 uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, CaptureSink& sink,
                  int pass, const RasterOptions& options) {
-  const bool shade = sink.passNeedsShading(pass);
+  const bool countsOnly = sink.passCountsOnly(pass);
   const size_t tiles = g.bins.size();
   std::atomic<uint64_t> fragments{0};
   std::atomic<size_t> done{0};
@@ -123,7 +180,9 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
       tbb::blocked_range<size_t>(0, tiles, 1),
       [&](const tbb::blocked_range<size_t>& range) {
         for (size_t tile = range.begin(); tile != range.end(); ++tile) {
-          Batch batch(sink, pass);
+          Batch<PixelFragment> fragmentBatch(sink, pass);
+          Batch<PixelRun> runBatch(sink, pass);
+          uint64_t tileFragments = 0;
           const int tx0 = int(tile % size_t(g.tilesX)) * kTileSize;
           const int ty0 = int(tile / size_t(g.tilesX)) * kTileSize;
           const int tx1 = std::min(tx0 + kTileSize, g.width) - 1;
@@ -132,13 +191,14 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
             const SetupTriangle& t = *triangle;
             const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
             const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
-            if (shade)
-              rasterizeTriangle<true>(t, shader, x0, y0, x1, y1, g.width, batch);
-            else
-              rasterizeTriangle<false>(t, shader, x0, y0, x1, y1, g.width, batch);
+            tileFragments +=
+                countsOnly
+                    ? rasterizeTriangle<false>(t, shader, x0, y0, x1, y1, g.width, runBatch)
+                    : rasterizeTriangle<true>(t, shader, x0, y0, x1, y1, g.width, fragmentBatch);
           }
-          batch.flush();
-          fragments += batch.total();
+          fragmentBatch.flush();
+          runBatch.flush();
+          fragments += tileFragments;
           const size_t finished = ++done;
           if (options.progress) options.progress(double(finished) / double(tiles));
         }
