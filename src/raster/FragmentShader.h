@@ -51,14 +51,30 @@ class FragmentShader {
       }
       default: break;
     }
+    glm::vec3 factor(1.0f);
+    if (mShading == Shading::Lit) factor = lightFactor(normal);
+    return finish(m, uv, dUvDx, dUvDy, factor);
+  }
+
+  // The colour of a lit or unlit fragment given its lighting factor per channel (1 unlit):
+  // where the SIMD span shader (SpanShader.h) hands textured fragments back.
+  uint32_t finish(const ShadeMaterial& m, glm::vec2 uv, glm::vec2 dUvDx, glm::vec2 dUvDy,
+                  glm::vec3 factor) const {
     glm::vec4 c = m.color;
     if (m.texture) c *= m.texture->sample(uv, lod(m, dUvDx, dUvDy));
-    if (mShading == Shading::Lit) {
-      const float diffuse = std::abs(glm::dot(safeNormalize(normal), mToLight));
-      c = glm::vec4(glm::vec3(c) * (mAmbient + mLight * diffuse), c.a);
-    }
+    if (mShading == Shading::Lit) c = glm::vec4(glm::vec3(c) * factor, c.a);
     return packRgba8(c);
   }
+
+  glm::vec3 lightFactor(glm::vec3 normal) const {
+    const float diffuse = std::abs(glm::dot(safeNormalize(normal), mToLight));
+    return mAmbient + mLight * diffuse;
+  }
+
+  Shading shading() const { return mShading; }
+  glm::vec3 toLight() const { return mToLight; }
+  glm::vec3 light() const { return mLight; }
+  glm::vec3 ambient() const { return mAmbient; }
 
   static float lod(const ShadeMaterial& m, glm::vec2 dUvDx, glm::vec2 dUvDy) {
     const glm::vec2 dx = dUvDx * m.texelsPerUv;

@@ -11,6 +11,7 @@
 
 #include "deepimage/Error.h"
 #include "raster/FragmentShader.h"
+#include "raster/SpanShader.h"
 #include "raster/TriangleSetup.h"
 
 namespace deepimage {
@@ -76,6 +77,39 @@ inline void narrowSpan(int64_t value, int64_t step, int64_t& first, int64_t& las
       last = std::min(last, value / -step);
   } else if (value < 0) {
     last = -1;
+  }
+}
+
+// Spans shorter than this are shaded one fragment at a time: the SIMD call would not pay.
+constexpr int kSimdSpan = 2;
+
+void setUpSpan(const SetupTriangle& t, const raster::FragmentShader& shader,
+               const raster::ShadeMaterial& material, raster::SpanTriangle& st,
+               raster::SpanShading& ss) {
+  for (int i = 0; i < 3; ++i) {
+    st.invW[i] = t.invW[i];
+    st.depthW[i] = t.eyeDepth[i] * t.invW[i];
+    st.u[i] = t.uv[i].x;
+    st.v[i] = t.uv[i].y;
+    st.uW[i] = t.uv[i].x * t.invW[i];
+    st.vW[i] = t.uv[i].y * t.invW[i];
+    st.nx[i] = t.normal[i].x;
+    st.ny[i] = t.normal[i].y;
+    st.nz[i] = t.normal[i].z;
+  }
+  switch (shader.shading()) {
+    case Shading::Lit: ss.mode = raster::SpanMode::Lit; break;
+    case Shading::Unlit: ss.mode = raster::SpanMode::Unlit; break;
+    case Shading::Uv: ss.mode = raster::SpanMode::Uv; break;
+    case Shading::Normal: ss.mode = raster::SpanMode::Normal; break;
+  }
+  ss.textured = material.texture != nullptr &&
+                (ss.mode == raster::SpanMode::Lit || ss.mode == raster::SpanMode::Unlit);
+  for (int c = 0; c < 4; ++c) ss.color[c] = material.color[c];
+  for (int c = 0; c < 3; ++c) {
+    ss.toLight[c] = shader.toLight()[c];
+    ss.light[c] = shader.light()[c];
+    ss.ambient[c] = shader.ambient()[c];
   }
 }
 
@@ -147,6 +181,28 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
     return Fragment{shader.shade(material, uv, dx, dy, n), depth};
   };
 
+  // The SIMD path's inputs (SpanShader.h), set up once per triangle and tile.
+  [[maybe_unused]] raster::SpanTriangle spanTriangle;
+  [[maybe_unused]] raster::SpanShading spanShading;
+  [[maybe_unused]] double stepXd[3], stepYd[3];
+  [[maybe_unused]] raster::SpanResult span;
+  if constexpr (kShade) setUpSpan(t, shader, material, spanTriangle, spanShading);
+  for (int i = 0; i < 3; ++i) stepXd[i] = double(stepX[i]), stepYd[i] = double(stepY[i]);
+  // The span's edge values, and for textures those one pixel right and down, must all be
+  // exact in a double (SpanShader.h); linear along the span, so its ends decide.
+  [[maybe_unused]] auto spanIsExact = [&](int64_t r0, int64_t r1, int64_t r2, int n) {
+    const int64_t r[3] = {r0, r1, r2};
+    const int64_t limit = int64_t(raster::kExactEdge);
+    for (int i = 0; i < 3; ++i) {
+      const int64_t ends[2] = {r[i], r[i] + int64_t(n - 1) * stepX[i]};
+      for (int64_t v : ends) {
+        const int64_t far = std::abs(v) + (textured ? std::abs(stepX[i]) + std::abs(stepY[i]) : 0);
+        if (far >= limit) return false;
+      }
+    }
+    return true;
+  };
+
   uint64_t fragments = 0;
   for (int y = y0; y <= y1; ++y) {
     int64_t first, last;
@@ -157,11 +213,30 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
       if constexpr (!kShade) {
         out.push(PixelRun{row + uint32_t(x0 + first), uint32_t(last - first + 1)});
       } else {
+        const int n = int(last - first + 1);
         int64_t r0 = e[0] + first * stepX[0], r1 = e[1] + first * stepX[1],
                 r2 = e[2] + first * stepX[2];
-        for (int x = x0 + int(first); x <= x0 + int(last); ++x) {
-          out.push(PixelFragment{row + uint32_t(x), shadeAt(r0, r1, r2)});
-          r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+        const uint32_t pixel = row + uint32_t(x0 + first);
+        if (n >= kSimdSpan && spanIsExact(r0, r1, r2, n)) {
+          const double edge[3] = {double(r0), double(r1), double(r2)};
+          raster::shadeSpan(spanTriangle, spanShading, edge, stepXd, stepYd, n, span);
+          if (spanShading.textured) {
+            for (int k = 0; k < n; ++k) {
+              const uint32_t rgba =
+                  shader.finish(material, {span.u[k], span.v[k]}, {span.dudx[k], span.dvdx[k]},
+                                {span.dudy[k], span.dvdy[k]},
+                                {span.factor[0][k], span.factor[1][k], span.factor[2][k]});
+              out.push(PixelFragment{pixel + uint32_t(k), Fragment{rgba, span.depth[k]}});
+            }
+          } else {
+            for (int k = 0; k < n; ++k)
+              out.push(PixelFragment{pixel + uint32_t(k), Fragment{span.rgba[k], span.depth[k]}});
+          }
+        } else {
+          for (int k = 0; k < n; ++k) {
+            out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)});
+            r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+          }
         }
       }
     }

@@ -1,0 +1,55 @@
+#pragma once
+// SIMD shading of one row span of a triangle: the interpolation (depth, perspective-correct uv
+// and normal) and the untextured shading of FragmentShader, several fragments at a time,
+// chosen at run time for the CPU (Highway). Bit-identical to the scalar path: the same
+// operations in the same order, compiled without FMA contraction, and edge values held
+// exactly in doubles before the one rounding to float that the scalar path makes.
+#include <cstdint>
+
+namespace deepimage::raster {
+
+// A span is at most a screen tile wide.
+inline constexpr int kMaxSpan = 64;
+
+// The per-triangle constants, as floats (vertex i's value times its 1/w where noted).
+struct SpanTriangle {
+  float invW[3];
+  float depthW[3];  // eye depth x 1/w
+  float u[3], v[3];
+  float uW[3], vW[3];  // uv x 1/w, for the texture derivatives
+  float nx[3], ny[3], nz[3];
+};
+
+enum class SpanMode : uint8_t { Lit, Unlit, Uv, Normal };
+
+struct SpanShading {
+  SpanMode mode;
+  bool textured;   // Lit / Unlit only: the caller samples and packs (see SpanResult)
+  float color[4];  // the material's base colour and alpha
+  float toLight[3];
+  float light[3];
+  float ambient[3];
+};
+
+// What the kernel writes for the span's n fragments. Untextured: rgba and depth. Textured:
+// depth, uv and its screen derivatives, and (Lit) the lighting factor per channel, for the
+// caller's scalar texture sampling.
+struct SpanResult {
+  static constexpr int kCapacity = kMaxSpan + 16;  // room for a last, partial vector
+  alignas(64) float depth[kCapacity];
+  alignas(64) uint32_t rgba[kCapacity];
+  alignas(64) float u[kCapacity], v[kCapacity];
+  alignas(64) float dudx[kCapacity], dvdx[kCapacity], dudy[kCapacity], dvdy[kCapacity];
+  alignas(64) float factor[3][kCapacity];
+};
+
+// Edge values are exact in a double below 2^52, and so are their sums with steps of the same
+// size; above that the caller shades the span one fragment at a time.
+inline constexpr double kExactEdge = 4503599627370496.0;  // 2^52
+
+// Shades fragments k = 0 .. n-1 (n <= kMaxSpan) whose edge values are edge[i] + k * stepX[i];
+// stepX and stepY move one pixel right and down.
+void shadeSpan(const SpanTriangle& t, const SpanShading& shading, const double edge[3],
+               const double stepX[3], const double stepY[3], int n, SpanResult& out);
+
+}  // namespace deepimage::raster
