@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(deepimage_tests
   TestScenes.cpp
   RasterizerTest.cpp
+  SpanShaderTest.cpp
   ClippingTest.cpp
   InterpolationTest.cpp
   ReferenceResolveTest.cpp

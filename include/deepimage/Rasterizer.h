@@ -26,6 +26,9 @@ struct RasterOptions {
   int threads = 0;  // 0: every hardware thread
   CullMode cull = CullMode::None;
   Shading shading = Shading::Lit;
+  // Shade row spans several fragments at a time (SIMD). Off, every fragment is shaded alone:
+  // the path the SIMD one must match bit for bit, kept for tests.
+  bool simdShading = true;
   // Called with a fraction in [0, 1] as tiles complete; may be called from any thread.
   std::function<void(double)> progress;
 };

@@ -9,6 +9,7 @@
 #include "deepimage/Fragment.h"
 #include "deepimage/Rasterizer.h"
 #include "deepimage/Scene.h"
+#include "raster/MipLog2.h"
 
 namespace deepimage::raster {
 
@@ -16,6 +17,8 @@ struct ShadeMaterial {
   glm::vec4 color;  // rgb, alpha already multiplied by opacity
   const Texture* texture = nullptr;
   glm::vec2 texelsPerUv{0.0f};
+  // The texture's levels as tables, for the SIMD span shader's gathers.
+  std::vector<int32_t> levelOffset, levelWidth, levelHeight;
 };
 
 class FragmentShader {
@@ -27,6 +30,11 @@ class FragmentShader {
       if (m.diffuseTexture >= 0 && size_t(m.diffuseTexture) < scene.textures.size()) {
         s.texture = &scene.textures[size_t(m.diffuseTexture)];
         s.texelsPerUv = glm::vec2(float(s.texture->width()), float(s.texture->height()));
+        for (const MipLevel& l : s.texture->levels()) {
+          s.levelOffset.push_back(int32_t(l.offset));
+          s.levelWidth.push_back(l.width);
+          s.levelHeight.push_back(l.height);
+        }
       }
       mMaterials.push_back(s);
     }
@@ -80,7 +88,7 @@ class FragmentShader {
     const glm::vec2 dx = dUvDx * m.texelsPerUv;
     const glm::vec2 dy = dUvDy * m.texelsPerUv;
     const float rho2 = std::max(glm::dot(dx, dx), glm::dot(dy, dy));
-    return rho2 > 0.0f ? 0.5f * std::log2(rho2) : 0.0f;
+    return rho2 > 0.0f ? 0.5f * mipLog2(rho2) : 0.0f;
   }
 
  private:

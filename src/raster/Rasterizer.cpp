@@ -105,6 +105,16 @@ void setUpSpan(const SetupTriangle& t, const raster::FragmentShader& shader,
   }
   ss.textured = material.texture != nullptr &&
                 (ss.mode == raster::SpanMode::Lit || ss.mode == raster::SpanMode::Unlit);
+  if (ss.textured) {
+    raster::SpanTexture& tex = ss.texture;
+    tex.texels = material.texture->texels().data();
+    tex.levelOffset = material.levelOffset.data();
+    tex.levelWidth = material.levelWidth.data();
+    tex.levelHeight = material.levelHeight.data();
+    tex.levels = int(material.levelOffset.size());
+    tex.texelsPerUv[0] = material.texelsPerUv.x;
+    tex.texelsPerUv[1] = material.texelsPerUv.y;
+  }
   for (int c = 0; c < 4; ++c) ss.color[c] = material.color[c];
   for (int c = 0; c < 3; ++c) {
     ss.toLight[c] = shader.toLight()[c];
@@ -137,7 +147,7 @@ inline void rowSpan(const int64_t e[3], const int64_t stepX[3], const uint8_t bi
 // Returns the number of fragments: pixels covered within [x0, x1] x [y0, y1].
 template <bool kShade, class Out>
 uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int x0,
-                           int y0, int x1, int y1, int width, Out& out) {
+                           int y0, int x1, int y1, int width, bool simdShading, Out& out) {
   int64_t e[3], stepX[3], stepY[3];
   const int64_t px = int64_t(x0) * kSubPixel + kSubPixel / 2;
   const int64_t py = int64_t(y0) * kSubPixel + kSubPixel / 2;
@@ -187,6 +197,9 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
   [[maybe_unused]] double stepXd[3], stepYd[3];
   [[maybe_unused]] raster::SpanResult span;
   if constexpr (kShade) setUpSpan(t, shader, material, spanTriangle, spanShading);
+  // A texture without levels (default-constructed) samples as white in the scalar path only.
+  [[maybe_unused]] const bool simd =
+      kShade && simdShading && (!spanShading.textured || spanShading.texture.levels > 0);
   for (int i = 0; i < 3; ++i) stepXd[i] = double(stepX[i]), stepYd[i] = double(stepY[i]);
   // The span's edge values, and for textures those one pixel right and down, must all be
   // exact in a double (SpanShader.h); linear along the span, so its ends decide.
@@ -217,21 +230,11 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
         int64_t r0 = e[0] + first * stepX[0], r1 = e[1] + first * stepX[1],
                 r2 = e[2] + first * stepX[2];
         const uint32_t pixel = row + uint32_t(x0 + first);
-        if (n >= kSimdSpan && spanIsExact(r0, r1, r2, n)) {
+        if (simd && n >= kSimdSpan && spanIsExact(r0, r1, r2, n)) {
           const double edge[3] = {double(r0), double(r1), double(r2)};
           raster::shadeSpan(spanTriangle, spanShading, edge, stepXd, stepYd, n, span);
-          if (spanShading.textured) {
-            for (int k = 0; k < n; ++k) {
-              const uint32_t rgba =
-                  shader.finish(material, {span.u[k], span.v[k]}, {span.dudx[k], span.dvdx[k]},
-                                {span.dudy[k], span.dvdy[k]},
-                                {span.factor[0][k], span.factor[1][k], span.factor[2][k]});
-              out.push(PixelFragment{pixel + uint32_t(k), Fragment{rgba, span.depth[k]}});
-            }
-          } else {
-            for (int k = 0; k < n; ++k)
-              out.push(PixelFragment{pixel + uint32_t(k), Fragment{span.rgba[k], span.depth[k]}});
-          }
+          for (int k = 0; k < n; ++k)
+            out.push(PixelFragment{pixel + uint32_t(k), Fragment{span.rgba[k], span.depth[k]}});
         } else {
           for (int k = 0; k < n; ++k) {
             out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)});
@@ -268,8 +271,9 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
             const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
             tileFragments +=
                 countsOnly
-                    ? rasterizeTriangle<false>(t, shader, x0, y0, x1, y1, g.width, runBatch)
-                    : rasterizeTriangle<true>(t, shader, x0, y0, x1, y1, g.width, fragmentBatch);
+                    ? rasterizeTriangle<false>(t, shader, x0, y0, x1, y1, g.width, false, runBatch)
+                    : rasterizeTriangle<true>(t, shader, x0, y0, x1, y1, g.width,
+                                              options.simdShading, fragmentBatch);
           }
           fragmentBatch.flush();
           runBatch.flush();

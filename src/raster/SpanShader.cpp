@@ -7,6 +7,8 @@
 #include <hwy/foreach_target.h>  // before highway.h
 #include <hwy/highway.h>
 
+#include "raster/MipLog2.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace deepimage::raster {
 namespace HWY_NAMESPACE {
@@ -56,6 +58,129 @@ HWY_INLINE void normalize(VF& x, VF& y, VF& z) {
   z = hn::IfThenElse(positive, hn::Mul(z, inv), hn::Set(df, 1.0f));
 }
 
+// Texture.cpp's floorToInt: truncate, then step down where that rounded up.
+HWY_INLINE hn::Vec<DI> floorToInt(VF x) {
+  const DF df;
+  const DI di;
+  const auto i = hn::ConvertTo(di, x);
+  return hn::Sub(
+      i, hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(hn::ConvertTo(df, i), x)), hn::Set(di, 1)));
+}
+
+// Texture.cpp's fract: 0 beyond 2^23 (and for NaN and infinities).
+HWY_INLINE VF fract(VF x) {
+  const DF df;
+  const auto small = hn::Lt(hn::Abs(x), hn::Set(df, 8388608.0f));
+  return hn::IfThenElseZero(small, hn::Sub(x, hn::ConvertTo(df, floorToInt(x))));
+}
+
+// MipLog2.h's mipLog2, operation for operation.
+HWY_INLINE VF mipLog2(VF x) {
+  namespace k = mip_log2;
+  const DF df;
+  const DI di;
+  const auto bits = hn::BitCast(di, x);
+  const auto mantissa = hn::And(bits, hn::Set(di, 0x7fffff));
+  const auto up =
+      hn::IfThenElseZero(hn::Gt(mantissa, hn::Set(di, int32_t(k::kSqrt2Mantissa))), hn::Set(di, 1));
+  const auto e =
+      hn::Add(hn::Sub(hn::And(hn::ShiftRight<23>(bits), hn::Set(di, 0xff)), hn::Set(di, 127)), up);
+  const VF m = hn::BitCast(df, hn::Or(mantissa, hn::ShiftLeft<23>(hn::Sub(hn::Set(di, 127), up))));
+  const VF one = hn::Set(df, 1.0f);
+  const VF s = hn::Div(hn::Sub(m, one), hn::Add(m, one));
+  const VF s2 = hn::Mul(s, s);
+  VF p = hn::Add(hn::Mul(hn::Set(df, k::kC9), s2), hn::Set(df, k::kC7));
+  p = hn::Add(hn::Mul(p, s2), hn::Set(df, k::kC5));
+  p = hn::Add(hn::Mul(p, s2), hn::Set(df, k::kC3));
+  p = hn::Add(hn::Mul(p, s2), hn::Set(df, k::kC1));
+  return hn::Add(hn::ConvertTo(df, e), hn::Mul(hn::Mul(s, p), hn::Set(df, k::kInvLn2)));
+}
+
+// Texture::sampleLevel for each lane's level: bilinear with GL_REPEAT, channels in 0..1.
+HWY_INLINE void sampleLevel(const SpanTexture& tex, hn::Vec<DI> level, VF u, VF v, VF out[4]) {
+  const DF df;
+  const DI di;
+  const auto width = hn::GatherIndex(di, tex.levelWidth, level);
+  const auto height = hn::GatherIndex(di, tex.levelHeight, level);
+  const auto offset = hn::GatherIndex(di, tex.levelOffset, level);
+  const VF half = hn::Set(df, 0.5f), one = hn::Set(df, 1.0f);
+  const VF x = hn::Sub(hn::Mul(fract(u), hn::ConvertTo(df, width)), half);
+  const VF y = hn::Sub(hn::Mul(fract(hn::Sub(one, v)), hn::ConvertTo(df, height)), half);
+  // Texture.cpp's wrapPair.
+  auto wrap = [&](VF t, hn::Vec<DI> size, hn::Vec<DI>& i0, hn::Vec<DI>& i1, VF& frac) {
+    auto i = floorToInt(t);
+    frac = hn::Sub(t, hn::ConvertTo(df, i));
+    i = hn::IfThenElse(hn::Lt(i, hn::Zero(di)), hn::Add(i, size), i);
+    i = hn::IfThenElse(hn::Lt(i, size), i, hn::Sub(i, size));
+    i0 = i;
+    const auto next = hn::Add(i, hn::Set(di, 1));
+    i1 = hn::IfThenZeroElse(hn::Eq(next, size), next);
+  };
+  hn::Vec<DI> x0, x1, y0, y1;
+  VF fx, fy;
+  wrap(x, width, x0, x1, fx);
+  wrap(y, height, y0, y1, fy);
+  const VF w00 = hn::Mul(hn::Sub(one, fx), hn::Sub(one, fy));
+  const VF w10 = hn::Mul(fx, hn::Sub(one, fy));
+  const VF w01 = hn::Mul(hn::Sub(one, fx), fy);
+  const VF w11 = hn::Mul(fx, fy);
+  const auto row0 = hn::Add(offset, hn::Mul(y0, width));
+  const auto row1 = hn::Add(offset, hn::Mul(y1, width));
+  const int32_t* texels = reinterpret_cast<const int32_t*>(tex.texels);
+  const auto t00 = hn::GatherIndex(di, texels, hn::Add(row0, x0));
+  const auto t10 = hn::GatherIndex(di, texels, hn::Add(row0, x1));
+  const auto t01 = hn::GatherIndex(di, texels, hn::Add(row1, x0));
+  const auto t11 = hn::GatherIndex(di, texels, hn::Add(row1, x1));
+  const auto byte = hn::Set(di, 0xff);
+  auto channel = [&](hn::Vec<DI> texel, int c) {
+    return hn::ConvertTo(df, hn::And(hn::ShiftRightSame(texel, 8 * c), byte));
+  };
+  for (int c = 0; c < 4; ++c) {
+    VF acc = hn::Mul(channel(t00, c), w00);
+    acc = hn::Add(acc, hn::Mul(channel(t10, c), w10));
+    acc = hn::Add(acc, hn::Mul(channel(t01, c), w01));
+    acc = hn::Add(acc, hn::Mul(channel(t11, c), w11));
+    out[c] = hn::Mul(acc, hn::Set(df, 1.0f / 255.0f));
+  }
+}
+
+// Texture::sample: trilinear between the two levels around lod.
+HWY_INLINE void sample(const SpanTexture& tex, VF u, VF v, VF lod, VF out[4]) {
+  const DF df;
+  const DI di;
+  const VF maxLod = hn::Set(df, float(tex.levels - 1));
+  lod = hn::IfThenElseZero(hn::Eq(lod, lod), lod);
+  // std::clamp(lod, 0, maxLod)
+  lod = hn::IfThenElse(hn::Lt(lod, hn::Zero(df)), hn::Zero(df),
+                       hn::IfThenElse(hn::Lt(maxLod, lod), maxLod, lod));
+  const auto l0 = hn::ConvertTo(di, lod);
+  const VF t = hn::Sub(lod, hn::ConvertTo(df, l0));
+  sampleLevel(tex, l0, u, v, out);
+  const auto l1 = hn::Add(l0, hn::Set(di, 1));
+  const auto blend =
+      hn::And(hn::Gt(t, hn::Zero(df)), hn::RebindMask(df, hn::Lt(l1, hn::Set(di, tex.levels))));
+  if (hn::AllFalse(df, blend)) return;
+  VF next[4];
+  sampleLevel(tex, hn::Min(l1, hn::Set(di, tex.levels - 1)), u, v, next);
+  for (int c = 0; c < 4; ++c)
+    out[c] = hn::IfThenElse(blend, hn::Add(out[c], hn::Mul(hn::Sub(next[c], out[c]), t)), out[c]);
+}
+
+// FragmentShader::lod, then sample().
+HWY_INLINE void texture(const SpanTexture& tex, VF u, VF v, VF dudx, VF dvdx, VF dudy, VF dvdy,
+                        VF out[4]) {
+  const DF df;
+  const VF sx = hn::Set(df, tex.texelsPerUv[0]), sy = hn::Set(df, tex.texelsPerUv[1]);
+  const VF xu = hn::Mul(dudx, sx), xv = hn::Mul(dvdx, sy);
+  const VF yu = hn::Mul(dudy, sx), yv = hn::Mul(dvdy, sy);
+  const VF a = hn::Add(hn::Mul(xu, xu), hn::Mul(xv, xv));
+  const VF b = hn::Add(hn::Mul(yu, yu), hn::Mul(yv, yv));
+  const VF rho2 = hn::IfThenElse(hn::Lt(a, b), b, a);  // std::max(a, b)
+  const auto positive = hn::Lt(hn::Zero(df), rho2);
+  const VF lod = hn::IfThenElseZero(positive, hn::Mul(hn::Set(df, 0.5f), mipLog2(rho2)));
+  sample(tex, u, v, lod, out);
+}
+
 void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const double edge[3],
                const double stepX[3], const double stepY[3], int n, SpanResult& out) {
   const DD dd;
@@ -103,29 +228,27 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const double edge[3]
       for (int c = 0; c < 3; ++c)
         factor[c] = hn::Add(hn::Set(df, s.ambient[c]), hn::Mul(hn::Set(df, s.light[c]), diffuse));
     }
+    VF texel[4] = {one, one, one, one};
     if (s.textured) {
-      hn::StoreU(u, df, out.u + k0);
-      hn::StoreU(v, df, out.v + k0);
       // uv one pixel right and one down, minus uv: the derivatives for the mip level.
       const VF x0 = edgeAt(0, k, stepX[0]), x1 = edgeAt(1, k, stepX[1]),
                x2 = edgeAt(2, k, stepX[2]);
       const VF xInv = hn::Div(one, dot3(x0, x1, x2, t.invW));
-      hn::StoreU(hn::Sub(at(x0, x1, x2, t.uW, xInv), u), df, out.dudx + k0);
-      hn::StoreU(hn::Sub(at(x0, x1, x2, t.vW, xInv), v), df, out.dvdx + k0);
       const VF y0 = edgeAt(0, k, stepY[0]), y1 = edgeAt(1, k, stepY[1]),
                y2 = edgeAt(2, k, stepY[2]);
       const VF yInv = hn::Div(one, dot3(y0, y1, y2, t.invW));
-      hn::StoreU(hn::Sub(at(y0, y1, y2, t.uW, yInv), u), df, out.dudy + k0);
-      hn::StoreU(hn::Sub(at(y0, y1, y2, t.vW, yInv), v), df, out.dvdy + k0);
-      for (int c = 0; c < 3; ++c) hn::StoreU(factor[c], df, out.factor[c] + k0);
-      continue;
+      texture(s.texture, u, v, hn::Sub(at(x0, x1, x2, t.uW, xInv), u),
+              hn::Sub(at(x0, x1, x2, t.vW, xInv), v), hn::Sub(at(y0, y1, y2, t.uW, yInv), u),
+              hn::Sub(at(y0, y1, y2, t.vW, yInv), v), texel);
     }
-    VF rgb[3];
-    for (int c = 0; c < 3; ++c) {
-      rgb[c] = hn::Set(df, s.color[c]);
-      if (s.mode == SpanMode::Lit) rgb[c] = hn::Mul(rgb[c], factor[c]);
+    // FragmentShader::finish: colour x texel, then x the lighting factor.
+    VF rgba[4];
+    for (int c = 0; c < 4; ++c) {
+      rgba[c] = hn::Set(df, s.color[c]);
+      if (s.textured) rgba[c] = hn::Mul(rgba[c], texel[c]);
+      if (c < 3 && s.mode == SpanMode::Lit) rgba[c] = hn::Mul(rgba[c], factor[c]);
     }
-    pack(rgb[0], rgb[1], rgb[2], hn::Set(df, s.color[3]), out.rgba + k0);
+    pack(rgba[0], rgba[1], rgba[2], rgba[3], out.rgba + k0);
   }
 }
 

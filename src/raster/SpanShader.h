@@ -1,6 +1,7 @@
 #pragma once
 // SIMD shading of one row span of a triangle: the interpolation (depth, perspective-correct uv
-// and normal) and the untextured shading of FragmentShader, several fragments at a time,
+// and normal) and the shading of FragmentShader, trilinear texturing included, several
+// fragments at a time,
 // chosen at run time for the CPU (Highway). Bit-identical to the scalar path: the same
 // operations in the same order, compiled without FMA contraction, and edge values held
 // exactly in doubles before the one rounding to float that the scalar path makes.
@@ -22,25 +23,31 @@ struct SpanTriangle {
 
 enum class SpanMode : uint8_t { Lit, Unlit, Uv, Normal };
 
+// A texture as the kernel gathers from it: Texture::texels() and its levels' tables.
+struct SpanTexture {
+  const uint32_t* texels = nullptr;
+  const int32_t* levelOffset = nullptr;
+  const int32_t* levelWidth = nullptr;
+  const int32_t* levelHeight = nullptr;
+  int levels = 0;
+  float texelsPerUv[2] = {0.0f, 0.0f};  // level 0's size
+};
+
 struct SpanShading {
   SpanMode mode;
-  bool textured;   // Lit / Unlit only: the caller samples and packs (see SpanResult)
+  bool textured;   // Lit / Unlit only
   float color[4];  // the material's base colour and alpha
   float toLight[3];
   float light[3];
   float ambient[3];
+  SpanTexture texture;
 };
 
-// What the kernel writes for the span's n fragments. Untextured: rgba and depth. Textured:
-// depth, uv and its screen derivatives, and (Lit) the lighting factor per channel, for the
-// caller's scalar texture sampling.
+// The span's n fragments: packed colour and depth.
 struct SpanResult {
   static constexpr int kCapacity = kMaxSpan + 16;  // room for a last, partial vector
   alignas(64) float depth[kCapacity];
   alignas(64) uint32_t rgba[kCapacity];
-  alignas(64) float u[kCapacity], v[kCapacity];
-  alignas(64) float dudx[kCapacity], dvdx[kCapacity], dudy[kCapacity], dvdy[kCapacity];
-  alignas(64) float factor[3][kCapacity];
 };
 
 // Edge values are exact in a double below 2^52, and so are their sums with steps of the same

@@ -39,24 +39,23 @@ std::vector<std::vector<Tap>> footprintTaps(int src, int dst) {
   return taps;
 }
 
-MipLevel downsample(const MipLevel& src) {
-  MipLevel dst;
-  dst.width = std::max(1, src.width / 2);
-  dst.height = std::max(1, src.height / 2);
-  dst.rgba.resize(static_cast<size_t>(dst.width) * dst.height * 4);
-  const auto xTaps = footprintTaps(src.width, dst.width);
-  const auto yTaps = footprintTaps(src.height, dst.height);
-  for (int y = 0; y < dst.height; ++y) {
-    for (int x = 0; x < dst.width; ++x) {
+// The next level down of a level of `width` x `height` RGBA8 texels.
+std::vector<uint8_t> downsample(std::span<const uint8_t> src, int width, int height, int dstWidth,
+                                int dstHeight) {
+  std::vector<uint8_t> dst(static_cast<size_t>(dstWidth) * dstHeight * 4);
+  const auto xTaps = footprintTaps(width, dstWidth);
+  const auto yTaps = footprintTaps(height, dstHeight);
+  for (int y = 0; y < dstHeight; ++y) {
+    for (int x = 0; x < dstWidth; ++x) {
       float sum[4] = {0.0f, 0.0f, 0.0f, 0.0f};
       for (const Tap& ty : yTaps[y]) {
         for (const Tap& tx : xTaps[x]) {
           const float w = tx.weight * ty.weight;
-          const uint8_t* p = &src.rgba[(static_cast<size_t>(ty.index) * src.width + tx.index) * 4];
+          const uint8_t* p = &src[(static_cast<size_t>(ty.index) * width + tx.index) * 4];
           for (int c = 0; c < 4; ++c) sum[c] += w * p[c];
         }
       }
-      uint8_t* q = &dst.rgba[(static_cast<size_t>(y) * dst.width + x) * 4];
+      uint8_t* q = &dst[(static_cast<size_t>(y) * dstWidth + x) * 4];
       for (int c = 0; c < 4; ++c)
         q[c] = static_cast<uint8_t>(std::clamp(std::lround(sum[c]), 0l, 255l));
     }
@@ -112,9 +111,53 @@ Texture::Texture(std::string name, int width, int height, std::vector<uint8_t> r
       break;
     }
   }
-  mLevels.push_back({width, height, std::move(rgba)});
-  while (mLevels.back().width > 1 || mLevels.back().height > 1)
-    mLevels.push_back(downsample(mLevels.back()));
+  // Build the chain level by level, then lay every level out in one texel array.
+  std::vector<std::vector<uint8_t>> chain;
+  std::vector<std::pair<int, int>> sizes{{width, height}};
+  chain.push_back(std::move(rgba));
+  while (sizes.back().first > 1 || sizes.back().second > 1) {
+    const auto [w, h] = sizes.back();
+    const int dw = std::max(1, w / 2), dh = std::max(1, h / 2);
+    chain.push_back(downsample(chain.back(), w, h, dw, dh));
+    sizes.emplace_back(dw, dh);
+  }
+  size_t total = 0;
+  for (const auto& level : chain) total += level.size() / 4;
+  if (total > UINT32_MAX)
+    throw Error("texture '" + mName + "': too large (" + std::to_string(total) + " texels)");
+  mTexels.resize(total);
+  uint32_t offset = 0;
+  for (size_t i = 0; i < chain.size(); ++i) {
+    std::memcpy(mTexels.data() + offset, chain[i].data(), chain[i].size());
+    mLevels.push_back({sizes[i].first, sizes[i].second, offset, {}});
+    offset += uint32_t(chain[i].size() / 4);
+  }
+  pointLevelsAtTexels();
+}
+
+Texture::Texture(const Texture& other)
+    : mName(other.mName),
+      mTexels(other.mTexels),
+      mLevels(other.mLevels),
+      mHasAlpha(other.mHasAlpha) {
+  pointLevelsAtTexels();
+}
+
+Texture& Texture::operator=(const Texture& other) {
+  if (this != &other) {
+    mName = other.mName;
+    mTexels = other.mTexels;
+    mLevels = other.mLevels;
+    mHasAlpha = other.mHasAlpha;
+    pointLevelsAtTexels();
+  }
+  return *this;
+}
+
+void Texture::pointLevelsAtTexels() {
+  const uint8_t* base = reinterpret_cast<const uint8_t*>(mTexels.data());
+  for (MipLevel& l : mLevels)
+    l.rgba = {base + size_t(l.offset) * 4, size_t(l.width) * size_t(l.height) * 4};
 }
 
 glm::vec4 Texture::sampleLevel(const MipLevel& level, glm::vec2 uv) const {
