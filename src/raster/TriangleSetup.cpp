@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "raster/Clipper.h"
 
@@ -110,10 +111,15 @@ void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4
       const uint32_t index = mesh.indices[3 * size_t(tri) + size_t(i)];
       const glm::vec4 p(mesh.positions[index], 1.0f);
       cv[i].clip = modelViewProj * p;
-      cv[i].eyeDepth = -(modelView * p).z;
+      // Only the z row of the model-view transform, summed in the order glm's mat4 * vec4
+      // sums: (c0 x + c1 y) + (c2 z + c3 w).
+      cv[i].eyeDepth = -((modelView[0][2] * p.x + modelView[1][2] * p.y) +
+                         (modelView[2][2] * p.z + modelView[3][2] * p.w));
       cv[i].uv = hasUvs ? mesh.uvs[index] : glm::vec2(0.0f);
-      world[i] = glm::vec3(inst.transform * p);
-      if (hasNormals) cv[i].normal = normalMatrix * mesh.normals[index];
+      if (hasNormals)
+        cv[i].normal = normalMatrix * mesh.normals[index];
+      else
+        world[i] = glm::vec3(inst.transform * p);
     }
     if (!hasNormals) {
       const glm::vec3 n = glm::cross(world[1] - world[0], world[2] - world[0]);
@@ -188,13 +194,42 @@ Geometry setupGeometry(const Scene& scene, const View& view, int width, int heig
   }
 
   // Binning in primitive order keeps every tile's list in submission order, which is what
-  // makes each pixel's fragment order independent of the thread count.
-  g.bins.assign(size_t(g.tilesX) * size_t(g.tilesY), {});
-  for (const std::vector<SetupTriangle>& chunk : g.chunks)
-    for (const SetupTriangle& t : chunk)
-      for (int ty = t.minY / kTileSize; ty <= t.maxY / kTileSize; ++ty)
-        for (int tx = t.minX / kTileSize; tx <= t.maxX / kTileSize; ++tx)
-          g.bins[size_t(ty) * size_t(g.tilesX) + size_t(tx)].push_back(&t);
+  // makes each pixel's fragment order independent of the thread count. In parallel over
+  // groups of chunks: count each group's triangles per tile, turn the counts into each
+  // group's place in each bin, then fill the places. (Serial push_back was up to half of the
+  // set-up.)
+  const size_t tiles = size_t(g.tilesX) * size_t(g.tilesY);
+  const size_t groups = std::min<size_t>(g.chunks.size(), 64);
+  auto groupChunks = [&](size_t group) {
+    return std::pair(group * g.chunks.size() / groups, (group + 1) * g.chunks.size() / groups);
+  };
+  auto forEachTile = [&](const SetupTriangle& t, auto&& f) {
+    for (int ty = t.minY / kTileSize; ty <= t.maxY / kTileSize; ++ty)
+      for (int tx = t.minX / kTileSize; tx <= t.maxX / kTileSize; ++tx)
+        f(size_t(ty) * size_t(g.tilesX) + size_t(tx));
+  };
+  std::vector<uint32_t> places(groups * tiles, 0);  // [group][tile]
+  tbb::parallel_for(size_t(0), groups, [&](size_t group) {
+    uint32_t* counts = places.data() + group * tiles;
+    const auto [begin, end] = groupChunks(group);
+    for (size_t c = begin; c < end; ++c)
+      for (const SetupTriangle& t : g.chunks[c])
+        forEachTile(t, [&](size_t tile) { ++counts[tile]; });
+  });
+  g.bins.assign(tiles, {});
+  tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
+    uint32_t total = 0;
+    for (size_t group = 0; group < groups; ++group)
+      total += std::exchange(places[group * tiles + tile], total);
+    g.bins[tile].resize(total);
+  });
+  tbb::parallel_for(size_t(0), groups, [&](size_t group) {
+    uint32_t* next = places.data() + group * tiles;
+    const auto [begin, end] = groupChunks(group);
+    for (size_t c = begin; c < end; ++c)
+      for (const SetupTriangle& t : g.chunks[c])
+        forEachTile(t, [&](size_t tile) { g.bins[tile][next[tile]++] = &t; });
+  });
   return g;
 }
 
