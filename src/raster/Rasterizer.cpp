@@ -80,9 +80,6 @@ inline void narrowSpan(int64_t value, int64_t step, int64_t& first, int64_t& las
   }
 }
 
-// Spans shorter than this are shaded one fragment at a time: the SIMD call would not pay.
-constexpr int kSimdSpan = 2;
-
 void setUpSpan(const SetupTriangle& t, const raster::FragmentShader& shader,
                const raster::ShadeMaterial& material, raster::SpanTriangle& st,
                raster::SpanShading& ss) {
@@ -145,16 +142,19 @@ inline void rowSpan(const int64_t e[3], const int64_t stepX[3], const uint8_t bi
 }
 
 // Floor and ceiling of a / b for b > 0.
-inline int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-inline int64_t ceilDiv(int64_t a, int64_t b) { return a >= 0 ? (a + b - 1) / b : -(-a / b); }
+inline int64_t floorDiv(int64_t a, int64_t b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+inline int64_t ceilDiv(int64_t a, int64_t b) {
+  return a >= 0 ? (a + b - 1) / b : -(-a / b);
+}
 
 // The rows ky in [0, rows] that can hold a covered pixel of columns kx in [0, columns]: for
 // each edge, the rows where its value reaches the bias at one end of the columns or the other
 // (the value is linear, so the best end decides). Exact integer bounds, so no covered row is
 // skipped; first > last when none can.
 inline void rowRange(const int64_t e[3], const int64_t stepX[3], const int64_t stepY[3],
-                     const uint8_t bias[3], int columns, int rows, int64_t& first,
-                     int64_t& last) {
+                     const uint8_t bias[3], int columns, int rows, int64_t& first, int64_t& last) {
   first = 0;
   last = rows;
   for (int i = 0; i < 3; ++i) {
@@ -220,7 +220,18 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
   [[maybe_unused]] raster::SpanTriangle spanTriangle;
   [[maybe_unused]] raster::SpanShading spanShading;
   [[maybe_unused]] double stepXd[3], stepYd[3];
-  [[maybe_unused]] raster::SpanResult span;
+  [[maybe_unused]] raster::SpanInput spanIn;
+  [[maybe_unused]] raster::SpanResult spanOut;
+  [[maybe_unused]] uint32_t spanPixels[raster::SpanInput::kCapacity];
+  // Shades the fragments gathered so far and hands them on.
+  // (Generic, so that the counting pass, which pushes runs, never instantiates it.)
+  [[maybe_unused]] auto flushSpan = [&](auto& to) {
+    if (!spanIn.n) return;
+    raster::shadeSpan(spanTriangle, spanShading, spanIn, stepXd, stepYd, spanOut);
+    for (int k = 0; k < spanIn.n; ++k)
+      to.push(PixelFragment{spanPixels[k], Fragment{spanOut.rgba[k], spanOut.depth[k]}});
+    spanIn.n = 0;
+  };
   if constexpr (kShade) setUpSpan(t, shader, material, spanTriangle, spanShading);
   // A texture without levels (default-constructed) samples as white in the scalar path only.
   [[maybe_unused]] const bool simd =
@@ -260,11 +271,15 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
         int64_t r0 = e[0] + first * stepX[0], r1 = e[1] + first * stepX[1],
                 r2 = e[2] + first * stepX[2];
         const uint32_t pixel = row + uint32_t(x0 + first);
-        if (simd && n >= kSimdSpan && spanIsExact(r0, r1, r2, n)) {
-          const double edge[3] = {double(r0), double(r1), double(r2)};
-          raster::shadeSpan(spanTriangle, spanShading, edge, stepXd, stepYd, n, span);
-          for (int k = 0; k < n; ++k)
-            out.push(PixelFragment{pixel + uint32_t(k), Fragment{span.rgba[k], span.depth[k]}});
+        if (simd && spanIsExact(r0, r1, r2, n)) {
+          for (int k = 0; k < n; ++k) {
+            if (spanIn.n == raster::kMaxSpan) flushSpan(out);
+            const int q = spanIn.n++;
+            spanPixels[q] = pixel + uint32_t(k);
+            spanIn.edge[0][q] = double(r0), spanIn.edge[1][q] = double(r1);
+            spanIn.edge[2][q] = double(r2);
+            r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+          }
         } else {
           for (int k = 0; k < n; ++k) {
             out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)});
@@ -275,6 +290,7 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
     }
     e[0] += stepY[0], e[1] += stepY[1], e[2] += stepY[2];
   }
+  if constexpr (kShade) flushSpan(out);
   return fragments;
 }
 

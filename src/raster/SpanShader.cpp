@@ -181,23 +181,23 @@ HWY_INLINE void texture(const SpanTexture& tex, VF u, VF v, VF dudx, VF dvdx, VF
   sample(tex, u, v, lod, out);
 }
 
-void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const double edge[3],
-               const double stepX[3], const double stepY[3], int n, SpanResult& out) {
+void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
+               const double stepX[3], const double stepY[3], SpanResult& out) {
   const DD dd;
   const DF df;
   const int lanes = int(hn::Lanes(dd));
-  // Edge i at fragments k, offset by `plus`: exact in double, then rounded once to float,
+  const int n = in.n;
+  // Edge i of fragments k0.., offset by `plus`: exact in double, then rounded once to float,
   // as float(int64_t) rounds in the scalar path.
-  auto edgeAt = [&](int i, VD k, double plus) {
-    return hn::DemoteTo(df,
-                        hn::Add(hn::Set(dd, edge[i] + plus), hn::Mul(k, hn::Set(dd, stepX[i]))));
+  auto edgeAt = [&](int i, int k0, double plus) {
+    return hn::DemoteTo(df, hn::Add(hn::LoadU(dd, in.edge[i] + k0), hn::Set(dd, plus)));
   };
   // 1 / perspective and the interpolation of per-vertex a0..a2 (a / w already) at b.
   auto at = [&](VF b0, VF b1, VF b2, const float* aW, VF invPerspective) {
     return hn::Mul(dot3(b0, b1, b2, aW), invPerspective);
   };
   for (int k0 = 0; k0 < n; k0 += lanes) {
-    const VD k = hn::Add(hn::Iota(dd, 0.0), hn::Set(dd, double(k0)));
+    const int k = k0;
     const VF b0 = edgeAt(0, k, 0.0), b1 = edgeAt(1, k, 0.0), b2 = edgeAt(2, k, 0.0);
     const VF perspective = dot3(b0, b1, b2, t.invW);
     hn::StoreU(hn::Div(dot3(b0, b1, b2, t.depthW), perspective), df, out.depth + k0);
@@ -261,9 +261,9 @@ namespace deepimage::raster {
 
 HWY_EXPORT(ShadeSpan);
 
-void shadeSpan(const SpanTriangle& t, const SpanShading& shading, const double edge[3],
-               const double stepX[3], const double stepY[3], int n, SpanResult& out) {
-  HWY_DYNAMIC_DISPATCH(ShadeSpan)(t, shading, edge, stepX, stepY, n, out);
+void shadeSpan(const SpanTriangle& t, const SpanShading& shading, const SpanInput& in,
+               const double stepX[3], const double stepY[3], SpanResult& out) {
+  HWY_DYNAMIC_DISPATCH(ShadeSpan)(t, shading, in, stepX, stepY, out);
 }
 
 }  // namespace deepimage::raster

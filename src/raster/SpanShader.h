@@ -9,7 +9,7 @@
 
 namespace deepimage::raster {
 
-// A span is at most a screen tile wide.
+// Fragments per call.
 inline constexpr int kMaxSpan = 64;
 
 // The per-triangle constants, as floats (vertex i's value times its 1/w where noted).
@@ -43,20 +43,27 @@ struct SpanShading {
   SpanTexture texture;
 };
 
-// The span's n fragments: packed colour and depth.
-struct SpanResult {
+// Up to kMaxSpan fragments of one triangle, gathered from its row spans (so that short spans
+// still fill the vectors): their edge values, exact in doubles.
+struct SpanInput {
   static constexpr int kCapacity = kMaxSpan + 16;  // room for a last, partial vector
-  alignas(64) float depth[kCapacity];
-  alignas(64) uint32_t rgba[kCapacity];
+  alignas(64) double edge[3][kCapacity] = {};
+  int n = 0;
+};
+
+// The fragments' packed colour and depth.
+struct SpanResult {
+  alignas(64) float depth[SpanInput::kCapacity];
+  alignas(64) uint32_t rgba[SpanInput::kCapacity];
 };
 
 // Edge values are exact in a double below 2^52, and so are their sums with steps of the same
-// size; above that the caller shades the span one fragment at a time.
+// size; above that the caller shades the fragment alone.
 inline constexpr double kExactEdge = 4503599627370496.0;  // 2^52
 
-// Shades fragments k = 0 .. n-1 (n <= kMaxSpan) whose edge values are edge[i] + k * stepX[i];
-// stepX and stepY move one pixel right and down.
-void shadeSpan(const SpanTriangle& t, const SpanShading& shading, const double edge[3],
-               const double stepX[3], const double stepY[3], int n, SpanResult& out);
+// Shades in.n fragments; stepX and stepY move a fragment's edge values one pixel right and down
+// (for the texture derivatives).
+void shadeSpan(const SpanTriangle& t, const SpanShading& shading, const SpanInput& in,
+               const double stepX[3], const double stepY[3], SpanResult& out);
 
 }  // namespace deepimage::raster
