@@ -7,6 +7,7 @@
 
 #include "TestScenes.h"
 #include "deepimage/Error.h"
+#include "raster/RowSpans.h"
 
 namespace deepimage::test {
 namespace {
@@ -163,6 +164,53 @@ TEST(Rasterizer, RejectsBadSizes) {
   Scene s = triangleScene({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0, 1, 2});
   EXPECT_THROW(captureAll(s, pixelView(4, 4), 0, 4), Error);
   EXPECT_THROW(captureAll(s, pixelView(4, 4), 4, 20000), Error);
+}
+
+}  // namespace
+}  // namespace deepimage::test
+
+namespace deepimage::test {
+namespace {
+
+// RowSpans.h against testing every pixel: random triangles, from sub-pixel slivers to ones
+// reaching far into the guard band, over a tile of random size.
+TEST(RowSpans, EqualTestingEveryPixel) {
+  TestRandom rng(11);
+  constexpr int64_t kSub = int64_t(1) << 14;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int64_t reach = trial % 4 == 0 ? (int64_t(1) << 28) : (int64_t(1) << (10 + trial % 12));
+    int32_t x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+      x[i] = int32_t(int64_t(rng.next() % uint64_t(2 * reach)) - reach + 32 * kSub);
+      y[i] = int32_t(int64_t(rng.next() % uint64_t(2 * reach)) - reach + 32 * kSub);
+    }
+    const int columns = 1 + int(rng.next() % 64), rows = 1 + int(rng.next() % 64);
+    int64_t e[3], stepX[3], stepY[3];
+    uint8_t bias[3];
+    const int64_t px = kSub / 2, py = kSub / 2;  // the centre of the tile's pixel (0, 0)
+    for (int i = 0; i < 3; ++i) {
+      const int a = (i + 1) % 3, b = (i + 2) % 3;
+      e[i] = raster::edgeAt(x[a], y[a], x[b], y[b], px, py);
+      stepX[i] = -int64_t(y[b] - y[a]) * kSub;
+      stepY[i] = int64_t(x[b] - x[a]) * kSub;
+      bias[i] = uint8_t(rng.next() % 2);
+    }
+    int64_t firstRow, lastRow;
+    raster::rowRange(e, stepX, stepY, bias, columns - 1, rows - 1, firstRow, lastRow);
+    for (int ky = 0; ky < rows; ++ky) {
+      int64_t row[3];
+      for (int i = 0; i < 3; ++i) row[i] = e[i] + ky * stepY[i];
+      int64_t first, last;
+      raster::rowSpan(row, stepX, bias, 0, columns - 1, first, last);
+      const bool rowIn = ky >= firstRow && ky <= lastRow;
+      for (int kx = 0; kx < columns; ++kx) {
+        bool inside = true;
+        for (int i = 0; i < 3; ++i) inside = inside && row[i] + kx * stepX[i] - bias[i] >= 0;
+        const bool spanned = rowIn && kx >= first && kx <= last;
+        ASSERT_EQ(spanned, inside) << "trial " << trial << " pixel " << kx << "," << ky;
+      }
+    }
+  }
 }
 
 }  // namespace
