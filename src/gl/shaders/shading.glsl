@@ -51,6 +51,25 @@ float cpuClamp(float v, float lo, float hi) {
   return v < lo ? lo : (hi < v ? hi : v);
 }
 
+// MipLog2.h's mipLog2, operation for operation, so GL picks the CPU's mip levels and blends
+// to the bit. The constants are the C++ floats' bits; the division goes through double,
+// whose correctly rounded quotient rounds to the float one (53 >= 2 x 24 + 2 bits).
+float mipLog2(float x) {
+  uint bits = floatBitsToUint(x);
+  uint mantissa = bits & 0x7fffffu;
+  uint up = mantissa > 0x3504f3u ? 1u : 0u;
+  int e = int((bits >> 23) & 0xffu) - 127 + int(up);
+  precise float m = uintBitsToFloat(mantissa | ((127u - up) << 23));
+  precise float s = float(double(m - 1.0) / double(m + 1.0));
+  precise float s2 = s * s;
+  precise float p = uintBitsToFloat(0x3e638e39u) * s2 + uintBitsToFloat(0x3e924925u);
+  p = p * s2 + uintBitsToFloat(0x3ecccccdu);
+  p = p * s2 + uintBitsToFloat(0x3f2aaaabu);
+  p = p * s2 + 2.0;
+  precise float r = float(e) + (s * p) * uintBitsToFloat(0x3fb8aa3bu);
+  return r;
+}
+
 float cpuFract(float x) {
   if (isNanBits(x) || !(abs(x) < 8388608.0)) return 0.0;
   precise float r = x - floor(x);
@@ -110,7 +129,7 @@ uint shadeFragment(vec2 uv, vec2 dUvDx, vec2 dUvDy, vec3 normal) {
     precise vec2 dx = dUvDx * uTexelsPerUv;
     precise vec2 dy = dUvDy * uTexelsPerUv;
     precise float rho2 = cpuMax(dot(dx, dx), dot(dy, dy));
-    c *= sampleTexture(uv, rho2 > 0.0 ? 0.5 * log2(rho2) : 0.0);
+    c *= sampleTexture(uv, rho2 > 0.0 ? 0.5 * mipLog2(rho2) : 0.0);
   }
 #if SHADING == SHADING_LIT
   precise float diffuse = abs(dot(safeNormalize(normal), uToLight));
