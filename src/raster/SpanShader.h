@@ -1,10 +1,10 @@
 #pragma once
-// SIMD shading of one row span of a triangle: the interpolation (depth, perspective-correct uv
-// and normal) and the shading of FragmentShader, trilinear texturing included, several
-// fragments at a time,
-// chosen at run time for the CPU (Highway). Bit-identical to the scalar path: the same
-// operations in the same order, compiled without FMA contraction, and edge values held
-// exactly in doubles before the one rounding to float that the scalar path makes.
+// SIMD shading of a triangle's fragments, gathered from its row spans: the interpolation
+// (depth, perspective-correct uv and normal) and the shading of FragmentShader, trilinear
+// texturing included, several fragments at a time, for the SIMD target chosen at run time
+// (Highway). Bit-identical to the scalar path: the same operations in the same order, compiled
+// without FMA contraction, and edge values held exactly in doubles before the one rounding to
+// float that the scalar path makes.
 #include <cstdint>
 
 namespace deepimage::raster {
