@@ -7,6 +7,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <type_traits>
 
 #include "deepimage/Error.h"
@@ -97,10 +98,19 @@ void setUpSpan(const SetupTriangle& t, const raster::FragmentShader& shader,
   }
 }
 
+// The span shader's buffers, one set per tile: set up once, not once per triangle (zeroing
+// the input per triangle measured 4% of the capture).
+struct ShadeScratch {
+  raster::SpanInput in;
+  raster::SpanResult out;
+  uint32_t pixels[raster::SpanInput::kCapacity];
+};
+
 // Returns the number of fragments: pixels covered within [x0, x1] x [y0, y1].
 template <bool kShade, class Out>
 uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int x0,
-                           int y0, int x1, int y1, int width, bool simdShading, Out& out) {
+                           int y0, int x1, int y1, int width, bool simdShading,
+                           ShadeScratch& scratch, Out& out) {
   int64_t e[3], stepX[3], stepY[3];
   const int64_t px = int64_t(x0) * kSubPixel + kSubPixel / 2;
   const int64_t py = int64_t(y0) * kSubPixel + kSubPixel / 2;
@@ -148,9 +158,9 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
   [[maybe_unused]] raster::SpanTriangle spanTriangle;
   [[maybe_unused]] raster::SpanShading spanShading;
   [[maybe_unused]] double stepXd[3], stepYd[3];
-  [[maybe_unused]] raster::SpanInput spanIn;
-  [[maybe_unused]] raster::SpanResult spanOut;
-  [[maybe_unused]] uint32_t spanPixels[raster::SpanInput::kCapacity];
+  raster::SpanInput& spanIn = scratch.in;
+  raster::SpanResult& spanOut = scratch.out;
+  uint32_t* spanPixels = scratch.pixels;
   // Shades the fragments gathered so far and hands them on.
   // (Generic, so that the counting pass, which pushes runs, never instantiates it.)
   [[maybe_unused]] auto flushSpan = [&](auto& to) {
@@ -234,6 +244,7 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
         for (size_t tile = range.begin(); tile != range.end(); ++tile) {
           Batch<PixelFragment> fragmentBatch(sink, pass);
           Batch<PixelRun> runBatch(sink, pass);
+          const auto scratch = std::make_unique<ShadeScratch>();
           uint64_t tileFragments = 0;
           const int tx0 = int(tile % size_t(g.tilesX)) * kTileSize;
           const int ty0 = int(tile / size_t(g.tilesX)) * kTileSize;
@@ -244,10 +255,10 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
             const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
             const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
             tileFragments +=
-                countsOnly
-                    ? rasterizeTriangle<false>(t, shader, x0, y0, x1, y1, g.width, false, runBatch)
-                    : rasterizeTriangle<true>(t, shader, x0, y0, x1, y1, g.width,
-                                              options.simdShading, fragmentBatch);
+                countsOnly ? rasterizeTriangle<false>(t, shader, x0, y0, x1, y1, g.width, false,
+                                                      *scratch, runBatch)
+                           : rasterizeTriangle<true>(t, shader, x0, y0, x1, y1, g.width,
+                                                     options.simdShading, *scratch, fragmentBatch);
           }
           fragmentBatch.flush();
           runBatch.flush();
