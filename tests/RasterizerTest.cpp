@@ -180,9 +180,12 @@ TEST(RowSpans, EqualTestingEveryPixel) {
   for (int trial = 0; trial < 4000; ++trial) {
     const int64_t reach = trial % 4 == 0 ? (int64_t(1) << 28) : (int64_t(1) << (10 + trial % 12));
     int32_t x[3], y[3];
+    // Every third trial puts the vertices on a coarse grid (whole pixels, half pixels): edges
+    // through pixel centres and divisions without remainder, where off-by-one errors hide.
+    const int64_t grid = trial % 3 == 0 ? kSub / int64_t(1 + rng.next() % 2) : 1;
     for (int i = 0; i < 3; ++i) {
-      x[i] = int32_t(int64_t(rng.next() % uint64_t(2 * reach)) - reach + 32 * kSub);
-      y[i] = int32_t(int64_t(rng.next() % uint64_t(2 * reach)) - reach + 32 * kSub);
+      x[i] = int32_t((int64_t(rng.next() % uint64_t(2 * reach)) - reach) / grid * grid + 32 * kSub);
+      y[i] = int32_t((int64_t(rng.next() % uint64_t(2 * reach)) - reach) / grid * grid + 32 * kSub);
     }
     const int columns = 1 + int(rng.next() % 64), rows = 1 + int(rng.next() % 64);
     int64_t e[3], stepX[3], stepY[3];
