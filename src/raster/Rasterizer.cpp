@@ -157,7 +157,6 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
   // The SIMD path's inputs (SpanShader.h), set up once per triangle and tile.
   [[maybe_unused]] raster::SpanTriangle spanTriangle;
   [[maybe_unused]] raster::SpanShading spanShading;
-  [[maybe_unused]] double stepXd[3], stepYd[3];
   raster::SpanInput& spanIn = scratch.in;
   raster::SpanResult& spanOut = scratch.out;
   uint32_t* spanPixels = scratch.pixels;
@@ -165,7 +164,7 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
   // (Generic, so that the counting pass, which pushes runs, never instantiates it.)
   [[maybe_unused]] auto flushSpan = [&](auto& to) {
     if (!spanIn.n) return;
-    raster::shadeSpan(spanTriangle, spanShading, spanIn, stepXd, stepYd, spanOut);
+    raster::shadeSpan(spanTriangle, spanShading, spanIn, spanOut);
     for (int k = 0; k < spanIn.n; ++k)
       to.push(PixelFragment{spanPixels[k], Fragment{spanOut.rgba[k], spanOut.depth[k]}});
     spanIn.n = 0;
@@ -174,22 +173,6 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
   // A texture without levels (default-constructed) samples as white in the scalar path only.
   [[maybe_unused]] const bool simd =
       kShade && simdShading && (!spanShading.textured || spanShading.texture.levels > 0);
-  for (int i = 0; i < 3; ++i) stepXd[i] = double(stepX[i]), stepYd[i] = double(stepY[i]);
-  // The span's edge values, and for textures those one pixel right and down, must all be
-  // exact in a double (SpanShader.h); linear along the span, so its ends decide.
-  [[maybe_unused]] auto spanIsExact = [&](int64_t r0, int64_t r1, int64_t r2, int n) {
-    const int64_t r[3] = {r0, r1, r2};
-    const int64_t limit = int64_t(raster::kExactEdge);
-    for (int i = 0; i < 3; ++i) {
-      const int64_t ends[2] = {r[i], r[i] + int64_t(n - 1) * stepX[i]};
-      for (int64_t v : ends) {
-        const int64_t far = std::abs(v) + (textured ? std::abs(stepX[i]) + std::abs(stepY[i]) : 0);
-        if (far >= limit) return false;
-      }
-    }
-    return true;
-  };
-
   uint64_t fragments = 0;
   // Only the rows where the triangle meets the columns x0..x1 (a long thin triangle crossing
   // a tile touches a few of its rows): 78% of the rows visited in the power plant were empty.
@@ -209,13 +192,20 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
         int64_t r0 = e[0] + first * stepX[0], r1 = e[1] + first * stepX[1],
                 r2 = e[2] + first * stepX[2];
         const uint32_t pixel = row + uint32_t(x0 + first);
-        if (simd && spanIsExact(r0, r1, r2, n)) {
+        if (simd) {
           for (int k = 0; k < n; ++k) {
             if (spanIn.n == raster::kMaxSpan) flushSpan(out);
             const int q = spanIn.n++;
             spanPixels[q] = pixel + uint32_t(k);
-            spanIn.edge[0][q] = double(r0), spanIn.edge[1][q] = double(r1);
-            spanIn.edge[2][q] = double(r2);
+            // The scalar path's roundings of the exact edge values (see shadeAt).
+            const int64_t r[3] = {r0, r1, r2};
+            for (int i = 0; i < 3; ++i) {
+              spanIn.edge[i][q] = float(r[i]);
+              if (textured) {
+                spanIn.right[i][q] = float(r[i] + stepX[i]);
+                spanIn.down[i][q] = float(r[i] + stepY[i]);
+              }
+            }
             r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
           }
         } else {

@@ -14,11 +14,8 @@ namespace deepimage::raster {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Lanes of double (the exact edge values) and as many of float (everything after).
-using DD = hn::ScalableTag<double>;
-using DF = hn::Rebind<float, DD>;
+using DF = hn::ScalableTag<float>;
 using DI = hn::RebindToSigned<DF>;
-using VD = hn::Vec<DD>;
 using VF = hn::Vec<DF>;
 
 // (a0 * b0 + a1 * b1) + a2 * b2: glm::dot's order.
@@ -181,26 +178,19 @@ HWY_INLINE void texture(const SpanTexture& tex, VF u, VF v, VF dudx, VF dvdx, VF
   sample(tex, u, v, lod, out);
 }
 
-void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
-               const double stepX[3], const double stepY[3], SpanResult& out) {
-  const DD dd;
+void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in, SpanResult& out) {
   const DF df;
-  const int lanes = int(hn::Lanes(dd));
+  const int lanes = int(hn::Lanes(df));
   const int n = in.n;
-  // Edge i of fragments k0.., offset by `plus`: exact in double, then rounded once to float,
-  // as float(int64_t) rounds in the scalar path.
-  auto edgeAt = [&](int i, int k0, double plus) {
-    return hn::DemoteTo(df, hn::Add(hn::LoadU(dd, in.edge[i] + k0), hn::Set(dd, plus)));
-  };
+  auto load = [&](const float* values, int k0) { return hn::LoadU(df, values + k0); };
   // 1 / perspective and the interpolation of per-vertex a0..a2 (a / w already) at b.
   auto at = [&](VF b0, VF b1, VF b2, const float* aW, VF invPerspective) {
     return hn::Mul(dot3(b0, b1, b2, aW), invPerspective);
   };
-  for (int k0 = 0; k0 < n; k0 += lanes) {
-    const int k = k0;
-    const VF b0 = edgeAt(0, k, 0.0), b1 = edgeAt(1, k, 0.0), b2 = edgeAt(2, k, 0.0);
+  for (int k = 0; k < n; k += lanes) {
+    const VF b0 = load(in.edge[0], k), b1 = load(in.edge[1], k), b2 = load(in.edge[2], k);
     const VF perspective = dot3(b0, b1, b2, t.invW);
-    hn::StoreU(hn::Div(dot3(b0, b1, b2, t.depthW), perspective), df, out.depth + k0);
+    hn::StoreU(hn::Div(dot3(b0, b1, b2, t.depthW), perspective), df, out.depth + k);
     const VF sInv = hn::Div(hn::Set(df, 1.0f), perspective);
     // Perspective-correct barycentrics: (b * invW) * s.
     const VF l0 = hn::Mul(hn::Mul(b0, hn::Set(df, t.invW[0])), sInv);
@@ -211,14 +201,14 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
 
     const VF one = hn::Set(df, 1.0f), zero = hn::Zero(df);
     if (s.mode == SpanMode::Uv) {
-      pack(hn::Sub(u, hn::Floor(u)), hn::Sub(v, hn::Floor(v)), zero, one, out.rgba + k0);
+      pack(hn::Sub(u, hn::Floor(u)), hn::Sub(v, hn::Floor(v)), zero, one, out.rgba + k);
       continue;
     }
     if (s.mode == SpanMode::Normal) {
       normalize(nx, ny, nz);
       const VF half = hn::Set(df, 0.5f);
       pack(hn::Add(hn::Mul(nx, half), half), hn::Add(hn::Mul(ny, half), half),
-           hn::Add(hn::Mul(nz, half), half), one, out.rgba + k0);
+           hn::Add(hn::Mul(nz, half), half), one, out.rgba + k);
       continue;
     }
     VF factor[3] = {one, one, one};
@@ -231,11 +221,9 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
     VF texel[4] = {one, one, one, one};
     if (s.textured) {
       // uv one pixel right and one down, minus uv: the derivatives for the mip level.
-      const VF x0 = edgeAt(0, k, stepX[0]), x1 = edgeAt(1, k, stepX[1]),
-               x2 = edgeAt(2, k, stepX[2]);
+      const VF x0 = load(in.right[0], k), x1 = load(in.right[1], k), x2 = load(in.right[2], k);
       const VF xInv = hn::Div(one, dot3(x0, x1, x2, t.invW));
-      const VF y0 = edgeAt(0, k, stepY[0]), y1 = edgeAt(1, k, stepY[1]),
-               y2 = edgeAt(2, k, stepY[2]);
+      const VF y0 = load(in.down[0], k), y1 = load(in.down[1], k), y2 = load(in.down[2], k);
       const VF yInv = hn::Div(one, dot3(y0, y1, y2, t.invW));
       texture(s.texture, u, v, hn::Sub(at(x0, x1, x2, t.uW, xInv), u),
               hn::Sub(at(x0, x1, x2, t.vW, xInv), v), hn::Sub(at(y0, y1, y2, t.uW, yInv), u),
@@ -248,7 +236,7 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
       if (s.textured) rgba[c] = hn::Mul(rgba[c], texel[c]);
       if (c < 3 && s.mode == SpanMode::Lit) rgba[c] = hn::Mul(rgba[c], factor[c]);
     }
-    pack(rgba[0], rgba[1], rgba[2], rgba[3], out.rgba + k0);
+    pack(rgba[0], rgba[1], rgba[2], rgba[3], out.rgba + k);
   }
 }
 
@@ -262,8 +250,8 @@ namespace deepimage::raster {
 HWY_EXPORT(ShadeSpan);
 
 void shadeSpan(const SpanTriangle& t, const SpanShading& shading, const SpanInput& in,
-               const double stepX[3], const double stepY[3], SpanResult& out) {
-  HWY_DYNAMIC_DISPATCH(ShadeSpan)(t, shading, in, stepX, stepY, out);
+               SpanResult& out) {
+  HWY_DYNAMIC_DISPATCH(ShadeSpan)(t, shading, in, out);
 }
 
 }  // namespace deepimage::raster

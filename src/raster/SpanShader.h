@@ -2,9 +2,9 @@
 // SIMD shading of a triangle's fragments, gathered from its row spans: the interpolation
 // (depth, perspective-correct uv and normal) and the shading of FragmentShader, trilinear
 // texturing included, several fragments at a time, for the SIMD target chosen at run time
-// (Highway). Bit-identical to the scalar path: the same operations in the same order, compiled
-// without FMA contraction, and edge values held exactly in doubles before the one rounding to
-// float that the scalar path makes.
+// (Highway). Bit-identical to the scalar path: the same operations in the same order from the
+// same float edge values (the caller rounds the exact 64-bit ones, as the scalar path does),
+// compiled without FMA contraction.
 #include <cstdint>
 
 namespace deepimage::raster {
@@ -44,10 +44,13 @@ struct SpanShading {
 };
 
 // Up to kMaxSpan fragments of one triangle, gathered from its row spans (so that short spans
-// still fill the vectors): their edge values, exact in doubles.
+// still fill the vectors): their edge values as the scalar path rounds them to float, and for
+// textures those one pixel right and one down (for the uv derivatives).
 struct SpanInput {
   static constexpr int kCapacity = kMaxSpan + 16;  // room for a last, partial vector
-  alignas(64) double edge[3][kCapacity] = {};
+  alignas(64) float edge[3][kCapacity] = {};
+  alignas(64) float right[3][kCapacity] = {};
+  alignas(64) float down[3][kCapacity] = {};
   int n = 0;
 };
 
@@ -57,13 +60,7 @@ struct SpanResult {
   alignas(64) uint32_t rgba[SpanInput::kCapacity];
 };
 
-// Edge values are exact in a double below 2^52, and so are their sums with steps of the same
-// size; above that the caller shades the fragment alone.
-inline constexpr double kExactEdge = 4503599627370496.0;  // 2^52
-
-// Shades in.n fragments; stepX and stepY move a fragment's edge values one pixel right and down
-// (for the texture derivatives).
 void shadeSpan(const SpanTriangle& t, const SpanShading& shading, const SpanInput& in,
-               const double stepX[3], const double stepY[3], SpanResult& out);
+               SpanResult& out);
 
 }  // namespace deepimage::raster
