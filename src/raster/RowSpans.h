@@ -19,14 +19,21 @@ constexpr int kScanWidth = 8;
 // Narrows [first, last] to the steps k where value + k * step >= 0: the pixels of a row on the
 // inside of one edge (value already has the edge's top-left bias subtracted). Exact integer
 // arithmetic, so the span is the same set of pixels that testing each one would give.
+// Divides only where the edge crosses [first, last]: where one end decides, it does not
+// (most rows of a triangle lie wholly inside at least one of its edges).
 inline void narrowSpan(int64_t value, int64_t step, int64_t& first, int64_t& last) {
   if (step > 0) {
-    if (value < 0) first = std::max(first, (-value + step - 1) / step);
+    if (value + first * step >= 0) return;  // inside from first on
+    if (value + last * step < 0)
+      last = -1;  // outside to the end
+    else
+      first = (-value + step - 1) / step;
   } else if (step < 0) {
-    if (value < 0)
+    if (value + last * step >= 0) return;  // inside up to last
+    if (value + first * step < 0)
       last = -1;
     else
-      last = std::min(last, value / -step);
+      last = value / -step;
   } else if (value < 0) {
     last = -1;
   }
