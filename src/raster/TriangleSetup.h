@@ -23,15 +23,16 @@ inline constexpr float kGuardBandPixels = 16384.0f;
 
 // A triangle ready to rasterize. Window coordinates have y pointing down (row 0 at the top).
 // Edge i is the one opposite vertex i; its function is positive inside.
+// What coverage needs comes first, in the first 44 bytes: the counting pass reads nothing else.
 struct SetupTriangle {
   int32_t x[3], y[3];              // fixed point, kSubPixelBits fractional bits
   int32_t minX, minY, maxX, maxY;  // inclusive pixel bounds, clamped to the viewport
+  uint8_t edgeBias[3];             // 0 for top and left edges (inclusive), 1 for the others
+  uint32_t material;
   float invW[3];
   float eyeDepth[3];
   glm::vec2 uv[3];
   glm::vec3 normal[3];  // world space
-  uint32_t material;
-  uint8_t edgeBias[3];  // 0 for top and left edges (inclusive), 1 for the others
 };
 
 struct GeometryStats {
