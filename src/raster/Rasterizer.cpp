@@ -154,7 +154,7 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
     return Fragment{shader.shade(material, uv, dx, dy, n), depth};
   };
 
-  // The SIMD path's inputs (SpanShader.h), set up once per triangle and tile.
+  // The SIMD path's inputs (SpanShader.h): the triangle's, set up here; the buffers, per tile.
   [[maybe_unused]] raster::SpanTriangle spanTriangle;
   [[maybe_unused]] raster::SpanShading spanShading;
   raster::SpanInput& spanIn = scratch.in;
@@ -201,7 +201,7 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
             const int64_t r[3] = {r0, r1, r2};
             for (int i = 0; i < 3; ++i) {
               spanIn.edge[i][q] = float(r[i]);
-              if (textured) {
+              if (spanShading.textured) {
                 spanIn.right[i][q] = float(r[i] + stepX[i]);
                 spanIn.down[i][q] = float(r[i] + stepY[i]);
               }
