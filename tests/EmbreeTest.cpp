@@ -52,12 +52,10 @@ Agreement compare(const Image& a, const Image& b, const std::vector<uint32_t>& c
 class EmbreePeer : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EmbreePeer, AgreesWithTheReference) {
-  Scene scene;
-  try {
-    scene = makeLibraryScene(GetParam(), DataPaths::fromEnvironment());
-  } catch (const FileError& e) {
-    GTEST_SKIP() << "data missing: " << e.what();
-  }
+  std::string missing;
+  const std::optional<Scene> loaded = test::sceneIfDataPresent(GetParam(), missing);
+  if (!loaded) GTEST_SKIP() << "data missing: " << missing;
+  const Scene& scene = *loaded;
   RasterOptions raster;
   raster.width = kW;
   raster.height = kH;

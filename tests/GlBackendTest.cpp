@@ -76,12 +76,10 @@ class GlBackend : public ::testing::TestWithParam<SceneView> {};
 TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   GlRenderer& gl = test::sharedGlRenderer();
   const std::string name = GetParam().scene + " " + GetParam().view;
-  Scene scene;
-  try {
-    scene = makeLibraryScene(GetParam().scene, DataPaths::fromEnvironment());
-  } catch (const FileError& e) {
-    GTEST_SKIP() << "data missing: " << e.what();  // the real-mesh scenes need the data set
-  }
+  std::string missing;
+  const std::optional<Scene> loaded = test::sceneIfDataPresent(GetParam().scene, missing);
+  if (!loaded) GTEST_SKIP() << "data missing: " << missing;
+  const Scene& scene = *loaded;
   const View* found = scene.findView(GetParam().view);
   ASSERT_NE(found, nullptr);
   const View& view = *found;

@@ -8,11 +8,8 @@
 #include <memory>
 
 #include "TestScenes.h"
-#include "deepimage/DataPaths.h"
-#include "deepimage/Error.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/ReferenceResolve.h"
-#include "deepimage/SceneLibrary.h"
 #include "deepimage/Technique.h"
 
 namespace deepimage {
@@ -24,13 +21,10 @@ constexpr int kH = 72;
 class LfbScene : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(LfbScene, AllLayoutsAndTechniquesMatchTheReference) {
-  const DataPaths data = DataPaths::fromEnvironment();
-  Scene scene;
-  try {
-    scene = makeLibraryScene(GetParam(), data);
-  } catch (const FileError& e) {
-    GTEST_SKIP() << "data missing: " << e.what();
-  }
+  std::string missing;
+  const std::optional<Scene> loaded = test::sceneIfDataPresent(GetParam(), missing);
+  if (!loaded) GTEST_SKIP() << "data missing: " << missing;
+  const Scene& scene = *loaded;
   RasterOptions raster;
   raster.width = kW;
   raster.height = kH;

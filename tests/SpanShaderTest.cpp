@@ -5,11 +5,9 @@
 
 #include <cmath>
 
-#include "deepimage/DataPaths.h"
-#include "deepimage/Error.h"
+#include "TestScenes.h"
 #include "deepimage/Rasterizer.h"
 #include "deepimage/ReferenceResolve.h"
-#include "deepimage/SceneLibrary.h"
 #include "raster/MipLog2.h"
 
 namespace deepimage {
@@ -29,12 +27,10 @@ DeepImage capture(const Scene& scene, const View& view, Shading shading, bool si
 class SpanShader : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SpanShader, MatchesTheScalarShaderBitForBit) {
-  Scene scene;
-  try {
-    scene = makeLibraryScene(GetParam(), DataPaths::fromEnvironment());
-  } catch (const FileError& e) {
-    GTEST_SKIP() << "data missing: " << e.what();
-  }
+  std::string missing;
+  const std::optional<Scene> loaded = test::sceneIfDataPresent(GetParam(), missing);
+  if (!loaded) GTEST_SKIP() << "data missing: " << missing;
+  const Scene& scene = *loaded;
   for (const View& view : scene.views) {
     for (Shading shading : {Shading::Lit, Shading::Unlit, Shading::Uv, Shading::Normal}) {
       SCOPED_TRACE(GetParam() + " " + view.name + " " + toString(shading));

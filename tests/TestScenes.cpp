@@ -1,6 +1,9 @@
 #include "TestScenes.h"
 
+#include "deepimage/DataPaths.h"
+#include "deepimage/Error.h"
 #include "deepimage/ReferenceResolve.h"
+#include "deepimage/SceneLibrary.h"
 
 namespace deepimage::test {
 
@@ -51,6 +54,15 @@ DeepImage captureAll(const Scene& scene, const View& view, int width, int height
   DeepImageCapture capture;
   rasterize(scene, view, o, capture);
   return capture.finish();
+}
+
+std::optional<Scene> sceneIfDataPresent(const std::string& name, std::string& missing) {
+  try {
+    return makeLibraryScene(name, DataPaths::fromEnvironment());
+  } catch (const FileError& e) {
+    missing = e.what();
+    return std::nullopt;
+  }
 }
 
 }  // namespace deepimage::test

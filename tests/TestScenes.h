@@ -2,6 +2,8 @@
 // Small scenes with known answers, built in code for the tests.
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "deepimage/DeepImage.h"
@@ -29,6 +31,11 @@ class TestRandom {
  private:
   uint64_t mState;
 };
+
+// The library scene `name`, with the data set that DEEPIMAGE_DATA (or the default) points at;
+// nothing, and why in `missing`, when its data is not there. Callers GTEST_SKIP() then: the
+// real-mesh scenes need the data set.
+std::optional<Scene> sceneIfDataPresent(const std::string& name, std::string& missing);
 
 // Renders and returns every fragment, in primitive order per pixel.
 DeepImage captureAll(const Scene& scene, const View& view, int width, int height, int threads = 0,
