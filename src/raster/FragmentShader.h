@@ -10,6 +10,7 @@
 #include "deepimage/Rasterizer.h"
 #include "deepimage/Scene.h"
 #include "raster/MipLog2.h"
+#include "raster/SpanShader.h"
 
 namespace deepimage::raster {
 
@@ -19,6 +20,12 @@ struct ShadeMaterial {
   glm::vec2 texelsPerUv{0.0f};
   // The texture's levels as tables, for the SIMD span shader's gathers.
   std::vector<int32_t> levelOffset, levelWidth, levelHeight;
+  // This material under the shader's mode and light, as the SIMD span shader takes it; set
+  // once here, not per triangle.
+  SpanShading span{};
+  // False for a texture without levels (default-constructed), which samples as white in the
+  // scalar path only.
+  bool spanReady = true;
 };
 
 class FragmentShader {
@@ -42,7 +49,13 @@ class FragmentShader {
     mToLight = -glm::normalize(scene.light.direction);
     mLight = scene.light.color;
     mAmbient = scene.light.ambient;
+    // After every push_back: the span shadings point into the materials' own tables.
+    for (ShadeMaterial& s : mMaterials) setUpSpan(s);
   }
+
+  // Not copyable: each material's span shading points into that material's own tables.
+  FragmentShader(const FragmentShader&) = delete;
+  FragmentShader& operator=(const FragmentShader&) = delete;
 
   const ShadeMaterial& material(uint32_t index) const {
     return mMaterials[index < mMaterials.size() ? index : 0];
@@ -59,30 +72,14 @@ class FragmentShader {
       }
       default: break;
     }
-    glm::vec3 factor(1.0f);
-    if (mShading == Shading::Lit) factor = lightFactor(normal);
-    return finish(m, uv, dUvDx, dUvDy, factor);
-  }
-
-  // The colour of a lit or unlit fragment given its lighting factor per channel (1 unlit):
-  // where the SIMD span shader (SpanShader.h) hands textured fragments back.
-  uint32_t finish(const ShadeMaterial& m, glm::vec2 uv, glm::vec2 dUvDx, glm::vec2 dUvDy,
-                  glm::vec3 factor) const {
     glm::vec4 c = m.color;
     if (m.texture) c *= m.texture->sample(uv, lod(m, dUvDx, dUvDy));
-    if (mShading == Shading::Lit) c = glm::vec4(glm::vec3(c) * factor, c.a);
+    if (mShading == Shading::Lit) {
+      const float diffuse = std::abs(glm::dot(safeNormalize(normal), mToLight));
+      c = glm::vec4(glm::vec3(c) * (mAmbient + mLight * diffuse), c.a);
+    }
     return packRgba8(c);
   }
-
-  glm::vec3 lightFactor(glm::vec3 normal) const {
-    const float diffuse = std::abs(glm::dot(safeNormalize(normal), mToLight));
-    return mAmbient + mLight * diffuse;
-  }
-
-  Shading shading() const { return mShading; }
-  glm::vec3 toLight() const { return mToLight; }
-  glm::vec3 light() const { return mLight; }
-  glm::vec3 ambient() const { return mAmbient; }
 
   static float lod(const ShadeMaterial& m, glm::vec2 dUvDx, glm::vec2 dUvDy) {
     const glm::vec2 dx = dUvDx * m.texelsPerUv;
@@ -92,6 +89,34 @@ class FragmentShader {
   }
 
  private:
+  void setUpSpan(ShadeMaterial& m) const {
+    SpanShading& ss = m.span;
+    switch (mShading) {
+      case Shading::Lit: ss.mode = SpanMode::Lit; break;
+      case Shading::Unlit: ss.mode = SpanMode::Unlit; break;
+      case Shading::Uv: ss.mode = SpanMode::Uv; break;
+      case Shading::Normal: ss.mode = SpanMode::Normal; break;
+    }
+    ss.textured = m.texture != nullptr && (ss.mode == SpanMode::Lit || ss.mode == SpanMode::Unlit);
+    if (ss.textured) {
+      SpanTexture& tex = ss.texture;
+      tex.texels = m.texture->texels().data();
+      tex.levelOffset = m.levelOffset.data();
+      tex.levelWidth = m.levelWidth.data();
+      tex.levelHeight = m.levelHeight.data();
+      tex.levels = int(m.levelOffset.size());
+      tex.texelsPerUv[0] = m.texelsPerUv.x;
+      tex.texelsPerUv[1] = m.texelsPerUv.y;
+      m.spanReady = tex.levels > 0;
+    }
+    for (int c = 0; c < 4; ++c) ss.color[c] = m.color[c];
+    for (int c = 0; c < 3; ++c) {
+      ss.toLight[c] = mToLight[c];
+      ss.light[c] = mLight[c];
+      ss.ambient[c] = mAmbient[c];
+    }
+  }
+
   static glm::vec3 safeNormalize(glm::vec3 n) {
     const float len2 = glm::dot(n, n);
     return len2 > 0.0f ? n * (1.0f / std::sqrt(len2)) : glm::vec3(0.0f, 0.0f, 1.0f);

@@ -58,9 +58,8 @@ class Batch {
   std::array<T, kBatchSize> mData;
 };
 
-void setUpSpan(const SetupTriangle& t, const raster::FragmentShader& shader,
-               const raster::ShadeMaterial& material, raster::SpanTriangle& st,
-               raster::SpanShading& ss) {
+// The triangle's constants for the SIMD span shader (SpanShader.h).
+void setUpSpan(const SetupTriangle& t, raster::SpanTriangle& st) {
   for (int i = 0; i < 3; ++i) {
     st.invW[i] = t.invW[i];
     st.depthW[i] = t.eyeDepth[i] * t.invW[i];
@@ -71,30 +70,6 @@ void setUpSpan(const SetupTriangle& t, const raster::FragmentShader& shader,
     st.nx[i] = t.normal[i].x;
     st.ny[i] = t.normal[i].y;
     st.nz[i] = t.normal[i].z;
-  }
-  switch (shader.shading()) {
-    case Shading::Lit: ss.mode = raster::SpanMode::Lit; break;
-    case Shading::Unlit: ss.mode = raster::SpanMode::Unlit; break;
-    case Shading::Uv: ss.mode = raster::SpanMode::Uv; break;
-    case Shading::Normal: ss.mode = raster::SpanMode::Normal; break;
-  }
-  ss.textured = material.texture != nullptr &&
-                (ss.mode == raster::SpanMode::Lit || ss.mode == raster::SpanMode::Unlit);
-  if (ss.textured) {
-    raster::SpanTexture& tex = ss.texture;
-    tex.texels = material.texture->texels().data();
-    tex.levelOffset = material.levelOffset.data();
-    tex.levelWidth = material.levelWidth.data();
-    tex.levelHeight = material.levelHeight.data();
-    tex.levels = int(material.levelOffset.size());
-    tex.texelsPerUv[0] = material.texelsPerUv.x;
-    tex.texelsPerUv[1] = material.texelsPerUv.y;
-  }
-  for (int c = 0; c < 4; ++c) ss.color[c] = material.color[c];
-  for (int c = 0; c < 3; ++c) {
-    ss.toLight[c] = shader.toLight()[c];
-    ss.light[c] = shader.light()[c];
-    ss.ambient[c] = shader.ambient()[c];
   }
 }
 
@@ -154,9 +129,10 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
     return Fragment{shader.shade(material, uv, dx, dy, n), depth};
   };
 
-  // The SIMD path's inputs (SpanShader.h): the triangle's, set up here; the buffers, per tile.
+  // The SIMD path's inputs (SpanShader.h): the triangle's, set up here; the material's, by
+  // the shader; the buffers, per tile.
   [[maybe_unused]] raster::SpanTriangle spanTriangle;
-  [[maybe_unused]] raster::SpanShading spanShading;
+  const raster::SpanShading& spanShading = material.span;
   raster::SpanInput& spanIn = scratch.in;
   raster::SpanResult& spanOut = scratch.out;
   uint32_t* spanPixels = scratch.pixels;
@@ -169,10 +145,8 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
       to.push(PixelFragment{spanPixels[k], Fragment{spanOut.rgba[k], spanOut.depth[k]}});
     spanIn.n = 0;
   };
-  if constexpr (kShade) setUpSpan(t, shader, material, spanTriangle, spanShading);
-  // A texture without levels (default-constructed) samples as white in the scalar path only.
-  [[maybe_unused]] const bool simd =
-      kShade && simdShading && (!spanShading.textured || spanShading.texture.levels > 0);
+  if constexpr (kShade) setUpSpan(t, spanTriangle);
+  [[maybe_unused]] const bool simd = kShade && simdShading && material.spanReady;
   uint64_t fragments = 0;
   // Only the rows where the triangle meets the columns x0..x1 (a long thin triangle crossing
   // a tile touches a few of its rows): 78% of the rows visited in the power plant were empty.
