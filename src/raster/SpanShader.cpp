@@ -229,7 +229,7 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
               hn::Sub(at(x0, x1, x2, t.vW, xInv), v), hn::Sub(at(y0, y1, y2, t.uW, yInv), u),
               hn::Sub(at(y0, y1, y2, t.vW, yInv), v), texel);
     }
-    // FragmentShader::finish: colour x texel, then x the lighting factor.
+    // FragmentShader::shade: colour x texel, then x the lighting factor.
     VF rgba[4];
     for (int c = 0; c < 4; ++c) {
       rgba[c] = hn::Set(df, s.color[c]);
