@@ -81,17 +81,46 @@ struct ShadeScratch {
   uint32_t pixels[raster::SpanInput::kCapacity];
 };
 
-// Returns the number of fragments: pixels covered within [x0, x1] x [y0, y1].
-template <bool kShade, class Out>
-uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int x0,
-                           int y0, int x1, int y1, int width, bool simdShading,
-                           ShadeScratch& scratch, Out& out) {
+// Calls row(y, first, last) for each row y of [y0, y1] where the triangle covers pixels of
+// columns [x0, x1], first and last being the covered pixels' columns; returns their number.
+// Only the rows where the triangle meets the columns are visited (a long thin triangle
+// crossing a tile touches a few of its rows): 78% of the rows visited in the power plant were
+// empty.
+template <class Row>
+uint64_t coverTriangle(const SetupTriangle& t, int x0, int y0, int x1, int y1, Row&& row) {
   int64_t e[3], stepX[3], stepY[3];
   const int64_t px = int64_t(x0) * kSubPixel + kSubPixel / 2;
   const int64_t py = int64_t(y0) * kSubPixel + kSubPixel / 2;
   for (int i = 0; i < 3; ++i) {
     const int a = (i + 1) % 3, b = (i + 2) % 3;
     e[i] = raster::edgeAt(t.x[a], t.y[a], t.x[b], t.y[b], px, py);
+    stepX[i] = -int64_t(t.y[b] - t.y[a]) * kSubPixel;
+    stepY[i] = int64_t(t.x[b] - t.x[a]) * kSubPixel;
+  }
+  uint64_t fragments = 0;
+  int64_t firstRow, lastRow;
+  raster::rowRange(e, stepX, stepY, t.edgeBias, x1 - x0, y1 - y0, firstRow, lastRow);
+  for (int i = 0; i < 3; ++i) e[i] += firstRow * stepY[i];
+  for (int y = y0 + int(firstRow); y <= y0 + int(lastRow); ++y) {
+    int64_t first, last;
+    raster::rowSpan(e, stepX, t.edgeBias, x0, x1, first, last);
+    if (first <= last) {
+      fragments += uint64_t(last - first + 1);
+      row(y, x0 + int(first), x0 + int(last));
+    }
+    e[0] += stepY[0], e[1] += stepY[1], e[2] += stepY[2];
+  }
+  return fragments;
+}
+
+// Shades the pixels of the triangle that spans(row) hands to row(y, first, last), one row's
+// run of covered pixels at a time, and pushes the fragments to out.
+template <class Out, class Spans>
+void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int width,
+                   bool simdShading, ShadeScratch& scratch, Out& out, Spans&& spans) {
+  int64_t stepX[3], stepY[3];
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
     stepX[i] = -int64_t(t.y[b] - t.y[a]) * kSubPixel;
     stepY[i] = int64_t(t.x[b] - t.x[a]) * kSubPixel;
   }
@@ -110,8 +139,7 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
   };
 
   // Inlined on purpose: called per fragment, and GCC otherwise leaves the call in the loop.
-  [[maybe_unused]] auto shadeAt = [&](int64_t r0, int64_t r1, int64_t r2)
-      __attribute__((always_inline)) {
+  auto shadeAt = [&](int64_t r0, int64_t r1, int64_t r2) __attribute__((always_inline)) {
     const glm::vec3 b{float(r0), float(r1), float(r2)};
     const float perspective = glm::dot(b, invW);
     const float depth = glm::dot(b, depthW) / perspective;
@@ -131,73 +159,73 @@ uint64_t rasterizeTriangle(const SetupTriangle& t, const raster::FragmentShader&
 
   // The SIMD path's inputs (SpanShader.h): the triangle's, set up here; the material's, by
   // the shader; the buffers, per tile.
-  [[maybe_unused]] raster::SpanTriangle spanTriangle;
+  raster::SpanTriangle spanTriangle;
   const raster::SpanShading& spanShading = material.span;
   raster::SpanInput& spanIn = scratch.in;
   raster::SpanResult& spanOut = scratch.out;
   uint32_t* spanPixels = scratch.pixels;
   // Shades the fragments gathered so far and hands them on.
-  // (Generic, so that the counting pass, which pushes runs, never instantiates it.)
-  [[maybe_unused]] auto flushSpan = [&](auto& to) {
+  auto flushSpan = [&] {
     if (!spanIn.n) return;
     raster::shadeSpan(spanTriangle, spanShading, spanIn, spanOut);
     for (int k = 0; k < spanIn.n; ++k)
-      to.push(PixelFragment{spanPixels[k], Fragment{spanOut.rgba[k], spanOut.depth[k]}});
+      out.push(PixelFragment{spanPixels[k], Fragment{spanOut.rgba[k], spanOut.depth[k]}});
     spanIn.n = 0;
   };
-  if constexpr (kShade) setUpSpan(t, spanTriangle);
-  [[maybe_unused]] const bool simd = kShade && simdShading && material.spanReady;
-  uint64_t fragments = 0;
-  // Only the rows where the triangle meets the columns x0..x1 (a long thin triangle crossing
-  // a tile touches a few of its rows): 78% of the rows visited in the power plant were empty.
-  int64_t firstRow, lastRow;
-  raster::rowRange(e, stepX, stepY, t.edgeBias, x1 - x0, y1 - y0, firstRow, lastRow);
-  for (int i = 0; i < 3; ++i) e[i] += firstRow * stepY[i];
-  for (int y = y0 + int(firstRow); y <= y0 + int(lastRow); ++y) {
-    int64_t first, last;
-    raster::rowSpan(e, stepX, t.edgeBias, x0, x1, first, last);
-    if (first <= last) {
-      const uint32_t row = uint32_t(y) * uint32_t(width);
-      fragments += uint64_t(last - first + 1);
-      if constexpr (!kShade) {
-        out.push(PixelRun{row + uint32_t(x0 + first), uint32_t(last - first + 1)});
-      } else {
-        const int n = int(last - first + 1);
-        int64_t r0 = e[0] + first * stepX[0], r1 = e[1] + first * stepX[1],
-                r2 = e[2] + first * stepX[2];
-        const uint32_t pixel = row + uint32_t(x0 + first);
-        if (simd) {
-          for (int k = 0; k < n; ++k) {
-            if (spanIn.n == raster::kMaxSpan) flushSpan(out);
-            const int q = spanIn.n++;
-            spanPixels[q] = pixel + uint32_t(k);
-            // The scalar path's roundings of the exact edge values (see shadeAt).
-            const int64_t r[3] = {r0, r1, r2};
-            for (int i = 0; i < 3; ++i) {
-              spanIn.edge[i][q] = float(r[i]);
-              if (spanShading.textured) {
-                spanIn.right[i][q] = float(r[i] + stepX[i]);
-                spanIn.down[i][q] = float(r[i] + stepY[i]);
-              }
-            }
-            r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
-          }
-        } else {
-          for (int k = 0; k < n; ++k) {
-            out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)});
-            r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+  setUpSpan(t, spanTriangle);
+  const bool simd = simdShading && material.spanReady;
+  spans([&](int y, int first, int last) {
+    const int n = last - first + 1;
+    // The exact edge values at the row's first pixel centre, whichever rows spans() hands
+    // over (computed afresh: from one corner of the screen they could overflow 64 bits).
+    const int64_t px = int64_t(first) * kSubPixel + kSubPixel / 2;
+    const int64_t py = int64_t(y) * kSubPixel + kSubPixel / 2;
+    int64_t r0 = raster::edgeAt(t.x[1], t.y[1], t.x[2], t.y[2], px, py),
+            r1 = raster::edgeAt(t.x[2], t.y[2], t.x[0], t.y[0], px, py),
+            r2 = raster::edgeAt(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
+    const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(first);
+    if (simd) {
+      for (int k = 0; k < n; ++k) {
+        if (spanIn.n == raster::kMaxSpan) flushSpan();
+        const int q = spanIn.n++;
+        spanPixels[q] = pixel + uint32_t(k);
+        // The scalar path's roundings of the exact edge values (see shadeAt).
+        const int64_t r[3] = {r0, r1, r2};
+        for (int i = 0; i < 3; ++i) {
+          spanIn.edge[i][q] = float(r[i]);
+          if (spanShading.textured) {
+            spanIn.right[i][q] = float(r[i] + stepX[i]);
+            spanIn.down[i][q] = float(r[i] + stepY[i]);
           }
         }
+        r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+      }
+    } else {
+      for (int k = 0; k < n; ++k) {
+        out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)});
+        r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
       }
     }
-    e[0] += stepY[0], e[1] += stepY[1], e[2] += stepY[2];
-  }
-  if constexpr (kShade) flushSpan(out);
-  return fragments;
+  });
+  flushSpan();
 }
 
+// A tile's coverage, found in the frame's first pass and kept for its later ones, so that
+// they shade without finding it again (finding it was half of the power plant's main
+// render). For each triangle of the tile's bin that covers a pixel of the tile: its index in
+// the bin, its number of rows, then per row (y << 16 | first << 8 | last), relative to the
+// tile's corner. At most 4 bytes per row of fragments plus 8 per triangle: less than the
+// fragments' own 8 bytes each in the LFB.
+struct TileCoverage {
+  std::vector<uint32_t> words;
+};
+static_assert(kTileSize <= 256, "a tile's rows and columns are kept in 8 bits each");
+
+// Runs one pass over every tile. keep, when given, is filled with the coverage this pass
+// finds; replay, when given, is the coverage to shade instead of finding it.
 uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, CaptureSink& sink,
-                 int pass, const RasterOptions& options) {
+                 int pass, const RasterOptions& options, std::vector<TileCoverage>* keep,
+                 const std::vector<TileCoverage>* replay) {
   const bool countsOnly = sink.passCountsOnly(pass);
   const size_t tiles = g.bins.size();
   std::atomic<uint64_t> fragments{0};
@@ -208,21 +236,75 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
         for (size_t tile = range.begin(); tile != range.end(); ++tile) {
           Batch<PixelFragment> fragmentBatch(sink, pass);
           Batch<PixelRun> runBatch(sink, pass);
-          const auto scratch = std::make_unique<ShadeScratch>();
+          const auto scratch = countsOnly ? nullptr : std::make_unique<ShadeScratch>();
           uint64_t tileFragments = 0;
           const int tx0 = int(tile % size_t(g.tilesX)) * kTileSize;
           const int ty0 = int(tile / size_t(g.tilesX)) * kTileSize;
           const int tx1 = std::min(tx0 + kTileSize, g.width) - 1;
           const int ty1 = std::min(ty0 + kTileSize, g.height) - 1;
-          for (const SetupTriangle* triangle : g.bins[tile]) {
-            const SetupTriangle& t = *triangle;
-            const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
-            const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
-            tileFragments +=
-                countsOnly ? rasterizeTriangle<false>(t, shader, x0, y0, x1, y1, g.width, false,
-                                                      *scratch, runBatch)
-                           : rasterizeTriangle<true>(t, shader, x0, y0, x1, y1, g.width,
-                                                     options.simdShading, *scratch, fragmentBatch);
+          const std::vector<const SetupTriangle*>& bin = g.bins[tile];
+          std::vector<uint32_t>* kept = keep ? &(*keep)[tile].words : nullptr;
+
+          // What a pass does with the covered pixels of one row of one triangle.
+          auto takeRow = [&](int y, int first, int last) {
+            if (countsOnly)
+              runBatch.push(PixelRun{uint32_t(y) * uint32_t(g.width) + uint32_t(first),
+                                     uint32_t(last - first + 1)});
+            if (kept)
+              kept->push_back(uint32_t(y - ty0) << 16 | uint32_t(first - tx0) << 8 |
+                              uint32_t(last - tx0));
+          };
+          if (replay) {
+            const std::vector<uint32_t>& words = (*replay)[tile].words;
+            for (size_t w = 0; w < words.size();) {
+              const SetupTriangle& t = *bin[words[w]];
+              const uint32_t rows = words[w + 1];
+              const uint32_t* span = &words[w + 2];
+              w += 2 + rows;
+              auto replayRows = [&](auto&& row) {
+                for (uint32_t k = 0; k < rows; ++k) {
+                  const int first = tx0 + int(span[k] >> 8 & 0xff);
+                  const int last = tx0 + int(span[k] & 0xff);
+                  tileFragments += uint64_t(last - first + 1);
+                  row(ty0 + int(span[k] >> 16), first, last);
+                }
+              };
+              if (countsOnly)
+                replayRows(takeRow);
+              else
+                shadeTriangle(t, shader, g.width, options.simdShading, *scratch, fragmentBatch,
+                              replayRows);
+            }
+          } else {
+            for (size_t index = 0; index < bin.size(); ++index) {
+              const SetupTriangle& t = *bin[index];
+              const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
+              const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
+              size_t header = 0;
+              if (kept) {
+                header = kept->size();
+                kept->insert(kept->end(), {uint32_t(index), 0u});
+              }
+              if (countsOnly) {
+                tileFragments += coverTriangle(t, x0, y0, x1, y1, takeRow);
+              } else {
+                shadeTriangle(t, shader, g.width, options.simdShading, *scratch, fragmentBatch,
+                              [&](auto&& row) {
+                                tileFragments += coverTriangle(t, x0, y0, x1, y1,
+                                                               [&](int y, int first, int last) {
+                                                                 takeRow(y, first, last);
+                                                                 row(y, first, last);
+                                                               });
+                              });
+              }
+              if (kept) {
+                const size_t rows = kept->size() - header - 2;
+                if (rows)
+                  (*kept)[header + 1] = uint32_t(rows);
+                else
+                  kept->resize(header);  // no pixel of this tile: nothing to replay
+              }
+            }
           }
           fragmentBatch.flush();
           runBatch.flush();
@@ -259,11 +341,15 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
 
     const raster::FragmentShader shader(scene, options.shading);
     const int passes = sink.passCount();
+    // With more than one pass, the first finds the coverage and the others replay it.
+    std::vector<TileCoverage> coverage(passes > 1 ? g.bins.size() : 0);
     for (int pass = 0; pass < passes; ++pass) {
       // The sink's own work between passes (a prefix sum, an allocation) is the sink's to time.
       sink.beginPass(pass, options.width, options.height);
       start = std::chrono::steady_clock::now();
-      stats.fragmentsPerPass.push_back(runPass(g, shader, sink, pass, options));
+      stats.fragmentsPerPass.push_back(
+          runPass(g, shader, sink, pass, options, passes > 1 && pass == 0 ? &coverage : nullptr,
+                  pass > 0 ? &coverage : nullptr));
       stats.stages.push_back(
           {passes == 1 ? "raster" : "raster pass " + std::to_string(pass + 1), msSince(start)});
       sink.endPass(pass);
