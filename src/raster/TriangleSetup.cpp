@@ -46,49 +46,55 @@ bool isTopLeft(int32_t dx, int32_t dy) {
   return (dy == 0 && dx > 0) || dy < 0;
 }
 
-// Emits one triangle of a clipped polygon; returns false when it covers no pixel centre
-// candidate (degenerate or outside the viewport).
+// Appends one triangle of a clipped polygon to out; appends nothing and returns false when it
+// covers no pixel centre candidate (degenerate or outside the viewport). Written in place:
+// building it aside and copying it in was a third of the set-up.
 bool setupTriangle(const Viewport& vp, const ClipVertex* v[3], uint32_t material, CullMode cull,
-                   SetupTriangle& t) {
-  for (int i = 0; i < 3; ++i) toWindow(vp, *v[i], t.x[i], t.y[i], t.invW[i]);
-  const int64_t area = int64_t(t.x[1] - t.x[0]) * int64_t(t.y[2] - t.y[0]) -
-                       int64_t(t.y[1] - t.y[0]) * int64_t(t.x[2] - t.x[0]);
+                   std::vector<SetupTriangle>& out) {
+  int32_t x[3], y[3];
+  float invW[3];
+  for (int i = 0; i < 3; ++i) toWindow(vp, *v[i], x[i], y[i], invW[i]);
+  const int64_t area = int64_t(x[1] - x[0]) * int64_t(y[2] - y[0]) -
+                       int64_t(y[1] - y[0]) * int64_t(x[2] - x[0]);
   if (area == 0) return false;
   // GL's counter-clockwise front faces have negative area once y points down.
   const bool frontFacing = area < 0;
   if ((cull == CullMode::Back && !frontFacing) || (cull == CullMode::Front && frontFacing))
     return false;
+  const int32_t loX = std::min({x[0], x[1], x[2]});
+  const int32_t hiX = std::max({x[0], x[1], x[2]});
+  const int32_t loY = std::min({y[0], y[1], y[2]});
+  const int32_t hiY = std::max({y[0], y[1], y[2]});
+  // Pixel p is a candidate when its centre, p * kSubPixel + kSubPixel / 2, lies inside the
+  // snapped bounds.
+  auto ceilDiv = [](int32_t a) { return int32_t(std::floor(double(a) / kSubPixel)) + 1; };
+  auto floorDiv = [](int32_t a) { return int32_t(std::floor(double(a) / kSubPixel)); };
+  const int32_t half = kSubPixel / 2;
+  const int32_t minX = std::max(0, ceilDiv(loX - half - 1));
+  const int32_t minY = std::max(0, ceilDiv(loY - half - 1));
+  const int32_t maxX = std::min(int32_t(vp.width) - 1, floorDiv(hiX - half));
+  const int32_t maxY = std::min(int32_t(vp.height) - 1, floorDiv(hiY - half));
+  if (minX > maxX || minY > maxY) return false;
+
+  SetupTriangle& t = out.emplace_back();
   int order[3] = {0, 1, 2};
   if (area < 0) std::swap(order[1], order[2]);
-  SetupTriangle s = t;
   for (int i = 0; i < 3; ++i) {
     const int k = order[i];
-    s.x[i] = t.x[k];
-    s.y[i] = t.y[k];
-    s.invW[i] = t.invW[k];
-    s.eyeDepth[i] = v[k]->eyeDepth;
-    s.uv[i] = v[k]->uv;
-    s.normal[i] = v[k]->normal;
+    t.x[i] = x[k];
+    t.y[i] = y[k];
+    t.invW[i] = invW[k];
+    t.eyeDepth[i] = v[k]->eyeDepth;
+    t.uv[i] = v[k]->uv;
+    t.normal[i] = v[k]->normal;
   }
-  t = s;
   t.material = material;
   for (int i = 0; i < 3; ++i) {
     const int a = (i + 1) % 3, b = (i + 2) % 3;
     t.edgeBias[i] = isTopLeft(t.x[b] - t.x[a], t.y[b] - t.y[a]) ? 0 : 1;
   }
-  const int32_t loX = std::min({t.x[0], t.x[1], t.x[2]});
-  const int32_t hiX = std::max({t.x[0], t.x[1], t.x[2]});
-  const int32_t loY = std::min({t.y[0], t.y[1], t.y[2]});
-  const int32_t hiY = std::max({t.y[0], t.y[1], t.y[2]});
-  // Pixel p is a candidate when its centre p * 256 + 128 lies inside the snapped bounds.
-  auto ceilDiv = [](int32_t a) { return int32_t(std::floor(double(a) / kSubPixel)) + 1; };
-  auto floorDiv = [](int32_t a) { return int32_t(std::floor(double(a) / kSubPixel)); };
-  const int32_t half = kSubPixel / 2;
-  t.minX = std::max(0, ceilDiv(loX - half - 1));
-  t.minY = std::max(0, ceilDiv(loY - half - 1));
-  t.maxX = std::min(int32_t(vp.width) - 1, floorDiv(hiX - half));
-  t.maxY = std::min(int32_t(vp.height) - 1, floorDiv(hiY - half));
-  return t.minX <= t.maxX && t.minY <= t.maxY;
+  t.minX = minX, t.minY = minY, t.maxX = maxX, t.maxY = maxY;
+  return true;
 }
 
 void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4& view,
@@ -149,11 +155,7 @@ void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4
     bool emitted = false;
     for (int i = 1; i + 1 < count; ++i) {
       const ClipVertex* fan[3] = {&poly[0], &poly[i], &poly[i + 1]};
-      SetupTriangle t;
-      if (setupTriangle(vp, fan, material, cull, t)) {
-        out.triangles.push_back(t);
-        emitted = true;
-      }
+      if (setupTriangle(vp, fan, material, cull, out.triangles)) emitted = true;
     }
     if (!emitted) ++out.stats.rejected;
   }
