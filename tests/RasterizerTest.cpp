@@ -7,6 +7,7 @@
 
 #include "TestScenes.h"
 #include "deepimage/Error.h"
+#include "deepimage/ReferenceResolve.h"
 #include "raster/RowSpans.h"
 
 namespace deepimage::test {
@@ -211,6 +212,59 @@ TEST(RowSpans, EqualTestingEveryPixel) {
         for (int i = 0; i < 3; ++i) inside = inside && row[i] + kx * stepX[i] - bias[i] >= 0;
         const bool spanned = rowIn && kx >= first && kx <= last;
         ASSERT_EQ(spanned, inside) << "trial " << trial << " pixel " << kx << "," << ky;
+      }
+    }
+  }
+}
+
+// A sink that asks for four passes, counting and shading in turn, and keeps what each
+// delivers per pixel, in the order it arrived.
+class FourPassSink final : public CaptureSink {
+ public:
+  int passCount() const override { return 4; }
+  bool passCountsOnly(int pass) const override { return pass % 2 == 0; }
+  void beginPass(int pass, int width, int height) override {
+    mPixels[pass].assign(size_t(width) * size_t(height), {});
+  }
+  // A pixel's fragments come from one thread per pass (CaptureSink.h): no lock needed.
+  void capture(int pass, std::span<const PixelFragment> batch) override {
+    for (const PixelFragment& pf : batch) mPixels[pass][pf.pixel].push_back(pf.fragment);
+  }
+  void countRuns(int pass, std::span<const PixelRun> runs) override {
+    for (const PixelRun& run : runs)
+      for (uint32_t i = 0; i < run.length; ++i) mPixels[pass][run.first + i].push_back({});
+  }
+  std::vector<std::vector<Fragment>> mPixels[4];
+};
+
+// The passes after the first shade the coverage the first one kept (Rasterizer.cpp): every
+// later pass must deliver what a single pass finds, pixel by pixel and in the same order.
+TEST(Rasterizer, LaterPassesDeliverWhatOnePassFinds) {
+  for (const char* name : {"hairball", "planes", "tori"}) {
+    std::string missing;
+    const std::optional<Scene> scene = sceneIfDataPresent(name, missing);
+    ASSERT_TRUE(scene) << missing;  // built in code: no data set needed
+    RasterOptions raster;
+    raster.width = 150;  // not a whole number of 64-pixel tiles
+    raster.height = 100;
+    for (const View& view : scene->views) {
+      SCOPED_TRACE(std::string(name) + " " + view.name);
+      DeepImageCapture single;
+      rasterize(*scene, view, raster, single);
+      const DeepImage expected = single.finish();
+      FourPassSink sink;
+      const RasterStats stats = rasterize(*scene, view, raster, sink);
+      ASSERT_EQ(stats.fragmentsPerPass.size(), 4u);
+      for (uint64_t n : stats.fragmentsPerPass) EXPECT_EQ(n, expected.fragmentCount());
+      ASSERT_GT(expected.fragmentCount(), 0u);
+      for (size_t p = 0; p < sink.mPixels[0].size(); ++p) {
+        const std::vector<Fragment> want(
+            expected.fragments().begin() + ptrdiff_t(expected.offsets()[p]),
+            expected.fragments().begin() + ptrdiff_t(expected.offsets()[p + 1]));
+        for (int pass : {0, 2})
+          ASSERT_EQ(sink.mPixels[pass][p].size(), want.size()) << "pixel " << p;
+        for (int pass : {1, 3})
+          ASSERT_TRUE(sink.mPixels[pass][p] == want) << "pass " << pass << " pixel " << p;
       }
     }
   }

@@ -347,9 +347,9 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
       // The sink's own work between passes (a prefix sum, an allocation) is the sink's to time.
       sink.beginPass(pass, options.width, options.height);
       start = std::chrono::steady_clock::now();
-      stats.fragmentsPerPass.push_back(
-          runPass(g, shader, sink, pass, options, passes > 1 && pass == 0 ? &coverage : nullptr,
-                  pass > 0 ? &coverage : nullptr));
+      stats.fragmentsPerPass.push_back(runPass(g, shader, sink, pass, options,
+                                               passes > 1 && pass == 0 ? &coverage : nullptr,
+                                               pass > 0 ? &coverage : nullptr));
       stats.stages.push_back(
           {passes == 1 ? "raster" : "raster pass " + std::to_string(pass + 1), msSince(start)});
       sink.endPass(pass);

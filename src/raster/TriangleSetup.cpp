@@ -54,8 +54,8 @@ bool setupTriangle(const Viewport& vp, const ClipVertex* v[3], uint32_t material
   int32_t x[3], y[3];
   float invW[3];
   for (int i = 0; i < 3; ++i) toWindow(vp, *v[i], x[i], y[i], invW[i]);
-  const int64_t area = int64_t(x[1] - x[0]) * int64_t(y[2] - y[0]) -
-                       int64_t(y[1] - y[0]) * int64_t(x[2] - x[0]);
+  const int64_t area =
+      int64_t(x[1] - x[0]) * int64_t(y[2] - y[0]) - int64_t(y[1] - y[0]) * int64_t(x[2] - x[0]);
   if (area == 0) return false;
   // GL's counter-clockwise front faces have negative area once y points down.
   const bool frontFacing = area < 0;
