@@ -81,6 +81,25 @@ struct ShadeScratch {
   uint32_t pixels[raster::SpanInput::kCapacity];
 };
 
+// The triangle's three edge functions at the centre of pixel (x, y), exact.
+void edgeValues(const SetupTriangle& t, int x, int y, int64_t e[3]) {
+  const int64_t px = int64_t(x) * kSubPixel + kSubPixel / 2;
+  const int64_t py = int64_t(y) * kSubPixel + kSubPixel / 2;
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    e[i] = raster::edgeAt(t.x[a], t.y[a], t.x[b], t.y[b], px, py);
+  }
+}
+
+// How the edge functions change from one pixel to the next, right and down.
+void edgeSteps(const SetupTriangle& t, int64_t stepX[3], int64_t stepY[3]) {
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    stepX[i] = -int64_t(t.y[b] - t.y[a]) * kSubPixel;
+    stepY[i] = int64_t(t.x[b] - t.x[a]) * kSubPixel;
+  }
+}
+
 // Calls row(y, first, last) for each row y of [y0, y1] where the triangle covers pixels of
 // columns [x0, x1], first and last being the covered pixels' columns; returns their number.
 // Only the rows where the triangle meets the columns are visited (a long thin triangle
@@ -89,14 +108,8 @@ struct ShadeScratch {
 template <class Row>
 uint64_t coverTriangle(const SetupTriangle& t, int x0, int y0, int x1, int y1, Row&& row) {
   int64_t e[3], stepX[3], stepY[3];
-  const int64_t px = int64_t(x0) * kSubPixel + kSubPixel / 2;
-  const int64_t py = int64_t(y0) * kSubPixel + kSubPixel / 2;
-  for (int i = 0; i < 3; ++i) {
-    const int a = (i + 1) % 3, b = (i + 2) % 3;
-    e[i] = raster::edgeAt(t.x[a], t.y[a], t.x[b], t.y[b], px, py);
-    stepX[i] = -int64_t(t.y[b] - t.y[a]) * kSubPixel;
-    stepY[i] = int64_t(t.x[b] - t.x[a]) * kSubPixel;
-  }
+  edgeValues(t, x0, y0, e);
+  edgeSteps(t, stepX, stepY);
   uint64_t fragments = 0;
   int64_t firstRow, lastRow;
   raster::rowRange(e, stepX, stepY, t.edgeBias, x1 - x0, y1 - y0, firstRow, lastRow);
@@ -119,11 +132,7 @@ template <class Out, class Spans>
 void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int width,
                    bool simdShading, ShadeScratch& scratch, Out& out, Spans&& spans) {
   int64_t stepX[3], stepY[3];
-  for (int i = 0; i < 3; ++i) {
-    const int a = (i + 1) % 3, b = (i + 2) % 3;
-    stepX[i] = -int64_t(t.y[b] - t.y[a]) * kSubPixel;
-    stepY[i] = int64_t(t.x[b] - t.x[a]) * kSubPixel;
-  }
+  edgeSteps(t, stepX, stepY);
   const raster::ShadeMaterial& material = shader.material(t.material);
   const bool textured = material.texture != nullptr;
   const glm::vec3 uvw0(t.uv[0].x * t.invW[0], t.uv[1].x * t.invW[1], t.uv[2].x * t.invW[2]);
@@ -178,11 +187,9 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
     const int n = last - first + 1;
     // The exact edge values at the row's first pixel centre, whichever rows spans() hands
     // over (computed afresh: from one corner of the screen they could overflow 64 bits).
-    const int64_t px = int64_t(first) * kSubPixel + kSubPixel / 2;
-    const int64_t py = int64_t(y) * kSubPixel + kSubPixel / 2;
-    int64_t r0 = raster::edgeAt(t.x[1], t.y[1], t.x[2], t.y[2], px, py),
-            r1 = raster::edgeAt(t.x[2], t.y[2], t.x[0], t.y[0], px, py),
-            r2 = raster::edgeAt(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
+    int64_t e[3];
+    edgeValues(t, first, y, e);
+    int64_t r0 = e[0], r1 = e[1], r2 = e[2];
     const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(first);
     if (simd) {
       for (int k = 0; k < n; ++k) {
