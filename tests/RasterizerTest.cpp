@@ -6,8 +6,10 @@
 #include <numbers>
 
 #include "TestScenes.h"
+#include "deepimage/DataPaths.h"
 #include "deepimage/Error.h"
 #include "deepimage/ReferenceResolve.h"
+#include "deepimage/SceneLibrary.h"
 #include "raster/RowSpans.h"
 
 namespace deepimage::test {
@@ -241,19 +243,17 @@ class FourPassSink final : public CaptureSink {
 // later pass must deliver what a single pass finds, pixel by pixel and in the same order.
 TEST(Rasterizer, LaterPassesDeliverWhatOnePassFinds) {
   for (const char* name : {"hairball", "planes", "tori"}) {
-    std::string missing;
-    const std::optional<Scene> scene = sceneIfDataPresent(name, missing);
-    ASSERT_TRUE(scene) << missing;  // built in code: no data set needed
+    const Scene scene = makeLibraryScene(name, DataPaths::fromEnvironment());  // built in code
     RasterOptions raster;
     raster.width = 150;  // not a whole number of 64-pixel tiles
     raster.height = 100;
-    for (const View& view : scene->views) {
+    for (const View& view : scene.views) {
       SCOPED_TRACE(std::string(name) + " " + view.name);
       DeepImageCapture single;
-      rasterize(*scene, view, raster, single);
+      rasterize(scene, view, raster, single);
       const DeepImage expected = single.finish();
       FourPassSink sink;
-      const RasterStats stats = rasterize(*scene, view, raster, sink);
+      const RasterStats stats = rasterize(scene, view, raster, sink);
       ASSERT_EQ(stats.fragmentsPerPass.size(), 4u);
       for (uint64_t n : stats.fragmentsPerPass) EXPECT_EQ(n, expected.fragmentCount());
       ASSERT_GT(expected.fragmentCount(), 0u);
