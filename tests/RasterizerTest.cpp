@@ -2,6 +2,7 @@
 // the top-left fill rule, and culling only when asked.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -266,6 +267,48 @@ TEST(Rasterizer, LaterPassesDeliverWhatOnePassFinds) {
         for (int pass : {1, 3})
           ASSERT_TRUE(sink.mPixels[pass][p] == want) << "pass " << pass << " pixel " << p;
       }
+    }
+  }
+}
+
+// A workspace carries last frame's buffers (RasterOptions::workspace), never its contents:
+// frames that share one, between other scenes and sizes (fewer and more tiles, fewer and more
+// triangles), deliver what fresh buffers deliver, in one pass and in four.
+TEST(Rasterizer, KeptWorkspaceChangesNoFragment) {
+  const DataPaths data = DataPaths::fromEnvironment();
+  const Scene hairball = makeLibraryScene("hairball", data);  // built in code
+  const Scene planes = makeLibraryScene("planes", data);
+  struct Frame {
+    const Scene* scene;
+    int width, height;
+  };
+  const Frame frames[] = {{&hairball, 150, 100}, {&planes, 70, 40},  {&hairball, 150, 100},
+                          {&planes, 200, 130},   {&hairball, 33, 21}, {&hairball, 150, 100}};
+  RasterOptions kept;
+  kept.workspace = makeRasterWorkspace();
+  for (const Frame& f : frames) {
+    SCOPED_TRACE(f.scene->name + " " + std::to_string(f.width) + "x" + std::to_string(f.height));
+    RasterOptions fresh;
+    fresh.width = kept.width = f.width;
+    fresh.height = kept.height = f.height;
+    const View& view = f.scene->views.front();
+    DeepImageCapture want, got;
+    rasterize(*f.scene, view, fresh, want);
+    rasterize(*f.scene, view, kept, got);
+    const DeepImage expected = want.finish(), actual = got.finish();
+    ASSERT_GT(expected.fragmentCount(), 0u);
+    EXPECT_TRUE(actual.offsets() == expected.offsets());
+    EXPECT_TRUE(std::equal(actual.fragments().begin(), actual.fragments().end(),
+                           expected.fragments().begin(), expected.fragments().end()));
+    FourPassSink sink;
+    const RasterStats stats = rasterize(*f.scene, view, kept, sink);
+    for (uint64_t n : stats.fragmentsPerPass) EXPECT_EQ(n, expected.fragmentCount());
+    for (size_t p = 0; p < sink.mPixels[1].size(); ++p) {
+      const std::vector<Fragment> pixel(
+          expected.fragments().begin() + ptrdiff_t(expected.offsets()[p]),
+          expected.fragments().begin() + ptrdiff_t(expected.offsets()[p + 1]));
+      for (int pass : {1, 3})
+        ASSERT_TRUE(sink.mPixels[pass][p] == pixel) << "pass " << pass << " pixel " << p;
     }
   }
 }

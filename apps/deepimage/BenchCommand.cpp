@@ -383,6 +383,8 @@ int runBench(const BenchOptions& o) {
   std::vector<LfbColumn> lfbColumns;
   std::vector<Histogram> histograms;
   std::map<std::string, Scene> scenes;
+  // The rasterizer keeps its buffers across every frame of the run, as a renderer would.
+  const std::shared_ptr<RasterWorkspace> workspace = makeRasterWorkspace();
   for (const auto& [sceneName, viewName] : views) {
     progress.stage("loading " + sceneName);
     if (!scenes.count(sceneName)) scenes.emplace(sceneName, loadScene(sceneName, data));
@@ -392,6 +394,7 @@ int runBench(const BenchOptions& o) {
     raster.width = size.width;
     raster.height = size.height;
     raster.threads = o.threads;
+    raster.workspace = workspace;
     for (LfbLayout layout : layouts) {
       const std::string label = sceneName + " " + view.name + " " + toString(layout);
       LfbOptions lo = o.lfb.options();

@@ -7,6 +7,7 @@
 // count: the output is deterministic.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,15 @@ enum class CullMode { None, Back, Front };
 // debugging view of the interpolated texture coordinates or normals.
 enum class Shading { Lit, Unlit, Uv, Normal };
 
+// What the rasterizer writes every frame besides the fragments (set-up triangles, tile bins, the
+// coverage its first pass keeps for the others), kept from one frame to the next the way a
+// real-time renderer keeps its buffers. Frames that share one reuse that memory instead of
+// faulting fresh pages in: without it the power plant's second and third frames took 1.3x
+// and 1.1x as long as later ones. Holds the largest frame's memory until released. One
+// render at a time per workspace.
+class RasterWorkspace;
+std::shared_ptr<RasterWorkspace> makeRasterWorkspace();
+
 struct RasterOptions {
   int width = 0;
   int height = 0;
@@ -31,6 +41,8 @@ struct RasterOptions {
   bool simdShading = true;
   // Called with a fraction in [0, 1] as tiles complete; may be called from any thread.
   std::function<void(double)> progress;
+  // Null: buffers for this render only.
+  std::shared_ptr<RasterWorkspace> workspace;
 };
 
 struct StageTime {

@@ -24,13 +24,6 @@ ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
 
 }  // namespace
 
-uint32_t outcode(const glm::vec4& c, float guardX, float guardY) {
-  uint32_t code = 0;
-  for (uint32_t plane = kNear; plane <= kTop; plane <<= 1)
-    if (planeDistance(plane, c, guardX, guardY) < 0.0f) code |= plane;
-  return code;
-}
-
 int clipTriangle(const ClipVertex in[3], uint32_t mask, float guardX, float guardY,
                  ClipVertex out[kMaxClipVertices]) {
   ClipVertex bufferA[kMaxClipVertices], bufferB[kMaxClipVertices];

@@ -27,8 +27,13 @@ enum ClipPlane : uint32_t {
   kTop = 1u << 5,
 };
 
-// Planes the point is outside of; guard scales the x and y planes (1: the viewport).
-uint32_t outcode(const glm::vec4& clip, float guardX, float guardY);
+// Planes the point is outside of; guard scales the x and y planes (1: the viewport). Inline
+// and without a loop: it runs six times per triangle.
+inline uint32_t outcode(const glm::vec4& c, float guardX, float guardY) {
+  return (c.z + c.w < 0.0f ? kNear : 0u) | (c.w - c.z < 0.0f ? kFar : 0u) |
+         (c.x + guardX * c.w < 0.0f ? kLeft : 0u) | (guardX * c.w - c.x < 0.0f ? kRight : 0u) |
+         (c.y + guardY * c.w < 0.0f ? kBottom : 0u) | (guardY * c.w - c.y < 0.0f ? kTop : 0u);
+}
 
 // Clips a triangle against the planes in mask; returns the vertex count of the convex polygon
 // written to out (0 when nothing is left).

@@ -58,21 +58,6 @@ class Batch {
   std::array<T, kBatchSize> mData;
 };
 
-// The triangle's constants for the SIMD span shader (SpanShader.h).
-void setUpSpan(const SetupTriangle& t, raster::SpanTriangle& st) {
-  for (int i = 0; i < 3; ++i) {
-    st.invW[i] = t.invW[i];
-    st.depthW[i] = t.eyeDepth[i] * t.invW[i];
-    st.u[i] = t.uv[i].x;
-    st.v[i] = t.uv[i].y;
-    st.uW[i] = t.uv[i].x * t.invW[i];
-    st.vW[i] = t.uv[i].y * t.invW[i];
-    st.nx[i] = t.normal[i].x;
-    st.ny[i] = t.normal[i].y;
-    st.nz[i] = t.normal[i].z;
-  }
-}
-
 // The span shader's buffers, one set per tile: set up once, not once per triangle (zeroing
 // the input per triangle measured 4% of the capture).
 struct ShadeScratch {
@@ -98,6 +83,22 @@ void edgeSteps(const SetupTriangle& t, int64_t stepX[3], int64_t stepY[3]) {
     stepX[i] = -int64_t(t.y[b] - t.y[a]) * kSubPixel;
     stepY[i] = int64_t(t.x[b] - t.x[a]) * kSubPixel;
   }
+}
+
+// The triangle's constants for the SIMD span shader (SpanShader.h).
+void setUpSpan(const SetupTriangle& t, raster::SpanTriangle& st) {
+  for (int i = 0; i < 3; ++i) {
+    st.invW[i] = t.invW[i];
+    st.depthW[i] = t.eyeDepth[i] * t.invW[i];
+    st.u[i] = t.uv[i].x;
+    st.v[i] = t.uv[i].y;
+    st.uW[i] = t.uv[i].x * t.invW[i];
+    st.vW[i] = t.uv[i].y * t.invW[i];
+    st.nx[i] = t.normal[i].x;
+    st.ny[i] = t.normal[i].y;
+    st.nz[i] = t.normal[i].z;
+  }
+  edgeSteps(t, st.stepX, st.stepY);
 }
 
 // Calls row(y, first, last) for each row y of [y0, y1] where the triangle covers pixels of
@@ -192,20 +193,17 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
     int64_t r0 = e[0], r1 = e[1], r2 = e[2];
     const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(first);
     if (simd) {
-      for (int k = 0; k < n; ++k) {
+      // In pieces that fill the kernel's input; the kernel rounds the values to float.
+      for (int k = 0; k < n;) {
         if (spanIn.n == raster::kMaxSpan) flushSpan();
-        const int q = spanIn.n++;
-        spanPixels[q] = pixel + uint32_t(k);
-        // The scalar path's roundings of the exact edge values (see shadeAt).
-        const int64_t r[3] = {r0, r1, r2};
-        for (int i = 0; i < 3; ++i) {
-          spanIn.edge[i][q] = float(r[i]);
-          if (spanShading.textured) {
-            spanIn.right[i][q] = float(r[i] + stepX[i]);
-            spanIn.down[i][q] = float(r[i] + stepY[i]);
-          }
+        const int q0 = spanIn.n, m = std::min(n - k, raster::kMaxSpan - q0);
+        for (int q = q0; q < q0 + m; ++q) {
+          spanPixels[q] = pixel + uint32_t(k + q - q0);
+          spanIn.edge[0][q] = r0, spanIn.edge[1][q] = r1, spanIn.edge[2][q] = r2;
+          r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
         }
-        r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+        spanIn.n = q0 + m;
+        k += m;
       }
     } else {
       for (int k = 0; k < n; ++k) {
@@ -251,6 +249,7 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
           const int ty1 = std::min(ty0 + kTileSize, g.height) - 1;
           const std::vector<const SetupTriangle*>& bin = g.bins[tile];
           std::vector<uint32_t>* kept = keep ? &(*keep)[tile].words : nullptr;
+          if (kept) kept->clear();  // last frame's, if the workspace is kept
 
           // What a pass does with the covered pixels of one row of one triangle.
           auto takeRow = [&](int y, int first, int last) {
@@ -268,6 +267,13 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
               const uint32_t rows = words[w + 1];
               const uint32_t* span = &words[w + 2];
               w += 2 + rows;
+              // The next triangle, whose index is known a triangle ahead: its set-up is
+              // rarely still in cache after the counting pass.
+              if (w < words.size()) {
+                const char* next = reinterpret_cast<const char*>(bin[words[w]]);
+                for (size_t line = 0; line < sizeof(SetupTriangle); line += 64)
+                  __builtin_prefetch(next + line);
+              }
               auto replayRows = [&](auto&& row) {
                 for (uint32_t k = 0; k < rows; ++k) {
                   const int first = tx0 + int(span[k] >> 8 & 0xff);
@@ -326,6 +332,16 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
 
 }  // namespace
 
+class RasterWorkspace {
+ public:
+  Geometry geometry;
+  std::vector<TileCoverage> coverage;  // per tile
+};
+
+std::shared_ptr<RasterWorkspace> makeRasterWorkspace() {
+  return std::make_shared<RasterWorkspace>();
+}
+
 RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions& options,
                       CaptureSink& sink) {
   if (options.width <= 0 || options.height <= 0 || options.width > 16384 || options.height > 16384)
@@ -338,8 +354,10 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
   RasterStats stats;
   arena.execute([&] {
     auto start = std::chrono::steady_clock::now();
-    const Geometry g =
-        raster::setupGeometry(scene, view, options.width, options.height, options.cull);
+    RasterWorkspace local;
+    RasterWorkspace& work = options.workspace ? *options.workspace : local;
+    Geometry& g = work.geometry;
+    raster::setupGeometry(scene, view, options.width, options.height, options.cull, g);
     stats.stages.push_back({"geometry", msSince(start)});
     stats.trianglesSubmitted = g.stats.submitted;
     stats.trianglesRejected = g.stats.rejected;
@@ -349,7 +367,8 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
     const raster::FragmentShader shader(scene, options.shading);
     const int passes = sink.passCount();
     // With more than one pass, the first finds the coverage and the others replay it.
-    std::vector<TileCoverage> coverage(passes > 1 ? g.bins.size() : 0);
+    std::vector<TileCoverage>& coverage = work.coverage;
+    if (passes > 1) coverage.resize(g.bins.size());
     for (int pass = 0; pass < passes; ++pass) {
       // The sink's own work between passes (a prefix sum, an allocation) is the sink's to time.
       sink.beginPass(pass, options.width, options.height);

@@ -19,11 +19,6 @@ struct Chunk {
   uint32_t triangleCount;
 };
 
-struct ChunkOutput {
-  std::vector<SetupTriangle> triangles;
-  GeometryStats stats;
-};
-
 struct Viewport {
   float width, height;
   float guardX, guardY;  // guard band as a multiple of the viewport's half extent
@@ -98,7 +93,8 @@ bool setupTriangle(const Viewport& vp, const ClipVertex* v[3], uint32_t material
 }
 
 void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4& view,
-                  const Viewport& vp, CullMode cull, const Chunk& chunk, ChunkOutput& out) {
+                  const Viewport& vp, CullMode cull, const Chunk& chunk,
+                  std::vector<SetupTriangle>& triangles, GeometryStats& stats) {
   const Instance& inst = scene.instances[chunk.instance];
   const Mesh& mesh = scene.meshes[inst.mesh];
   const uint32_t material = inst.material.value_or(mesh.material);
@@ -107,39 +103,42 @@ void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4
   const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(inst.transform)));
   const bool hasNormals = !mesh.normals.empty();
   const bool hasUvs = !mesh.uvs.empty();
-  out.triangles.reserve(chunk.triangleCount);
+  triangles.clear();
+  triangles.reserve(chunk.triangleCount);
 
   for (uint32_t tri = chunk.firstTriangle; tri < chunk.firstTriangle + chunk.triangleCount; ++tri) {
-    ++out.stats.submitted;
+    ++stats.submitted;
+    // Position first: nearly half the power plant's triangles lie outside the view, and
+    // they need nothing else.
     ClipVertex cv[3];
-    glm::vec3 world[3];
+    uint32_t index[3];
+    glm::vec4 p[3];
     for (int i = 0; i < 3; ++i) {
-      const uint32_t index = mesh.indices[3 * size_t(tri) + size_t(i)];
-      const glm::vec4 p(mesh.positions[index], 1.0f);
-      cv[i].clip = modelViewProj * p;
+      index[i] = mesh.indices[3 * size_t(tri) + size_t(i)];
+      p[i] = glm::vec4(mesh.positions[index[i]], 1.0f);
+      cv[i].clip = modelViewProj * p[i];
+    }
+    // Reject against the viewport, clip only against near, far and the guard band.
+    if (outcode(cv[0].clip, 1.0f, 1.0f) & outcode(cv[1].clip, 1.0f, 1.0f) &
+        outcode(cv[2].clip, 1.0f, 1.0f)) {
+      ++stats.rejected;
+      continue;
+    }
+    for (int i = 0; i < 3; ++i) {
       // Only the z row of the model-view transform, summed in the order glm's mat4 * vec4
       // sums: (c0 x + c1 y) + (c2 z + c3 w).
-      cv[i].eyeDepth = -((modelView[0][2] * p.x + modelView[1][2] * p.y) +
-                         (modelView[2][2] * p.z + modelView[3][2] * p.w));
-      cv[i].uv = hasUvs ? mesh.uvs[index] : glm::vec2(0.0f);
-      if (hasNormals)
-        cv[i].normal = normalMatrix * mesh.normals[index];
-      else
-        world[i] = glm::vec3(inst.transform * p);
+      cv[i].eyeDepth = -((modelView[0][2] * p[i].x + modelView[1][2] * p[i].y) +
+                         (modelView[2][2] * p[i].z + modelView[3][2] * p[i].w));
+      cv[i].uv = hasUvs ? mesh.uvs[index[i]] : glm::vec2(0.0f);
+      if (hasNormals) cv[i].normal = normalMatrix * mesh.normals[index[i]];
     }
     if (!hasNormals) {
+      glm::vec3 world[3];
+      for (int i = 0; i < 3; ++i) world[i] = glm::vec3(inst.transform * p[i]);
       const glm::vec3 n = glm::cross(world[1] - world[0], world[2] - world[0]);
       const float len = glm::length(n);
       const glm::vec3 flat = len > 0.0f ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
       for (auto& c : cv) c.normal = flat;
-    }
-    // Reject against the viewport, clip only against near, far and the guard band.
-    const uint32_t o0 = outcode(cv[0].clip, 1.0f, 1.0f);
-    const uint32_t o1 = outcode(cv[1].clip, 1.0f, 1.0f);
-    const uint32_t o2 = outcode(cv[2].clip, 1.0f, 1.0f);
-    if (o0 & o1 & o2) {
-      ++out.stats.rejected;
-      continue;
     }
     const uint32_t needClip = outcode(cv[0].clip, vp.guardX, vp.guardY) |
                               outcode(cv[1].clip, vp.guardX, vp.guardY) |
@@ -147,7 +146,7 @@ void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4
     ClipVertex poly[kMaxClipVertices];
     int count = 3;
     if (needClip) {
-      ++out.stats.clipped;
+      ++stats.clipped;
       count = clipTriangle(cv, needClip, vp.guardX, vp.guardY, poly);
     } else {
       poly[0] = cv[0], poly[1] = cv[1], poly[2] = cv[2];
@@ -155,16 +154,16 @@ void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4
     bool emitted = false;
     for (int i = 1; i + 1 < count; ++i) {
       const ClipVertex* fan[3] = {&poly[0], &poly[i], &poly[i + 1]};
-      if (setupTriangle(vp, fan, material, cull, out.triangles)) emitted = true;
+      if (setupTriangle(vp, fan, material, cull, triangles)) emitted = true;
     }
-    if (!emitted) ++out.stats.rejected;
+    if (!emitted) ++stats.rejected;
   }
 }
 
 }  // namespace
 
-Geometry setupGeometry(const Scene& scene, const View& view, int width, int height, CullMode cull) {
-  Geometry g;
+void setupGeometry(const Scene& scene, const View& view, int width, int height, CullMode cull,
+                   Geometry& g) {
   g.width = width;
   g.height = height;
   g.tilesX = (width + kTileSize - 1) / kTileSize;
@@ -182,17 +181,21 @@ Geometry setupGeometry(const Scene& scene, const View& view, int width, int heig
     for (uint32_t first = 0; first < n; first += kChunkTriangles)
       chunks.push_back({i, first, std::min(kChunkTriangles, n - first)});
   }
-  std::vector<ChunkOutput> outputs(chunks.size());
+  // Chunks beyond this frame's count keep their memory for a later frame that needs them.
+  if (g.chunks.size() < chunks.size()) g.chunks.resize(chunks.size());
+  std::vector<GeometryStats> chunkStats(chunks.size());
   tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
-    processChunk(scene, viewProj, viewMatrix, vp, cull, chunks[c], outputs[c]);
+    processChunk(scene, viewProj, viewMatrix, vp, cull, chunks[c], g.chunks[c], chunkStats[c]);
   });
+  for (size_t c = chunks.size(); c < g.chunks.size(); ++c) g.chunks[c].clear();
 
-  for (ChunkOutput& out : outputs) {
-    g.stats.submitted += out.stats.submitted;
-    g.stats.rejected += out.stats.rejected;
-    g.stats.clipped += out.stats.clipped;
-    g.triangleCount += out.triangles.size();
-    g.chunks.push_back(std::move(out.triangles));
+  g.stats = {};
+  g.triangleCount = 0;
+  for (size_t c = 0; c < chunks.size(); ++c) {
+    g.stats.submitted += chunkStats[c].submitted;
+    g.stats.rejected += chunkStats[c].rejected;
+    g.stats.clipped += chunkStats[c].clipped;
+    g.triangleCount += g.chunks[c].size();
   }
 
   // Binning in primitive order keeps every tile's list in submission order, which is what
@@ -201,16 +204,17 @@ Geometry setupGeometry(const Scene& scene, const View& view, int width, int heig
   // group's place in each bin, then fill the places. (Serial push_back was up to half of the
   // set-up.)
   const size_t tiles = size_t(g.tilesX) * size_t(g.tilesY);
-  const size_t groups = std::min<size_t>(g.chunks.size(), 64);
+  const size_t groups = std::min<size_t>(chunks.size(), 64);
   auto groupChunks = [&](size_t group) {
-    return std::pair(group * g.chunks.size() / groups, (group + 1) * g.chunks.size() / groups);
+    return std::pair(group * chunks.size() / groups, (group + 1) * chunks.size() / groups);
   };
   auto forEachTile = [&](const SetupTriangle& t, auto&& f) {
     for (int ty = t.minY / kTileSize; ty <= t.maxY / kTileSize; ++ty)
       for (int tx = t.minX / kTileSize; tx <= t.maxX / kTileSize; ++tx)
         f(size_t(ty) * size_t(g.tilesX) + size_t(tx));
   };
-  std::vector<uint32_t> places(groups * tiles, 0);  // [group][tile]
+  std::vector<uint32_t>& places = g.places;  // [group][tile]
+  places.assign(groups * tiles, 0);
   tbb::parallel_for(size_t(0), groups, [&](size_t group) {
     uint32_t* counts = places.data() + group * tiles;
     const auto [begin, end] = groupChunks(group);
@@ -218,7 +222,7 @@ Geometry setupGeometry(const Scene& scene, const View& view, int width, int heig
       for (const SetupTriangle& t : g.chunks[c])
         forEachTile(t, [&](size_t tile) { ++counts[tile]; });
   });
-  g.bins.assign(tiles, {});
+  g.bins.resize(tiles);
   tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
     uint32_t total = 0;
     for (size_t group = 0; group < groups; ++group)
@@ -232,7 +236,6 @@ Geometry setupGeometry(const Scene& scene, const View& view, int width, int heig
       for (const SetupTriangle& t : g.chunks[c])
         forEachTile(t, [&](size_t tile) { g.bins[tile][next[tile]++] = &t; });
   });
-  return g;
 }
 
 }  // namespace deepimage::raster

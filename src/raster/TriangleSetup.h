@@ -52,8 +52,13 @@ struct Geometry {
   std::vector<std::vector<const SetupTriangle*>> bins;  // per tile, in primitive order
   uint64_t triangleCount = 0;
   GeometryStats stats;
+  // The binning's per-group counts: scratch, kept with the rest.
+  std::vector<uint32_t> places;
 };
 
-Geometry setupGeometry(const Scene& scene, const View& view, int width, int height, CullMode cull);
+// Sets up the view's triangles into g, reusing the vectors g holds from an earlier frame (their
+// capacity, not their contents): memory written every frame then stays mapped and warm.
+void setupGeometry(const Scene& scene, const View& view, int width, int height, CullMode cull,
+                   Geometry& g);
 
 }  // namespace deepimage::raster
