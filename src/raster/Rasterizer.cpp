@@ -58,6 +58,21 @@ class Batch {
   std::array<T, kBatchSize> mData;
 };
 
+// The triangle's constants for the SIMD span shader (SpanShader.h).
+void setUpSpan(const SetupTriangle& t, raster::SpanTriangle& st) {
+  for (int i = 0; i < 3; ++i) {
+    st.invW[i] = t.invW[i];
+    st.depthW[i] = t.eyeDepth[i] * t.invW[i];
+    st.u[i] = t.uv[i].x;
+    st.v[i] = t.uv[i].y;
+    st.uW[i] = t.uv[i].x * t.invW[i];
+    st.vW[i] = t.uv[i].y * t.invW[i];
+    st.nx[i] = t.normal[i].x;
+    st.ny[i] = t.normal[i].y;
+    st.nz[i] = t.normal[i].z;
+  }
+}
+
 // The span shader's buffers, one set per tile: set up once, not once per triangle (zeroing
 // the input per triangle measured 4% of the capture).
 struct ShadeScratch {
@@ -83,22 +98,6 @@ void edgeSteps(const SetupTriangle& t, int64_t stepX[3], int64_t stepY[3]) {
     stepX[i] = -int64_t(t.y[b] - t.y[a]) * kSubPixel;
     stepY[i] = int64_t(t.x[b] - t.x[a]) * kSubPixel;
   }
-}
-
-// The triangle's constants for the SIMD span shader (SpanShader.h).
-void setUpSpan(const SetupTriangle& t, raster::SpanTriangle& st) {
-  for (int i = 0; i < 3; ++i) {
-    st.invW[i] = t.invW[i];
-    st.depthW[i] = t.eyeDepth[i] * t.invW[i];
-    st.u[i] = t.uv[i].x;
-    st.v[i] = t.uv[i].y;
-    st.uW[i] = t.uv[i].x * t.invW[i];
-    st.vW[i] = t.uv[i].y * t.invW[i];
-    st.nx[i] = t.normal[i].x;
-    st.ny[i] = t.normal[i].y;
-    st.nz[i] = t.normal[i].z;
-  }
-  edgeSteps(t, st.stepX, st.stepY);
 }
 
 // Calls row(y, first, last) for each row y of [y0, y1] where the triangle covers pixels of
@@ -193,17 +192,20 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
     int64_t r0 = e[0], r1 = e[1], r2 = e[2];
     const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(first);
     if (simd) {
-      // In pieces that fill the kernel's input; the kernel rounds the values to float.
-      for (int k = 0; k < n;) {
+      for (int k = 0; k < n; ++k) {
         if (spanIn.n == raster::kMaxSpan) flushSpan();
-        const int q0 = spanIn.n, m = std::min(n - k, raster::kMaxSpan - q0);
-        for (int q = q0; q < q0 + m; ++q) {
-          spanPixels[q] = pixel + uint32_t(k + q - q0);
-          spanIn.edge[0][q] = r0, spanIn.edge[1][q] = r1, spanIn.edge[2][q] = r2;
-          r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
+        const int q = spanIn.n++;
+        spanPixels[q] = pixel + uint32_t(k);
+        // The scalar path's roundings of the exact edge values (see shadeAt).
+        const int64_t r[3] = {r0, r1, r2};
+        for (int i = 0; i < 3; ++i) {
+          spanIn.edge[i][q] = float(r[i]);
+          if (spanShading.textured) {
+            spanIn.right[i][q] = float(r[i] + stepX[i]);
+            spanIn.down[i][q] = float(r[i] + stepY[i]);
+          }
         }
-        spanIn.n = q0 + m;
-        k += m;
+        r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
       }
     } else {
       for (int k = 0; k < n; ++k) {
@@ -213,6 +215,14 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
     }
   });
   flushSpan();
+}
+
+// Asks for every cache line of a set-up triangle that is about to be read.
+void prefetchTriangle(const SetupTriangle* t) {
+  const char* first = reinterpret_cast<const char*>(t);
+  const char* last = first + sizeof(SetupTriangle) - 1;
+  for (const char* line = first; line <= last; line += 64) __builtin_prefetch(line);
+  __builtin_prefetch(last);
 }
 
 // A tile's coverage, found in the frame's first pass and kept for its later ones, so that
@@ -269,11 +279,7 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
               w += 2 + rows;
               // The next triangle, whose index is known a triangle ahead: its set-up is
               // rarely still in cache after the counting pass.
-              if (w < words.size()) {
-                const char* next = reinterpret_cast<const char*>(bin[words[w]]);
-                for (size_t line = 0; line < sizeof(SetupTriangle); line += 64)
-                  __builtin_prefetch(next + line);
-              }
+              if (w < words.size()) prefetchTriangle(bin[words[w]]);
               auto replayRows = [&](auto&& row) {
                 for (uint32_t k = 0; k < rows; ++k) {
                   const int first = tx0 + int(span[k] >> 8 & 0xff);
@@ -290,6 +296,8 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
             }
           } else {
             for (size_t index = 0; index < bin.size(); ++index) {
+              // Two triangles ahead: the bin's pointers lead all over the set-up's memory.
+              if (index + 2 < bin.size()) prefetchTriangle(bin[index + 2]);
               const SetupTriangle& t = *bin[index];
               const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
               const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);

@@ -9,13 +9,6 @@
 
 #include "raster/MipLog2.h"
 
-#ifndef DEEPIMAGE_SPAN_SHADER_ONCE
-#define DEEPIMAGE_SPAN_SHADER_ONCE
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
-#endif
-
 HWY_BEFORE_NAMESPACE();
 namespace deepimage::raster {
 namespace HWY_NAMESPACE {
@@ -185,43 +178,17 @@ HWY_INLINE void texture(const SpanTexture& tex, VF u, VF v, VF dudx, VF dvdx, VF
   sample(tex, u, v, lod, out);
 }
 
-// float(edge[k] + offset) for k < n rounded up to 8, as the scalar path converts: to nearest.
-// AVX-512DQ converts eight 64-bit integers at once; Highway 1.0 has no such conversion.
-HWY_INLINE void toFloat(const int64_t* edge, int64_t offset, int n, float* out) {
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
-  const __m512i step = _mm512_set1_epi64(offset);
-  for (int k = 0; k < n; k += 8)
-    _mm256_store_ps(out + k,
-                    _mm512_cvtepi64_ps(_mm512_add_epi64(_mm512_load_si512(edge + k), step)));
-#else
-  for (int k = 0; k < n; ++k) out[k] = float(edge[k] + offset);
-#endif
-}
-
 void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in, SpanResult& out) {
   const DF df;
   const int lanes = int(hn::Lanes(df));
   const int n = in.n;
-  // The edge values as floats, and for textures those one pixel right and one down, for
-  // whole vectors (the input's lanes past n hold earlier or zero values, never garbage).
-  constexpr int kCapacity = SpanInput::kCapacity;
-  static_assert(kMaxSpan % (HWY_MAX_BYTES / sizeof(float)) == 0 && kMaxSpan % 8 == 0);
-  const int whole = (n + lanes - 1) / lanes * lanes;
-  alignas(64) float edge[3][kCapacity], right[3][kCapacity], down[3][kCapacity];
-  for (int i = 0; i < 3; ++i) {
-    toFloat(in.edge[i], 0, whole, edge[i]);
-    if (s.textured) {
-      toFloat(in.edge[i], t.stepX[i], whole, right[i]);
-      toFloat(in.edge[i], t.stepY[i], whole, down[i]);
-    }
-  }
   auto load = [&](const float* values, int k0) { return hn::LoadU(df, values + k0); };
   // 1 / perspective and the interpolation of per-vertex a0..a2 (a / w already) at b.
   auto at = [&](VF b0, VF b1, VF b2, const float* aW, VF invPerspective) {
     return hn::Mul(dot3(b0, b1, b2, aW), invPerspective);
   };
   for (int k = 0; k < n; k += lanes) {
-    const VF b0 = load(edge[0], k), b1 = load(edge[1], k), b2 = load(edge[2], k);
+    const VF b0 = load(in.edge[0], k), b1 = load(in.edge[1], k), b2 = load(in.edge[2], k);
     const VF perspective = dot3(b0, b1, b2, t.invW);
     hn::StoreU(hn::Div(dot3(b0, b1, b2, t.depthW), perspective), df, out.depth + k);
     const VF sInv = hn::Div(hn::Set(df, 1.0f), perspective);
@@ -254,9 +221,9 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
     VF texel[4] = {one, one, one, one};
     if (s.textured) {
       // uv one pixel right and one down, minus uv: the derivatives for the mip level.
-      const VF x0 = load(right[0], k), x1 = load(right[1], k), x2 = load(right[2], k);
+      const VF x0 = load(in.right[0], k), x1 = load(in.right[1], k), x2 = load(in.right[2], k);
       const VF xInv = hn::Div(one, dot3(x0, x1, x2, t.invW));
-      const VF y0 = load(down[0], k), y1 = load(down[1], k), y2 = load(down[2], k);
+      const VF y0 = load(in.down[0], k), y1 = load(in.down[1], k), y2 = load(in.down[2], k);
       const VF yInv = hn::Div(one, dot3(y0, y1, y2, t.invW));
       texture(s.texture, u, v, hn::Sub(at(x0, x1, x2, t.uW, xInv), u),
               hn::Sub(at(x0, x1, x2, t.vW, xInv), v), hn::Sub(at(y0, y1, y2, t.uW, yInv), u),

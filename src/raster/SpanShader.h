@@ -3,8 +3,8 @@
 // (depth, perspective-correct uv and normal) and the shading of FragmentShader, trilinear
 // texturing included, several fragments at a time, for the SIMD target chosen at run time
 // (Highway). Bit-identical to the scalar path: the same operations in the same order from the
-// same float edge values (the kernel rounds the exact 64-bit ones to nearest, as the scalar
-// path's conversions do), compiled without FMA contraction.
+// same float edge values (the caller rounds the exact 64-bit ones, as the scalar path does),
+// compiled without FMA contraction.
 #include <cstdint>
 
 namespace deepimage::raster {
@@ -19,7 +19,6 @@ struct SpanTriangle {
   float u[3], v[3];
   float uW[3], vW[3];  // uv x 1/w, for the texture derivatives
   float nx[3], ny[3], nz[3];
-  int64_t stepX[3], stepY[3];  // the exact edge steps one pixel right and one down
 };
 
 enum class SpanMode : uint8_t { Lit, Unlit, Uv, Normal };
@@ -45,12 +44,13 @@ struct SpanShading {
 };
 
 // Up to kMaxSpan fragments of one triangle, gathered from its row spans (so that short spans
-// still fill the vectors): their exact edge values. The kernel rounds them to float, several
-// at a time (one conversion per fragment and edge was a sixth of the main render), and
-// derives those one pixel right and one down for the uv derivatives.
+// still fill the vectors): their edge values as the scalar path rounds them to float, and for
+// textures those one pixel right and one down (for the uv derivatives).
 struct SpanInput {
   static constexpr int kCapacity = kMaxSpan + 16;  // room for a last, partial vector
-  alignas(64) int64_t edge[3][kCapacity] = {};
+  alignas(64) float edge[3][kCapacity] = {};
+  alignas(64) float right[3][kCapacity] = {};
+  alignas(64) float down[3][kCapacity] = {};
   int n = 0;
 };
 
