@@ -1,5 +1,6 @@
 #include "lfb/LinearizedLfb.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "deepimage/Error.h"
@@ -21,7 +22,16 @@ void LinearizedLfb::capture(int pass, std::span<const PixelFragment> batch) {
     return;
   }
   Fragment* data = mData.data();
-  for (const PixelFragment& pf : batch) data[offsets[pf.pixel]++] = pf.fragment;
+  // Each pixel's list is written a fragment at a time, one triangle after another, so most
+  // stores open a cache line that was last used a frame ago: ask for it well before.
+  constexpr size_t kAhead = 48;
+  const size_t n = batch.size();
+  for (size_t i = 0; i < std::min(n, kAhead); ++i)
+    __builtin_prefetch(data + offsets[batch[i].pixel], 1);
+  for (size_t i = 0; i < n; ++i) {
+    if (i + kAhead < n) __builtin_prefetch(data + offsets[batch[i + kAhead].pixel], 1);
+    data[offsets[batch[i].pixel]++] = batch[i].fragment;
+  }
 }
 
 void LinearizedLfb::countRuns(int, std::span<const PixelRun> runs) {
