@@ -25,6 +25,9 @@ inline constexpr float kGuardBandPixels = 16384.0f;
 // Edge i is the one opposite vertex i; its function is positive inside.
 // What coverage needs comes first, in the first 44 bytes: the counting pass reads nothing else.
 struct SetupTriangle {
+  // Not zeroed by emplace_back() (as `= default` would be): the set-up writes every member,
+  // and zeroing each triangle first measured about 5% of the geometry stage.
+  SetupTriangle() {}
   int32_t x[3], y[3];              // fixed point, kSubPixelBits fractional bits
   int32_t minX, minY, maxX, maxY;  // inclusive pixel bounds, clamped to the viewport
   uint8_t edgeBias[3];             // 0 for top and left edges (inclusive), 1 for the others
