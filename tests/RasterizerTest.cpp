@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include "TestScenes.h"
 #include "deepimage/DataPaths.h"
@@ -240,6 +241,21 @@ class FourPassSink final : public CaptureSink {
   std::vector<std::vector<Fragment>> mPixels[4];
 };
 
+// Every pass of the four delivered, pixel by pixel, what one pass finds: the counting passes as
+// many fragments, the shading passes the same ones in the same order.
+void expectFourPassesDeliver(const FourPassSink& sink, const RasterStats& stats,
+                             const DeepImage& expected) {
+  ASSERT_EQ(stats.fragmentsPerPass.size(), 4u);
+  for (uint64_t n : stats.fragmentsPerPass) EXPECT_EQ(n, expected.fragmentCount());
+  for (size_t p = 0; p < sink.mPixels[0].size(); ++p) {
+    const std::span<const Fragment> want = expected.pixel(p);
+    for (int pass : {0, 2}) ASSERT_EQ(sink.mPixels[pass][p].size(), want.size()) << "pixel " << p;
+    for (int pass : {1, 3})
+      ASSERT_TRUE(std::ranges::equal(sink.mPixels[pass][p], want))
+          << "pass " << pass << " pixel " << p;
+  }
+}
+
 // The passes after the first shade the coverage the first one kept (Rasterizer.cpp): every
 // later pass must deliver what a single pass finds, pixel by pixel and in the same order.
 TEST(Rasterizer, LaterPassesDeliverWhatOnePassFinds) {
@@ -253,20 +269,9 @@ TEST(Rasterizer, LaterPassesDeliverWhatOnePassFinds) {
       DeepImageCapture single;
       rasterize(scene, view, raster, single);
       const DeepImage expected = single.finish();
-      FourPassSink sink;
-      const RasterStats stats = rasterize(scene, view, raster, sink);
-      ASSERT_EQ(stats.fragmentsPerPass.size(), 4u);
-      for (uint64_t n : stats.fragmentsPerPass) EXPECT_EQ(n, expected.fragmentCount());
       ASSERT_GT(expected.fragmentCount(), 0u);
-      for (size_t p = 0; p < sink.mPixels[0].size(); ++p) {
-        const std::vector<Fragment> want(
-            expected.fragments().begin() + ptrdiff_t(expected.offsets()[p]),
-            expected.fragments().begin() + ptrdiff_t(expected.offsets()[p + 1]));
-        for (int pass : {0, 2})
-          ASSERT_EQ(sink.mPixels[pass][p].size(), want.size()) << "pixel " << p;
-        for (int pass : {1, 3})
-          ASSERT_TRUE(sink.mPixels[pass][p] == want) << "pass " << pass << " pixel " << p;
-      }
+      FourPassSink sink;
+      expectFourPassesDeliver(sink, rasterize(scene, view, raster, sink), expected);
     }
   }
 }
@@ -282,7 +287,7 @@ TEST(Rasterizer, KeptWorkspaceChangesNoFragment) {
     const Scene* scene;
     int width, height;
   };
-  const Frame frames[] = {{&hairball, 150, 100}, {&planes, 70, 40},  {&hairball, 150, 100},
+  const Frame frames[] = {{&hairball, 150, 100}, {&planes, 70, 40},   {&hairball, 150, 100},
                           {&planes, 200, 130},   {&hairball, 33, 21}, {&hairball, 150, 100}};
   RasterOptions kept;
   kept.workspace = makeRasterWorkspace();
@@ -298,18 +303,9 @@ TEST(Rasterizer, KeptWorkspaceChangesNoFragment) {
     const DeepImage expected = want.finish(), actual = got.finish();
     ASSERT_GT(expected.fragmentCount(), 0u);
     EXPECT_TRUE(actual.offsets() == expected.offsets());
-    EXPECT_TRUE(std::equal(actual.fragments().begin(), actual.fragments().end(),
-                           expected.fragments().begin(), expected.fragments().end()));
+    EXPECT_TRUE(actual.fragments() == expected.fragments());
     FourPassSink sink;
-    const RasterStats stats = rasterize(*f.scene, view, kept, sink);
-    for (uint64_t n : stats.fragmentsPerPass) EXPECT_EQ(n, expected.fragmentCount());
-    for (size_t p = 0; p < sink.mPixels[1].size(); ++p) {
-      const std::vector<Fragment> pixel(
-          expected.fragments().begin() + ptrdiff_t(expected.offsets()[p]),
-          expected.fragments().begin() + ptrdiff_t(expected.offsets()[p + 1]));
-      for (int pass : {1, 3})
-        ASSERT_TRUE(sink.mPixels[pass][p] == pixel) << "pass " << pass << " pixel " << p;
-    }
+    expectFourPassesDeliver(sink, rasterize(*f.scene, view, kept, sink), expected);
   }
 }
 
