@@ -1,6 +1,7 @@
 // Coverage rules: shared edges cover every pixel exactly once, pixel centres at +0.5,
 // the top-left fill rule, and culling only when asked.
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "deepimage/Error.h"
 #include "deepimage/ReferenceResolve.h"
 #include "deepimage/SceneLibrary.h"
+#include "raster/CoveredRows.h"
 #include "raster/RowSpans.h"
 
 namespace deepimage::test {
@@ -177,12 +179,17 @@ TEST(Rasterizer, RejectsBadSizes) {
 namespace deepimage::test {
 namespace {
 
-// RowSpans.h against testing every pixel: random triangles, from sub-pixel slivers to ones
-// reaching far into the guard band, over a tile of random size.
-TEST(RowSpans, EqualTestingEveryPixel) {
-  TestRandom rng(11);
-  constexpr int64_t kSub = int64_t(1) << 14;
-  for (int trial = 0; trial < 4000; ++trial) {
+// A triangle's edge set-up over a tile, as the rasterizer makes it.
+struct TileEdges {
+  int64_t e[3], stepX[3], stepY[3];
+  uint8_t bias[3];
+  int columns, rows;
+
+  TileEdges() = default;
+  // A random triangle over a tile of random size: from sub-pixel slivers to ones reaching
+  // far into the guard band.
+  TileEdges(TestRandom& rng, int trial) {
+    constexpr int64_t kSub = int64_t(1) << 14;
     const int64_t reach = trial % 4 == 0 ? (int64_t(1) << 28) : (int64_t(1) << (10 + trial % 12));
     int32_t x[3], y[3];
     // Every third trial puts the vertices on a coarse grid (whole pixels, half pixels): edges
@@ -192,9 +199,8 @@ TEST(RowSpans, EqualTestingEveryPixel) {
       x[i] = int32_t((int64_t(rng.next() % uint64_t(2 * reach)) - reach) / grid * grid + 32 * kSub);
       y[i] = int32_t((int64_t(rng.next() % uint64_t(2 * reach)) - reach) / grid * grid + 32 * kSub);
     }
-    const int columns = 1 + int(rng.next() % 64), rows = 1 + int(rng.next() % 64);
-    int64_t e[3], stepX[3], stepY[3];
-    uint8_t bias[3];
+    columns = 1 + int(rng.next() % 64);
+    rows = 1 + int(rng.next() % 64);
     const int64_t px = kSub / 2, py = kSub / 2;  // the centre of the tile's pixel (0, 0)
     for (int i = 0; i < 3; ++i) {
       const int a = (i + 1) % 3, b = (i + 2) % 3;
@@ -203,22 +209,88 @@ TEST(RowSpans, EqualTestingEveryPixel) {
       stepY[i] = int64_t(x[b] - x[a]) * kSub;
       bias[i] = uint8_t(rng.next() % 2);
     }
+  }
+
+  bool inside(int kx, int ky) const {
+    for (int i = 0; i < 3; ++i)
+      if (e[i] + ky * stepY[i] + kx * stepX[i] - bias[i] < 0) return false;
+    return true;
+  }
+};
+
+// RowSpans.h against testing every pixel.
+TEST(RowSpans, EqualTestingEveryPixel) {
+  TestRandom rng(11);
+  for (int trial = 0; trial < 4000; ++trial) {
+    const TileEdges t(rng, trial);
     int64_t firstRow, lastRow;
-    raster::rowRange(e, stepX, stepY, bias, columns - 1, rows - 1, firstRow, lastRow);
-    for (int ky = 0; ky < rows; ++ky) {
+    raster::rowRange(t.e, t.stepX, t.stepY, t.bias, t.columns - 1, t.rows - 1, firstRow, lastRow);
+    for (int ky = 0; ky < t.rows; ++ky) {
       int64_t row[3];
-      for (int i = 0; i < 3; ++i) row[i] = e[i] + ky * stepY[i];
+      for (int i = 0; i < 3; ++i) row[i] = t.e[i] + ky * t.stepY[i];
       int64_t first, last;
-      raster::rowSpan(row, stepX, bias, 0, columns - 1, first, last);
+      raster::rowSpan(row, t.stepX, t.bias, 0, t.columns - 1, first, last);
       const bool rowIn = ky >= firstRow && ky <= lastRow;
-      for (int kx = 0; kx < columns; ++kx) {
-        bool inside = true;
-        for (int i = 0; i < 3; ++i) inside = inside && row[i] + kx * stepX[i] - bias[i] >= 0;
+      for (int kx = 0; kx < t.columns; ++kx) {
         const bool spanned = rowIn && kx >= first && kx <= last;
-        ASSERT_EQ(spanned, inside) << "trial " << trial << " pixel " << kx << "," << ky;
+        ASSERT_EQ(spanned, t.inside(kx, ky)) << "trial " << trial << " pixel " << kx << "," << ky;
       }
     }
   }
+}
+
+// The rows coveredRows() finds, against testing every pixel.
+void expectCoveredRows(const TileEdges& t, const char* target, int trial) {
+  raster::CoveredRow covered[64 + raster::kCoveredRowsSlack];
+  const int n = raster::coveredRows(t.e, t.stepX, t.stepY, t.bias, t.columns - 1, t.rows, covered);
+  int k = 0;
+  for (int ky = 0; ky < t.rows; ++ky) {
+    int first = t.columns, last = -1;
+    for (int kx = 0; kx < t.columns; ++kx)
+      if (t.inside(kx, ky)) first = std::min(first, kx), last = kx;
+    if (last < 0) continue;
+    ASSERT_LT(k, n) << target << " trial " << trial << " row " << ky;
+    EXPECT_EQ(raster::coveredRowIndex(covered[k]), ky) << target << " trial " << trial;
+    ASSERT_EQ(raster::coveredRowFirst(covered[k]), first) << target << " trial " << trial;
+    ASSERT_EQ(raster::coveredRowLast(covered[k]), last) << target << " trial " << trial;
+    ++k;
+  }
+  ASSERT_EQ(k, n) << target << " trial " << trial;
+}
+
+// CoveredRows.h against testing every pixel, on every SIMD target this build has and this
+// CPU runs (the vector width changes how rows fall into vectors, and the compress step is a
+// different instruction on each).
+TEST(CoveredRows, EqualTestingEveryPixelOnEveryTarget) {
+  const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  ASSERT_FALSE(targets.empty());
+  for (int64_t target : targets) {
+    hwy::SetSupportedTargetsForTest(target);
+    TestRandom rng(12);
+    for (int trial = 0; trial < 4000; ++trial) {
+      ASSERT_NO_FATAL_FAILURE(
+          expectCoveredRows(TileEdges(rng, trial), hwy::TargetName(target), trial));
+    }
+    // An edge crossing the row exactly at a pixel centre, at every column and for many steps:
+    // for some (step 75 or 49 pixels' worth of sub-pixels, among others) the estimate in
+    // double precision rounds to the next column, and only the exact test puts it back.
+    for (int pixels = 1; pixels < 400; ++pixels)
+      for (int column = 0; column < 64; ++column)
+        for (int side = 0; side < 2; ++side) {
+          TileEdges t;
+          t.columns = 64;
+          t.rows = 3;
+          const int64_t step = int64_t(pixels) << 14;
+          for (int i = 0; i < 3; ++i)
+            t.e[i] = int64_t(1) << 40, t.stepX[i] = t.stepY[i] = 0, t.bias[i] = 0;
+          // side 0: inside from the column on (a left edge); side 1: up to it (a right one).
+          t.stepX[0] = side == 0 ? step : -step;
+          t.bias[0] = uint8_t(column % 2);
+          t.e[0] = (side == 0 ? -step * column : step * column) + t.bias[0];
+          ASSERT_NO_FATAL_FAILURE(expectCoveredRows(t, hwy::TargetName(target), pixels));
+        }
+  }
+  hwy::SetSupportedTargetsForTest(0);  // back to what the CPU supports
 }
 
 // A sink that asks for four passes, counting and shading in turn, and keeps what each

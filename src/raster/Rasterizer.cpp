@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "deepimage/Error.h"
+#include "raster/CoveredRows.h"
 #include "raster/FragmentShader.h"
 #include "raster/RowSpans.h"
 #include "raster/SpanShader.h"
@@ -25,6 +26,10 @@ using raster::kTileSize;
 using raster::SetupTriangle;
 
 constexpr size_t kBatchSize = 1024;
+
+// Triangles that meet this many of a tile's rows have their rows' spans found several rows
+// at a time (CoveredRows.h); fewer, one row at a time.
+constexpr int kVectorRows = 1;
 
 double msSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -105,6 +110,24 @@ void edgeSteps(const SetupTriangle& t, int64_t stepX[3], int64_t stepY[3]) {
 // Only the rows where the triangle meets the columns are visited (a long thin triangle
 // crossing a tile touches a few of its rows): 78% of the rows visited in the power plant were
 // empty.
+// coverTriangle's rows found several at a time (CoveredRows.h). Out of line, so that the
+// vectors do not take registers from the code around the call.
+template <class Row>
+__attribute__((noinline)) uint64_t coverRows(const SetupTriangle& t, const int64_t e[3],
+                                             const int64_t stepX[3], const int64_t stepY[3], int x0,
+                                             int y0, int x1, int rows, Row& row) {
+  raster::CoveredRow covered[kTileSize + raster::kCoveredRowsSlack];
+  const int n = raster::coveredRows(e, stepX, stepY, t.edgeBias, x1 - x0, rows, covered);
+  uint64_t fragments = 0;
+  for (int k = 0; k < n; ++k) {
+    const int first = raster::coveredRowFirst(covered[k]);
+    const int last = raster::coveredRowLast(covered[k]);
+    fragments += uint64_t(last - first + 1);
+    row(y0 + raster::coveredRowIndex(covered[k]), x0 + first, x0 + last);
+  }
+  return fragments;
+}
+
 template <class Row>
 uint64_t coverTriangle(const SetupTriangle& t, int x0, int y0, int x1, int y1, Row&& row) {
   int64_t e[3], stepX[3], stepY[3];
@@ -114,6 +137,9 @@ uint64_t coverTriangle(const SetupTriangle& t, int x0, int y0, int x1, int y1, R
   int64_t firstRow, lastRow;
   raster::rowRange(e, stepX, stepY, t.edgeBias, x1 - x0, y1 - y0, firstRow, lastRow);
   for (int i = 0; i < 3; ++i) e[i] += firstRow * stepY[i];
+  const int rows = int(lastRow - firstRow + 1);
+  if (rows >= kVectorRows)
+    return coverRows(t, e, stepX, stepY, x0, y0 + int(firstRow), x1, rows, row);
   for (int y = y0 + int(firstRow); y <= y0 + int(lastRow); ++y) {
     int64_t first, last;
     raster::rowSpan(e, stepX, t.edgeBias, x0, x1, first, last);
@@ -236,12 +262,134 @@ struct TileCoverage {
 };
 static_assert(kTileSize <= 256, "a tile's rows and columns are kept in 8 bits each");
 
+// One pass over one tile, on one thread.
+class TilePass {
+ public:
+  TilePass(const Geometry& g, const raster::FragmentShader& shader, CaptureSink& sink, int pass,
+           const RasterOptions& options, size_t tile, std::vector<uint32_t>* kept)
+      : mG(g),
+        mShader(shader),
+        mOptions(options),
+        mCountsOnly(sink.passCountsOnly(pass)),
+        mFragmentBatch(sink, pass),
+        mRunBatch(sink, pass),
+        mScratch(mCountsOnly ? nullptr : std::make_unique<ShadeScratch>()),
+        mTx0(int(tile % size_t(g.tilesX)) * kTileSize),
+        mTy0(int(tile / size_t(g.tilesX)) * kTileSize),
+        mTx1(std::min(mTx0 + kTileSize, g.width) - 1),
+        mTy1(std::min(mTy0 + kTileSize, g.height) - 1),
+        mBin(g.bins[tile]),
+        mKept(kept) {
+    if (mKept) mKept->clear();  // last frame's, if the workspace is kept
+  }
+
+  // Finds the tile's coverage, triangle by triangle of its bin, and keeps it if asked.
+  // (This and replay() are out of line: sharing one function, either one's changes moved the
+  // other's speed by a tenth.)
+  __attribute__((noinline)) uint64_t find() {
+    const int tx0 = mTx0, ty0 = mTy0, tx1 = mTx1, ty1 = mTy1;
+    uint64_t fragments = 0;
+    for (size_t index = 0; index < mBin.size(); ++index) {
+      // Two triangles ahead: the bin's pointers lead all over the set-up's memory.
+      if (index + 2 < mBin.size()) prefetchTriangle(mBin[index + 2]);
+      const SetupTriangle& t = *mBin[index];
+      const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
+      const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
+      size_t header = 0;
+      if (mKept) {
+        header = mKept->size();
+        mKept->insert(mKept->end(), {uint32_t(index), 0u});
+      }
+      auto take = [this](int y, int first, int last) { takeRow(y, first, last); };
+      if (mCountsOnly) {
+        fragments += coverTriangle(t, x0, y0, x1, y1, take);
+      } else {
+        shadeTriangle(
+            t, mShader, mG.width, mOptions.simdShading, *mScratch, mFragmentBatch, [&](auto&& row) {
+              fragments += coverTriangle(t, x0, y0, x1, y1, [&](int y, int first, int last) {
+                takeRow(y, first, last);
+                row(y, first, last);
+              });
+            });
+      }
+      if (mKept) {
+        const size_t rows = mKept->size() - header - 2;
+        if (rows)
+          (*mKept)[header + 1] = uint32_t(rows);
+        else
+          mKept->resize(header);  // no pixel of this tile: nothing to replay
+      }
+    }
+    mFragments = fragments;
+    return finish();
+  }
+
+  // Shades (or counts) the coverage an earlier pass kept for this tile.
+  __attribute__((noinline)) uint64_t replay(const std::vector<uint32_t>& words) {
+    // Locals, not members, in the loops: the sink's calls would make the compiler reload them.
+    const int tx0 = mTx0, ty0 = mTy0;
+    uint64_t fragments = 0;
+    for (size_t w = 0; w < words.size();) {
+      const SetupTriangle& t = *mBin[words[w]];
+      const uint32_t rows = words[w + 1];
+      const uint32_t* span = &words[w + 2];
+      w += 2 + rows;
+      // The next triangle, whose index is known a triangle ahead: its set-up is rarely still
+      // in cache after the counting pass.
+      if (w < words.size()) prefetchTriangle(mBin[words[w]]);
+      auto replayRows = [&](auto&& row) {
+        for (uint32_t k = 0; k < rows; ++k) {
+          const int first = tx0 + int(span[k] >> 8 & 0xff);
+          const int last = tx0 + int(span[k] & 0xff);
+          fragments += uint64_t(last - first + 1);
+          row(ty0 + int(span[k] >> 16), first, last);
+        }
+      };
+      if (mCountsOnly)
+        replayRows([this](int y, int first, int last) { takeRow(y, first, last); });
+      else
+        shadeTriangle(t, mShader, mG.width, mOptions.simdShading, *mScratch, mFragmentBatch,
+                      replayRows);
+    }
+    mFragments = fragments;
+    return finish();
+  }
+
+ private:
+  // What a pass does with the covered pixels of one row of one triangle.
+  void takeRow(int y, int first, int last) {
+    if (mCountsOnly)
+      mRunBatch.push(
+          PixelRun{uint32_t(y) * uint32_t(mG.width) + uint32_t(first), uint32_t(last - first + 1)});
+    if (mKept)
+      mKept->push_back(uint32_t(y - mTy0) << 16 | uint32_t(first - mTx0) << 8 |
+                       uint32_t(last - mTx0));
+  }
+
+  uint64_t finish() {
+    mFragmentBatch.flush();
+    mRunBatch.flush();
+    return mFragments;
+  }
+
+  const Geometry& mG;
+  const raster::FragmentShader& mShader;
+  const RasterOptions& mOptions;
+  const bool mCountsOnly;
+  Batch<PixelFragment> mFragmentBatch;
+  Batch<PixelRun> mRunBatch;
+  const std::unique_ptr<ShadeScratch> mScratch;
+  const int mTx0, mTy0, mTx1, mTy1;
+  const std::vector<const SetupTriangle*>& mBin;
+  std::vector<uint32_t>* const mKept;
+  uint64_t mFragments = 0;
+};
+
 // Runs one pass over every tile. keep, when given, is filled with the coverage this pass
 // finds; replay, when given, is the coverage to shade instead of finding it.
 uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, CaptureSink& sink,
                  int pass, const RasterOptions& options, std::vector<TileCoverage>* keep,
                  const std::vector<TileCoverage>* replay) {
-  const bool countsOnly = sink.passCountsOnly(pass);
   const size_t tiles = g.bins.size();
   std::atomic<uint64_t> fragments{0};
   std::atomic<size_t> done{0};
@@ -249,87 +397,9 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
       tbb::blocked_range<size_t>(0, tiles, 1),
       [&](const tbb::blocked_range<size_t>& range) {
         for (size_t tile = range.begin(); tile != range.end(); ++tile) {
-          Batch<PixelFragment> fragmentBatch(sink, pass);
-          Batch<PixelRun> runBatch(sink, pass);
-          const auto scratch = countsOnly ? nullptr : std::make_unique<ShadeScratch>();
-          uint64_t tileFragments = 0;
-          const int tx0 = int(tile % size_t(g.tilesX)) * kTileSize;
-          const int ty0 = int(tile / size_t(g.tilesX)) * kTileSize;
-          const int tx1 = std::min(tx0 + kTileSize, g.width) - 1;
-          const int ty1 = std::min(ty0 + kTileSize, g.height) - 1;
-          const std::vector<const SetupTriangle*>& bin = g.bins[tile];
-          std::vector<uint32_t>* kept = keep ? &(*keep)[tile].words : nullptr;
-          if (kept) kept->clear();  // last frame's, if the workspace is kept
-
-          // What a pass does with the covered pixels of one row of one triangle.
-          auto takeRow = [&](int y, int first, int last) {
-            if (countsOnly)
-              runBatch.push(PixelRun{uint32_t(y) * uint32_t(g.width) + uint32_t(first),
-                                     uint32_t(last - first + 1)});
-            if (kept)
-              kept->push_back(uint32_t(y - ty0) << 16 | uint32_t(first - tx0) << 8 |
-                              uint32_t(last - tx0));
-          };
-          if (replay) {
-            const std::vector<uint32_t>& words = (*replay)[tile].words;
-            for (size_t w = 0; w < words.size();) {
-              const SetupTriangle& t = *bin[words[w]];
-              const uint32_t rows = words[w + 1];
-              const uint32_t* span = &words[w + 2];
-              w += 2 + rows;
-              // The next triangle, whose index is known a triangle ahead: its set-up is
-              // rarely still in cache after the counting pass.
-              if (w < words.size()) prefetchTriangle(bin[words[w]]);
-              auto replayRows = [&](auto&& row) {
-                for (uint32_t k = 0; k < rows; ++k) {
-                  const int first = tx0 + int(span[k] >> 8 & 0xff);
-                  const int last = tx0 + int(span[k] & 0xff);
-                  tileFragments += uint64_t(last - first + 1);
-                  row(ty0 + int(span[k] >> 16), first, last);
-                }
-              };
-              if (countsOnly)
-                replayRows(takeRow);
-              else
-                shadeTriangle(t, shader, g.width, options.simdShading, *scratch, fragmentBatch,
-                              replayRows);
-            }
-          } else {
-            for (size_t index = 0; index < bin.size(); ++index) {
-              // Two triangles ahead: the bin's pointers lead all over the set-up's memory.
-              if (index + 2 < bin.size()) prefetchTriangle(bin[index + 2]);
-              const SetupTriangle& t = *bin[index];
-              const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
-              const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
-              size_t header = 0;
-              if (kept) {
-                header = kept->size();
-                kept->insert(kept->end(), {uint32_t(index), 0u});
-              }
-              if (countsOnly) {
-                tileFragments += coverTriangle(t, x0, y0, x1, y1, takeRow);
-              } else {
-                shadeTriangle(t, shader, g.width, options.simdShading, *scratch, fragmentBatch,
-                              [&](auto&& row) {
-                                tileFragments += coverTriangle(t, x0, y0, x1, y1,
-                                                               [&](int y, int first, int last) {
-                                                                 takeRow(y, first, last);
-                                                                 row(y, first, last);
-                                                               });
-                              });
-              }
-              if (kept) {
-                const size_t rows = kept->size() - header - 2;
-                if (rows)
-                  (*kept)[header + 1] = uint32_t(rows);
-                else
-                  kept->resize(header);  // no pixel of this tile: nothing to replay
-              }
-            }
-          }
-          fragmentBatch.flush();
-          runBatch.flush();
-          fragments += tileFragments;
+          TilePass tilePass(g, shader, sink, pass, options, tile,
+                            keep ? &(*keep)[tile].words : nullptr);
+          fragments += replay ? tilePass.replay((*replay)[tile].words) : tilePass.find();
           const size_t finished = ++done;
           if (options.progress) options.progress(double(finished) / double(tiles));
         }
