@@ -2,6 +2,7 @@
 // scene set (at a size where spans are long, so most fragments take the SIMD path), in every
 // shading mode, both give the same fragments bit for bit. Also mipLog2, which both use.
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include <cmath>
 
@@ -50,6 +51,32 @@ INSTANTIATE_TEST_SUITE_P(ThesisScenes, SpanShader,
                          ::testing::Values("grids", "planes", "tori", "hairball", "smoke", "fence",
                                            "powerplant", "atrium", "dragon", "bunny"),
                          [](const auto& param) { return param.param; });
+
+// The same on every SIMD target this build has and this CPU runs (the test above takes the
+// best one): the vector width, and on AVX-512 the conversion of the exact edge values, differ
+// from target to target. Built-in scenes only, the fence textured, at their first view.
+TEST(SpanShader, EveryTargetMatchesTheScalarShader) {
+  const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  ASSERT_FALSE(targets.empty());
+  for (const char* name : {"fence", "planes", "tori"}) {
+    std::string missing;
+    const std::optional<Scene> scene = test::sceneIfDataPresent(name, missing);
+    ASSERT_TRUE(scene) << name << ": " << missing;
+    const View& view = scene->views.front();
+    for (Shading shading : {Shading::Lit, Shading::Unlit, Shading::Uv, Shading::Normal}) {
+      const DeepImage scalar = capture(*scene, view, shading, false);
+      ASSERT_GT(scalar.fragmentCount(), 0u);
+      for (int64_t target : targets) {
+        SCOPED_TRACE(std::string(name) + " " + toString(shading) + " " + hwy::TargetName(target));
+        hwy::SetSupportedTargetsForTest(target);
+        const DeepImage simd = capture(*scene, view, shading, true);
+        hwy::SetSupportedTargetsForTest(0);  // back to what the CPU supports
+        ASSERT_EQ(simd.offsets(), scalar.offsets());
+        ASSERT_TRUE(simd.fragments() == scalar.fragments());
+      }
+    }
+  }
+}
 
 TEST(MipLog2, ExactAtPowersOfTwoAndCloseElsewhere) {
   for (int e = -60; e <= 60; ++e) EXPECT_EQ(raster::mipLog2(std::ldexp(1.0f, e)), float(e));

@@ -153,10 +153,12 @@ uint64_t coverTriangle(const SetupTriangle& t, int x0, int y0, int x1, int y1, R
 }
 
 // Shades the pixels of the triangle that spans(row) hands to row(y, first, last), one row's
-// run of covered pixels at a time, and pushes the fragments to out.
+// run of covered pixels at a time, and pushes the fragments to out. (originX, originY) is a
+// pixel near them all (the tile's corner), from which the SIMD path steps the edge values.
 template <class Out, class Spans>
 void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int width,
-                   bool simdShading, ShadeScratch& scratch, Out& out, Spans&& spans) {
+                   bool simdShading, int originX, int originY, ShadeScratch& scratch, Out& out,
+                   Spans&& spans) {
   int64_t stepX[3], stepY[3];
   edgeSteps(t, stepX, stepY);
   const raster::ShadeMaterial& material = shader.material(t.material);
@@ -208,36 +210,34 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
     spanIn.n = 0;
   };
   setUpSpan(t, spanTriangle);
+  edgeValues(t, originX, originY, spanTriangle.origin);
+  for (int i = 0; i < 3; ++i) spanTriangle.stepX[i] = stepX[i], spanTriangle.stepY[i] = stepY[i];
   const bool simd = simdShading && material.spanReady;
   spans([&](int y, int first, int last) {
     const int n = last - first + 1;
+    const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(first);
+    if (simd) {
+      // The row's fragments as offsets from the origin, whose exact edge values the shader
+      // steps from, written sixteen at a time (the buffers have room past the row's end).
+      const int q = spanIn.n;
+      const int32_t dx = first - originX, dy = y - originY;
+      for (int j = 0; j < n; ++j) {
+        spanPixels[q + j] = pixel + uint32_t(j);
+        spanIn.dx[q + j] = dx + j;
+        spanIn.dy[q + j] = dy;
+      }
+      spanIn.n = q + n;
+      if (spanIn.n >= raster::kMaxSpan) flushSpan();
+      return;
+    }
     // The exact edge values at the row's first pixel centre, whichever rows spans() hands
     // over (computed afresh: from one corner of the screen they could overflow 64 bits).
     int64_t e[3];
     edgeValues(t, first, y, e);
     int64_t r0 = e[0], r1 = e[1], r2 = e[2];
-    const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(first);
-    if (simd) {
-      for (int k = 0; k < n; ++k) {
-        if (spanIn.n == raster::kMaxSpan) flushSpan();
-        const int q = spanIn.n++;
-        spanPixels[q] = pixel + uint32_t(k);
-        // The scalar path's roundings of the exact edge values (see shadeAt).
-        const int64_t r[3] = {r0, r1, r2};
-        for (int i = 0; i < 3; ++i) {
-          spanIn.edge[i][q] = float(r[i]);
-          if (spanShading.textured) {
-            spanIn.right[i][q] = float(r[i] + stepX[i]);
-            spanIn.down[i][q] = float(r[i] + stepY[i]);
-          }
-        }
-        r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
-      }
-    } else {
-      for (int k = 0; k < n; ++k) {
-        out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)});
-        r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
-      }
+    for (int k = 0; k < n; ++k) {
+      out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)});
+      r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
     }
   });
   flushSpan();
@@ -304,13 +304,14 @@ class TilePass {
       if (mCountsOnly) {
         fragments += coverTriangle(t, x0, y0, x1, y1, take);
       } else {
-        shadeTriangle(
-            t, mShader, mG.width, mOptions.simdShading, *mScratch, mFragmentBatch, [&](auto&& row) {
-              fragments += coverTriangle(t, x0, y0, x1, y1, [&](int y, int first, int last) {
-                takeRow(y, first, last);
-                row(y, first, last);
-              });
-            });
+        shadeTriangle(t, mShader, mG.width, mOptions.simdShading, mTx0, mTy0, *mScratch,
+                      mFragmentBatch, [&](auto&& row) {
+                        fragments +=
+                            coverTriangle(t, x0, y0, x1, y1, [&](int y, int first, int last) {
+                              takeRow(y, first, last);
+                              row(y, first, last);
+                            });
+                      });
       }
       if (mKept) {
         const size_t rows = mKept->size() - header - 2;
@@ -348,8 +349,8 @@ class TilePass {
       if (mCountsOnly)
         replayRows([this](int y, int first, int last) { takeRow(y, first, last); });
       else
-        shadeTriangle(t, mShader, mG.width, mOptions.simdShading, *mScratch, mFragmentBatch,
-                      replayRows);
+        shadeTriangle(t, mShader, mG.width, mOptions.simdShading, mTx0, mTy0, *mScratch,
+                      mFragmentBatch, replayRows);
     }
     mFragments = fragments;
     return finish();

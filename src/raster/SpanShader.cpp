@@ -178,17 +178,47 @@ HWY_INLINE void texture(const SpanTexture& tex, VF u, VF v, VF dudx, VF dvdx, VF
   sample(tex, u, v, lod, out);
 }
 
+// Edge i's exact values at fragments k0 .. k0 + lanes - 1 of in, moved (right, down) pixels,
+// rounded to float as the scalar path rounds them.
+HWY_INLINE VF edgeAt(const SpanTriangle& t, const SpanInput& in, int i, int k0, int right,
+                     int down) {
+  const int64_t base = t.origin[i] + right * t.stepX[i] + down * t.stepY[i];
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  if constexpr (HWY_LANES(float) == 16) {
+    // Sixteen int64 values in two halves, each converted to eight floats in one instruction.
+    const __m512i dx = _mm512_load_si512(in.dx + k0), dy = _mm512_load_si512(in.dy + k0);
+    const __m512i sx = _mm512_set1_epi64(t.stepX[i]), sy = _mm512_set1_epi64(t.stepY[i]);
+    const __m512i b = _mm512_set1_epi64(base);
+    auto half = [&](__m256i x, __m256i y) {
+      const __m512i v =
+          _mm512_add_epi64(b, _mm512_add_epi64(_mm512_mullo_epi64(_mm512_cvtepi32_epi64(x), sx),
+                                               _mm512_mullo_epi64(_mm512_cvtepi32_epi64(y), sy)));
+      return _mm512_cvtepi64_ps(v);
+    };
+    const __m256 lo = half(_mm512_castsi512_si256(dx), _mm512_castsi512_si256(dy));
+    const __m256 hi = half(_mm512_extracti64x4_epi64(dx, 1), _mm512_extracti64x4_epi64(dy, 1));
+    return VF{_mm512_insertf32x8(_mm512_castps256_ps512(lo), hi, 1)};
+  }
+#endif
+  const DF df;
+  HWY_ALIGN float values[HWY_MAX_BYTES / sizeof(float)];
+  for (size_t j = 0; j < hn::Lanes(df); ++j)
+    values[j] =
+        float(base + int64_t(in.dx[k0 + j]) * t.stepX[i] + int64_t(in.dy[k0 + j]) * t.stepY[i]);
+  return hn::Load(df, values);
+}
+
 void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in, SpanResult& out) {
   const DF df;
   const int lanes = int(hn::Lanes(df));
   const int n = in.n;
-  auto load = [&](const float* values, int k0) { return hn::LoadU(df, values + k0); };
   // 1 / perspective and the interpolation of per-vertex a0..a2 (a / w already) at b.
   auto at = [&](VF b0, VF b1, VF b2, const float* aW, VF invPerspective) {
     return hn::Mul(dot3(b0, b1, b2, aW), invPerspective);
   };
   for (int k = 0; k < n; k += lanes) {
-    const VF b0 = load(in.edge[0], k), b1 = load(in.edge[1], k), b2 = load(in.edge[2], k);
+    const VF b0 = edgeAt(t, in, 0, k, 0, 0), b1 = edgeAt(t, in, 1, k, 0, 0),
+             b2 = edgeAt(t, in, 2, k, 0, 0);
     const VF perspective = dot3(b0, b1, b2, t.invW);
     hn::StoreU(hn::Div(dot3(b0, b1, b2, t.depthW), perspective), df, out.depth + k);
     const VF sInv = hn::Div(hn::Set(df, 1.0f), perspective);
@@ -221,9 +251,11 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
     VF texel[4] = {one, one, one, one};
     if (s.textured) {
       // uv one pixel right and one down, minus uv: the derivatives for the mip level.
-      const VF x0 = load(in.right[0], k), x1 = load(in.right[1], k), x2 = load(in.right[2], k);
+      const VF x0 = edgeAt(t, in, 0, k, 1, 0), x1 = edgeAt(t, in, 1, k, 1, 0),
+               x2 = edgeAt(t, in, 2, k, 1, 0);
       const VF xInv = hn::Div(one, dot3(x0, x1, x2, t.invW));
-      const VF y0 = load(in.down[0], k), y1 = load(in.down[1], k), y2 = load(in.down[2], k);
+      const VF y0 = edgeAt(t, in, 0, k, 0, 1), y1 = edgeAt(t, in, 1, k, 0, 1),
+               y2 = edgeAt(t, in, 2, k, 0, 1);
       const VF yInv = hn::Div(one, dot3(y0, y1, y2, t.invW));
       texture(s.texture, u, v, hn::Sub(at(x0, x1, x2, t.uW, xInv), u),
               hn::Sub(at(x0, x1, x2, t.vW, xInv), v), hn::Sub(at(y0, y1, y2, t.uW, yInv), u),

@@ -12,8 +12,11 @@ namespace deepimage::raster {
 // Fragments per call.
 inline constexpr int kMaxSpan = 64;
 
-// The per-triangle constants, as floats (vertex i's value times its 1/w where noted).
+// The per-triangle constants: the exact edge values at an origin pixel's centre and their
+// steps one pixel right and one down, and floats (vertex i's value times its 1/w where noted).
 struct SpanTriangle {
+  int64_t origin[3];
+  int64_t stepX[3], stepY[3];
   float invW[3];
   float depthW[3];  // eye depth x 1/w
   float u[3], v[3];
@@ -43,14 +46,17 @@ struct SpanShading {
   SpanTexture texture;
 };
 
-// Up to kMaxSpan fragments of one triangle, gathered from its row spans (so that short spans
-// still fill the vectors): their edge values as the scalar path rounds them to float, and for
-// textures those one pixel right and one down (for the uv derivatives).
+// Fragments of one triangle, gathered from its row spans (so that short spans still fill
+// the vectors): each one's column and row from the triangle's origin pixel. The shader works
+// out their exact edge values from those, a vector at a time, and rounds them to float as the
+// scalar path does; for textures also those one pixel right and one down (for the uv
+// derivatives).
 struct SpanInput {
-  static constexpr int kCapacity = kMaxSpan + 16;  // room for a last, partial vector
-  alignas(64) float edge[3][kCapacity] = {};
-  alignas(64) float right[3][kCapacity] = {};
-  alignas(64) float down[3][kCapacity] = {};
+  // Up to 2 * kMaxSpan - 1: fragments are added a row at a time, and shaded once kMaxSpan or
+  // more are waiting; room past the last for whole vectors.
+  static constexpr int kCapacity = 2 * kMaxSpan + 16;
+  alignas(64) int32_t dx[kCapacity] = {};
+  alignas(64) int32_t dy[kCapacity] = {};
   int n = 0;
 };
 
