@@ -243,12 +243,11 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
   flushSpan();
 }
 
-// Asks for every cache line of a set-up triangle that is about to be read.
-void prefetchTriangle(const SetupTriangle* t) {
-  const char* first = reinterpret_cast<const char*>(t);
-  const char* last = first + sizeof(SetupTriangle) - 1;
-  for (const char* line = first; line <= last; line += 64) __builtin_prefetch(line);
-  __builtin_prefetch(last);
+// Asks for the cache lines of a set-up triangle that is about to be read: the first, its
+// coverage, or (to shade it) both.
+void prefetchTriangle(const SetupTriangle* t, bool shading) {
+  __builtin_prefetch(t);
+  if (shading) __builtin_prefetch(reinterpret_cast<const char*>(t) + 64);
 }
 
 // A tile's coverage, found in the frame's first pass and kept for its later ones, so that
@@ -291,10 +290,10 @@ class TilePass {
     uint64_t fragments = 0;
     for (size_t index = 0; index < mBin.size(); ++index) {
       // Two triangles ahead: the bin's pointers lead all over the set-up's memory.
-      if (index + 2 < mBin.size()) prefetchTriangle(mBin[index + 2]);
+      if (index + 2 < mBin.size()) prefetchTriangle(mBin[index + 2], !mCountsOnly);
       const SetupTriangle& t = *mBin[index];
-      const int x0 = std::max(t.minX, tx0), x1 = std::min(t.maxX, tx1);
-      const int y0 = std::max(t.minY, ty0), y1 = std::min(t.maxY, ty1);
+      const int x0 = std::max(int(t.minX), tx0), x1 = std::min(int(t.maxX), tx1);
+      const int y0 = std::max(int(t.minY), ty0), y1 = std::min(int(t.maxY), ty1);
       size_t header = 0;
       if (mKept) {
         header = mKept->size();
@@ -337,7 +336,7 @@ class TilePass {
       w += 2 + rows;
       // The next triangle, whose index is known a triangle ahead: its set-up is rarely still
       // in cache after the counting pass.
-      if (w < words.size()) prefetchTriangle(mBin[words[w]]);
+      if (w < words.size()) prefetchTriangle(mBin[words[w]], !mCountsOnly);
       auto replayRows = [&](auto&& row) {
         for (uint32_t k = 0; k < rows; ++k) {
           const int first = tx0 + int(span[k] >> 8 & 0xff);

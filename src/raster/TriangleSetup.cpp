@@ -88,7 +88,8 @@ bool setupTriangle(const Viewport& vp, const ClipVertex* v[3], uint32_t material
     const int a = (i + 1) % 3, b = (i + 2) % 3;
     t.edgeBias[i] = isTopLeft(t.x[b] - t.x[a], t.y[b] - t.y[a]) ? 0 : 1;
   }
-  t.minX = minX, t.minY = minY, t.maxX = maxX, t.maxY = maxY;
+  // Below 2^15: image sides are at most 16384 pixels (Rasterizer.cpp).
+  t.minX = int16_t(minX), t.minY = int16_t(minY), t.maxX = int16_t(maxX), t.maxY = int16_t(maxY);
   return true;
 }
 

@@ -2,6 +2,7 @@
 // Geometry stage of the CPU rasterizer: vertex transform, clipping, snapping to fixed point
 // with 14 fractional bits, edge set-up with the top-left rule, and binning into screen tiles in
 // primitive order.
+#include <cstddef>
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <vector>
@@ -24,12 +25,14 @@ inline constexpr float kGuardBandPixels = 16384.0f;
 // A triangle ready to rasterize. Window coordinates have y pointing down (row 0 at the top).
 // Edge i is the one opposite vertex i; its function is positive inside.
 // What coverage needs comes first, in the first 44 bytes: the counting pass reads nothing else.
-struct SetupTriangle {
+// Two cache lines, aligned: a counting pass reads only the first (coverage: the vertices,
+// bounds and edge biases), a shading pass both.
+struct alignas(64) SetupTriangle {
   // Not zeroed by emplace_back() (as `= default` would be): the set-up writes every member,
   // and zeroing each triangle first measured about 5% of the geometry stage.
   SetupTriangle() {}
   int32_t x[3], y[3];              // fixed point, kSubPixelBits fractional bits
-  int32_t minX, minY, maxX, maxY;  // inclusive pixel bounds, clamped to the viewport
+  int16_t minX, minY, maxX, maxY;  // inclusive pixel bounds, clamped to the viewport
   uint8_t edgeBias[3];             // 0 for top and left edges (inclusive), 1 for the others
   uint32_t material;
   float invW[3];
@@ -37,6 +40,9 @@ struct SetupTriangle {
   glm::vec2 uv[3];
   glm::vec3 normal[3];  // world space
 };
+static_assert(sizeof(SetupTriangle) == 128, "a set-up triangle is two cache lines");
+// The coverage's members, all in the first line.
+static_assert(offsetof(SetupTriangle, edgeBias) + 3 <= 64);
 
 struct GeometryStats {
   uint64_t submitted = 0;
