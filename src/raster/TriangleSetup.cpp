@@ -45,7 +45,7 @@ bool isTopLeft(int32_t dx, int32_t dy) {
 // covers no pixel centre candidate (degenerate or outside the viewport). Written in place:
 // building it aside and copying it in was a third of the set-up.
 bool setupTriangle(const Viewport& vp, const ClipVertex* v[3], uint32_t material, CullMode cull,
-                   std::vector<SetupTriangle>& out) {
+                   std::vector<SetupTriangle>& out, std::vector<uint32_t>& tiles) {
   int32_t x[3], y[3];
   float invW[3];
   for (int i = 0; i < 3; ++i) toWindow(vp, *v[i], x[i], y[i], invW[i]);
@@ -62,8 +62,9 @@ bool setupTriangle(const Viewport& vp, const ClipVertex* v[3], uint32_t material
   const int32_t hiY = std::max({y[0], y[1], y[2]});
   // Pixel p is a candidate when its centre, p * kSubPixel + kSubPixel / 2, lies inside the
   // snapped bounds.
-  auto ceilDiv = [](int32_t a) { return int32_t(std::floor(double(a) / kSubPixel)) + 1; };
-  auto floorDiv = [](int32_t a) { return int32_t(std::floor(double(a) / kSubPixel)); };
+  // An arithmetic shift divides by kSubPixel rounding down, negative values included.
+  auto ceilDiv = [](int32_t a) { return (a >> kSubPixelBits) + 1; };
+  auto floorDiv = [](int32_t a) { return a >> kSubPixelBits; };
   const int32_t half = kSubPixel / 2;
   const int32_t minX = std::max(0, ceilDiv(loX - half - 1));
   const int32_t minY = std::max(0, ceilDiv(loY - half - 1));
@@ -90,12 +91,15 @@ bool setupTriangle(const Viewport& vp, const ClipVertex* v[3], uint32_t material
   }
   // Below 2^15: image sides are at most 16384 pixels (Rasterizer.cpp).
   t.minX = int16_t(minX), t.minY = int16_t(minY), t.maxX = int16_t(maxX), t.maxY = int16_t(maxY);
+  tiles.push_back(uint32_t(minX / kTileSize) | uint32_t(maxX / kTileSize) << 8 |
+                  uint32_t(minY / kTileSize) << 16 | uint32_t(maxY / kTileSize) << 24);
   return true;
 }
 
 void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4& view,
                   const Viewport& vp, CullMode cull, const Chunk& chunk,
-                  std::vector<SetupTriangle>& triangles, GeometryStats& stats) {
+                  std::vector<SetupTriangle>& triangles, std::vector<uint32_t>& tiles,
+                  GeometryStats& stats) {
   const Instance& inst = scene.instances[chunk.instance];
   const Mesh& mesh = scene.meshes[inst.mesh];
   const uint32_t material = inst.material.value_or(mesh.material);
@@ -106,6 +110,8 @@ void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4
   const bool hasUvs = !mesh.uvs.empty();
   triangles.clear();
   triangles.reserve(chunk.triangleCount);
+  tiles.clear();
+  tiles.reserve(chunk.triangleCount);
 
   for (uint32_t tri = chunk.firstTriangle; tri < chunk.firstTriangle + chunk.triangleCount; ++tri) {
     ++stats.submitted;
@@ -155,7 +161,7 @@ void processChunk(const Scene& scene, const glm::mat4& viewProj, const glm::mat4
     bool emitted = false;
     for (int i = 1; i + 1 < count; ++i) {
       const ClipVertex* fan[3] = {&poly[0], &poly[i], &poly[i + 1]};
-      if (setupTriangle(vp, fan, material, cull, triangles)) emitted = true;
+      if (setupTriangle(vp, fan, material, cull, triangles, tiles)) emitted = true;
     }
     if (!emitted) ++stats.rejected;
   }
@@ -183,12 +189,17 @@ void setupGeometry(const Scene& scene, const View& view, int width, int height, 
       chunks.push_back({i, first, std::min(kChunkTriangles, n - first)});
   }
   // Chunks beyond this frame's count keep their memory for a later frame that needs them.
-  if (g.chunks.size() < chunks.size()) g.chunks.resize(chunks.size());
+  if (g.chunks.size() < chunks.size()) {
+    g.chunks.resize(chunks.size());
+    g.chunkTiles.resize(chunks.size());
+  }
   std::vector<GeometryStats> chunkStats(chunks.size());
   tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
-    processChunk(scene, viewProj, viewMatrix, vp, cull, chunks[c], g.chunks[c], chunkStats[c]);
+    processChunk(scene, viewProj, viewMatrix, vp, cull, chunks[c], g.chunks[c], g.chunkTiles[c],
+                 chunkStats[c]);
   });
-  for (size_t c = chunks.size(); c < g.chunks.size(); ++c) g.chunks[c].clear();
+  for (size_t c = chunks.size(); c < g.chunks.size(); ++c)
+    g.chunks[c].clear(), g.chunkTiles[c].clear();
 
   g.stats = {};
   g.triangleCount = 0;
@@ -209,10 +220,11 @@ void setupGeometry(const Scene& scene, const View& view, int width, int height, 
   auto groupChunks = [&](size_t group) {
     return std::pair(group * chunks.size() / groups, (group + 1) * chunks.size() / groups);
   };
-  auto forEachTile = [&](const SetupTriangle& t, auto&& f) {
-    for (int ty = t.minY / kTileSize; ty <= t.maxY / kTileSize; ++ty)
-      for (int tx = t.minX / kTileSize; tx <= t.maxX / kTileSize; ++tx)
-        f(size_t(ty) * size_t(g.tilesX) + size_t(tx));
+  auto forEachTile = [&](uint32_t packed, auto&& f) {
+    const size_t tx0 = packed & 0xff, tx1 = packed >> 8 & 0xff;
+    const size_t ty0 = packed >> 16 & 0xff, ty1 = packed >> 24;
+    for (size_t ty = ty0; ty <= ty1; ++ty)
+      for (size_t tx = tx0; tx <= tx1; ++tx) f(ty * size_t(g.tilesX) + tx);
   };
   std::vector<uint32_t>& places = g.places;  // [group][tile]
   places.assign(groups * tiles, 0);
@@ -220,8 +232,8 @@ void setupGeometry(const Scene& scene, const View& view, int width, int height, 
     uint32_t* counts = places.data() + group * tiles;
     const auto [begin, end] = groupChunks(group);
     for (size_t c = begin; c < end; ++c)
-      for (const SetupTriangle& t : g.chunks[c])
-        forEachTile(t, [&](size_t tile) { ++counts[tile]; });
+      for (uint32_t packed : g.chunkTiles[c])
+        forEachTile(packed, [&](size_t tile) { ++counts[tile]; });
   });
   g.bins.resize(tiles);
   tbb::parallel_for(size_t(0), tiles, [&](size_t tile) {
@@ -233,9 +245,12 @@ void setupGeometry(const Scene& scene, const View& view, int width, int height, 
   tbb::parallel_for(size_t(0), groups, [&](size_t group) {
     uint32_t* next = places.data() + group * tiles;
     const auto [begin, end] = groupChunks(group);
-    for (size_t c = begin; c < end; ++c)
-      for (const SetupTriangle& t : g.chunks[c])
-        forEachTile(t, [&](size_t tile) { g.bins[tile][next[tile]++] = &t; });
+    for (size_t c = begin; c < end; ++c) {
+      const SetupTriangle* triangles = g.chunks[c].data();
+      const std::vector<uint32_t>& packed = g.chunkTiles[c];
+      for (size_t i = 0; i < packed.size(); ++i)
+        forEachTile(packed[i], [&](size_t tile) { g.bins[tile][next[tile]++] = triangles + i; });
+    }
   });
 }
 

@@ -19,6 +19,7 @@ namespace deepimage::raster {
 inline constexpr int kSubPixelBits = 14;
 inline constexpr int32_t kSubPixel = 1 << kSubPixelBits;
 inline constexpr int kTileSize = 64;
+static_assert(16384 / kTileSize <= 256, "a tile's column and row fit in 8 bits");
 // Window coordinates stay within this many pixels of the viewport (see Clipper.h).
 inline constexpr float kGuardBandPixels = 16384.0f;
 
@@ -58,6 +59,9 @@ struct Geometry {
   // Set-up triangles in chunks of submission order, kept where they were written: copying
   // them into one array cost more (fresh pages) than everything else in the set-up.
   std::vector<std::vector<SetupTriangle>> chunks;
+  // Per chunk, each triangle's tiles, packed (first column | last column << 8 | first row << 16
+  // | last row << 24): what the binning reads, four bytes a triangle instead of a cache line.
+  std::vector<std::vector<uint32_t>> chunkTiles;
   std::vector<std::vector<const SetupTriangle*>> bins;  // per tile, in primitive order
   uint64_t triangleCount = 0;
   GeometryStats stats;
