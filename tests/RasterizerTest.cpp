@@ -218,25 +218,24 @@ struct TileEdges {
   }
 };
 
-// RowSpans.h against testing every pixel.
-TEST(RowSpans, EqualTestingEveryPixel) {
+// RowSpans.h's row range against testing every pixel: no covered pixel lies outside it.
+TEST(RowSpans, RowRangeHoldsEveryCoveredPixel) {
   TestRandom rng(11);
+  int narrowed = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const TileEdges t(rng, trial);
     int64_t firstRow, lastRow;
     raster::rowRange(t.e, t.stepX, t.stepY, t.bias, t.columns - 1, t.rows - 1, firstRow, lastRow);
+    narrowed += firstRow > 0 || lastRow < t.rows - 1;
     for (int ky = 0; ky < t.rows; ++ky) {
-      int64_t row[3];
-      for (int i = 0; i < 3; ++i) row[i] = t.e[i] + ky * t.stepY[i];
-      int64_t first, last;
-      raster::rowSpan(row, t.stepX, t.bias, 0, t.columns - 1, first, last);
-      const bool rowIn = ky >= firstRow && ky <= lastRow;
       for (int kx = 0; kx < t.columns; ++kx) {
-        const bool spanned = rowIn && kx >= first && kx <= last;
-        ASSERT_EQ(spanned, t.inside(kx, ky)) << "trial " << trial << " pixel " << kx << "," << ky;
+        const bool inRange = ky >= firstRow && ky <= lastRow;
+        ASSERT_TRUE(inRange || !t.inside(kx, ky))
+            << "trial " << trial << " pixel " << kx << "," << ky;
       }
     }
   }
+  EXPECT_GT(narrowed, 1000);  // and it does leave rows out
 }
 
 // The rows coveredRows() finds, against testing every pixel.

@@ -1,10 +1,11 @@
 #pragma once
-// RowSpans.h's row spans for many rows of one triangle at once, several rows per SIMD vector
-// (Highway, the target chosen at run time): for the long thin triangles that cross a tile,
-// where most rows hold one or two pixel centres or none. Row by row, each such row cost one
-// or two 64-bit divisions and a branch on its emptiness that no predictor learns (62% of the
-// power plant's rows are empty); here each edge's crossing is estimated in double precision,
-// then settled by exact 64-bit tests, so the spans are exactly rowSpan's.
+// The covered pixel centres of each row of a tile that a triangle can meet (RowSpans.h's
+// rowRange), several rows per SIMD vector (Highway, the target chosen at run time). Most
+// triangle-tile pairs of the power plant are long thin triangles crossing a tile, whose rows
+// hold one or two pixel centres or none. Row by row, each row cost one or two 64-bit divisions
+// and a branch on its emptiness that no predictor learns (62% of the rows are empty); here
+// each edge's crossing is estimated in double precision, then settled by exact 64-bit tests,
+// so the spans are exactly those that testing every pixel centre gives.
 #include <cstdint>
 
 namespace deepimage::raster {

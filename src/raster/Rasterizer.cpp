@@ -27,10 +27,6 @@ using raster::SetupTriangle;
 
 constexpr size_t kBatchSize = 1024;
 
-// Triangles that meet this many of a tile's rows have their rows' spans found several rows
-// at a time (CoveredRows.h); fewer, one row at a time.
-constexpr int kVectorRows = 1;
-
 double msSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
@@ -105,12 +101,7 @@ void edgeSteps(const SetupTriangle& t, int64_t stepX[3], int64_t stepY[3]) {
   }
 }
 
-// Calls row(y, first, last) for each row y of [y0, y1] where the triangle covers pixels of
-// columns [x0, x1], first and last being the covered pixels' columns; returns their number.
-// Only the rows where the triangle meets the columns are visited (a long thin triangle
-// crossing a tile touches a few of its rows): 78% of the rows visited in the power plant were
-// empty.
-// coverTriangle's rows found several at a time (CoveredRows.h). Out of line, so that the
+// coverTriangle's rows, found several at a time (CoveredRows.h). Out of line, so that the
 // vectors do not take registers from the code around the call.
 template <class Row>
 __attribute__((noinline)) uint64_t coverRows(const SetupTriangle& t, const int64_t e[3],
@@ -128,28 +119,22 @@ __attribute__((noinline)) uint64_t coverRows(const SetupTriangle& t, const int64
   return fragments;
 }
 
+// Calls row(y, first, last) for each row y of [y0, y1] where the triangle covers pixels of
+// columns [x0, x1], first and last being the covered pixels' columns; returns their number.
+// Only the rows where the triangle meets the columns are visited (a long thin triangle
+// crossing a tile touches a few of its rows): 78% of the rows visited in the power plant were
+// empty.
 template <class Row>
 uint64_t coverTriangle(const SetupTriangle& t, int x0, int y0, int x1, int y1, Row&& row) {
   int64_t e[3], stepX[3], stepY[3];
   edgeValues(t, x0, y0, e);
   edgeSteps(t, stepX, stepY);
-  uint64_t fragments = 0;
   int64_t firstRow, lastRow;
   raster::rowRange(e, stepX, stepY, t.edgeBias, x1 - x0, y1 - y0, firstRow, lastRow);
+  if (firstRow > lastRow) return 0;
   for (int i = 0; i < 3; ++i) e[i] += firstRow * stepY[i];
-  const int rows = int(lastRow - firstRow + 1);
-  if (rows >= kVectorRows)
-    return coverRows(t, e, stepX, stepY, x0, y0 + int(firstRow), x1, rows, row);
-  for (int y = y0 + int(firstRow); y <= y0 + int(lastRow); ++y) {
-    int64_t first, last;
-    raster::rowSpan(e, stepX, t.edgeBias, x0, x1, first, last);
-    if (first <= last) {
-      fragments += uint64_t(last - first + 1);
-      row(y, x0 + int(first), x0 + int(last));
-    }
-    e[0] += stepY[0], e[1] += stepY[1], e[2] += stepY[2];
-  }
-  return fragments;
+  return coverRows(t, e, stepX, stepY, x0, y0 + int(firstRow), x1, int(lastRow - firstRow + 1),
+                   row);
 }
 
 // Shades the pixels of the triangle that spans(row) hands to row(y, first, last), one row's
