@@ -101,40 +101,23 @@ void edgeSteps(const SetupTriangle& t, int64_t stepX[3], int64_t stepY[3]) {
   }
 }
 
-// coverTriangle's rows, found several at a time (CoveredRows.h). Out of line, so that the
-// vectors do not take registers from the code around the call.
-template <class Row>
-__attribute__((noinline)) uint64_t coverRows(const SetupTriangle& t, const int64_t e[3],
-                                             const int64_t stepX[3], const int64_t stepY[3], int x0,
-                                             int y0, int x1, int rows, Row& row) {
-  raster::CoveredRow covered[kTileSize + raster::kCoveredRowsSlack];
-  const int n = raster::coveredRows(e, stepX, stepY, t.edgeBias, x1 - x0, rows, covered);
-  uint64_t fragments = 0;
-  for (int k = 0; k < n; ++k) {
-    const int first = raster::coveredRowFirst(covered[k]);
-    const int last = raster::coveredRowLast(covered[k]);
-    fragments += uint64_t(last - first + 1);
-    row(y0 + raster::coveredRowIndex(covered[k]), x0 + first, x0 + last);
-  }
-  return fragments;
-}
-
-// Calls row(y, first, last) for each row y of [y0, y1] where the triangle covers pixels of
-// columns [x0, x1], first and last being the covered pixels' columns; returns their number.
-// Only the rows where the triangle meets the columns are visited (a long thin triangle
-// crossing a tile touches a few of its rows): 78% of the rows visited in the power plant were
-// empty.
-template <class Row>
-uint64_t coverTriangle(const SetupTriangle& t, int x0, int y0, int x1, int y1, Row&& row) {
+// The rows of [y0, y1] where the triangle covers pixels of columns [x0, x1], in out (room for
+// kCoveredRowsCapacity), as CoveredRows.h writes them with rows counted from firstRow; returns
+// their number. Only the rows where the triangle meets the columns are visited (a long thin
+// triangle crossing a tile touches a few of its rows): 78% of the rows visited in the power
+// plant were empty.
+constexpr int kCoveredRowsCapacity = kTileSize + raster::kCoveredRowsSlack;
+int coverTriangle(const SetupTriangle& t, int x0, int y0, int x1, int y1, raster::CoveredRow* out,
+                  int& firstRow) {
   int64_t e[3], stepX[3], stepY[3];
   edgeValues(t, x0, y0, e);
   edgeSteps(t, stepX, stepY);
-  int64_t firstRow, lastRow;
-  raster::rowRange(e, stepX, stepY, t.edgeBias, x1 - x0, y1 - y0, firstRow, lastRow);
-  if (firstRow > lastRow) return 0;
-  for (int i = 0; i < 3; ++i) e[i] += firstRow * stepY[i];
-  return coverRows(t, e, stepX, stepY, x0, y0 + int(firstRow), x1, int(lastRow - firstRow + 1),
-                   row);
+  int64_t first, last;
+  raster::rowRange(e, stepX, stepY, t.edgeBias, x1 - x0, y1 - y0, first, last);
+  if (first > last) return 0;
+  for (int i = 0; i < 3; ++i) e[i] += first * stepY[i];
+  firstRow = y0 + int(first);
+  return raster::coveredRows(e, stepX, stepY, t.edgeBias, x1 - x0, int(last - first + 1), out);
 }
 
 // Shades the pixels of the triangle that spans(row) hands to row(y, first, last), one row's
@@ -279,30 +262,46 @@ class TilePass {
       const SetupTriangle& t = *mBin[index];
       const int x0 = std::max(int(t.minX), tx0), x1 = std::min(int(t.maxX), tx1);
       const int y0 = std::max(int(t.minY), ty0), y1 = std::min(int(t.maxY), ty1);
-      size_t header = 0;
+      raster::CoveredRow covered[kCoveredRowsCapacity];
+      int firstRow = 0;
+      const int n = coverTriangle(t, x0, y0, x1, y1, covered, firstRow);
+      if (!n) continue;  // no pixel of this tile: nothing to count, shade or keep
+      // Each covered row's y, first and last pixel.
+      auto at = [&](int k, int& y, int& first, int& last) {
+        y = firstRow + raster::coveredRowIndex(covered[k]);
+        first = x0 + raster::coveredRowFirst(covered[k]);
+        last = x0 + raster::coveredRowLast(covered[k]);
+      };
       if (mKept) {
-        header = mKept->size();
-        mKept->insert(mKept->end(), {uint32_t(index), 0u});
+        const size_t begin = mKept->size();
+        mKept->resize(begin + 2 + size_t(n));
+        uint32_t* words = mKept->data() + begin;
+        words[0] = uint32_t(index);
+        words[1] = uint32_t(n);
+        for (int k = 0; k < n; ++k) {
+          int y, first, last;
+          at(k, y, first, last);
+          words[2 + k] =
+              uint32_t(y - ty0) << 16 | uint32_t(first - tx0) << 8 | uint32_t(last - tx0);
+        }
       }
-      auto take = [this](int y, int first, int last) { takeRow(y, first, last); };
       if (mCountsOnly) {
-        fragments += coverTriangle(t, x0, y0, x1, y1, take);
+        for (int k = 0; k < n; ++k) {
+          int y, first, last;
+          at(k, y, first, last);
+          fragments += uint64_t(last - first + 1);
+          countRun(y, first, last);
+        }
       } else {
-        shadeTriangle(t, mShader, mG.width, mOptions.simdShading, mTx0, mTy0, *mScratch,
+        shadeTriangle(t, mShader, mG.width, mOptions.simdShading, tx0, ty0, *mScratch,
                       mFragmentBatch, [&](auto&& row) {
-                        fragments +=
-                            coverTriangle(t, x0, y0, x1, y1, [&](int y, int first, int last) {
-                              takeRow(y, first, last);
-                              row(y, first, last);
-                            });
+                        for (int k = 0; k < n; ++k) {
+                          int y, first, last;
+                          at(k, y, first, last);
+                          fragments += uint64_t(last - first + 1);
+                          row(y, first, last);
+                        }
                       });
-      }
-      if (mKept) {
-        const size_t rows = mKept->size() - header - 2;
-        if (rows)
-          (*mKept)[header + 1] = uint32_t(rows);
-        else
-          mKept->resize(header);  // no pixel of this tile: nothing to replay
       }
     }
     mFragments = fragments;
@@ -331,7 +330,7 @@ class TilePass {
         }
       };
       if (mCountsOnly)
-        replayRows([this](int y, int first, int last) { takeRow(y, first, last); });
+        replayRows([this](int y, int first, int last) { countRun(y, first, last); });
       else
         shadeTriangle(t, mShader, mG.width, mOptions.simdShading, mTx0, mTy0, *mScratch,
                       mFragmentBatch, replayRows);
@@ -341,14 +340,10 @@ class TilePass {
   }
 
  private:
-  // What a pass does with the covered pixels of one row of one triangle.
-  void takeRow(int y, int first, int last) {
-    if (mCountsOnly)
-      mRunBatch.push(
-          PixelRun{uint32_t(y) * uint32_t(mG.width) + uint32_t(first), uint32_t(last - first + 1)});
-    if (mKept)
-      mKept->push_back(uint32_t(y - mTy0) << 16 | uint32_t(first - mTx0) << 8 |
-                       uint32_t(last - mTx0));
+  // A counting pass's run of covered pixels, handed to the sink in batches.
+  void countRun(int y, int first, int last) {
+    mRunBatch.push(
+        PixelRun{uint32_t(y) * uint32_t(mG.width) + uint32_t(first), uint32_t(last - first + 1)});
   }
 
   uint64_t finish() {
