@@ -15,6 +15,7 @@ add_executable(deepimage_tests
   LfbSceneTest.cpp
   SortKernelsTest.cpp
   TechniqueTest.cpp
+  CompositeBatchTest.cpp
   ProceduralScenesTest.cpp
   LoaderTest.cpp
   TextureTest.cpp

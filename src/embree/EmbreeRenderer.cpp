@@ -37,6 +37,7 @@
 #include "deepimage/Error.h"
 #include "raster/FragmentShader.h"
 #include "raster/TriangleSetup.h"
+#include "resolve/CompositeBatch.h"
 
 namespace deepimage {
 namespace {
@@ -590,29 +591,30 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
             w.sortMs += msSince(t);
 
             t = Clock::now();
-            uint32_t begin = 0;
-            for (int y = y0; y < y1; ++y) {
-              for (int x = x0; x < x1; ++x) {
-                const size_t p = size_t(y - y0) * size_t(tw) + size_t(x - x0);
-                const uint32_t end = w.ends[p];
-                const uint64_t* k = w.keys.data();
-                glm::vec4 c;
-                if (options.op == CompositeOperator::Over) {
-                  c = background;
-                  for (uint32_t i = end; i-- > begin;) c = overStep(c, uint32_t(k[i]));
-                } else {
-                  UnderAccumulator acc;
-                  for (uint32_t i = begin; i < end; ++i) {
-                    acc.add(uint32_t(k[i]));
-                    if (acc.visibility < options.earlyExitVisibility) break;
+            {
+              // `over` blends sixteen pixels side by side, as the rasterizer's RBS-G does.
+              resolve::CompositeBatch batch(background);
+              uint32_t begin = 0;
+              for (int y = y0; y < y1; ++y) {
+                for (int x = x0; x < x1; ++x) {
+                  const size_t p = size_t(y - y0) * size_t(tw) + size_t(x - x0);
+                  const uint32_t end = w.ends[p];
+                  const uint64_t* k = w.keys.data();
+                  const size_t pixel = size_t(y) * size_t(width) + size_t(x);
+                  if (options.op == CompositeOperator::Over) {
+                    batch.add(k + begin, end - begin, &result.image.pixels[pixel]);
+                  } else {
+                    UnderAccumulator acc;
+                    for (uint32_t i = begin; i < end; ++i) {
+                      acc.add(uint32_t(k[i]));
+                      if (acc.visibility < options.earlyExitVisibility) break;
+                    }
+                    result.image.pixels[pixel] = acc.finish(background);
                   }
-                  c = acc.finish(background);
+                  result.hitCounts[pixel] = end - begin;
+                  w.maxHits = std::max(w.maxHits, end - begin);
+                  begin = end;
                 }
-                const size_t pixel = size_t(y) * size_t(width) + size_t(x);
-                result.image.pixels[pixel] = c;
-                result.hitCounts[pixel] = end - begin;
-                w.maxHits = std::max(w.maxHits, end - begin);
-                begin = end;
               }
             }
             w.compositeMs += msSince(t);

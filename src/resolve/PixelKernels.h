@@ -58,10 +58,12 @@ inline glm::vec4 mergeAndComposite(const uint64_t* keys, uint32_t n, const Compo
   return acc.finish(cs.background);
 }
 
-// Sorts keys[0, n) (n <= kMax when kMax > 0) and composites. scratch holds n keys.
+// Sorts keys[0, n) (n <= kMax when kMax > 0) for compositing, and returns true; or, where the
+// kernel blends as it merges (RBS's two blocks), composites into merged and returns false.
+// scratch holds n keys.
 template <SortKind kSort, uint32_t kMax>
-inline glm::vec4 sortAndComposite(uint64_t* keys, uint32_t n, uint64_t* scratch,
-                                  const CompositeSpec& cs) {
+inline bool sortForComposite(uint64_t* keys, uint32_t n, uint64_t* scratch, const CompositeSpec& cs,
+                             glm::vec4& merged) {
   const int count = int(n);
   if constexpr (kSort == SortKind::Insertion) {
     sort::insertionSort(keys, count);
@@ -83,12 +85,12 @@ inline glm::vec4 sortAndComposite(uint64_t* keys, uint32_t n, uint64_t* scratch,
     if (n > 2) {
       uint32_t i = 1;
       while (i < n && keys[i - 1] <= keys[i]) ++i;
-      if (i == n) return compositeSorted(keys, n, cs);
+      if (i == n) return true;
       if (i == 1) {
         while (i < n && keys[i - 1] >= keys[i]) ++i;
         if (i == n) {
           std::reverse(keys, keys + n);
-          return compositeSorted(keys, n, cs);
+          return true;
         }
       }
     }
@@ -103,7 +105,8 @@ inline glm::vec4 sortAndComposite(uint64_t* keys, uint32_t n, uint64_t* scratch,
       } else if (n <= 2 * sort::kBlock) {
         // Two blocks: the single k-way merge of listing 5.6 blends as it pops.
         sort::blockSort(keys, count);
-        return mergeAndComposite<kMax>(keys, n, cs);
+        merged = mergeAndComposite<kMax>(keys, n, cs);
+        return false;
       } else {
         // More blocks: on a CPU the k-way merge's search costs several ns a key and grows with
         // k, so the blocks are merged pairwise in SIMD registers instead (the thesis's
@@ -112,7 +115,16 @@ inline glm::vec4 sortAndComposite(uint64_t* keys, uint32_t n, uint64_t* scratch,
       }
     }
   }
-  return compositeSorted(keys, n, cs);
+  return true;
+}
+
+// Sorts keys[0, n) (n <= kMax when kMax > 0) and composites. scratch holds n keys.
+template <SortKind kSort, uint32_t kMax>
+inline glm::vec4 sortAndComposite(uint64_t* keys, uint32_t n, uint64_t* scratch,
+                                  const CompositeSpec& cs) {
+  glm::vec4 merged;
+  return sortForComposite<kSort, kMax>(keys, n, scratch, cs, merged) ? compositeSorted(keys, n, cs)
+                                                                     : merged;
 }
 
 }  // namespace deepimage::resolve

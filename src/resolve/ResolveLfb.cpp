@@ -15,6 +15,7 @@
 
 #include "deepimage/Error.h"
 #include "deepimage/Technique.h"
+#include "resolve/CompositeBatch.h"
 #include "resolve/InPlaceRbs.h"
 #include "resolve/PixelKernels.h"
 #include "resolve/Presort.h"
@@ -90,6 +91,15 @@ uint32_t loadPixel(const Context& ctx, size_t pixel, uint32_t count, uint64_t* b
   return ctx.maxFrags;
 }
 
+// Keeps the nearest maxFrags of a list sorted in place; returns how many are kept.
+uint32_t truncateInPlace(const Context& ctx, uint64_t* keys, uint32_t n, ThreadBuffers& tb) {
+  if (n <= ctx.maxFrags) return n;
+  std::nth_element(keys, keys + ctx.maxFrags, keys + n);
+  ++tb.droppedPixels;
+  tb.droppedFragments += n - ctx.maxFrags;
+  return ctx.maxFrags;
+}
+
 template <SortKind kSort, uint32_t kMax>
 void resolvePixel(const Context& ctx, size_t pixel, uint32_t count, uint64_t* buf,
                   ThreadBuffers& tb) {
@@ -122,13 +132,7 @@ void resolvePixel(const Context& ctx, size_t pixel, uint32_t count, uint64_t* bu
       }
       return;
     }
-    n = count;
-    if (n > ctx.maxFrags) {
-      std::nth_element(keys, keys + ctx.maxFrags, keys + n);
-      ++tb.droppedPixels;
-      tb.droppedFragments += n - ctx.maxFrags;
-      n = ctx.maxFrags;
-    }
+    n = truncateInPlace(ctx, keys, count, tb);
   } else {
     n = loadPixel(ctx, pixel, count, buf, tb);
   }
@@ -150,12 +154,35 @@ void ensure(std::vector<uint64_t>& v, size_t n) {
 template <SortKind kSort>
 void resolveBase(const Context& ctx, uint32_t arraySize, const std::vector<uint32_t>& counts) {
   const size_t pixels = ctx.lfb.pixelCount();
+  // RBS-G blending `over`: each list is sorted where it lies, and sixteen at a time are blended
+  // side by side (CompositeBatch.h) instead of each as soon as it is sorted. Lists the kernel
+  // blends as it merges, and layouts whose lists are not contiguous, take resolvePixel.
+  const bool batched = kSort == SortKind::RegisterBlockGlobal && !ctx.presort &&
+                       ctx.composite.op == CompositeOperator::Over;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 2048), [&](auto range) {
     ThreadBuffers& tb = ctx.buffers.local();
     ensure(tb.keys, arraySize);
     ensure(tb.scratch, arraySize);
-    for (size_t p = range.begin(); p != range.end(); ++p)
-      resolvePixel<kSort, 0>(ctx, p, counts[p], tb.keys.data(), tb);
+    if (!batched) {
+      for (size_t p = range.begin(); p != range.end(); ++p)
+        resolvePixel<kSort, 0>(ctx, p, counts[p], tb.keys.data(), tb);
+      return;
+    }
+    resolve::CompositeBatch batch(ctx.composite.background);
+    for (size_t p = range.begin(); p != range.end(); ++p) {
+      uint64_t* keys = counts[p] ? ctx.lfb.keysInPlace(p) : nullptr;
+      if (!keys) {
+        resolvePixel<kSort, 0>(ctx, p, counts[p], tb.keys.data(), tb);
+        continue;
+      }
+      const uint32_t n = truncateInPlace(ctx, keys, counts[p], tb);
+      ++tb.sorted;
+      glm::vec4 merged;
+      if (resolve::sortForComposite<kSort, 0>(keys, n, tb.scratch.data(), ctx.composite, merged))
+        batch.add(keys, n, &ctx.out.pixels[p]);
+      else
+        ctx.out.pixels[p] = merged;
+    }
   });
 }
 

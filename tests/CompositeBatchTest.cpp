@@ -1,0 +1,77 @@
+// CompositeBatch against overStep, one fragment after another: bit for bit, on every SIMD
+// target this build has and this CPU runs, for empty to long lists, partial and full batches,
+// and lists lying before the first one's (where the batch blends one pixel at a time).
+#include <gtest/gtest.h>
+#include <hwy/targets.h>
+
+#include <cstring>
+#include <vector>
+
+#include "TestScenes.h"
+#include "deepimage/Composite.h"
+#include "resolve/CompositeBatch.h"
+
+namespace deepimage::test {
+namespace {
+
+glm::vec4 overOneByOne(const uint64_t* keys, uint32_t n, glm::vec4 background) {
+  glm::vec4 c = background;
+  for (uint32_t i = n; i-- > 0;) c = overStep(c, uint32_t(keys[i]));
+  return c;
+}
+
+bool sameBits(const glm::vec4& a, const glm::vec4& b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+TEST(CompositeBatch, EqualsOverStepOnEveryTarget) {
+  const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  ASSERT_FALSE(targets.empty());
+  const uint32_t lengths[] = {0, 1, 2, 3, 7, 15, 16, 17, 31, 32, 33, 64, 100, 500};
+  for (int64_t target : targets) {
+    SCOPED_TRACE(hwy::TargetName(target));
+    hwy::SetSupportedTargetsForTest(target);
+    TestRandom rng(21);
+    for (int trial = 0; trial < 200; ++trial) {
+      const int pixels = 1 + int(rng.next() % 40);
+      std::vector<uint32_t> counts(pixels);
+      std::vector<size_t> starts(pixels);
+      std::vector<uint64_t> keys;
+      for (int p = 0; p < pixels; ++p) {
+        counts[p] = rng.next() % 3 == 0 ? lengths[rng.next() % std::size(lengths)]
+                                        : uint32_t(rng.next() % 40);
+        keys.resize(keys.size() + rng.next() % 3);  // gaps between lists
+        starts[p] = keys.size();
+        for (uint32_t i = 0; i < counts[p]; ++i) {
+          // Every alpha from 0 to 255 turns up, the high bit set included.
+          uint64_t key = rng.next();
+          if (rng.next() % 8 == 0)
+            key = (key & ~uint64_t(0xff000000)) | (rng.next() % 2 ? 0xff000000 : 0);
+          keys.push_back(key);
+        }
+      }
+      const glm::vec4 background(rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1),
+                                 rng.uniform(0, 1));
+      // Every third trial adds the pixels last to first: later lanes' lists lie before the
+      // first lane's.
+      const bool backwards = trial % 3 == 2;
+      std::vector<glm::vec4> out(pixels, glm::vec4(-1.0f));
+      {
+        resolve::CompositeBatch batch(background);
+        for (int q = 0; q < pixels; ++q) {
+          const int p = backwards ? pixels - 1 - q : q;
+          batch.add(keys.data() + starts[p], counts[p], &out[p]);
+          if (rng.next() % 11 == 0) batch.flush();
+        }
+      }
+      for (int p = 0; p < pixels; ++p)
+        ASSERT_TRUE(sameBits(out[p], overOneByOne(keys.data() + starts[p], counts[p], background)))
+            << "trial " << trial << " pixel " << p << " of " << pixels << ", " << counts[p]
+            << " keys";
+    }
+  }
+  hwy::SetSupportedTargetsForTest(0);  // back to what the CPU supports
+}
+
+}  // namespace
+}  // namespace deepimage::test
