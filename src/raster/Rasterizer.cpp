@@ -186,7 +186,8 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
     const uint32_t pixel = uint32_t(y) * uint32_t(width) + uint32_t(first);
     if (simd) {
       // The row's fragments as offsets from the origin, whose exact edge values the shader
-      // steps from, written sixteen at a time (the buffers have room past the row's end).
+      // steps from. (Writing whole vectors' worth past the row's end measured slower: most
+      // rows hold one or two fragments.)
       const int q = spanIn.n;
       const int32_t dx = first - originX, dy = y - originY;
       for (int j = 0; j < n; ++j) {
@@ -228,6 +229,7 @@ struct TileCoverage {
   std::vector<uint32_t> words;
 };
 static_assert(kTileSize <= 256, "a tile's rows and columns are kept in 8 bits each");
+static_assert(kTileSize <= raster::kMaxSpan, "a row of a tile fits the span shader's buffers");
 
 // One pass over one tile, on one thread.
 class TilePass {

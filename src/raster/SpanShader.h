@@ -9,7 +9,8 @@
 
 namespace deepimage::raster {
 
-// Fragments per call.
+// Fragments gathered before a call; rows are added whole, so a call takes up to
+// 2 * kMaxSpan - 1 (a row holds at most kMaxSpan, a tile's width).
 inline constexpr int kMaxSpan = 64;
 
 // The per-triangle constants: the exact edge values at an origin pixel's centre and their
