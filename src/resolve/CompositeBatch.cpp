@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <limits>
 
-#include "deepimage/Composite.h"
+#include "resolve/PixelKernels.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace deepimage::resolve {
@@ -82,12 +82,10 @@ void CompositeOver(const uint64_t* const* keys, const uint32_t* counts, glm::vec
   const int lanes = int(hn::Lanes(DF()));
   for (int first = 0; first < size; first += lanes) {
     if (compositeLanes(keys, counts, out, first, size, background)) continue;
-    const glm::vec4 bg(background[0], background[1], background[2], background[3]);
-    for (int j = first; j < std::min(size, first + lanes); ++j) {
-      glm::vec4 c = bg;
-      for (uint32_t i = counts[j]; i-- > 0;) c = overStep(c, uint32_t(keys[j][i]));
-      *out[j] = c;
-    }
+    const CompositeSpec over{glm::vec4(background[0], background[1], background[2], background[3]),
+                             CompositeOperator::Over, 0.0f};
+    for (int j = first; j < std::min(size, first + lanes); ++j)
+      *out[j] = compositeSorted(keys[j], counts[j], over);
   }
 }
 
