@@ -2,7 +2,9 @@
 # The GL backend on a GPU, inside a fixed budget (8 minutes by default): build (Release), check
 # the GL images against the CPU backend on two small views, then time the Table 5.2 grid (every
 # technique on power plant v1-v3, atrium v1-v2, hairball fwd/rev, planes fwd/rev) at 1920x1080
-# with --backend gl, writing JSON and Markdown into OUTDIR.
+# with --backend gl, writing JSON and Markdown into OUTDIR. Each technique is timed with the
+# resolve in fragment shaders (the thesis's) and in compute shaders, side by side: compute
+# GPUs such as the H100 have few ROPs and slow fragment stages.
 #
 #   scripts/gpu-bench.sh OUTDIR
 #
@@ -10,6 +12,7 @@
 #   GPU_BENCH_SIZE [1920x1080]      the grid's image size
 #   GPU_BENCH_CHECK_SIZE [96x54]    the GL-versus-CPU check's image size
 #   GPU_BENCH_REPEAT [3] GPU_BENCH_WARMUP [1]
+#   GPU_BENCH_RESOLVE [fragment,compute]  the resolve stages to time (--gl-resolve)
 #   GPU_BENCH_BUILD_DIR [build-gpu] GPU_BENCH_BUDGET_S [480]
 #   GPU_BENCH_ALLOW_SOFTWARE [0]    1: run on a software renderer (llvmpipe) too
 #   GPU_BENCH_CLI                   a deepimage binary built elsewhere: skip the build (device
@@ -26,6 +29,7 @@ SIZE=${GPU_BENCH_SIZE:-1920x1080}
 CHECK_SIZE=${GPU_BENCH_CHECK_SIZE:-96x54}
 REPEAT=${GPU_BENCH_REPEAT:-3}
 WARMUP=${GPU_BENCH_WARMUP:-1}
+RESOLVE=${GPU_BENCH_RESOLVE:-fragment,compute}
 BUILD=${GPU_BENCH_BUILD_DIR:-build-gpu}
 BUDGET=${GPU_BENCH_BUDGET_S:-480}
 ALLOW_SOFTWARE=${GPU_BENCH_ALLOW_SOFTWARE:-0}
@@ -88,7 +92,7 @@ for sv in hairball:fwd planes:rev; do
   scene=${sv%%:*} view=${sv#*:}
   log "checking GL against the CPU: $scene $view at $CHECK_SIZE"
   if ! within_budget "$CLI" bench --backend gl --scene "$scene" --view "$view" --size "$CHECK_SIZE" \
-    --repeat 1 --warmup 0 -q --json "$OUT/check-$scene-$view.json" \
+    --gl-resolve "$RESOLVE" --repeat 1 --warmup 0 -q --json "$OUT/check-$scene-$view.json" \
     --markdown "$OUT/check-$scene-$view.md" >"$OUT/check-$scene-$view.txt" 2>&1; then
     cat "$OUT/check-$scene-$view.txt" >&2
     log "the GL backend disagrees with the CPU on $scene $view (or ran out of time)"
@@ -114,7 +118,7 @@ for group in "${GROUPS_[@]}"; do
   scene=${group%%:*} views=${group#*:}
   log "timing $scene $views at $SIZE ($(remaining) s left)"
   if within_budget "$CLI" bench --backend gl --scene "$scene" --view "$views" --size "$SIZE" \
-    --repeat "$REPEAT" --warmup "$WARMUP" -q --json "$OUT/grid-$scene.json" \
+    --gl-resolve "$RESOLVE" --repeat "$REPEAT" --warmup "$WARMUP" -q --json "$OUT/grid-$scene.json" \
     --markdown "$OUT/grid-$scene.md" >"$OUT/grid-$scene.txt" 2>&1; then
     parts+=("$OUT/grid-$scene.json")
   else
@@ -147,6 +151,7 @@ PY
     "$WARMUP" "$REPEAT"
   printf -- '- times: GPU timer queries per stage; shader compiles, geometry upload and the image\n'
   printf -- '  read-back are left out, the per-pixel count read-back that BMA and BASE use is in\n'
+  printf -- '- resolve stages: %s (rows marked (compute) ran as compute shaders)\n' "$RESOLVE"
   printf -- '- every image checked against the CPU reference (NOT EXACT marks a disagreement)\n'
   printf -- '- wall time of this script: %s s\n\n' "$((SECONDS - START))"
   cat "$OUT/table-5.2.md"

@@ -1,7 +1,8 @@
 // The GL backend against the CPU backend on small views of thesis scenes, for every layout and
 // technique the GL backend runs: images agree (>= 99.9% of pixels within 1/255 per channel)
 // and per-pixel fragment counts are equal except where the two rasterizers' sub-pixel edge
-// decisions differ (< 0.1% of pixels). Figures are printed.
+// decisions differ (< 0.1% of pixels); the compute resolve equals the fragment resolve to the
+// bit. Figures are printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -125,8 +126,17 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
         ro.op = op;
         const Image cpuImage = resolveLfb(*cpu, scene.background, ro);
         go.resolve = ro;
+        go.resolveStage = GlResolveStage::Fragment;
         gl.resolve(scene.background, go, frame);
         const Agreement a = compare(cpuImage, cpuCounts, frame);
+        // The compute resolve runs the same per-pixel code (BMA through interval lists, not the
+        // stencil buffer): the same image to the bit, and the same intervals.
+        GlFrame computed = frame;
+        go.resolveStage = GlResolveStage::Compute;
+        gl.resolve(scene.background, go, computed);
+        EXPECT_TRUE(computed.image.pixels == frame.image.pixels) << "the compute resolve differs";
+        EXPECT_EQ(computed.resolve.intervalPixels, frame.resolve.intervalPixels);
+        EXPECT_EQ(computed.resolve.sortedPixels, frame.resolve.sortedPixels);
         const double within = double(a.within) / double(a.pixels);
         const double mismatched = double(a.countMismatches) / double(a.pixels);
         std::printf(
@@ -144,6 +154,10 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
           ResolveStats cpuStats;
           resolveLfb(*cpu, scene.background, ro, &cpuStats);
           EXPECT_EQ(frame.resolve.presortedPixels, cpuStats.presortedPixels);
+          // (The compute resolve ran second: after RBS-G's, the lists are sorted.)
+          if (t.sort != SortKind::RegisterBlockGlobal) {
+            EXPECT_EQ(computed.resolve.presortedPixels, cpuStats.presortedPixels);
+          }
         }
         sortedInPlace = sortedInPlace || t.sort == SortKind::RegisterBlockGlobal;
         ++combos;
@@ -207,6 +221,14 @@ TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
         // Counts agree exactly here, so the drops do too.
         EXPECT_EQ(frame.resolve.droppedPixels, cpuStats.droppedPixels);
       }
+      // The compute resolve caps and exits at the same fragments (BMA bins by the capped
+      // count, as the mask pass does).
+      GlFrame computed = frame;
+      go.resolveStage = GlResolveStage::Compute;
+      gl.resolve(scene.background, go, computed);
+      go.resolveStage = GlResolveStage::Fragment;
+      EXPECT_TRUE(computed.image.pixels == frame.image.pixels) << "the compute resolve differs";
+      EXPECT_EQ(computed.resolve.droppedFragments, frame.resolve.droppedFragments);
     }
   }
 }

@@ -23,16 +23,32 @@ TEST(GlCli, RenderWritesTheSameImageAsTheCpu) {
     EXPECT_NE(gl.output.find(expected), std::string::npos) << expected << "\n" << gl.output;
   const auto cpu = runCli("render" + common + " -o " + (dir / "cpu.png").string());
   ASSERT_EQ(cpu.exitCode, 0) << cpu.output;
+  const auto compute = runCli("render --backend gl --gl-resolve compute" + common + " -o " +
+                              (dir / "compute.png").string());
+  ASSERT_EQ(compute.exitCode, 0) << compute.output;
+  for (const char* expected : {"compute resolve", "resolve: interval lists"})
+    EXPECT_NE(compute.output.find(expected), std::string::npos) << expected << "\n"
+                                                                << compute.output;
   const deepimage::Image a = deepimage::readPng(dir / "gl.png");
   const deepimage::Image b = deepimage::readPng(dir / "cpu.png");
+  const deepimage::Image c = deepimage::readPng(dir / "compute.png");
   EXPECT_TRUE(a.pixels == b.pixels);
+  EXPECT_TRUE(c.pixels == b.pixels);
 }
 
 TEST(GlCli, RefusesWhatTheGlBackendCannotDo) {
   for (const char* args : {"--technique REFERENCE", "--lfb ll --technique RBS-G",
-                           "--technique RBS-G --max-frags 8", "--threads 2", "--backend vulkan"}) {
+                           "--technique RBS-G --max-frags 8", "--threads 2", "--backend vulkan",
+                           "--gl-resolve vertex"}) {
     const auto r = runCli(std::string("render --backend gl --scene tori --size 16x16 -q ") + args);
     EXPECT_EQ(r.exitCode, 2) << args << ": " << r.output;
+  }
+  // GL options on the other backends are mistakes, not silently ignored.
+  for (const char* args : {"render --scene tori --size 16x16 -q --gl-resolve compute",
+                           "bench --scene tori --size 16x16 -q --gl-resolve compute"}) {
+    const auto r = runCli(args);
+    EXPECT_EQ(r.exitCode, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find("--backend gl only"), std::string::npos) << r.output;
   }
 }
 
@@ -40,11 +56,12 @@ TEST(GlCli, BenchChecksEveryFrameAgainstTheCpu) {
   const fs::path json = deepimage::test::cliTempDir("GlCli") / "bench.json";
   const auto r = runCli(
       "bench --backend gl --scene planes --view rev --size 48x32 --repeat 1 "
-      "--warmup 0 -q --technique BASE-IS,BMA-RBS-L --json " +
+      "--warmup 0 -q --technique BASE-IS,BMA-RBS-L --gl-resolve fragment,compute --json " +
       json.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("GL backend"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("| BMA-RBS-L |"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| BMA-RBS-L (compute) |"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(json));
 }
 

@@ -44,6 +44,7 @@ struct BenchOptions {
   bool embree = false;
   bool quiet = false;
   std::string backend = "cpu";
+  std::vector<std::string> glResolve{"fragment"};
 };
 
 // Table 3.1: per-stage capture times and memory of each LFB layout, one column a layout.
@@ -65,6 +66,7 @@ struct Histogram {
 
 struct Row {
   std::string scene, view, layout, technique;
+  std::string glResolve;  // GL: the resolve stage, fragment or compute
   double captureMs = 0, resolveMs = 0, totalMs = 0;
   std::map<std::string, double> resolveStages;
   uint64_t fragments = 0;
@@ -100,17 +102,23 @@ std::vector<std::pair<std::string, std::string>> thesisSuite() {
           {"hairball", "rev"},  {"planes", "fwd"},    {"planes", "rev"}};
 }
 
+// A row's name in the tables: the technique, and where the GL resolve ran when not in the
+// thesis's fragment pass.
+std::string rowLabel(const Row& r) {
+  return r.glResolve == "compute" ? r.technique + " (compute)" : r.technique;
+}
+
 std::string markdownTables(const std::vector<Row>& rows) {
   std::vector<std::string> columns, techniques;
   for (const Row& r : rows) {
     const std::string c = r.scene + " " + r.view + (r.layout != "linearized" ? " " + r.layout : "");
     if (std::find(columns.begin(), columns.end(), c) == columns.end()) columns.push_back(c);
-    if (std::find(techniques.begin(), techniques.end(), r.technique) == techniques.end())
-      techniques.push_back(r.technique);
+    if (std::find(techniques.begin(), techniques.end(), rowLabel(r)) == techniques.end())
+      techniques.push_back(rowLabel(r));
   }
   auto find = [&](const std::string& t, const std::string& c) -> const Row* {
     for (const Row& r : rows)
-      if (r.technique == t &&
+      if (rowLabel(r) == t &&
           r.scene + " " + r.view + (r.layout != "linearized" ? " " + r.layout : "") == c)
         return &r;
     return nullptr;
@@ -152,7 +160,7 @@ std::string markdownTables(const std::vector<Row>& rows) {
       if (!e || !best) continue;
       std::snprintf(buf, sizeof buf, " %.1f | %.1f | %.2fx | %.2f%% |\n", best->totalMs, e->totalMs,
                     e->totalMs / best->totalMs, 100.0 * e->agreement);
-      md << "| " << c << " | " << best->technique << " |" << buf;
+      md << "| " << c << " | " << rowLabel(*best) << " |" << buf;
     }
   }
   if (std::find(techniques.begin(), techniques.end(), "BASE-IS") == techniques.end())
@@ -377,6 +385,8 @@ int runBench(const BenchOptions& o) {
           "gl use --json and --markdown");
     gl = std::make_unique<GlRenderer>();
   }
+  std::vector<GlResolveStage> glStages;
+  for (const std::string& stage : o.glResolve) glStages.push_back(parseGlResolveStage(stage));
   Progress progress(!o.quiet);
   const DataPaths data = DataPaths::fromEnvironment();
   std::vector<Row> rows;
@@ -415,6 +425,7 @@ int runBench(const BenchOptions& o) {
         if (o.table == "lfb") {
           progress.stage("GL " + label);
           go.resolve.technique = parseTechnique("BMA-RBS-L");
+          go.resolveStage = glStages.front();
           const GlBenchResult g = benchGl(*gl, scene, view, go, o.warmup, o.repeat, expected);
           LfbColumn column;
           column.label = label;
@@ -425,29 +436,32 @@ int runBench(const BenchOptions& o) {
           lfbColumns.push_back(column);
           continue;
         }
-        for (const Technique& t : techniques) {
-          go.resolve = ResolveOptions{};
-          go.resolve.technique = t;
-          try {
-            checkGlSupport(layout, go.resolve);
-          } catch (const Error& e) {
-            std::fprintf(stderr, "note: skipping %s: %s\n", label.c_str(), e.what());
-            continue;
+        for (const Technique& t : techniques)
+          for (const GlResolveStage where : glStages) {
+            go.resolve = ResolveOptions{};
+            go.resolve.technique = t;
+            go.resolveStage = where;
+            try {
+              checkGlSupport(layout, go.resolve);
+            } catch (const Error& e) {
+              if (where == glStages.front())
+                std::fprintf(stderr, "note: skipping %s: %s\n", label.c_str(), e.what());
+              continue;
+            }
+            progress.stage("GL " + label + " " + t.name() + " (" + toString(where) + ")");
+            const GlBenchResult g = benchGl(*gl, scene, view, go, o.warmup, o.repeat, expected);
+            Row row{sceneName, view.name, toString(layout), t.name(), toString(where)};
+            row.captureMs = median(g.captureMs);
+            row.resolveMs = median(g.resolveMs);
+            row.totalMs = row.captureMs + row.resolveMs;
+            for (const auto& [stage, v] : g.stages)
+              if (stage.rfind("resolve: ", 0) == 0) row.resolveStages[stage.substr(9)] = median(v);
+            row.fragments = dc.totalFragments;
+            row.peak = dc.peak;
+            row.exact = g.withinFraction >= 0.999;
+            row.identical = g.identicalFraction;
+            rows.push_back(row);
           }
-          progress.stage("GL " + label + " " + t.name());
-          const GlBenchResult g = benchGl(*gl, scene, view, go, o.warmup, o.repeat, expected);
-          Row row{sceneName, view.name, toString(layout), t.name()};
-          row.captureMs = median(g.captureMs);
-          row.resolveMs = median(g.resolveMs);
-          row.totalMs = row.captureMs + row.resolveMs;
-          for (const auto& [stage, v] : g.stages)
-            if (stage.rfind("resolve: ", 0) == 0) row.resolveStages[stage.substr(9)] = median(v);
-          row.fragments = dc.totalFragments;
-          row.peak = dc.peak;
-          row.exact = g.withinFraction >= 0.999;
-          row.identical = g.identicalFraction;
-          rows.push_back(row);
-        }
         continue;
       }
       std::vector<double> captures;
@@ -591,6 +605,7 @@ int runBench(const BenchOptions& o) {
       }
       for (const auto& [stage, ms] : r.resolveStages) jr["resolve_stages_ms"][stage] = ms;
       if (r.identical >= 0) jr["identical_to_cpu"] = r.identical;
+      if (!r.glResolve.empty()) jr["gl_resolve"] = r.glResolve;
       j["rows"].push_back(jr);
     }
     for (const LfbColumn& c : lfbColumns) {
@@ -629,7 +644,7 @@ int runBench(const BenchOptions& o) {
   }
   for (const Row& r : rows)
     if (!r.exact) {
-      std::fprintf(stderr, "deepimage: error: %s on %s %s is not exact%s\n", r.technique.c_str(),
+      std::fprintf(stderr, "deepimage: error: %s on %s %s is not exact%s\n", rowLabel(r).c_str(),
                    r.scene.c_str(), r.view.c_str(),
                    gl ? " (the GL image disagrees with the CPU reference)" : "");
       return 1;
@@ -675,8 +690,17 @@ CommandRun addBenchCommand(CLI::App& app) {
                   "cpu (default) or gl: time the OpenGL backend with GPU timer queries, each "
                   "image checked against the CPU reference")
       ->check(CLI::IsMember({"cpu", "gl"}));
+  cmd->add_option("--gl-resolve", o->glResolve,
+                  "--backend gl: where each resolve runs, fragment (default), compute, or "
+                  "fragment,compute to time both side by side")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"fragment", "compute"}));
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
-  return [o] { return runBench(*o); };
+  return [o, cmd] {
+    if (o->backend != "gl" && cmd->get_option("--gl-resolve")->count() > 0)
+      throw Error("--gl-resolve applies to --backend gl only");
+    return runBench(*o);
+  };
 }
 
 }  // namespace deepimage::cli

@@ -44,6 +44,7 @@ struct RenderOptions {
   bool stats = false;
   bool quiet = false;
   std::string glInterpolation = "exact";
+  std::string glResolve = "fragment";
 };
 
 void checkOutputPath(const std::string& path, bool image) {
@@ -110,8 +111,15 @@ int runRender(const RenderOptions& o) {
   raster.progress = [&progress](double f) { progress.fraction(f); };
   if (o.backend == "gl") {
     progress.done();
-    GlRenderOptions gl{raster.width, raster.height, raster.cull, raster.shading,
-                       layout,       lfbOptions,    resolve,     o.glInterpolation == "exact"};
+    GlRenderOptions gl{raster.width,
+                       raster.height,
+                       raster.cull,
+                       raster.shading,
+                       layout,
+                       lfbOptions,
+                       resolve,
+                       o.glInterpolation == "exact",
+                       parseGlResolveStage(o.glResolve)};
     return renderGl(scene, view, gl,
                     {o.output, o.statsJson, o.deepOut, o.deepHalf, o.stats, o.quiet}, stages);
   }
@@ -184,6 +192,11 @@ CommandRun addRenderCommand(CLI::App& app) {
                   "GL only: exact (default; the CPU rasterizer's arithmetic, bit for bit) or "
                   "native (GL's own interpolation, cheaper)")
       ->check(CLI::IsMember({"exact", "native"}));
+  cmd->add_option("--gl-resolve", o->glResolve,
+                  "GL only: where the resolve runs, fragment (default; the thesis's full-screen "
+                  "pass, BMA through the stencil buffer) or compute (dispatches, BMA through "
+                  "per-interval pixel lists; the same image)")
+      ->check(CLI::IsMember({"fragment", "compute"}));
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
@@ -216,8 +229,9 @@ CommandRun addRenderCommand(CLI::App& app) {
     if (o->backend == "embree") refuseLfbOnlyOptions(*cmd);
     if (o->backend != "embree" && cmd->get_option("--bvh-quality")->count() > 0)
       throw Error("--bvh-quality applies to --backend embree only");
-    if (o->backend != "gl" && cmd->get_option("--gl-interpolation")->count() > 0)
-      throw Error("--gl-interpolation applies to --backend gl only");
+    for (const char* option : {"--gl-interpolation", "--gl-resolve"})
+      if (o->backend != "gl" && cmd->get_option(option)->count() > 0)
+        throw Error(std::string(option) + " applies to --backend gl only");
     return runRender(*o);
   };
 }

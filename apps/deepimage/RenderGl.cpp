@@ -52,9 +52,10 @@ int renderGl(const Scene& scene, const View& view, const GlRenderOptions& option
   progress.done();
 
   const DepthComplexity dc = summarizeDepthComplexity(frame.counts);
-  std::printf("scene %s, view %s, %dx%d, GL backend (%s), %s LFB, %s\n", scene.name.c_str(),
-              view.name.c_str(), options.width, options.height, renderer.description().c_str(),
-              toString(options.layout), options.resolve.technique.name().c_str());
+  std::printf("scene %s, view %s, %dx%d, GL backend (%s), %s LFB, %s, %s resolve\n",
+              scene.name.c_str(), view.name.c_str(), options.width, options.height,
+              renderer.description().c_str(), toString(options.layout),
+              options.resolve.technique.name().c_str(), toString(options.resolveStage));
   printTriangles(frame.lfb.raster);
   printDepthComplexity(dc);
   printLfbNotes(frame.lfb);

@@ -1,8 +1,8 @@
 #pragma once
 // The OpenGL 4.5 backend: a headless EGL context, the five LFB layouts as GPU data structures
 // filled by a capture shader, and the resolve techniques as fragment shaders (BMA through the
-// stencil buffer, RBS with generated register sorts). Reports the same structures as the CPU
-// backend (LfbStats, ResolveStats), with stage times from GL timer queries.
+// stencil buffer, RBS with generated register sorts) or as compute shaders. Reports the same
+// structures as the CPU backend (LfbStats, ResolveStats), with stage times from GL timer queries.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -17,6 +17,15 @@
 
 namespace deepimage {
 
+// Where the GL resolve runs. Fragment, the thesis's: a full-screen triangle, BMA through the
+// stencil buffer. Compute: dispatches over the image, BMA through lists of pixels binned by
+// interval; for GPUs whose fragment stage is narrow (compute chips have few ROPs). Both run the
+// same sort and composite code and produce the same image.
+enum class GlResolveStage { Fragment, Compute };
+const char* toString(GlResolveStage stage);
+// "fragment" or "compute"; throws Error otherwise.
+GlResolveStage parseGlResolveStage(const std::string& name);
+
 struct GlRenderOptions {
   int width = 0;
   int height = 0;
@@ -30,6 +39,7 @@ struct GlRenderOptions {
   // depth order and colours match the CPU's wherever both cover a pixel. Off: GL's own
   // interpolation, cheaper, equal to within rounding.
   bool exactInterpolation = true;
+  GlResolveStage resolveStage = GlResolveStage::Fragment;
 };
 
 struct GlFrame {
@@ -66,7 +76,8 @@ class GlRenderer {
   DeepImage readDeepImage(const GlRenderOptions& options, const GlFrame& frame);
 
   // Compiles every program the CLI can select for this layout, technique and size class
-  // (BASE with MAX_FRAGS up to maxFrags, BMA intervals up to it); returns how many exist.
+  // (BASE with MAX_FRAGS up to maxFrags, BMA intervals up to it), for both resolve stages;
+  // returns how many exist.
   size_t compilePermutations(LfbLayout layout, const LfbOptions& lfb, const ResolveOptions& resolve,
                              Shading shading, uint32_t maxFrags);
 

@@ -12,7 +12,10 @@ set(DEEPIMAGE_GL_SHADERS
     capture.frag
     fullscreen.vert
     bma_mask.frag
+    resolve.glsl
     resolve.frag
+    resolve.comp
+    bma_bin.comp
     prefix_sum.comp
     block_max.comp
     lfb_export.comp

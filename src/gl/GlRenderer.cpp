@@ -1,7 +1,9 @@
 // The OpenGL backend's frame: capture (zero tables, count render, prefix sums on the GPU,
 // allocate, main render; linked layouts render again when their prediction was short), then
-// the resolve (BASE: one program sized for the peak; BMA: a stencil mask per depth-complexity
-// interval, then one program per interval under a stencil EQUAL test), then glReadPixels.
+// the resolve, then glReadPixels. The resolve's BASE is one program sized for the peak; BMA as
+// fragment shaders is a stencil mask per depth-complexity interval, then one program per
+// interval under a stencil EQUAL test; BMA as compute shaders bins the pixels by interval, then
+// dispatches one program per interval over its list.
 #include "deepimage/GlRenderer.h"
 
 #include <epoxy/gl.h>
@@ -196,6 +198,16 @@ bool addressable(LfbLayout l) {
 
 }  // namespace
 
+const char* toString(GlResolveStage stage) {
+  return stage == GlResolveStage::Compute ? "compute" : "fragment";
+}
+
+GlResolveStage parseGlResolveStage(const std::string& name) {
+  if (name == "fragment") return GlResolveStage::Fragment;
+  if (name == "compute") return GlResolveStage::Compute;
+  throw Error("GL resolve stage '" + name + "': fragment or compute");
+}
+
 void checkGlSupport(LfbLayout layout, const ResolveOptions& resolve) {
   const Technique& t = resolve.technique;
   if (t.sort == SortKind::Std)
@@ -224,6 +236,7 @@ struct GlRenderer::Impl {
   GpuScene scene;
   Buffer counts, data, offsets, next, locks, allocator, blockMax;
   Buffer presortOffsets, presortKeys, presortPerm, presortStats;
+  Buffer intervalPixels, intervalCursors;  // the compute BMA's pixel lists by interval
   // One per level of the recursive prefix sum: 1024^6 elements is beyond any frame.
   std::array<Buffer, 6> scanSums;
   GLuint fbo = 0, colour = 0, stencil = 0;
@@ -364,9 +377,17 @@ struct GlRenderer::Impl {
     return programs.get(p);
   }
 
+  // The resolve's program: a full-screen fragment shader, or a compute shader over the image
+  // (list: over one BMA interval's list of pixels).
   GLuint resolveProgram(LfbLayout layout, const LfbOptions& o, const ResolveOptions& r,
-                        uint32_t maxFrags) {
-    ProgramDesc p{"fullscreen.vert", "resolve.frag", "", lfbDefines(layout, o)};
+                        uint32_t maxFrags, GlResolveStage stage, bool list) {
+    ProgramDesc p;
+    if (stage == GlResolveStage::Compute)
+      p.compute = "resolve.comp";
+    else
+      p.vertex = "fullscreen.vert", p.fragment = "resolve.frag";
+    p.defines = lfbDefines(layout, o);
+    if (stage == GlResolveStage::Compute) p.defines.push_back({"BMA_LIST", list ? "1" : "0"});
     p.defines.push_back({"SORT", std::to_string(sortDefine(r.technique.sort))});
     p.defines.push_back({"MAX_FRAGS", std::to_string(maxFrags)});
     p.defines.push_back(
@@ -849,9 +870,59 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
       glProgramUniform2ui(program, loc, tilesX, tilesY);
   };
 
-  if (r.technique.allocation == Allocation::Base ||
-      r.technique.sort == SortKind::RegisterBlockGlobal) {
-    const GLuint program = resolveProgram(o.layout, o.lfb, r, stats.maxFrags);
+  const bool bma = r.technique.allocation == Allocation::Bma &&
+                   r.technique.sort != SortKind::RegisterBlockGlobal;
+  if (bma) stats.intervalPixels = intervals;
+  if (o.resolveStage == GlResolveStage::Compute) {
+    glBindImageTexture(0, colour, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+    if (!bma) {
+      const GLuint program =
+          resolveProgram(o.layout, o.lfb, r, stats.maxFrags, GlResolveStage::Compute, false);
+      setResolveUniforms(program);
+      glUseProgram(program);
+      timer.begin(stats.stages, "sort + composite");
+      glDispatchCompute(GLuint((w + 7) / 8), GLuint((h + 7) / 8), 1);
+      timer.end();
+    } else {
+      // BMA without a stencil buffer: each covered pixel appended to its interval's list, from
+      // cursors at the intervals' exclusive sums, then one dispatch per interval over its list.
+      std::vector<uint32_t> begins(intervals.size() + 1, 0);
+      for (size_t i = 0; i < intervals.size(); ++i)
+        begins[i + 1] = begins[i] + uint32_t(intervals[i]);
+      intervalCursors.ensure(begins.size() * 4);
+      glNamedBufferSubData(intervalCursors.id, 0, GLsizeiptr(begins.size() * 4), begins.data());
+      intervalPixels.ensure(uint64_t(begins.back()) * 4);
+      const GLuint bin = computeProgram("bma_bin.comp", lfbDefines(o.layout, o.lfb));
+      setLfbUniforms(bin, w, h, capacity);
+      glProgramUniform1ui(bin, glGetUniformLocation(bin, "uMaxFrags"), cap);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 13, intervalPixels.id);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 14, intervalCursors.id);
+      glUseProgram(bin);
+      timer.begin(stats.stages, "interval lists");
+      glDispatchCompute(GLuint((uint64_t(w) * uint64_t(h) + 255) / 256), 1, 1);
+      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+      timer.end();
+      timer.begin(stats.stages, "sort + composite");
+      // Pixels without fragments are in no list and keep the background.
+      glClearTexImage(colour, 0, GL_RGBA, GL_FLOAT, &bg[0]);
+      glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+      for (uint32_t i = 0; i < intervals.size(); ++i) {
+        if (!intervals[i]) continue;
+        const GLuint program = resolveProgram(o.layout, o.lfb, r, std::min(bmaIntervalMax(i), cap),
+                                              GlResolveStage::Compute, true);
+        setResolveUniforms(program);
+        glProgramUniform1ui(program, glGetUniformLocation(program, "uListBegin"), begins[i]);
+        glProgramUniform1ui(program, glGetUniformLocation(program, "uListCount"),
+                            uint32_t(intervals[i]));
+        glUseProgram(program);
+        glDispatchCompute(GLuint((intervals[i] + 63) / 64), 1, 1);
+      }
+      timer.end();
+    }
+    glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
+  } else if (!bma) {
+    const GLuint program =
+        resolveProgram(o.layout, o.lfb, r, stats.maxFrags, GlResolveStage::Fragment, false);
     setResolveUniforms(program);
     glUseProgram(program);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -862,7 +933,6 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   } else {
     // BMA (section 4.3): a mask pass per interval writes the interval into the stencil buffer,
     // then one program per interval, specialised for its maximum, runs where stencil EQUALs it.
-    stats.intervalPixels = intervals;
     const GLuint mask = maskProgram(o.layout, o.lfb);
     setLfbUniforms(mask, w, h, capacity);
     glProgramUniform1ui(mask, glGetUniformLocation(mask, "uMaxFrags"), cap);
@@ -890,7 +960,8 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
     for (uint32_t i = 0; i < intervals.size(); ++i) {
       if (!intervals[i]) continue;
-      const GLuint program = resolveProgram(o.layout, o.lfb, r, std::min(bmaIntervalMax(i), cap));
+      const GLuint program = resolveProgram(o.layout, o.lfb, r, std::min(bmaIntervalMax(i), cap),
+                                            GlResolveStage::Fragment, false);
       setResolveUniforms(program);
       glUseProgram(program);
       glStencilFunc(GL_EQUAL, GLint(i + 1), 0xff);
@@ -1001,10 +1072,15 @@ size_t GlRenderer::compilePermutations(LfbLayout layout, const LfbOptions& lfb,
     mImpl->programs.get({"", "", "presort_templates.comp", Impl::lfbDefines(layout, lfb)});
   const bool bma = resolve.technique.allocation == Allocation::Bma &&
                    resolve.technique.sort != SortKind::RegisterBlockGlobal;
-  if (bma) mImpl->maskProgram(layout, lfb);
+  if (bma) {
+    mImpl->maskProgram(layout, lfb);
+    mImpl->computeProgram("bma_bin.comp", Impl::lfbDefines(layout, lfb));
+  }
   // BASE sizes MAX_FRAGS to powers of two; BMA intervals have maxima 8, 16, 32, ...
   for (uint32_t m = bma ? 8 : 1; m <= maxFrags; m *= 2)
-    mImpl->resolveProgram(layout, lfb, resolve, m);
+    for (GlResolveStage stage : {GlResolveStage::Fragment, GlResolveStage::Compute})
+      mImpl->resolveProgram(layout, lfb, resolve, m, stage,
+                            bma && stage == GlResolveStage::Compute);
   return mImpl->programs.size();
 }
 
