@@ -290,5 +290,42 @@ TEST(GlBackendOptions, CullingMatchesCpu) {
   }
 }
 
+// Past 65535 work groups along one axis (GL's promised minimum, and Mesa's maximum): a
+// 4100x4100 image has 65663 groups of 256 pixels, and one BMA interval holds every pixel.
+// The binning, the interval's dispatch and the deep read-back spread their groups over two
+// axes; each failed with GL_INVALID_VALUE before.
+TEST(GlBackendOptions, DispatchesBeyondOneAxisOfWorkGroups) {
+  constexpr int kSide = 4100;
+  GlRenderer& gl = test::sharedGlRenderer();
+  // Two overlapping triangles: every pixel of the lower left holds one or two fragments.
+  const float s = float(kSide);
+  const Scene scene = test::triangleScene(
+      {{0.0f, 0.0f, 0.0f}, {s, 0.0f, 0.0f}, {0.0f, s, 0.0f}, {s, s, 0.5f}, {0.0f, s * 0.25f, 0.5f},
+       {s * 0.75f, 0.0f, 0.5f}},
+      {0, 1, 2, 3, 4, 5}, glm::vec4(0.25f, 0.5f, 1.0f, 0.5f));
+  const View view = test::pixelView(kSide, kSide);
+  RasterOptions raster;
+  raster.width = kSide;
+  raster.height = kSide;
+  const auto cpu = makeLfb(LfbLayout::Linearized);
+  const LfbStats cpuStats = captureLfb(*cpu, scene, view, raster);
+  ResolveOptions ro;
+  ro.technique = parseTechnique("BMA-IS");
+  const Image cpuImage = resolveLfb(*cpu, scene.background, ro);
+  GlRenderOptions go;
+  go.width = kSide;
+  go.height = kSide;
+  go.resolve = ro;
+  go.resolveStage = GlResolveStage::Compute;
+  GlFrame frame = gl.capture(scene, view, go);
+  EXPECT_EQ(frame.lfb.fragments, cpuStats.fragments);
+  EXPECT_GT(frame.lfb.fragments, uint64_t(kSide) * kSide / 2);
+  EXPECT_EQ(gl.readDeepImage(go, frame).fragmentCount(), cpuStats.fragments);
+  gl.resolve(scene.background, go, frame);
+  ASSERT_EQ(frame.resolve.intervalPixels.size(), 1u);
+  EXPECT_GT(frame.resolve.intervalPixels[0], 65535u * 64u);
+  EXPECT_TRUE(frame.image.pixels == cpuImage.pixels);
+}
+
 }  // namespace
 }  // namespace deepimage

@@ -163,7 +163,8 @@ std::string markdownTables(const std::vector<Row>& rows) {
       md << "| " << c << " | " << rowLabel(*best) << " |" << buf;
     }
   }
-  if (std::find(techniques.begin(), techniques.end(), "BASE-IS") == techniques.end())
+  if (std::none_of(rows.begin(), rows.end(),
+                   [](const Row& r) { return r.technique == "BASE-IS"; }))
     return md.str();
   md << "\nSpeedup over BASE-IS (Table 5.3 style), T / R\n\n| technique |";
   for (const auto& c : columns) md << " " << c << " |";
@@ -176,7 +177,9 @@ std::string markdownTables(const std::vector<Row>& rows) {
     int n = 0;
     for (const auto& c : columns) {
       const Row* r = find(t, c);
-      const Row* b = find("BASE-IS", c);
+      // Against BASE-IS in the same GL resolve stage.
+      const Row* b = r ? find(rowLabel({r->scene, r->view, r->layout, "BASE-IS", r->glResolve}), c)
+                       : nullptr;
       if (!r || !b) {
         md << " - |";
         continue;
@@ -386,7 +389,11 @@ int runBench(const BenchOptions& o) {
     gl = std::make_unique<GlRenderer>();
   }
   std::vector<GlResolveStage> glStages;
-  for (const std::string& stage : o.glResolve) glStages.push_back(parseGlResolveStage(stage));
+  for (const std::string& name : o.glResolve) {
+    const GlResolveStage stage = parseGlResolveStage(name);
+    if (std::find(glStages.begin(), glStages.end(), stage) == glStages.end())
+      glStages.push_back(stage);
+  }
   Progress progress(!o.quiet);
   const DataPaths data = DataPaths::fromEnvironment();
   std::vector<Row> rows;
@@ -423,17 +430,21 @@ int runBench(const BenchOptions& o) {
         go.layout = layout;
         go.lfb = lo;
         if (o.table == "lfb") {
-          progress.stage("GL " + label);
           go.resolve.technique = parseTechnique("BMA-RBS-L");
-          go.resolveStage = glStages.front();
-          const GlBenchResult g = benchGl(*gl, scene, view, go, o.warmup, o.repeat, expected);
-          LfbColumn column;
-          column.label = label;
-          column.stageOrder = g.stageOrder;
-          column.stages = g.stages;
-          column.memory = g.memory;
-          column.fragments = g.fragments;
-          lfbColumns.push_back(column);
+          for (const GlResolveStage where : glStages) {
+            const std::string columnLabel =
+                label + (where == GlResolveStage::Compute ? " (compute)" : "");
+            progress.stage("GL " + columnLabel);
+            go.resolveStage = where;
+            const GlBenchResult g = benchGl(*gl, scene, view, go, o.warmup, o.repeat, expected);
+            LfbColumn column;
+            column.label = columnLabel;
+            column.stageOrder = g.stageOrder;
+            column.stages = g.stages;
+            column.memory = g.memory;
+            column.fragments = g.fragments;
+            lfbColumns.push_back(column);
+          }
           continue;
         }
         for (const Technique& t : techniques)

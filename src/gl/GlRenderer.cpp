@@ -12,6 +12,7 @@
 #include <array>
 #include <bit>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <glm/gtc/type_ptr.hpp>
 #include <map>
@@ -29,6 +30,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using gl::ProgramDesc;
 using gl::ShaderDefines;
+
+std::string hex(GLenum e) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%04x", unsigned(e));
+  return buf;
+}
 
 double msSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
@@ -187,6 +194,17 @@ int shadingDefine(Shading s) {
     case Shading::Normal: return 3;
   }
   return 0;
+}
+
+// Dispatches `groups` work groups of a 1-D compute shader (one that indexes through
+// dispatch.glsl), spread over x and y: GL promises only 65535 groups along each axis.
+void dispatchLinear(uint64_t groups) {
+  constexpr uint64_t kMaxAxis = 65535;
+  if (groups == 0) return;
+  const uint64_t x = std::min(groups, kMaxAxis);
+  const uint64_t y = (groups + x - 1) / x;
+  if (y > kMaxAxis) throw Error("a compute dispatch of " + std::to_string(groups) + " groups");
+  glDispatchCompute(GLuint(x), GLuint(y), 1);
 }
 
 bool twoPass(LfbLayout l) {
@@ -431,7 +449,7 @@ struct GlRenderer::Impl {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, in);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, scanSums[level].id);
-    glDispatchCompute(groups, 1, 1);
+    dispatchLinear(groups);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     if (groups == 1) return;
     prefixSum(scanSums[level].id, scanSums[level].id, groups, level + 1);
@@ -440,7 +458,7 @@ struct GlRenderer::Impl {
     glProgramUniform1ui(add, glGetUniformLocation(add, "uCount"), n);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, scanSums[level].id);
-    glDispatchCompute(groups, 1, 1);
+    dispatchLinear(groups);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
   }
 
@@ -662,7 +680,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, blockMax.id);
         blockMax.fill(0, (blocks + 1) * 4);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        glDispatchCompute(GLuint((blocks + 255) / 256), 1, 1);
+        dispatchLinear((blocks + 255) / 256);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         prefixSum(blockMax.id, offsets.id, uint32_t(blocks + 1));
       }
@@ -875,12 +893,20 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   if (bma) stats.intervalPixels = intervals;
   if (o.resolveStage == GlResolveStage::Compute) {
     glBindImageTexture(0, colour, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+    // BMA's lists leave out pixels without fragments; BASE writes every pixel, and the clear
+    // (a few microseconds on a GPU) means a dispatch that missed some cannot pass for right
+    // by leaving the last frame's image behind.
+    auto clearTarget = [&] {
+      glClearTexImage(colour, 0, GL_RGBA, GL_FLOAT, &bg[0]);
+      glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    };
     if (!bma) {
       const GLuint program =
           resolveProgram(o.layout, o.lfb, r, stats.maxFrags, GlResolveStage::Compute, false);
       setResolveUniforms(program);
       glUseProgram(program);
       timer.begin(stats.stages, "sort + composite");
+      clearTarget();
       glDispatchCompute(GLuint((w + 7) / 8), GLuint((h + 7) / 8), 1);
       timer.end();
     } else {
@@ -899,13 +925,11 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 14, intervalCursors.id);
       glUseProgram(bin);
       timer.begin(stats.stages, "interval lists");
-      glDispatchCompute(GLuint((uint64_t(w) * uint64_t(h) + 255) / 256), 1, 1);
+      dispatchLinear((uint64_t(w) * uint64_t(h) + 255) / 256);
       glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
       timer.end();
       timer.begin(stats.stages, "sort + composite");
-      // Pixels without fragments are in no list and keep the background.
-      glClearTexImage(colour, 0, GL_RGBA, GL_FLOAT, &bg[0]);
-      glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+      clearTarget();
       for (uint32_t i = 0; i < intervals.size(); ++i) {
         if (!intervals[i]) continue;
         const GLuint program = resolveProgram(o.layout, o.lfb, r, std::min(bmaIntervalMax(i), cap),
@@ -915,7 +939,7 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
         glProgramUniform1ui(program, glGetUniformLocation(program, "uListCount"),
                             uint32_t(intervals[i]));
         glUseProgram(program);
-        glDispatchCompute(GLuint((intervals[i] + 63) / 64), 1, 1);
+        dispatchLinear((intervals[i] + 63) / 64);
       }
       timer.end();
     }
@@ -983,7 +1007,7 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, frame.image.pixels.data());
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
-    throw Error("OpenGL error 0x" + std::to_string(e) + " during the frame");
+    throw Error("OpenGL error " + hex(e) + " during the frame");
   stats.stages.push_back({"read image", msSince(t)});
 }
 
@@ -1041,7 +1065,7 @@ DeepImage GlRenderer::readDeepImage(const GlRenderOptions& o, const GlFrame& fra
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, in.id);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, out.id);
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-  glDispatchCompute(GLuint((pixels + 255) / 256), 1, 1);
+  dispatchLinear((pixels + 255) / 256);
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
   std::vector<Fragment> fragments(offsets.back());
   if (!fragments.empty())

@@ -27,13 +27,20 @@ Compositor compositorBegin() {
 }
 
 // Over takes fragments back to front, under front to back: the caller walks in that order.
+// `precise` keeps each multiply and add separate, as the CPU's -ffp-contract=off does: a driver
+// that fused them into FMAs would round differently from the CPU, and perhaps differently in
+// the fragment and compute resolves.
 void compositorAdd(inout Compositor s, uint rgba) {
   vec4 f = unpackRgba8(rgba);
 #if COMPOSITE == COMPOSITE_OVER
-  s.c = vec4(f.rgb * f.a + s.c.rgb * (1.0 - f.a), f.a + s.c.a * (1.0 - f.a));
+  precise vec3 rgb = f.rgb * f.a + s.c.rgb * (1.0 - f.a);
+  precise float a = f.a + s.c.a * (1.0 - f.a);
+  s.c = vec4(rgb, a);
 #else
-  s.color += f.rgb * (f.a * s.visibility);
-  s.visibility *= 1.0 - f.a;
+  precise vec3 color = s.color + f.rgb * (f.a * s.visibility);
+  precise float visibility = s.visibility * (1.0 - f.a);
+  s.color = color;
+  s.visibility = visibility;
 #endif
 }
 
@@ -46,7 +53,8 @@ vec4 compositorFinish(Compositor s) {
 #if COMPOSITE == COMPOSITE_OVER
   return s.c;
 #else
-  return vec4(s.color + uBackground.rgb * s.visibility,
-              1.0 - s.visibility * (1.0 - uBackground.a));
+  precise vec3 color = s.color + uBackground.rgb * s.visibility;
+  precise float alpha = 1.0 - s.visibility * (1.0 - uBackground.a);
+  return vec4(color, alpha);
 #endif
 }

@@ -1,13 +1,14 @@
 // Copies every pixel's list, in the layout's storage order, into one packed array at the
 // pixel's offset: the canonical DeepImage form, read back for --deep-out and for tests.
 #include "lfb.glsl"
+#include "dispatch.glsl"
 
 layout(local_size_x = 256) in;
 layout(std430, binding = 5) readonly buffer ExportOffsets { uint exportOffsets[]; };
 layout(std430, binding = 6) writeonly buffer ExportData { uvec2 exportData[]; };
 
 void main() {
-  uint pixel = gl_GlobalInvocationID.x;
+  uint pixel = linearInvocation();
   if (pixel >= uLfbSize.x * uLfbSize.y) return;
   uint o = exportOffsets[pixel];
   for (LfbIter it = lfbBegin(pixel); lfbValid(it); lfbNext(it)) exportData[o++] = lfbLoad(it);

@@ -1,6 +1,8 @@
 // Exclusive prefix sum on the GPU, in blocks of 1024 (256 threads x 4): SCAN writes each
 // block's exclusive scan and its total; the totals are scanned the same way (recursively, by
 // the caller); ADD then adds each block's offset. In place is allowed.
+#include "dispatch.glsl"
+
 layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) buffer ScanIn { uint scanIn[]; };
@@ -11,9 +13,11 @@ uniform uint uCount;
 shared uint sTotals[256];
 
 void main() {
-  uint group = gl_WorkGroupID.x;
+  uint group = linearGroup();
   uint t = gl_LocalInvocationID.x;
   uint base = group * 1024u + t * 4u;
+  // A whole group past the end leaves together, so no barrier waits on it.
+  if (group * 1024u >= uCount) return;
 #if SCAN_MODE == 0
   uint v[4];
   uint sum = 0u;

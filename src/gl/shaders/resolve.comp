@@ -4,6 +4,7 @@
 // bma_bin.comp filled, so each interval's program runs only where it applies, as the stencil
 // test achieves for the fragment resolve.
 #include "resolve.glsl"
+#include "dispatch.glsl"
 
 layout(rgba32f, binding = 0) uniform writeonly image2D uImage;
 
@@ -14,7 +15,7 @@ uniform uint uListBegin;  // this interval's first entry in intervalPixels
 uniform uint uListCount;
 
 void main() {
-  uint i = gl_GlobalInvocationID.x;
+  uint i = linearInvocation();
   if (i >= uListCount) return;
   uint pixel = intervalPixels[uListBegin + i];
   imageStore(uImage, ivec2(pixel % uLfbSize.x, pixel / uLfbSize.x), resolvePixel(pixel));
