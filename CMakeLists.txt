@@ -43,9 +43,12 @@ if(DEEPIMAGE_SANITIZE)
   target_link_options(deepimage_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(src)
 add_subdirectory(apps/deepimage)
 add_subdirectory(bench)
+# cmake --install: the library as a CMake package (find_package(deepimage)) and the CLI.
+include(cmake/Package.cmake)
 
 if(DEEPIMAGE_BUILD_TESTS)
   enable_testing()

@@ -1,14 +1,15 @@
 # The library: one target, its sources listed by each module's own CMakeLists.
 add_library(deepimage_lib STATIC)
 add_library(deepimage::deepimage ALIAS deepimage_lib)
-set_target_properties(deepimage_lib PROPERTIES OUTPUT_NAME deepimage)
-target_include_directories(deepimage_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
+set_target_properties(deepimage_lib PROPERTIES OUTPUT_NAME deepimage EXPORT_NAME deepimage)
+target_include_directories(deepimage_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                            PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(deepimage_lib PRIVATE
                            DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(deepimage_lib
   PUBLIC glm::glm TBB::tbb
-  PRIVATE deepimage_warnings assimp::assimp OpenEXR::OpenEXR nlohmann_json::nlohmann_json
+  PRIVATE $<BUILD_INTERFACE:deepimage_warnings> assimp::assimp OpenEXR::OpenEXR nlohmann_json::nlohmann_json
           PNG::PNG PkgConfig::STB embree)
 
 add_subdirectory(scene)

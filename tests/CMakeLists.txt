@@ -37,6 +37,16 @@ target_link_libraries(deepimage_tests PRIVATE deepimage::deepimage deepimage::gl
 add_dependencies(deepimage_tests deepimage)
 gtest_discover_tests(deepimage_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The CMake package: install, then build examples/consumer against it. (A sanitized build's
+# libraries need the sanitizer runtimes at link time, which the package does not carry.)
+if(NOT DEEPIMAGE_SANITIZE)
+  add_test(NAME Package.InstalledLibraryBuildsAConsumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/PackageTest.cmake)
+  set_tests_properties(Package.InstalledLibraryBuildsAConsumer PROPERTIES TIMEOUT 600)
+endif()
+
 # The deep OpenEXR reader under libFuzzer (clang, ASan + UBSan) for a fixed 20 s.
 add_test(NAME DeepExrFuzz
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz-deep-exr.sh $<TARGET_FILE:deepimage>

@@ -37,7 +37,9 @@ add_custom_command(
 add_library(deepimage_gl STATIC EglContext.cpp ShaderLibrary.cpp ProgramCache.cpp
                                 RegisterSortGenerator.cpp GlRenderer.cpp ${embedded})
 add_library(deepimage::gl ALIAS deepimage_gl)
-target_include_directories(deepimage_gl PUBLIC ${PROJECT_SOURCE_DIR}/include
+set_target_properties(deepimage_gl PROPERTIES EXPORT_NAME gl)
+target_include_directories(deepimage_gl PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                            PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(deepimage_gl PUBLIC deepimage::deepimage PRIVATE deepimage_warnings
-                                                                       PkgConfig::EPOXY)
+target_link_libraries(deepimage_gl PUBLIC deepimage_lib
+                                   PRIVATE $<BUILD_INTERFACE:deepimage_warnings> PkgConfig::EPOXY)

@@ -1,10 +1,12 @@
 # The sort kernels (thesis chapters 4 and 5.3): a static library that deepimage_lib links, so the
 # tests and the micro-benchmarks can use it without the rest of the renderer.
 add_library(deepimage_sort STATIC BlockSort.cpp VqSort.cpp)
-target_include_directories(deepimage_sort PUBLIC ${PROJECT_SOURCE_DIR}/src)
+set_target_properties(deepimage_sort PROPERTIES EXPORT_NAME sort)
+target_include_directories(deepimage_sort PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 # Highway's vqsort, the peer kernel (Debian libhwy-dev: libhwy-contrib).
 pkg_check_modules(HWY_CONTRIB REQUIRED IMPORTED_TARGET libhwy-contrib)
-target_link_libraries(deepimage_sort PRIVATE deepimage_warnings PkgConfig::HWY_CONTRIB)
+target_link_libraries(deepimage_sort PRIVATE $<BUILD_INTERFACE:deepimage_warnings>
+                                             PkgConfig::HWY_CONTRIB)
 
 # The SIMD block sorts are compiled for their ISA file by file and chosen at run time
 # (BlockSort.cpp), so the library still runs on any x86-64 (or non-x86) CPU.
