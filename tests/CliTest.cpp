@@ -123,6 +123,25 @@ TEST(Cli, RenderReportsTechniqueLayoutAndMemory) {
   EXPECT_NE(bad.output.find("unknown technique"), std::string::npos) << bad.output;
 }
 
+TEST(Cli, StatsJsonRecordsWhatRanAndWhatItCost) {
+  const fs::path json = tempDir() / "render-stats.json";
+  const Result r = run("render --scene tori --size 48x32 -q --lfb linked-pages --threads 2 "
+                       "--technique BMA-IMS --stats-json " +
+                       json.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("backend"), "cpu");
+  EXPECT_EQ(j.at("technique"), "BMA-IMS");
+  EXPECT_EQ(j.at("lfb"), "linked-pages");
+  EXPECT_EQ(j.at("threads"), 2);
+  EXPECT_EQ(j.at("width"), 48);
+  EXPECT_GT(j.at("fragments").get<uint64_t>(), 0u);
+  EXPECT_GE(j.at("memory_total_bytes").get<uint64_t>(), j.at("fragments").get<uint64_t>() * 8);
+  EXPECT_TRUE(j.at("lfb_stages_ms").contains("main render")) << j.dump(2);
+  EXPECT_FALSE(j.contains("gl_resolve"));
+}
+
 TEST(Cli, BenchPrintsTablesAndJson) {
   const fs::path json = tempDir() / "bench.json";
   const Result r =

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "CliRunner.h"
 #include "deepimage/ImageIO.h"
@@ -34,6 +36,22 @@ TEST(GlCli, RenderWritesTheSameImageAsTheCpu) {
   const deepimage::Image c = deepimage::readPng(dir / "compute.png");
   EXPECT_TRUE(a.pixels == b.pixels);
   EXPECT_TRUE(c.pixels == b.pixels);
+}
+
+TEST(GlCli, StatsJsonNamesTheDeviceAndResolveStage) {
+  const fs::path json = deepimage::test::cliTempDir("GlCli") / "gl-stats.json";
+  const auto r = runCli("render --backend gl --gl-resolve compute --scene tori --size 32x24 -q "
+                        "--technique RBS-G --stats-json " +
+                        json.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("backend"), "gl");
+  EXPECT_EQ(j.at("technique"), "RBS-G");
+  EXPECT_EQ(j.at("gl_resolve"), "compute");
+  EXPECT_FALSE(j.at("device").get<std::string>().empty());
+  EXPECT_FALSE(j.contains("threads"));
+  EXPECT_GT(j.at("fragments").get<uint64_t>(), 0u);
 }
 
 TEST(GlCli, RefusesWhatTheGlBackendCannotDo) {

@@ -161,7 +161,8 @@ int runRender(const RenderOptions& o) {
   stages.print();
   if (o.stats) printMemory(lfbStats.memory);
   if (!o.statsJson.empty()) {
-    writeStatsJson(o.statsJson, scene.name, view.name, raster, lfbStats, dc, stages);
+    writeStatsJson(o.statsJson, scene.name, view.name, raster, lfbStats, dc, stages,
+                   {"cpu", resolve.technique.name(), "", ""});
     std::printf("wrote %s\n", o.statsJson.c_str());
   }
   if (!o.deepOut.empty()) std::printf("wrote %s\n", o.deepOut.c_str());

@@ -69,7 +69,9 @@ int renderGl(const Scene& scene, const View& view, const GlRenderOptions& option
     raster.height = options.height;
     raster.shading = options.shading;
     raster.cull = options.cull;
-    writeStatsJson(outputs.statsJson, scene.name, view.name, raster, frame.lfb, dc, stages);
+    writeStatsJson(outputs.statsJson, scene.name, view.name, raster, frame.lfb, dc, stages,
+                   {"gl", options.resolve.technique.name(), renderer.description(),
+                    toString(options.resolveStage)});
     std::printf("wrote %s\n", outputs.statsJson.c_str());
   }
   if (!outputs.deepOut.empty()) std::printf("wrote %s\n", outputs.deepOut.c_str());

@@ -76,13 +76,20 @@ void printMemory(const std::vector<MemoryPart>& memory) {
 
 void writeStatsJson(const std::string& path, const std::string& scene, const std::string& view,
                     const RasterOptions& raster, const LfbStats& lfb, const DepthComplexity& dc,
-                    const StageTable& stages) {
+                    const StageTable& stages, const RunLabels& labels) {
   nlohmann::json j;
   j["scene"] = scene;
   j["view"] = view;
   j["width"] = raster.width;
   j["height"] = raster.height;
-  j["threads"] = threadCount(raster.threads);
+  j["backend"] = labels.backend;
+  j["technique"] = labels.technique;
+  if (labels.backend == "gl") {
+    j["device"] = labels.device;
+    j["gl_resolve"] = labels.glResolve;
+  } else {
+    j["threads"] = threadCount(raster.threads);
+  }
   j["lfb"] = toString(lfb.layout);
   j["fragments"] = dc.totalFragments;
   j["peak_depth_complexity"] = dc.peak;

@@ -37,9 +37,17 @@ void printLfbNotes(const LfbStats& stats);  // re-renders, dropped fragments
 void printResolveNotes(const ResolveStats& stats, const Technique& technique);
 DepthComplexity lfbDepthComplexity(const Lfb& lfb);
 void printMemory(const std::vector<MemoryPart>& memory);
+// What ran, for --stats-json: the backend ("cpu" or "gl"), the technique, and on the GL
+// backend its device and resolve stage (the CPU backend records its thread count instead).
+struct RunLabels {
+  std::string backend = "cpu";
+  std::string technique;
+  std::string device;
+  std::string glResolve;
+};
 void writeStatsJson(const std::string& path, const std::string& scene, const std::string& view,
                     const RasterOptions& raster, const LfbStats& lfb, const DepthComplexity& dc,
-                    const StageTable& stages);
+                    const StageTable& stages, const RunLabels& labels);
 // Writes text (a JSON dump, a Markdown table) to path atomically; throws FileError.
 void writeTextFile(const std::string& path, const std::string& text);
 int threadCount(int requested);
