@@ -290,6 +290,32 @@ TEST(GlBackendOptions, CullingMatchesCpu) {
   }
 }
 
+// The compute resolve's 8x8 tiles at a size that is not a multiple of 8: the partial tiles at
+// the right and bottom edges resolve too (the CPU's image, to the bit, for every technique).
+TEST(GlBackendOptions, ComputeResolveCoversPartialTiles) {
+  constexpr int kOddW = 37, kOddH = 29;
+  GlRenderer& gl = test::sharedGlRenderer();
+  const Scene scene = makeLibraryScene("tori", DataPaths::fromEnvironment());
+  const View& view = scene.views.front();
+  RasterOptions raster;
+  raster.width = kOddW;
+  raster.height = kOddH;
+  const auto cpu = makeLfb(LfbLayout::Linearized);
+  captureLfb(*cpu, scene, view, raster);
+  const Image cpuImage = resolveLfb(*cpu, scene.background, {});
+  GlRenderOptions go;
+  go.width = kOddW;
+  go.height = kOddH;
+  go.resolveStage = GlResolveStage::Compute;
+  GlFrame frame = gl.capture(scene, view, go);
+  for (const char* name : {"BASE-IS", "BMA-RBS-L", "RBS-G"}) {
+    SCOPED_TRACE(name);
+    go.resolve.technique = parseTechnique(name);
+    gl.resolve(scene.background, go, frame);
+    EXPECT_TRUE(frame.image.pixels == cpuImage.pixels);
+  }
+}
+
 // Past 65535 work groups along one axis (GL's promised minimum, and Mesa's maximum): a
 // 4100x4100 image has 65663 groups of 256 pixels, and one BMA interval holds every pixel.
 // The binning, the interval's dispatch and the deep read-back spread their groups over two
