@@ -290,6 +290,68 @@ TEST(GlBackendOptions, CullingMatchesCpu) {
   }
 }
 
+// The counts' summary reduced on the GPU (what a frame reads back instead of every count)
+// agrees with the counts themselves and with the CPU's capture, including the brute force's
+// dropped fragments; a frame that reads no counts resolves to the same image, PRESORT and the
+// deep read-back included.
+TEST(GlBackendOptions, CountSummaryMatchesTheCounts) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  const Scene scene = makeLibraryScene("tori", DataPaths::fromEnvironment());
+  const View& view = scene.views.front();
+  RasterOptions raster;
+  raster.width = kW;
+  raster.height = kH;
+  for (LfbLayout layout : {LfbLayout::BruteForce, LfbLayout::Coalesced, LfbLayout::LinkedLists}) {
+    SCOPED_TRACE(toString(layout));
+    LfbOptions lo;
+    lo.bruteForceLayers = 4;
+    const auto cpu = makeLfb(layout, lo);
+    const LfbStats cpuStats = captureLfb(*cpu, scene, view, raster);
+    GlRenderOptions go;
+    go.width = kW;
+    go.height = kH;
+    go.layout = layout;
+    go.lfb = lo;
+    go.resolve.technique = parseTechnique("BMA-IS+PRESORT");
+    GlFrame withCounts = gl.capture(scene, view, go);
+    gl.resolve(scene.background, go, withCounts);
+    EXPECT_EQ(withCounts.lfb.fragments, cpuStats.fragments);
+    EXPECT_EQ(withCounts.lfb.droppedFragments, cpuStats.droppedFragments);
+    EXPECT_EQ(withCounts.lfb.droppedPixels, cpuStats.droppedPixels);
+    if (layout == LfbLayout::BruteForce) {
+      EXPECT_GT(cpuStats.droppedFragments, 0u);
+    }
+    uint32_t peak = 0;
+    uint64_t covered = 0, sum = 0;
+    std::vector<uint64_t> intervals;
+    for (uint32_t c : withCounts.counts) {
+      sum += c;
+      if (!c) continue;
+      peak = std::max(peak, c);
+      ++covered;
+      if (intervals.size() <= bmaInterval(c)) intervals.resize(bmaInterval(c) + 1, 0);
+      ++intervals[bmaInterval(c)];
+    }
+    EXPECT_EQ(sum, withCounts.lfb.fragments);
+    EXPECT_EQ(withCounts.resolve.peak, peak);
+    EXPECT_EQ(withCounts.resolve.sortedPixels, covered);
+    EXPECT_EQ(withCounts.resolve.intervalPixels, intervals);
+
+    go.readCounts = false;
+    GlFrame without = gl.capture(scene, view, go);
+    EXPECT_TRUE(without.counts.empty());
+    EXPECT_EQ(without.lfb.fragments, withCounts.lfb.fragments);
+    EXPECT_EQ(gl.readDeepImage(go, without).fragmentCount(), withCounts.lfb.fragments);
+    for (GlResolveStage stage : {GlResolveStage::Fragment, GlResolveStage::Compute}) {
+      go.resolveStage = stage;
+      gl.resolve(scene.background, go, without);
+      EXPECT_TRUE(without.image.pixels == withCounts.image.pixels) << toString(stage);
+      EXPECT_EQ(without.resolve.intervalPixels, intervals);
+      EXPECT_EQ(without.resolve.presortedPixels, withCounts.resolve.presortedPixels);
+    }
+  }
+}
+
 // The compute resolve's 8x8 tiles at a size that is not a multiple of 8: the partial tiles at
 // the right and bottom edges resolve too (the CPU's image, to the bit, for every technique).
 TEST(GlBackendOptions, ComputeResolveCoversPartialTiles) {

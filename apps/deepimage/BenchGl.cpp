@@ -30,9 +30,12 @@ GlBenchResult benchGl(GlRenderer& renderer, const Scene& scene, const View& view
                       const GlRenderOptions& options, int warmup, int repeat,
                       const Image& expected) {
   GlBenchResult r;
+  // A real-time frame: the counts stay on the GPU, summarised there (PRESORT alone reads them).
+  GlRenderOptions o = options;
+  o.readCounts = false;
   for (int i = 0; i < warmup + repeat; ++i) {
-    GlFrame frame = renderer.capture(scene, view, options);
-    renderer.resolve(scene.background, options, frame);
+    GlFrame frame = renderer.capture(scene, view, o);
+    renderer.resolve(scene.background, o, frame);
     if (i == 0) {
       const auto [within, identical] = agreement(expected, frame.image);
       r.withinFraction = within;

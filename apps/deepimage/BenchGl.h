@@ -25,9 +25,11 @@ struct GlBenchResult {
 // fractions.
 std::pair<double, double> agreement(const Image& expected, const Image& image);
 
-// Times `repeat` frames after `warmup` of the view on the GL backend. Excluded from the times:
-// the one-off geometry upload and shader compiles, and reading the image back (a renderer
-// displays it); included: the count read-back that BMA and BASE need on the CPU.
+// Times `repeat` frames after `warmup` of the view on the GL backend, as a real-time renderer
+// runs them: the per-pixel counts stay on the GPU (GlRenderOptions::readCounts off). Excluded
+// from the times: the one-off geometry upload and shader compiles, and reading the image back
+// (a renderer displays it); included: the count summary's few words read back, which BMA's
+// intervals and BASE's MAX_FRAGS need on the CPU, and PRESORT's count read-back.
 GlBenchResult benchGl(GlRenderer& renderer, const Scene& scene, const View& view,
                       const GlRenderOptions& options, int warmup, int repeat,
                       const Image& expected);

@@ -40,13 +40,18 @@ struct GlRenderOptions {
   // interpolation, cheaper, equal to within rounding.
   bool exactInterpolation = true;
   GlResolveStage resolveStage = GlResolveStage::Fragment;
+  // Read every pixel's count back into GlFrame::counts (depth complexity, tests, deep files).
+  // A real-time frame needs none: the resolve takes a summary the GPU reduces (peak, totals,
+  // BMA's intervals), and only PRESORT reads the counts, for its tiles' centre pixels.
+  bool readCounts = true;
 };
 
 struct GlFrame {
   Image image;   // row 0 at the top, like the CPU's
   LfbStats lfb;  // GPU stage times, memory by part, counts
   ResolveStats resolve;
-  std::vector<uint32_t> counts;  // stored fragments per pixel, row-major, row 0 at the top
+  // Stored fragments per pixel, row-major, row 0 at the top (empty unless readCounts).
+  std::vector<uint32_t> counts;
 };
 
 // Throws Error when the GL backend cannot run this layout and resolve (named in the message).

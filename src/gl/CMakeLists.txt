@@ -17,6 +17,7 @@ set(DEEPIMAGE_GL_SHADERS
     resolve.frag
     resolve.comp
     bma_bin.comp
+    count_summary.comp
     prefix_sum.comp
     block_max.comp
     lfb_export.comp

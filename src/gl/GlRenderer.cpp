@@ -207,6 +207,13 @@ void dispatchLinear(uint64_t groups) {
   glDispatchCompute(GLuint(x), GLuint(y), 1);
 }
 
+// count_summary.comp's results, in its buffer's order.
+struct CountSummary {
+  uint32_t peak = 0, pixels = 0, stored = 0, counted = 0, overLayers = 0, overCap = 0,
+           droppedByCap = 0, pad = 0;
+  std::array<uint32_t, 32> intervals{};
+};
+
 bool twoPass(LfbLayout l) {
   return l == LfbLayout::Linearized || l == LfbLayout::Coalesced;
 }
@@ -255,6 +262,12 @@ struct GlRenderer::Impl {
   Buffer counts, data, offsets, next, locks, allocator, blockMax;
   Buffer presortOffsets, presortKeys, presortPerm, presortStats;
   Buffer intervalPixels, intervalCursors;  // the compute BMA's pixel lists by interval
+  Buffer summary;                          // count_summary.comp's
+  // The last capture: its size and layout (the LFB on the GPU is its), and its counts'
+  // summary without a cap.
+  int capturedWidth = 0, capturedHeight = 0;
+  LfbLayout capturedLayout = LfbLayout::Linearized;
+  CountSummary captured;
   // One per level of the recursive prefix sum: 1024^6 elements is beyond any frame.
   std::array<Buffer, 6> scanSums;
   GLuint fbo = 0, colour = 0, stencil = 0;
@@ -421,6 +434,45 @@ struct GlRenderer::Impl {
 
   GLuint computeProgram(const std::string& file, ShaderDefines defines = {}) {
     return programs.get({"", "", file, std::move(defines)});
+  }
+
+  // Reduces the last capture's counts on the GPU (count_summary.comp) with MAX_FRAGS = cap.
+  CountSummary summarize(LfbLayout layout, const LfbOptions& lo, int w, int h, uint32_t cap) {
+    summary.ensure(sizeof(CountSummary));
+    summary.fill(0, sizeof(CountSummary));
+    const GLuint program = computeProgram("count_summary.comp", lfbDefines(layout, lo));
+    setLfbUniforms(program, w, h, capacity);
+    glProgramUniform1ui(program, glGetUniformLocation(program, "uMaxFrags"), cap);
+    glUseProgram(program);
+    bindLfb();
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 15, summary.id);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    dispatchLinear((uint64_t(w) * uint64_t(h) + 255) / 256);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    CountSummary c;
+    glGetNamedBufferSubData(summary.id, 0, sizeof c, &c);
+    return c;
+  }
+
+  // The last capture's stored counts per pixel, row-major (brute force: at most its layers).
+  std::vector<uint32_t> readCounts(LfbLayout layout, const LfbOptions& lo, int w, int h) {
+    const lfb::TiledViewport tiled(w, h);
+    const uint64_t slots =
+        layout == LfbLayout::Coalesced
+            ? (tiled.pixels() + lfb::kBlockPixels - 1) / lfb::kBlockPixels * lfb::kBlockPixels
+            : uint64_t(w) * uint64_t(h);
+    std::vector<uint32_t> raw(slots);
+    glGetNamedBufferSubData(counts.id, 0, GLsizeiptr(slots * 4), raw.data());
+    std::vector<uint32_t> out(size_t(w) * size_t(h));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t p = size_t(y) * size_t(w) + size_t(x);
+        const uint32_t c = layout == LfbLayout::Coalesced
+                               ? raw[lfb::tilesIndex(tiled, uint32_t(x), uint32_t(y))]
+                               : raw[p];
+        out[p] = layout == LfbLayout::BruteForce ? std::min(c, lo.bruteForceLayers) : c;
+      }
+    return out;
   }
 
   void bindLfb() {
@@ -742,31 +794,25 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   if (stats.rerenders)
     stats.stages.insert(stats.stages.begin(), {"short-allocation renders", wasted});
 
-  // Counts back to the CPU, in pixel order: stats, BMA's intervals, BASE's peak, tests.
+  // The counts summarised on the GPU (a few words read back, not a count per pixel): the
+  // stats here, and the peak and BMA's intervals for the resolve.
   t = Clock::now();
-  std::vector<uint32_t> raw(countSlots);
-  glGetNamedBufferSubData(counts.id, 0, GLsizeiptr(countSlots * 4), raw.data());
-  frame.counts.resize(pixels);
-  uint64_t stored = 0, dropped = 0, droppedPixels = 0;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const size_t p = size_t(y) * size_t(w) + size_t(x);
-      uint32_t c = layout == LfbLayout::Coalesced
-                       ? raw[lfb::tilesIndex(tiled, uint32_t(x), uint32_t(y))]
-                       : raw[p];
-      if (layout == LfbLayout::BruteForce && c > lo.bruteForceLayers) {
-        dropped += c - lo.bruteForceLayers;
-        ++droppedPixels;
-        c = lo.bruteForceLayers;
-      }
-      frame.counts[p] = c;
-      stored += c;
-    }
-  }
+  captured = summarize(layout, lo, w, h, UINT32_MAX);
+  capturedWidth = w;
+  capturedHeight = h;
+  capturedLayout = layout;
+  const uint64_t stored = captured.stored;
+  const uint64_t dropped = uint64_t(captured.counted) - captured.stored;
   stats.fragments = stored;
   stats.droppedFragments = dropped;
-  stats.droppedPixels = droppedPixels;
-  stats.stages.push_back({"read counts", msSince(t)});
+  stats.droppedPixels = captured.overLayers;
+  stats.stages.push_back({"count summary", msSince(t)});
+  frame.counts.clear();
+  if (o.readCounts) {
+    t = Clock::now();
+    frame.counts = readCounts(layout, lo, w, h);
+    stats.stages.push_back({"read counts", msSince(t)});
+  }
   stats.raster.trianglesSubmitted = s.triangleCount();
   stats.raster.fragmentsPerPass.assign(twoPass(layout) ? 2 : 1, stored + dropped);
 
@@ -814,30 +860,31 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
 void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& frame) {
   const int w = o.width, h = o.height;
   const ResolveOptions& r = o.resolve;
-  if (!fbo || fboWidth != w || fboHeight != h || frame.counts.size() != size_t(w) * size_t(h))
-    throw Error("GL resolve: the frame was not captured at this size");
+  if (!fbo || capturedWidth != w || capturedHeight != h || capturedLayout != o.layout)
+    throw Error("GL resolve: the last capture was not of this size and layout");
   checkGlSupport(o.layout, r);
   frame.resolve = ResolveStats{};
   ResolveStats& stats = frame.resolve;
   auto t = Clock::now();
-  uint32_t peak = 0;
-  for (uint32_t c : frame.counts) peak = std::max(peak, c);
   const uint32_t cap = r.maxFrags ? r.maxFrags : UINT32_MAX;
+  // The capture's summary holds the uncapped intervals; a cap moves pixels between them.
+  CountSummary cs = captured;
+  if (r.maxFrags) {
+    cs = summarize(o.layout, o.lfb, w, h, cap);
+    stats.stages.push_back({"count summary", msSince(t)});
+  }
+  const uint32_t peak = cs.peak;
   stats.peak = peak;
   stats.maxFrags = r.maxFrags ? r.maxFrags : std::max(1u, std::bit_ceil(peak));
+  stats.sortedPixels = cs.pixels;
+  stats.droppedPixels = cs.overCap;
+  stats.droppedFragments = cs.droppedByCap;
   std::vector<uint64_t> intervals;
-  for (uint32_t c : frame.counts) {
-    if (!c) continue;
-    ++stats.sortedPixels;
-    if (c > cap) {
-      ++stats.droppedPixels;
-      stats.droppedFragments += c - cap;
+  for (size_t i = 0; i < cs.intervals.size(); ++i)
+    if (cs.intervals[i]) {
+      intervals.resize(i + 1, 0);
+      intervals[i] = cs.intervals[i];
     }
-    const uint32_t i = bmaInterval(std::min(c, cap));
-    if (intervals.size() <= i) intervals.resize(i + 1, 0);
-    ++intervals[i];
-  }
-  stats.stages.push_back({"count fragments", msSince(t)});
 
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glViewport(0, 0, w, h);
@@ -848,6 +895,8 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
     // Templates from each tile's centre pixel (Presort.cpp): offsets on the CPU from the
     // counts, the sorts on the GPU.
     t = Clock::now();
+    // The tiles' centre pixels' counts, from a read-back when the capture did not keep them.
+    if (frame.counts.empty()) frame.counts = readCounts(o.layout, o.lfb, w, h);
     const uint32_t limit = std::min<uint32_t>(std::min(peak, cap), 65535);
     std::vector<uint32_t> tileOffsets(size_t(tilesX) * tilesY + 1, 0);
     for (GLuint tile = 0; tile < tilesX * tilesY; ++tile) {
@@ -1045,12 +1094,16 @@ DeepImage GlRenderer::readDeepImage(const GlRenderOptions& o, const GlFrame& fra
   Impl& m = *mImpl;
   m.context.makeCurrent();
   const size_t pixels = size_t(o.width) * size_t(o.height);
-  if (frame.counts.size() != pixels) throw Error("GL read-back: the frame is not this size");
+  if (m.capturedWidth != o.width || m.capturedHeight != o.height || m.capturedLayout != o.layout)
+    throw Error("GL read-back: the last capture was not of this size and layout");
+  const std::vector<uint32_t> counts = frame.counts.size() == pixels
+                                           ? frame.counts
+                                           : m.readCounts(o.layout, o.lfb, o.width, o.height);
   std::vector<uint64_t> offsets(pixels + 1, 0);
   std::vector<uint32_t> offsets32(pixels);
   for (size_t p = 0; p < pixels; ++p) {
     offsets32[p] = uint32_t(offsets[p]);
-    offsets[p + 1] = offsets[p] + frame.counts[p];
+    offsets[p + 1] = offsets[p] + counts[p];
   }
   if (offsets.back() >= kNull) throw Error("GL read-back: too many fragments for 32-bit offsets");
   Buffer in, out;
@@ -1092,6 +1145,7 @@ size_t GlRenderer::compilePermutations(LfbLayout layout, const LfbOptions& lfb,
   mImpl->computeProgram("prefix_sum.comp", {{"SCAN_MODE", "1"}});
   if (layout == LfbLayout::Coalesced) mImpl->computeProgram("block_max.comp");
   mImpl->programs.get({"", "", "lfb_export.comp", Impl::lfbDefines(layout, lfb)});
+  mImpl->computeProgram("count_summary.comp", Impl::lfbDefines(layout, lfb));
   if (resolve.technique.presort)
     mImpl->programs.get({"", "", "presort_templates.comp", Impl::lfbDefines(layout, lfb)});
   const bool bma = resolve.technique.allocation == Allocation::Bma &&
