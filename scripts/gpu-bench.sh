@@ -151,7 +151,7 @@ PY
     "$WARMUP" "$REPEAT"
   printf -- '- times: GPU timer queries per stage; shader compiles, geometry upload and the image\n'
   printf -- '  read-back are left out; the counts stay on the GPU, and the few words of their summary\n'
-  printf -- '  (peak, BMA intervals) read back are in, as is the count read-back of PRESORT\n'
+  printf -- '  (peak, BMA intervals) and the PRESORT template total read back are in\n'
   printf -- '- resolve stages: %s (rows marked (compute) ran as compute shaders)\n' "$RESOLVE"
   printf -- '- every image checked against the CPU reference (NOT EXACT marks a disagreement)\n'
   printf -- '- wall time of this script: %s s\n\n' "$((SECONDS - START))"

@@ -5,6 +5,8 @@ set_target_properties(deepimage_lib PROPERTIES OUTPUT_NAME deepimage EXPORT_NAME
 target_include_directories(deepimage_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                            PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The public headers are C++20 (std::bit_cast, defaulted comparisons): consumers compile so too.
+target_compile_features(deepimage_lib PUBLIC cxx_std_20)
 target_compile_definitions(deepimage_lib PRIVATE
                            DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(deepimage_lib

@@ -43,6 +43,8 @@ if(NOT DEEPIMAGE_SANITIZE)
   add_test(NAME Package.InstalledLibraryBuildsAConsumer
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package
+                   -DLIBDIR=${CMAKE_INSTALL_LIBDIR} "-DGENERATOR=${CMAKE_GENERATOR}"
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/PackageTest.cmake)
   set_tests_properties(Package.InstalledLibraryBuildsAConsumer PROPERTIES TIMEOUT 600)
 endif()

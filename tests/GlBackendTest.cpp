@@ -301,7 +301,7 @@ TEST(GlBackendOptions, CountSummaryMatchesTheCounts) {
   RasterOptions raster;
   raster.width = kW;
   raster.height = kH;
-  for (LfbLayout layout : {LfbLayout::BruteForce, LfbLayout::Coalesced, LfbLayout::LinkedLists}) {
+  for (LfbLayout layout : kAllLfbLayouts) {
     SCOPED_TRACE(toString(layout));
     LfbOptions lo;
     lo.bruteForceLayers = 4;
@@ -349,7 +349,37 @@ TEST(GlBackendOptions, CountSummaryMatchesTheCounts) {
       EXPECT_EQ(without.resolve.intervalPixels, intervals);
       EXPECT_EQ(without.resolve.presortedPixels, withCounts.resolve.presortedPixels);
     }
+    // A cap summarises again: what it drops, as the CPU counts it.
+    ResolveOptions capped;
+    capped.technique = parseTechnique("BMA-IS");
+    capped.maxFrags = 3;
+    ResolveStats cpuCapped;
+    const Image cpuImage = resolveLfb(*cpu, scene.background, capped, &cpuCapped);
+    go.resolve = capped;
+    gl.resolve(scene.background, go, without);
+    EXPECT_GT(cpuCapped.droppedFragments, 0u);
+    EXPECT_EQ(without.resolve.droppedFragments, cpuCapped.droppedFragments);
+    EXPECT_EQ(without.resolve.droppedPixels, cpuCapped.droppedPixels);
+    EXPECT_TRUE(without.image.pixels == cpuImage.pixels);
   }
+}
+
+// A capture that fails part way (here over its memory budget) leaves the GPU's LFB no frame's:
+// resolving the frame captured before it is refused, not resolved from the wreck.
+TEST(GlBackendOptions, ResolveAfterAFailedCaptureIsRefused) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  const Scene scene = makeLibraryScene("tori", DataPaths::fromEnvironment());
+  const View& view = scene.views.front();
+  GlRenderOptions go;
+  go.width = kW;
+  go.height = kH;
+  GlFrame frame = gl.capture(scene, view, go);
+  gl.resolve(scene.background, go, frame);
+  GlRenderOptions big = go;
+  big.width = big.height = 1024;
+  big.lfb.maxMemoryBytes = 1 << 20;
+  EXPECT_THROW(gl.capture(scene, view, big), Error);
+  EXPECT_THROW(gl.resolve(scene.background, go, frame), Error);
 }
 
 // The compute resolve's 8x8 tiles at a size that is not a multiple of 8: the partial tiles at

@@ -30,7 +30,7 @@ GlBenchResult benchGl(GlRenderer& renderer, const Scene& scene, const View& view
                       const GlRenderOptions& options, int warmup, int repeat,
                       const Image& expected) {
   GlBenchResult r;
-  // A real-time frame: the counts stay on the GPU, summarised there (PRESORT alone reads them).
+  // A real-time frame: the counts stay on the GPU, summarised there.
   GlRenderOptions o = options;
   o.readCounts = false;
   for (int i = 0; i < warmup + repeat; ++i) {

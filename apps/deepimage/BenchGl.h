@@ -28,8 +28,9 @@ std::pair<double, double> agreement(const Image& expected, const Image& image);
 // Times `repeat` frames after `warmup` of the view on the GL backend, as a real-time renderer
 // runs them: the per-pixel counts stay on the GPU (GlRenderOptions::readCounts off). Excluded
 // from the times: the one-off geometry upload and shader compiles, and reading the image back
-// (a renderer displays it); included: the count summary's few words read back, which BMA's
-// intervals and BASE's MAX_FRAGS need on the CPU, and PRESORT's count read-back.
+// (a renderer displays it); included: the few words read back that the CPU needs to pick
+// programs and size buffers (the count summary for BMA's intervals and BASE's MAX_FRAGS,
+// PRESORT's template total).
 GlBenchResult benchGl(GlRenderer& renderer, const Scene& scene, const View& view,
                       const GlRenderOptions& options, int warmup, int repeat,
                       const Image& expected);

@@ -3,8 +3,6 @@
 #   cmake --build build-consumer && build-consumer/oit_tori out.png
 cmake_minimum_required(VERSION 3.25)
 project(deepimage_consumer LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(deepimage 0.1 REQUIRED)
 

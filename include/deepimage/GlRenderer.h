@@ -42,7 +42,7 @@ struct GlRenderOptions {
   GlResolveStage resolveStage = GlResolveStage::Fragment;
   // Read every pixel's count back into GlFrame::counts (depth complexity, tests, deep files).
   // A real-time frame needs none: the resolve takes a summary the GPU reduces (peak, totals,
-  // BMA's intervals), and only PRESORT reads the counts, for its tiles' centre pixels.
+  // BMA's intervals), and PRESORT sizes its templates on the GPU too.
   bool readCounts = true;
 };
 
@@ -71,9 +71,10 @@ class GlRenderer {
   // Captures the view into the layout's LFB on the GPU and resolves it. Linked lists and pages
   // allocate from a prediction and render again when short, as on the CPU.
   GlFrame render(const Scene& scene, const View& view, const GlRenderOptions& options);
-  // The two halves of render(): capture fills frame.lfb and frame.counts; resolve (any number
-  // of times, with any technique) reads the LFB the last capture left on the GPU, which must
-  // be this frame's, with the same size and layout. RBS-G leaves the lists sorted in place.
+  // The two halves of render(): capture fills frame.lfb (and frame.counts where asked);
+  // resolve (any number of times, with any technique) reads the LFB the last capture left on
+  // the GPU, which must be this frame's, with the same size and layout. RBS-G leaves the lists
+  // sorted in place.
   GlFrame capture(const Scene& scene, const View& view, const GlRenderOptions& options);
   void resolve(glm::vec4 background, const GlRenderOptions& options, GlFrame& frame);
   // Every fragment of the last capture, read back from the GPU in the layout's storage order

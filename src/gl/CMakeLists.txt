@@ -21,6 +21,7 @@ set(DEEPIMAGE_GL_SHADERS
     prefix_sum.comp
     block_max.comp
     lfb_export.comp
+    presort_offsets.comp
     presort_templates.comp)
 set(shader_paths "")
 foreach(name IN LISTS DEEPIMAGE_GL_SHADERS)

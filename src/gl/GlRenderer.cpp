@@ -207,12 +207,14 @@ void dispatchLinear(uint64_t groups) {
   glDispatchCompute(GLuint(x), GLuint(y), 1);
 }
 
-// count_summary.comp's results, in its buffer's order.
+// count_summary.comp's results, in its buffer's order (64-bit totals as low, high words).
 struct CountSummary {
-  uint32_t peak = 0, pixels = 0, stored = 0, counted = 0, overLayers = 0, overCap = 0,
-           droppedByCap = 0, pad = 0;
+  uint32_t peak = 0, pixels = 0, overLayers = 0, overCap = 0;
+  uint32_t stored[2] = {}, counted[2] = {}, droppedByCap[2] = {}, pad[2] = {};
   std::array<uint32_t, 32> intervals{};
+  static uint64_t wide(const uint32_t (&w)[2]) { return uint64_t(w[1]) << 32 | w[0]; }
 };
+static_assert(sizeof(CountSummary) == 48 + 32 * 4, "count_summary.comp's std430 layout");
 
 bool twoPass(LfbLayout l) {
   return l == LfbLayout::Linearized || l == LfbLayout::Coalesced;
@@ -600,6 +602,8 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   const uint64_t pixels = uint64_t(w) * uint64_t(h);
   LfbStats& stats = frame.lfb;
   stats.layout = layout;
+  // Until this capture completes, the LFB on the GPU is no frame's.
+  capturedWidth = capturedHeight = 0;
   if (layout == LfbLayout::BruteForce && (lo.bruteForceLayers == 0 || lo.bruteForceLayers > 4096))
     throw Error("brute force LFB layers must be between 1 and 4096, not " +
                 std::to_string(lo.bruteForceLayers));
@@ -801,8 +805,8 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   capturedWidth = w;
   capturedHeight = h;
   capturedLayout = layout;
-  const uint64_t stored = captured.stored;
-  const uint64_t dropped = uint64_t(captured.counted) - captured.stored;
+  const uint64_t stored = CountSummary::wide(captured.stored);
+  const uint64_t dropped = CountSummary::wide(captured.counted) - stored;
   stats.fragments = stored;
   stats.droppedFragments = dropped;
   stats.droppedPixels = captured.overLayers;
@@ -860,7 +864,8 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
 void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& frame) {
   const int w = o.width, h = o.height;
   const ResolveOptions& r = o.resolve;
-  if (!fbo || capturedWidth != w || capturedHeight != h || capturedLayout != o.layout)
+  if (!fbo || fboWidth != w || fboHeight != h || capturedWidth != w || capturedHeight != h ||
+      capturedLayout != o.layout)
     throw Error("GL resolve: the last capture was not of this size and layout");
   checkGlSupport(o.layout, r);
   frame.resolve = ResolveStats{};
@@ -878,7 +883,7 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   stats.maxFrags = r.maxFrags ? r.maxFrags : std::max(1u, std::bit_ceil(peak));
   stats.sortedPixels = cs.pixels;
   stats.droppedPixels = cs.overCap;
-  stats.droppedFragments = cs.droppedByCap;
+  stats.droppedFragments = CountSummary::wide(cs.droppedByCap);
   std::vector<uint64_t> intervals;
   for (size_t i = 0; i < cs.intervals.size(); ++i)
     if (cs.intervals[i]) {
@@ -892,24 +897,30 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   bindLfb();
   const GLuint tilesX = GLuint((w + 15) / 16), tilesY = GLuint((h + 15) / 16);
   if (r.technique.presort) {
-    // Templates from each tile's centre pixel (Presort.cpp): offsets on the CPU from the
-    // counts, the sorts on the GPU.
+    // Templates from each tile's centre pixel (Presort.cpp), on the GPU: the template sizes,
+    // scanned into offsets; only their total comes back, to size the templates' buffers.
     t = Clock::now();
-    // The tiles' centre pixels' counts, from a read-back when the capture did not keep them.
-    if (frame.counts.empty()) frame.counts = readCounts(o.layout, o.lfb, w, h);
     const uint32_t limit = std::min<uint32_t>(std::min(peak, cap), 65535);
-    std::vector<uint32_t> tileOffsets(size_t(tilesX) * tilesY + 1, 0);
-    for (GLuint tile = 0; tile < tilesX * tilesY; ++tile) {
-      const int x = std::min(int(tile % tilesX) * 16 + 8, w - 1);
-      const int y = std::min(int(tile / tilesX) * 16 + 8, h - 1);
-      const uint32_t n = frame.counts[size_t(y) * size_t(w) + size_t(x)];
-      tileOffsets[tile + 1] = tileOffsets[tile] + (n <= limit ? n : 0);
-    }
-    presortOffsets.ensure(tileOffsets.size() * 4);
-    glNamedBufferSubData(presortOffsets.id, 0, GLsizeiptr(tileOffsets.size() * 4),
-                         tileOffsets.data());
-    presortKeys.ensure(uint64_t(tileOffsets.back()) * 8);
-    presortPerm.ensure(uint64_t(tileOffsets.back()) * 4);
+    const uint64_t tiles = uint64_t(tilesX) * tilesY;
+    presortOffsets.ensure((tiles + 1) * 4);
+    presortOffsets.fill(0, (tiles + 1) * 4);
+    const GLuint sizes =
+        programs.get({"", "", "presort_offsets.comp", lfbDefines(o.layout, o.lfb)});
+    setLfbUniforms(sizes, w, h, capacity);
+    glProgramUniform2ui(sizes, glGetUniformLocation(sizes, "uTiles"), tilesX, tilesY);
+    glProgramUniform1ui(sizes, glGetUniformLocation(sizes, "uLimit"), limit);
+    glUseProgram(sizes);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, presortOffsets.id);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    glDispatchCompute(GLuint((tiles + 63) / 64), 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    prefixSum(presortOffsets.id, presortOffsets.id, uint32_t(tiles + 1));
+    bindLfb();  // the scan used the LFB's bindings
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    uint32_t templateEntries = 0;
+    glGetNamedBufferSubData(presortOffsets.id, GLintptr(tiles * 4), 4, &templateEntries);
+    presortKeys.ensure(uint64_t(templateEntries) * 8);
+    presortPerm.ensure(uint64_t(templateEntries) * 4);
     presortStats.ensure(4);
     presortStats.fill(0, 4);
     stats.stages.push_back({"presort offsets", msSince(t)});
@@ -1096,9 +1107,9 @@ DeepImage GlRenderer::readDeepImage(const GlRenderOptions& o, const GlFrame& fra
   const size_t pixels = size_t(o.width) * size_t(o.height);
   if (m.capturedWidth != o.width || m.capturedHeight != o.height || m.capturedLayout != o.layout)
     throw Error("GL read-back: the last capture was not of this size and layout");
-  const std::vector<uint32_t> counts = frame.counts.size() == pixels
-                                           ? frame.counts
-                                           : m.readCounts(o.layout, o.lfb, o.width, o.height);
+  std::vector<uint32_t> readBack;
+  if (frame.counts.size() != pixels) readBack = m.readCounts(o.layout, o.lfb, o.width, o.height);
+  const std::vector<uint32_t>& counts = readBack.empty() ? frame.counts : readBack;
   std::vector<uint64_t> offsets(pixels + 1, 0);
   std::vector<uint32_t> offsets32(pixels);
   for (size_t p = 0; p < pixels; ++p) {
@@ -1146,8 +1157,10 @@ size_t GlRenderer::compilePermutations(LfbLayout layout, const LfbOptions& lfb,
   if (layout == LfbLayout::Coalesced) mImpl->computeProgram("block_max.comp");
   mImpl->programs.get({"", "", "lfb_export.comp", Impl::lfbDefines(layout, lfb)});
   mImpl->computeProgram("count_summary.comp", Impl::lfbDefines(layout, lfb));
-  if (resolve.technique.presort)
+  if (resolve.technique.presort) {
+    mImpl->programs.get({"", "", "presort_offsets.comp", Impl::lfbDefines(layout, lfb)});
     mImpl->programs.get({"", "", "presort_templates.comp", Impl::lfbDefines(layout, lfb)});
+  }
   const bool bma = resolve.technique.allocation == Allocation::Bma &&
                    resolve.technique.sort != SortKind::RegisterBlockGlobal;
   if (bma) {
