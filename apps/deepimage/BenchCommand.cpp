@@ -203,8 +203,15 @@ std::string lfbTable(const std::vector<LfbColumn>& columns) {
   }
   // The order of the algorithm, whichever layout came first.
   static const std::vector<std::string> kOrder = {
-      "short-allocation renders", "zero tables", "geometry",    "count render",       "prefix sums",
-      "block max + prefix scan",  "allocate",    "main render", "resolve (BMA-RBS-L)"};
+      "short-allocation renders", "zero tables",
+      "allocate tables",          "geometry",
+      "count render",             "prefix sums",
+      "block max + prefix scan",  "allocate",
+      "main render",              "count summary",
+      "resolve (BMA-RBS-L)",      "resolve: count summary",
+      "resolve: presort offsets", "resolve: presort templates",
+      "resolve: stencil masks",   "resolve: interval lists",
+      "resolve: sort + composite"};
   auto rank = [](const std::string& s) {
     const auto it = std::find(kOrder.begin(), kOrder.end(), s);
     return it == kOrder.end() ? kOrder.size() : size_t(it - kOrder.begin());

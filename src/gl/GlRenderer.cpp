@@ -37,6 +37,14 @@ std::string hex(GLenum e) {
   return buf;
 }
 
+// The start of a stage timed on the CPU that reads results back: after the GPU has finished
+// what came before, so the stage does not absorb the GPU time of stages that timer queries
+// already measure.
+Clock::time_point afterGpu() {
+  glFinish();
+  return Clock::now();
+}
+
 double msSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
@@ -742,7 +750,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
       }
       timer.end();
       // The allocation needs the total on the CPU: the scan's last element.
-      t = Clock::now();
+      t = afterGpu();
       uint32_t last = 0;
       const uint64_t lastIndex = layout == LfbLayout::Linearized ? pixels : blocks;
       glGetNamedBufferSubData(offsets.id, GLintptr(lastIndex * 4), 4, &last);
@@ -800,7 +808,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
 
   // The counts summarised on the GPU (a few words read back, not a count per pixel): the
   // stats here, and the peak and BMA's intervals for the resolve.
-  t = Clock::now();
+  t = afterGpu();
   captured = summarize(layout, lo, w, h, UINT32_MAX);
   capturedWidth = w;
   capturedHeight = h;
@@ -875,6 +883,7 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   // The capture's summary holds the uncapped intervals; a cap moves pixels between them.
   CountSummary cs = captured;
   if (r.maxFrags) {
+    t = afterGpu();
     cs = summarize(o.layout, o.lfb, w, h, cap);
     stats.stages.push_back({"count summary", msSince(t)});
   }
@@ -899,7 +908,7 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   if (r.technique.presort) {
     // Templates from each tile's centre pixel (Presort.cpp), on the GPU: the template sizes,
     // scanned into offsets; only their total comes back, to size the templates' buffers.
-    t = Clock::now();
+    t = afterGpu();
     const uint32_t limit = std::min<uint32_t>(std::min(peak, cap), 65535);
     const uint64_t tiles = uint64_t(tilesX) * tilesY;
     presortOffsets.ensure((tiles + 1) * 4);
