@@ -5,7 +5,8 @@
 #
 #   scripts/gpu-bundle.sh [BINARY] [BUNDLE]   (defaults: build/apps/deepimage/deepimage, .gpu)
 #
-# Then, on the GPU machine, from the repository root (BUNDLE travels with the working tree):
+# Then, on the GPU machine, from the repository root (BUNDLE is git-ignored: a device run must
+# name it in its carry list to take it along):
 #   .gpu/run.sh OUTDIR      unpacks, installs the GL loaders if the machine lacks them, and
 #                           runs scripts/gpu-bench.sh OUTDIR with the bundled binary
 # The GL and EGL loaders are never bundled: the driver's vendor libraries plug into the
