@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "GlTestSupport.h"
 #include "TestScenes.h"
@@ -24,6 +25,21 @@ namespace {
 
 constexpr int kW = 64;
 constexpr int kH = 48;
+
+// A view captured by the CPU backend, which the GL tests compare against.
+struct CpuCapture {
+  std::unique_ptr<Lfb> lfb;
+  LfbStats stats;
+};
+CpuCapture captureOnCpu(const Scene& scene, const View& view, int width, int height,
+                        LfbLayout layout = LfbLayout::Linearized, const LfbOptions& lo = {}) {
+  RasterOptions raster;
+  raster.width = width;
+  raster.height = height;
+  CpuCapture c{makeLfb(layout, lo), {}};
+  c.stats = captureLfb(*c.lfb, scene, view, raster);
+  return c;
+}
 
 struct Agreement {
   size_t pixels = 0;
@@ -186,11 +202,7 @@ TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
   GlRenderer& gl = test::sharedGlRenderer();
   const Scene scene = makeLibraryScene("smoke", DataPaths::fromEnvironment());
   const View& view = scene.views.front();
-  RasterOptions raster;
-  raster.width = kW;
-  raster.height = kH;
-  const auto cpu = makeLfb(LfbLayout::Linearized);
-  captureLfb(*cpu, scene, view, raster);
+  const auto cpu = captureOnCpu(scene, view, kW, kH).lfb;
   const std::vector<uint32_t> cpuCounts = pixelCounts(*cpu);
   GlRenderOptions go;
   go.width = kW;
@@ -298,15 +310,13 @@ TEST(GlBackendOptions, CountSummaryMatchesTheCounts) {
   GlRenderer& gl = test::sharedGlRenderer();
   const Scene scene = makeLibraryScene("tori", DataPaths::fromEnvironment());
   const View& view = scene.views.front();
-  RasterOptions raster;
-  raster.width = kW;
-  raster.height = kH;
   for (LfbLayout layout : kAllLfbLayouts) {
     SCOPED_TRACE(toString(layout));
     LfbOptions lo;
     lo.bruteForceLayers = 4;
-    const auto cpu = makeLfb(layout, lo);
-    const LfbStats cpuStats = captureLfb(*cpu, scene, view, raster);
+    const CpuCapture captured = captureOnCpu(scene, view, kW, kH, layout, lo);
+    Lfb* cpu = captured.lfb.get();
+    const LfbStats& cpuStats = captured.stats;
     GlRenderOptions go;
     go.width = kW;
     go.height = kH;
@@ -389,11 +399,7 @@ TEST(GlBackendOptions, ComputeResolveCoversPartialTiles) {
   GlRenderer& gl = test::sharedGlRenderer();
   const Scene scene = makeLibraryScene("tori", DataPaths::fromEnvironment());
   const View& view = scene.views.front();
-  RasterOptions raster;
-  raster.width = kOddW;
-  raster.height = kOddH;
-  const auto cpu = makeLfb(LfbLayout::Linearized);
-  captureLfb(*cpu, scene, view, raster);
+  const auto cpu = captureOnCpu(scene, view, kOddW, kOddH).lfb;
   const Image cpuImage = resolveLfb(*cpu, scene.background, {});
   GlRenderOptions go;
   go.width = kOddW;
