@@ -3,8 +3,8 @@
 # the GL images against the CPU backend on two small views, then time the Table 5.2 grid (every
 # technique on power plant v1-v3, atrium v1-v2, hairball fwd/rev, planes fwd/rev) at 1920x1080
 # with --backend gl, writing JSON and Markdown into OUTDIR. Each technique is timed with the
-# resolve in fragment shaders (the thesis's) and in compute shaders, side by side: compute
-# GPUs such as the H100 have few ROPs and slow fragment stages.
+# resolve in fragment shaders (the thesis's) and then in compute shaders: compute GPUs such as
+# the H100 have few ROPs and slow fragment stages.
 #
 #   scripts/gpu-bench.sh OUTDIR
 #
@@ -114,24 +114,30 @@ fi
 : >"$OUT/table-5.2.md"
 status=0
 parts=()
-for group in "${GROUPS_[@]}"; do
-  scene=${group%%:*} views=${group#*:}
-  log "timing $scene $views at $SIZE ($(remaining) s left)"
-  if within_budget "$CLI" bench --backend gl --scene "$scene" --view "$views" --size "$SIZE" \
-    --gl-resolve "$RESOLVE" --repeat "$REPEAT" --warmup "$WARMUP" -q --json "$OUT/grid-$scene.json" \
-    --markdown "$OUT/grid-$scene.md" >"$OUT/grid-$scene.txt" 2>&1; then
-    parts+=("$OUT/grid-$scene.json")
-  else
-    rc=$?
-    status=1
-    log "$scene failed (exit $rc); see $OUT/grid-$scene.txt"
-    [[ -f $OUT/grid-$scene.json ]] && parts+=("$OUT/grid-$scene.json")
-  fi
-  if [[ -f $OUT/grid-$scene.md ]]; then
-    printf '## %s\n\n' "$scene" >>"$OUT/table-5.2.md"
-    cat "$OUT/grid-$scene.md" >>"$OUT/table-5.2.md"
-    printf '\n' >>"$OUT/table-5.2.md"
-  fi
+# The whole grid with one resolve stage, then with the next: if the budget runs out, the
+# thesis's fragment resolve is complete and the compute variant partial, not both half done.
+IFS=, read -r -a STAGES_ <<<"$RESOLVE"
+for stage in "${STAGES_[@]}"; do
+  for group in "${GROUPS_[@]}"; do
+    scene=${group%%:*} views=${group#*:}
+    name=$scene-$stage
+    log "timing $scene $views at $SIZE, $stage resolve ($(remaining) s left)"
+    if within_budget "$CLI" bench --backend gl --scene "$scene" --view "$views" --size "$SIZE" \
+      --gl-resolve "$stage" --repeat "$REPEAT" --warmup "$WARMUP" -q --json "$OUT/grid-$name.json" \
+      --markdown "$OUT/grid-$name.md" >"$OUT/grid-$name.txt" 2>&1; then
+      parts+=("$OUT/grid-$name.json")
+    else
+      rc=$?
+      status=1
+      log "$scene ($stage) failed (exit $rc); see $OUT/grid-$name.txt"
+      [[ -f $OUT/grid-$name.json ]] && parts+=("$OUT/grid-$name.json")
+    fi
+    if [[ -f $OUT/grid-$name.md ]]; then
+      printf '## %s, %s resolve\n\n' "$scene" "$stage" >>"$OUT/table-5.2.md"
+      cat "$OUT/grid-$name.md" >>"$OUT/table-5.2.md"
+      printf '\n' >>"$OUT/table-5.2.md"
+    fi
+  done
 done
 
 # One JSON for the grid: the device, the size, and every row.
@@ -152,7 +158,8 @@ PY
   printf -- '- times: GPU timer queries per stage; shader compiles, geometry upload and the image\n'
   printf -- '  read-back are left out; the counts stay on the GPU, and the few words of their summary\n'
   printf -- '  (peak, BMA intervals) and the PRESORT template total read back are in\n'
-  printf -- '- resolve stages: %s (rows marked (compute) ran as compute shaders)\n' "$RESOLVE"
+  printf -- '- resolve stages: %s, one after the other (rows marked (compute) ran as compute shaders)\n' \
+    "$RESOLVE"
   printf -- '- every image checked against the CPU reference (NOT EXACT marks a disagreement)\n'
   printf -- '- wall time of this script: %s s\n\n' "$((SECONDS - START))"
   cat "$OUT/table-5.2.md"

@@ -55,11 +55,15 @@ rm -rf "$lists"
 
 cat >"$BUNDLE/run.sh" <<'RUN'
 #!/usr/bin/env bash
-# Runs scripts/gpu-bench.sh with the bundled deepimage (see scripts/gpu-bundle.sh).
+# Runs scripts/gpu-bench.sh with the bundled deepimage (see scripts/gpu-bundle.sh). OUTDIR gets
+# three files (a device run brings back only a few): README.md and table-5.2.json, the results,
+# and gpu-bench.tar.gz, everything the script wrote (logs, checks, each group's tables).
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/.." && pwd)
 [[ $# -eq 1 ]] || { echo "usage: $0 OUTDIR" >&2; exit 2; }
+mkdir -p "$1"
+DEST=$(cd "$1" && pwd)
 UNPACKED=$(mktemp -d)
 tar -C "$UNPACKED" -xJf "$HERE/deepimage.tar.xz"
 if ! ldconfig -p | grep -q 'libEGL.so.1 '; then
@@ -72,7 +76,14 @@ if [[ -f $nv && -z ${__EGL_VENDOR_LIBRARY_FILENAMES:-} ]]; then
   export __EGL_VENDOR_LIBRARY_FILENAMES=$nv
 fi
 export LD_LIBRARY_PATH="$UNPACKED/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
-GPU_BENCH_CLI="$UNPACKED/deepimage" exec "$ROOT/scripts/gpu-bench.sh" "$1"
+RESULTS=$(mktemp -d)
+rc=0
+GPU_BENCH_CLI="$UNPACKED/deepimage" "$ROOT/scripts/gpu-bench.sh" "$RESULTS" || rc=$?
+for f in README.md table-5.2.json; do
+  [[ -f $RESULTS/$f ]] && cp "$RESULTS/$f" "$DEST/"
+done
+tar -C "$RESULTS" -czf "$DEST/gpu-bench.tar.gz" .
+exit $rc
 RUN
 chmod +x "$BUNDLE/run.sh"
 du -sh "$BUNDLE" | awk '{print "gpu-bundle: " $2 " holds " $1}'
