@@ -30,6 +30,7 @@ CHECK_SIZE=${GPU_BENCH_CHECK_SIZE:-96x54}
 REPEAT=${GPU_BENCH_REPEAT:-3}
 WARMUP=${GPU_BENCH_WARMUP:-1}
 RESOLVE=${GPU_BENCH_RESOLVE:-fragment,compute}
+RESOLVE=${RESOLVE// /}
 BUILD=${GPU_BENCH_BUILD_DIR:-build-gpu}
 BUDGET=${GPU_BENCH_BUDGET_S:-480}
 ALLOW_SOFTWARE=${GPU_BENCH_ALLOW_SOFTWARE:-0}
@@ -38,14 +39,15 @@ START=$SECONDS
 
 log() { printf 'gpu-bench: %s\n' "$*" >&2; }
 remaining() { echo $((BUDGET - (SECONDS - START))); }
-# Runs a step under what is left of the budget, keeping a margin for the summary.
+# Runs a step under what is left of the budget, keeping a margin for the summary. In the
+# foreground: in this script's process group, so that whoever kills the script kills it too.
 within_budget() {
   local left=$(($(remaining) - 5))
   if ((left <= 0)); then
     log "out of time before: $*"
     return 124
   fi
-  timeout "$left" "$@"
+  timeout --foreground "$left" "$@"
 }
 
 mkdir -p "$OUT"
@@ -121,6 +123,7 @@ for stage in "${STAGES_[@]}"; do
   for group in "${GROUPS_[@]}"; do
     scene=${group%%:*} views=${group#*:}
     name=$scene-$stage
+    rm -f "$OUT/grid-$name".*  # a reused OUTDIR's last run must not pass for this one
     log "timing $scene $views at $SIZE, $stage resolve ($(remaining) s left)"
     if within_budget "$CLI" bench --backend gl --scene "$scene" --view "$views" --size "$SIZE" \
       --gl-resolve "$stage" --repeat "$REPEAT" --warmup "$WARMUP" -q --json "$OUT/grid-$name.json" \

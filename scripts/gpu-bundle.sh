@@ -77,12 +77,19 @@ if [[ -f $nv && -z ${__EGL_VENDOR_LIBRARY_FILENAMES:-} ]]; then
 fi
 export LD_LIBRARY_PATH="$UNPACKED/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 RESULTS=$(mktemp -d)
+# Whatever ends the run (the script, its budget, a kill from outside), OUTDIR gets what there is.
+collect() {
+  for f in README.md table-5.2.json; do
+    if [[ -f $RESULTS/$f ]]; then cp "$RESULTS/$f" "$DEST/"; fi
+  done
+  tar -C "$RESULTS" -czf "$DEST/gpu-bench.tar.gz" .
+}
+trap collect EXIT
+trap 'exit 143' TERM INT
 rc=0
-GPU_BENCH_CLI="$UNPACKED/deepimage" "$ROOT/scripts/gpu-bench.sh" "$RESULTS" || rc=$?
-for f in README.md table-5.2.json; do
-  [[ -f $RESULTS/$f ]] && cp "$RESULTS/$f" "$DEST/"
-done
-tar -C "$RESULTS" -czf "$DEST/gpu-bench.tar.gz" .
+# The log goes into the tarball too: a failure's reasons are printed, not written to a file.
+GPU_BENCH_CLI="$UNPACKED/deepimage" "$ROOT/scripts/gpu-bench.sh" "$RESULTS" 2>&1 |
+  tee "$RESULTS/gpu-bench.log" || rc=$?
 exit $rc
 RUN
 chmod +x "$BUNDLE/run.sh"
