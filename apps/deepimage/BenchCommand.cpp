@@ -102,10 +102,13 @@ std::vector<std::pair<std::string, std::string>> thesisSuite() {
           {"hairball", "rev"},  {"planes", "fwd"},    {"planes", "rev"}};
 }
 
-// A row's name in the tables: the technique, and where the GL resolve ran when not in the
-// thesis's fragment pass.
+// A row's (or an LFB column's) name in the tables: the technique (or view), and where the GL
+// resolve ran when not in the thesis's fragment pass.
+std::string rowLabel(const std::string& name, const std::string& glResolve) {
+  return glResolve == "compute" ? name + " (compute)" : name;
+}
 std::string rowLabel(const Row& r) {
-  return r.glResolve == "compute" ? r.technique + " (compute)" : r.technique;
+  return rowLabel(r.technique, r.glResolve);
 }
 
 std::string markdownTables(const std::vector<Row>& rows) {
@@ -163,8 +166,7 @@ std::string markdownTables(const std::vector<Row>& rows) {
       md << "| " << c << " | " << rowLabel(*best) << " |" << buf;
     }
   }
-  if (std::none_of(rows.begin(), rows.end(),
-                   [](const Row& r) { return r.technique == "BASE-IS"; }))
+  if (std::none_of(rows.begin(), rows.end(), [](const Row& r) { return r.technique == "BASE-IS"; }))
     return md.str();
   md << "\nSpeedup over BASE-IS (Table 5.3 style), T / R\n\n| technique |";
   for (const auto& c : columns) md << " " << c << " |";
@@ -178,8 +180,7 @@ std::string markdownTables(const std::vector<Row>& rows) {
     for (const auto& c : columns) {
       const Row* r = find(t, c);
       // Against BASE-IS in the same GL resolve stage.
-      const Row* b = r ? find(rowLabel({r->scene, r->view, r->layout, "BASE-IS", r->glResolve}), c)
-                       : nullptr;
+      const Row* b = r ? find(rowLabel("BASE-IS", r->glResolve), c) : nullptr;
       if (!r || !b) {
         md << " - |";
         continue;
@@ -202,16 +203,23 @@ std::string lfbTable(const std::vector<LfbColumn>& columns) {
       if (std::find(stages.begin(), stages.end(), s) == stages.end()) stages.push_back(s);
   }
   // The order of the algorithm, whichever layout came first.
-  static const std::vector<std::string> kOrder = {
-      "short-allocation renders", "zero tables",
-      "allocate tables",          "geometry",
-      "count render",             "prefix sums",
-      "block max + prefix scan",  "allocate",
-      "main render",              "count summary",
-      "resolve (BMA-RBS-L)",      "resolve: count summary",
-      "resolve: presort offsets", "resolve: presort templates",
-      "resolve: stencil masks",   "resolve: interval lists",
-      "resolve: sort + composite"};
+  static const std::vector<std::string> kOrder = {"short-allocation renders",
+                                                  "zero tables",
+                                                  "allocate tables",
+                                                  "geometry",
+                                                  "count render",
+                                                  "prefix sums",
+                                                  "block max + prefix scan",
+                                                  "allocate",
+                                                  "main render",
+                                                  "count summary",
+                                                  "resolve (BMA-RBS-L)",
+                                                  "resolve: count summary",
+                                                  "resolve: presort offsets",
+                                                  "resolve: presort templates",
+                                                  "resolve: stencil masks",
+                                                  "resolve: interval lists",
+                                                  "resolve: sort + composite"};
   auto rank = [](const std::string& s) {
     const auto it = std::find(kOrder.begin(), kOrder.end(), s);
     return it == kOrder.end() ? kOrder.size() : size_t(it - kOrder.begin());
@@ -439,8 +447,7 @@ int runBench(const BenchOptions& o) {
         if (o.table == "lfb") {
           go.resolve.technique = parseTechnique("BMA-RBS-L");
           for (const GlResolveStage where : glStages) {
-            const std::string columnLabel =
-                label + (where == GlResolveStage::Compute ? " (compute)" : "");
+            const std::string columnLabel = rowLabel(label, toString(where));
             progress.stage("GL " + columnLabel);
             go.resolveStage = where;
             const GlBenchResult g = benchGl(*gl, scene, view, go, o.warmup, o.repeat, expected);

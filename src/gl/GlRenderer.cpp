@@ -224,6 +224,14 @@ struct CountSummary {
 };
 static_assert(sizeof(CountSummary) == 48 + 32 * 4, "count_summary.comp's std430 layout");
 
+// Entries of the count buffer: a count per pixel, or for the coalesced LFB per tiled pixel,
+// padded to whole blocks of 32.
+uint64_t countSlotsOf(LfbLayout layout, int w, int h) {
+  if (layout != LfbLayout::Coalesced) return uint64_t(w) * uint64_t(h);
+  const lfb::TiledViewport tiled(w, h);
+  return (tiled.pixels() + lfb::kBlockPixels - 1) / lfb::kBlockPixels * lfb::kBlockPixels;
+}
+
 bool twoPass(LfbLayout l) {
   return l == LfbLayout::Linearized || l == LfbLayout::Coalesced;
 }
@@ -467,10 +475,7 @@ struct GlRenderer::Impl {
   // The last capture's stored counts per pixel, row-major (brute force: at most its layers).
   std::vector<uint32_t> readCounts(LfbLayout layout, const LfbOptions& lo, int w, int h) {
     const lfb::TiledViewport tiled(w, h);
-    const uint64_t slots =
-        layout == LfbLayout::Coalesced
-            ? (tiled.pixels() + lfb::kBlockPixels - 1) / lfb::kBlockPixels * lfb::kBlockPixels
-            : uint64_t(w) * uint64_t(h);
+    const uint64_t slots = countSlotsOf(layout, w, h);
     std::vector<uint32_t> raw(slots);
     glGetNamedBufferSubData(counts.id, 0, GLsizeiptr(slots * 4), raw.data());
     std::vector<uint32_t> out(size_t(w) * size_t(h));
@@ -647,12 +652,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   }
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
 
-  // Count slots: pixels, or tiled pixels padded to whole blocks of 32 for the coalesced LFB.
-  const lfb::TiledViewport tiled(w, h);
-  const uint64_t countSlots =
-      layout == LfbLayout::Coalesced
-          ? (tiled.pixels() + lfb::kBlockPixels - 1) / lfb::kBlockPixels * lfb::kBlockPixels
-          : pixels;
+  const uint64_t countSlots = countSlotsOf(layout, w, h);
   const uint64_t blocks = countSlots / lfb::kBlockPixels;
   if (capacityLayout != layout) capacity = 0;
   capacityLayout = layout;
