@@ -54,3 +54,7 @@ add_test(NAME DeepExrFuzz
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz-deep-exr.sh $<TARGET_FILE:deepimage>
                  ${CMAKE_BINARY_DIR}/fuzz 20)
 set_tests_properties(DeepExrFuzz PROPERTIES TIMEOUT 600)
+
+# Large deep files for measuring the reader (docs/BENCHMARKS.md); not a test.
+add_executable(make_deep_exr MakeDeepExr.cpp)
+target_link_libraries(make_deep_exr PRIVATE deepimage_warnings OpenEXR::OpenEXR)

@@ -2,16 +2,19 @@
 // channels), and files that are broken or hostile, which must fail cleanly with the path.
 #include <ImfChannelList.h>
 #include <ImfDeepFrameBuffer.h>
+#include <ImfDeepScanLineInputFile.h>
 #include <ImfDeepScanLineOutputFile.h>
 #include <ImfDeepTiledOutputFile.h>
 #include <ImfHeader.h>
 #include <ImfPartType.h>
+#include <ImfRgbaFile.h>
 #include <ImfTileDescription.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +29,7 @@
 #include <vector>
 
 #include "CliRunner.h"
+#include "DeepExrFiles.h"
 #include "deepimage/Composite.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
@@ -463,14 +467,15 @@ TEST(DeepExr, CliInfoAndFlatten) {
   const fs::path png = dir / "flat.png";
   r = run("flatten " + file.string() + " " + png.string() + " --background 0,0,0,1");
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  // The same `over` arithmetic as the resolve techniques, then the PNG's 8 bits.
+  // The resolve techniques' `over`, in float from the file's premultiplied samples (rounding
+  // apart), then the PNG's 8 bits: within one step.
   const deepimage::Image flat = deepimage::readPng(png);
   const DeepImage sorted = expectedAfterRoundTrip(image);
   ASSERT_EQ(flat.pixels.size(), sorted.pixelCount());
   for (size_t p = 0; p < sorted.pixelCount(); ++p) {
     const glm::vec4 want = deepimage::compositeOver(sorted.pixel(p), {0.0f, 0.0f, 0.0f, 1.0f});
     for (int c = 0; c < 4; ++c)
-      EXPECT_NEAR(flat.pixels[p][c], std::clamp(want[c], 0.0f, 1.0f), 0.5f / 255.0f + 1e-6f)
+      EXPECT_NEAR(flat.pixels[p][c], std::clamp(want[c], 0.0f, 1.0f), 1.0f / 255.0f + 1e-6f)
           << "pixel " << p;
   }
 
@@ -484,6 +489,313 @@ TEST(DeepExr, CliInfoAndFlatten) {
   EXPECT_FALSE(fs::exists(out));
   r = run("flatten " + file.string() + " " + out.string() + " --background 1,2");
   EXPECT_EQ(r.exitCode, 2) << r.output;
+}
+
+
+// ---- Data and display windows, float samples, merge (issue 25) ----
+
+using deepimage::PixelWindow;
+using deepimage::test::LayerFile;
+using deepimage::test::LayerSample;
+
+PixelWindow windowOf(const Imath::Box2i& b) {
+  return {b.min.x, b.min.y, b.max.x, b.max.y};
+}
+
+Imath::Box2i box(int x0, int y0, int x1, int y1) {
+  return Imath::Box2i(Imath::V2i(x0, y0), Imath::V2i(x1, y1));
+}
+
+std::pair<PixelWindow, PixelWindow> deepWindowsOf(const fs::path& path) {
+  Imf::DeepScanLineInputFile file(path.c_str());
+  return {windowOf(file.header().dataWindow()), windowOf(file.header().displayWindow())};
+}
+
+std::pair<PixelWindow, PixelWindow> flatWindowsOf(const fs::path& path) {
+  Imf::RgbaInputFile file(path.c_str());
+  return {windowOf(file.dataWindow()), windowOf(file.displayWindow())};
+}
+
+TEST(DeepExrWindows, ReadAndWriteKeepBothWindows) {
+  const fs::path dir = tempDir();
+  // Inside the display window, sticking out of it (negative origin), and disjoint from it.
+  const std::pair<Imath::Box2i, Imath::Box2i> cases[] = {
+      {box(5, 7, 24, 16), box(0, 0, 31, 23)},
+      {box(-3, -2, 10, 5), box(0, 0, 7, 3)},
+      {box(100, 200, 103, 201), box(0, 0, 15, 15)}};
+  int i = 0;
+  for (const auto& [data, display] : cases) {
+    const fs::path in = dir / ("windows" + std::to_string(i) + ".exr");
+    const fs::path out = dir / ("windows" + std::to_string(i++) + "-out.exr");
+    deepimage::test::writeLayer(in, deepimage::test::randomLayer(data, display, 3));
+    deepimage::DeepReadReport report;
+    const DeepImage image = deepimage::readDeepExr(in, &report);
+    EXPECT_EQ(image.dataWindow(), windowOf(data));
+    EXPECT_EQ(image.displayWindow(), windowOf(display));
+    EXPECT_EQ(report.dataWindow, windowOf(data));
+    EXPECT_EQ(report.displayWindow, windowOf(display));
+    deepimage::writeDeepExr(out, image);
+    EXPECT_EQ(deepWindowsOf(out), std::pair(windowOf(data), windowOf(display)));
+    const deepimage::DeepSamples samples = deepimage::readDeepExrSamples(in);
+    EXPECT_EQ(samples.dataWindow, windowOf(data));
+    EXPECT_EQ(samples.displayWindow, windowOf(display));
+    deepimage::writeDeepExr(out, samples);
+    EXPECT_EQ(deepWindowsOf(out), std::pair(windowOf(data), windowOf(display)));
+  }
+}
+
+TEST(DeepExrWindows, RendersKeepDataWindowEqualToDisplayWindow) {
+  const DeepImage image = randomImage(6, 4, 1);
+  EXPECT_EQ(image.dataWindow(), PixelWindow::ofSize(6, 4));
+  EXPECT_EQ(image.displayWindow(), PixelWindow::ofSize(6, 4));
+  const fs::path file = tempDir() / "render-windows.exr";
+  deepimage::writeDeepExr(file, image);
+  EXPECT_EQ(deepWindowsOf(file), std::pair(PixelWindow{0, 0, 5, 3}, PixelWindow{0, 0, 5, 3}));
+}
+
+TEST(DeepExrSamples, HalfHdrColourIsReadAsTheFileHasIt) {
+  LayerFile layer;
+  layer.dataWindow = box(2, 3, 3, 3);
+  layer.displayWindow = box(0, 0, 7, 7);
+  // Colour far above 1 and above alpha (emission): fragments would clamp both.
+  layer.pixels = {{{6.5f, 0.25f, 0.125f, 0.5f, 2.0f, 2.0f}, {3.0f, 2.0f, 1.0f, 0.0f, 1.0f, 1.0f}},
+                  {}};
+  const fs::path file = tempDir() / "hdr.exr";
+  deepimage::test::writeLayer(file, layer);
+  const deepimage::DeepSamples s = deepimage::readDeepExrSamples(file);
+  EXPECT_TRUE(s.halfColour);
+  ASSERT_EQ(s.samples.size(), 2u);
+  EXPECT_EQ(s.samples[0].r, 6.5f);
+  EXPECT_EQ(s.samples[0].a, 0.5f);
+  EXPECT_EQ(s.samples[1].r, 3.0f);
+  EXPECT_EQ(s.samples[1].a, 0.0f);
+  // Flattened in float: the emissive sample in front adds its light, nothing is clamped.
+  const glm::vec4 flat = deepimage::flattenSamples(s.pixel(0), glm::vec4(0.0f));
+  EXPECT_FLOAT_EQ(flat.r, 3.0f + 6.5f);
+  EXPECT_FLOAT_EQ(flat.a, 0.5f);
+}
+
+TEST(DeepExrMerge, InterleavesByDepthOverTheUnionOfDataWindows) {
+  const fs::path dir = tempDir();
+  LayerFile a, b;
+  a.dataWindow = box(0, 0, 1, 0);
+  a.displayWindow = box(0, 0, 9, 9);
+  a.pixels = {{{0.1f, 0.1f, 0.1f, 0.5f, 3.0f, 3.0f}, {0.2f, 0.2f, 0.2f, 0.5f, 1.0f, 1.0f}},
+              {{0.3f, 0.0f, 0.0f, 0.5f, 2.0f, 2.0f}}};
+  b.dataWindow = box(1, 0, 2, 2);  // overlaps a at (1, 0) only
+  b.displayWindow = box(0, 0, 11, 5);
+  b.halfColour = false;
+  b.pixels.resize(6);
+  b.pixels[0] = {{0.0f, 0.4f, 0.0f, 0.5f, 2.0f, 2.0f}, {0.0f, 0.0f, 0.5f, 0.5f, 1.5f, 1.5f}};
+  b.pixels[5] = {{0.0f, 0.0f, 0.25f, 0.25f, 4.0f, 4.0f}};
+  deepimage::test::writeLayer(dir / "a.exr", a);
+  deepimage::test::writeLayer(dir / "b.exr", b);
+  const std::vector<deepimage::DeepSamples> in = {deepimage::readDeepExrSamples(dir / "a.exr"),
+                                                  deepimage::readDeepExrSamples(dir / "b.exr")};
+  const deepimage::DeepSamples m = deepimage::mergeDeep(in);
+  EXPECT_EQ(m.dataWindow, (PixelWindow{0, 0, 2, 2}));
+  EXPECT_EQ(m.displayWindow, (PixelWindow{0, 0, 11, 9}));
+  EXPECT_FALSE(m.halfColour);  // b is float
+  ASSERT_EQ(m.pixelCount(), 9u);
+  // (0, 0): a's two samples, sorted.
+  ASSERT_EQ(m.pixel(0).size(), 2u);
+  EXPECT_EQ(m.pixel(0)[0].front, 1.0f);
+  EXPECT_EQ(m.pixel(0)[1].front, 3.0f);
+  // (1, 0): a at 2.0 and b at 1.5 and 2.0: the two at 2.0 merge into one (alpha 1 - 0.5^2).
+  const auto p1 = m.pixel(1);
+  ASSERT_EQ(p1.size(), 2u);
+  EXPECT_EQ(p1[0].front, 1.5f);
+  EXPECT_EQ(p1[1].front, 2.0f);
+  EXPECT_NEAR(p1[1].a, 0.75f, 1e-6f);
+  EXPECT_NEAR(p1[1].r, 0.225f, 1e-3f);  // each colour weighted by its optical depth / alpha
+  EXPECT_NEAR(p1[1].g, 0.3f, 1e-6f);
+  // (0, 1) lies in neither file's data window; (2, 2) is b's last pixel.
+  EXPECT_TRUE(m.pixel(3).empty());
+  ASSERT_EQ(m.pixel(8).size(), 1u);
+  EXPECT_EQ(m.pixel(8)[0].b, 0.25f);
+
+  // Written, the merge keeps its windows and is tidy.
+  deepimage::writeDeepExr(dir / "m.exr", m);
+  EXPECT_EQ(deepWindowsOf(dir / "m.exr"), std::pair(m.dataWindow, m.displayWindow));
+  deepimage::DeepReadReport report;
+  deepimage::readDeepExrSamples(dir / "m.exr", &report);
+  EXPECT_EQ(report.deepImageState, "tidy");
+}
+
+TEST(DeepExrMerge, OverlappingVolumesFromTwoFilesSplitAndFlattenAsOneMedium) {
+  deepimage::DeepSamples a, b;
+  a.dataWindow = a.displayWindow = b.dataWindow = b.displayWindow = PixelWindow::ofSize(1, 1);
+  a.offsets = b.offsets = {0, 1};
+  a.samples = {{1.0f, 3.0f, 0.25f, 0.25f, 0.25f, 0.5f}};
+  b.samples = {{2.0f, 4.0f, 0.0f, 0.3f, 0.0f, 0.6f}};
+  const deepimage::DeepSamples m = deepimage::mergeDeep(std::vector{a, b});
+  // Bounds 1, 2, 3, 4: three pieces, the middle one both volumes merged.
+  ASSERT_EQ(m.samples.size(), 3u);
+  EXPECT_EQ(m.samples[0].front, 1.0f);
+  EXPECT_EQ(m.samples[1].front, 2.0f);
+  EXPECT_EQ(m.samples[2].front, 3.0f);
+  const glm::vec4 flat = deepimage::flattenSamples(m.pixel(0), glm::vec4(0.0f));
+  // Flattening the two files without merging splits the same way: the same pixel.
+  std::vector<deepimage::DeepSample> both = {a.samples[0], b.samples[0]};
+  const glm::vec4 direct = deepimage::flattenSamples(both, glm::vec4(0.0f));
+  for (int c = 0; c < 4; ++c) EXPECT_NEAR(flat[c], direct[c], 1e-6f) << c;
+  EXPECT_NEAR(flat.a, 1.0f - 0.5f * 0.4f, 1e-6f);
+}
+
+TEST(DeepExrMerge, FilesWithoutSamplesAddOnlyTheirWindows) {
+  const fs::path dir = tempDir();
+  LayerFile empty, away;
+  empty.dataWindow = box(4, 4, 4, 4);  // the smallest data window, with no samples
+  empty.displayWindow = box(0, 0, 7, 7);
+  empty.pixels.resize(1);
+  away = deepimage::test::randomLayer(box(-6, -6, -5, -5), box(0, 0, 7, 7), 9, 1.0);
+  deepimage::test::writeLayer(dir / "empty.exr", empty);
+  deepimage::test::writeLayer(dir / "away.exr", away);
+  const deepimage::DeepSamples e = deepimage::readDeepExrSamples(dir / "empty.exr");
+  EXPECT_EQ(e.samples.size(), 0u);
+  const deepimage::DeepSamples m =
+      deepimage::mergeDeep(std::vector{e, deepimage::readDeepExrSamples(dir / "away.exr")});
+  EXPECT_EQ(m.dataWindow, (PixelWindow{-6, -6, 4, 4}));
+  EXPECT_EQ(m.pixel(m.pixelCount() - 1).size(), 0u);
+  EXPECT_GT(m.pixel(0).size(), 0u);
+  const Result r = run("merge " + (dir / "empty.exr").string() + " " +
+                       (dir / "empty.exr").string() + " -q -o " + (dir / "e2.exr").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(deepWindowsOf(dir / "e2.exr"), std::pair(PixelWindow{4, 4, 4, 4}, PixelWindow{0, 0, 7, 7}));
+}
+
+TEST(DeepExrCli, InfoPrintsBothWindowsAndFlattenKeepsThem) {
+  const fs::path dir = tempDir();
+  const fs::path file = dir / "layer.exr";
+  deepimage::test::writeLayer(file, deepimage::test::randomLayer(box(3, 2, 12, 6), box(0, 0, 15, 9), 4));
+  Result r = run("info " + file.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("data window: (3,2)-(12,6) 10x5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("display window: (0,0)-(15,9) 16x10"), std::string::npos) << r.output;
+
+  const fs::path exr = dir / "layer-flat.exr", png = dir / "layer-flat.png";
+  r = run("flatten " + file.string() + " " + exr.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(flatWindowsOf(exr), std::pair(PixelWindow{3, 2, 12, 6}, PixelWindow{0, 0, 15, 9}));
+  r = run("flatten " + file.string() + " " + png.string() + " --background 0,0,1,1");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  // The PNG is the display window: background outside the data window, the pixels inside it.
+  const deepimage::Image flat = deepimage::readPng(png);
+  ASSERT_EQ(flat.width, 16);
+  ASSERT_EQ(flat.height, 10);
+  EXPECT_EQ(flat.at(0, 0), glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
+  EXPECT_EQ(flat.at(13, 7), glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
+  // Where the file has samples the PNG shows them (its 8-bit encoding is PngIO's business);
+  // where it has none, the background.
+  const deepimage::DeepSamples s = deepimage::readDeepExrSamples(file);
+  const glm::vec4 blue(0.0f, 0.0f, 1.0f, 1.0f);
+  int covered = 0;
+  for (int y = 2; y <= 6; ++y)
+    for (int x = 3; x <= 12; ++x) {
+      const bool empty = s.pixel(size_t(y - 2) * 10 + size_t(x - 3)).empty();
+      if (empty) EXPECT_EQ(flat.at(x, y), blue) << x << "," << y;
+      covered += !empty && flat.at(x, y) != blue;
+    }
+  EXPECT_GT(covered, 10);
+  // The EXR holds the float flattening of each pixel at its own coordinates.
+  Imf::RgbaInputFile in(exr.c_str());
+  std::vector<Imf::Rgba> px(50);
+  in.setFrameBuffer(px.data() - 3 - 2 * 10, 1, 10);
+  in.readPixels(2, 6);
+  for (size_t p = 0; p < 50; ++p) {
+    const glm::vec4 want = deepimage::flattenSamples(s.pixel(p), glm::vec4(0.0f));
+    EXPECT_NEAR(float(px[p].r), want.r, std::abs(want.r) / 1024.0f + 1e-6f) << p;
+    EXPECT_NEAR(float(px[p].a), want.a, want.a / 1024.0f + 1e-6f) << p;
+  }
+}
+
+TEST(DeepExrCli, MergeWritesHalfWhenTheInputsAreAndFloatWhenAsked) {
+  const fs::path dir = tempDir();
+  const fs::path a = dir / "ha.exr", b = dir / "hb.exr";
+  deepimage::test::writeLayer(a, deepimage::test::randomLayer(box(0, 0, 7, 7), box(0, 0, 9, 9), 5));
+  deepimage::test::writeLayer(b, deepimage::test::randomLayer(box(2, 2, 9, 9), box(0, 0, 9, 9), 6));
+  const fs::path half = dir / "merged-half.exr", full = dir / "merged-float.exr";
+  Result r = run("merge " + a.string() + " " + b.string() + " -q -o " + half.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("half colour"), std::string::npos) << r.output;
+  r = run("merge " + a.string() + " " + b.string() + " --float -q -o " + full.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  deepimage::DeepReadReport hr, fr;
+  const deepimage::DeepSamples hs = deepimage::readDeepExrSamples(half, &hr);
+  const deepimage::DeepSamples fs2 = deepimage::readDeepExrSamples(full, &fr);
+  EXPECT_TRUE(hr.halfColour);
+  EXPECT_FALSE(fr.halfColour);
+  EXPECT_EQ(hr.deepImageState, "tidy");
+  EXPECT_EQ(hs.dataWindow, (PixelWindow{0, 0, 9, 9}));
+  ASSERT_EQ(hs.samples.size(), fs2.samples.size());
+  for (size_t i = 0; i < hs.samples.size(); ++i) {
+    EXPECT_EQ(hs.samples[i].front, fs2.samples[i].front);
+    EXPECT_NEAR(hs.samples[i].r, fs2.samples[i].r, std::abs(fs2.samples[i].r) / 1024.0f + 1e-7f);
+  }
+  // Bad inputs: a clear error naming the file, exit 2, nothing written.
+  const fs::path never = dir / "never.exr";
+  r = run("merge " + a.string() + " " + (dir / "missing.exr").string() + " -q -o " + never.string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("missing.exr"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(never));
+  r = run("merge " + a.string() + " -q -o " + (dir / "x.png").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  r = run("merge " + a.string() + " -q -o " + a.string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+}
+
+// Issue 15, item 4: a read that needs more than the budget is refused before allocating.
+TEST(DeepExrLimits, ReadsBeyondTheMemoryBudgetAreRefused) {
+  const fs::path dir = tempDir();
+  const fs::path file = dir / "budget.exr";
+  deepimage::test::writeLayer(file, deepimage::test::randomLayer(box(0, 0, 63, 63), box(0, 0, 63, 63), 7, 1.0));
+  deepimage::DeepReadOptions small;
+  small.maxMemoryBytes = 16 << 10;  // 16 KiB: less than the offsets alone
+  try {
+    deepimage::readDeepExr(file, nullptr, small);
+    ADD_FAILURE() << "no error";
+  } catch (const deepimage::FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("memory budget"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(deepimage::readDeepExrSamples(file, nullptr, small), deepimage::FileError);
+  // The counts need no per-sample memory: they read under any budget.
+  uint64_t rows = 0;
+  deepimage::readDeepExrCounts(file, [&](int, std::span<const uint32_t>) { ++rows; }, nullptr, small);
+  EXPECT_EQ(rows, 64u);
+  const Result r = run("flatten " + file.string() + " " + (dir / "b.exr").string() +
+                       " --max-memory 16K -q");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_NE(r.output.find("--max-memory"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
+}
+
+// Issue 15, item 3: the offsets grew by one band at a time (quadratic in the pixel count), so
+// a 4096x4096 file of empty pixels took 12.5 s. Read linearly it takes well under a second.
+TEST(DeepExrLimits, ReadingIsLinearInThePixelCount) {
+  const fs::path file = tempDir() / "empty4k.exr";
+  {
+    Imf::Header header(4096, 4096);
+    header.compression() = Imf::ZIPS_COMPRESSION;
+    header.setType(Imf::DEEPSCANLINE);
+    header.channels().insert("Z", Imf::FLOAT);
+    std::vector<unsigned> counts(4096, 0);
+    Imf::DeepScanLineOutputFile out(file.c_str(), header);
+    for (int y = 0; y < 4096; ++y) {
+      Imf::DeepFrameBuffer fb;
+      fb.insertSampleCountSlice(
+          Imf::Slice(Imf::UINT, reinterpret_cast<char*>(counts.data() - ptrdiff_t(y) * 4096),
+                     sizeof(unsigned), 0));
+      out.setFrameBuffer(fb);
+      out.writePixels(1);
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const DeepImage image = deepimage::readDeepExr(file);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(image.pixelCount(), size_t(4096) * 4096);
+  EXPECT_EQ(image.fragmentCount(), 0u);
+  EXPECT_LT(seconds, 5.0);
 }
 
 }  // namespace

@@ -1,15 +1,20 @@
 // Interop with a real peer: OpenImageIO's oiiotool (Debian openimageio-tools, installed by
 // scripts/install-deps.sh) reads the deep files deepimage writes, deepimage reads the ones
-// oiiotool writes, and both flatten them to the same image within 1/255.
+// oiiotool writes, and both flatten them to the same image within 1/255; deep merges of offset
+// layers agree with oiiotool's --deepmerge, and every output keeps the inputs' windows.
 #include <ImfRgbaFile.h>
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "CliRunner.h"
+#include "DeepExrFiles.h"
 
 namespace {
 
@@ -90,6 +95,112 @@ TEST_F(OiioInterop, WeReadAndFlattenADeepFileOiiotoolWrote) {
   ASSERT_EQ(info.exitCode, 0) << info.output;
   EXPECT_NE(info.output.find("samples: 2048"), std::string::npos) << info.output;
   flattenBothAndCompare(deep);
+}
+
+
+// What oiiotool says a file's windows are: "minx, miny, maxx, maxy / ..." (data / display).
+std::string oiioWindows(const fs::path& path) {
+  const std::string cmd =
+      "oiiotool " + path.string() + " --echo '{TOP.datawindow} / {TOP.displaywindow}' 2>&1";
+  std::string out;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return out;
+  std::array<char, 512> buf;
+  while (fgets(buf.data(), int(buf.size()), pipe)) out += buf.data();
+  pclose(pipe);
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+struct FlatFile {
+  Imath::Box2i dataWindow;
+  int width = 0;
+  std::vector<Imf::Rgba> pixels;
+  // Colour at (x, y) in display coordinates; nothing (0) outside the data window.
+  Imf::Rgba at(int x, int y) const {
+    if (x < dataWindow.min.x || x > dataWindow.max.x || y < dataWindow.min.y ||
+        y > dataWindow.max.y)
+      return Imf::Rgba(0, 0, 0, 0);
+    return pixels[size_t(y - dataWindow.min.y) * size_t(width) + size_t(x - dataWindow.min.x)];
+  }
+};
+
+FlatFile readFlatWindowed(const fs::path& path) {
+  FlatFile f;
+  int h = 0;
+  f.pixels = readFlat(path, f.width, h);
+  f.dataWindow = Imf::RgbaInputFile(path.c_str()).dataWindow();
+  return f;
+}
+
+// The share of pixels of window where a and b agree within tolerance in every channel.
+double agreement(const FlatFile& a, const FlatFile& b, const Imath::Box2i& window,
+                 float tolerance, float* worst = nullptr) {
+  uint64_t good = 0, all = 0;
+  float most = 0.0f;
+  for (int y = window.min.y; y <= window.max.y; ++y)
+    for (int x = window.min.x; x <= window.max.x; ++x) {
+      const Imf::Rgba p = a.at(x, y), q = b.at(x, y);
+      const float d = std::max({std::abs(float(p.r) - float(q.r)), std::abs(float(p.g) - float(q.g)),
+                                std::abs(float(p.b) - float(q.b)), std::abs(float(p.a) - float(q.a))});
+      most = std::max(most, d);
+      good += d <= tolerance;
+      ++all;
+    }
+  if (worst) *worst = most;
+  return all ? double(good) / double(all) : 1.0;
+}
+
+Imath::Box2i box(int x0, int y0, int x1, int y1) {
+  return Imath::Box2i(Imath::V2i(x0, y0), Imath::V2i(x1, y1));
+}
+
+// Three layers of a shot, offset and overlapping only in part, half HDR colour and volumes:
+// deepimage's merge then flatten against oiiotool's --deepmerge then --flatten.
+TEST_F(OiioInterop, MergeOfOffsetLayersFlattensLikeOiiotoolDeepmerge) {
+  const Imath::Box2i display = box(0, 0, 63, 47);
+  const fs::path l1 = mDir / "layer1.exr", l2 = mDir / "layer2.exr", l3 = mDir / "layer3.exr";
+  deepimage::test::writeLayer(l1, deepimage::test::randomLayer(box(0, 0, 47, 31), display, 11));
+  deepimage::test::writeLayer(l2, deepimage::test::randomLayer(box(20, 10, 63, 47), display, 12));
+  deepimage::test::writeLayer(l3, deepimage::test::randomLayer(box(-8, 30, 30, 55), display, 13));
+  const fs::path merged = mDir / "merged.exr", ours = mDir / "merged-flat.exr";
+  const fs::path theirs = mDir / "oiio-merged-flat.exr";
+  const auto m = runCli("merge " + l1.string() + " " + l2.string() + " " + l3.string() +
+                        " -q -o " + merged.string());
+  ASSERT_EQ(m.exitCode, 0) << m.output;
+  ASSERT_EQ(runCli("flatten -q " + merged.string() + " " + ours.string()).exitCode, 0);
+  ASSERT_EQ(shell("oiiotool " + l1.string() + " " + l2.string() + " --deepmerge " + l3.string() +
+                  " --deepmerge --flatten --ch R,G,B,A -o " + theirs.string()),
+            0);
+  // The union of the data windows, in the union of the display windows, as oiiotool has it.
+  const std::string windows = "-8, 0, 63, 55 / 0, 0, 63, 47";
+  EXPECT_EQ(oiioWindows(merged), windows);
+  EXPECT_EQ(oiioWindows(ours), windows);
+  EXPECT_EQ(oiioWindows(theirs), windows);
+  float worst = 0.0f;
+  const double share = agreement(readFlatWindowed(ours), readFlatWindowed(theirs),
+                                 box(-8, 0, 63, 55), 2.0f / 255.0f, &worst);
+  EXPECT_GE(share, 0.9999) << "worst difference " << worst;
+  // oiiotool flattens our merged file the same way.
+  const fs::path theirsOfOurs = mDir / "oiio-flat-of-ours.exr";
+  ASSERT_EQ(shell("oiiotool " + merged.string() + " --flatten --ch R,G,B,A -o " +
+                  theirsOfOurs.string()),
+            0);
+  EXPECT_GE(agreement(readFlatWindowed(ours), readFlatWindowed(theirsOfOurs), box(-8, 0, 63, 55),
+                      2.0f / 255.0f),
+            0.9999);
+}
+
+TEST_F(OiioInterop, OiiotoolSeesTheInputsWindowsInOurOutputs) {
+  const fs::path layer = mDir / "windowed.exr";
+  deepimage::test::writeLayer(layer,
+                              deepimage::test::randomLayer(box(5, 9, 40, 30), box(0, 0, 47, 35), 21));
+  ASSERT_EQ(oiioWindows(layer), "5, 9, 40, 30 / 0, 0, 47, 35");
+  const fs::path flat = mDir / "windowed-flat.exr", merged = mDir / "windowed-merged.exr";
+  ASSERT_EQ(runCli("flatten -q " + layer.string() + " " + flat.string()).exitCode, 0);
+  ASSERT_EQ(runCli("merge -q " + layer.string() + " -o " + merged.string()).exitCode, 0);
+  EXPECT_EQ(oiioWindows(flat), oiioWindows(layer));
+  EXPECT_EQ(oiioWindows(merged), oiioWindows(layer));
 }
 
 }  // namespace

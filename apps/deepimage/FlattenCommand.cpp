@@ -1,5 +1,7 @@
-// deepimage flatten: composite a deep OpenEXR file into a flat image, with the same `over`
-// arithmetic as every resolve technique, so a flattened file matches a direct render.
+// deepimage flatten: composite a deep OpenEXR file into a flat image, in float from the
+// samples as the file has them (HDR and half colour kept), a band of rows at a time. An EXR
+// keeps the file's data and display windows; a PNG covers the display window, background where
+// the data window has no pixels.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -7,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "CommandSupport.h"
 #include "Commands.h"
+#include "Progress.h"
 #include "deepimage/Composite.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
@@ -20,6 +24,8 @@ struct FlattenOptions {
   std::string input;
   std::string output;
   std::string background = "0,0,0,0";
+  std::string maxMemory;
+  bool quiet = false;
 };
 
 // "r,g,b,a": four finite numbers, used as compositeOver uses its background: as given.
@@ -42,19 +48,46 @@ glm::vec4 parseBackground(const std::string& text) {
   return c;
 }
 
+// The flattened data window placed in the display window, for formats without windows.
+Image overDisplayWindow(const Image& flat, const DeepReadReport& r, glm::vec4 background) {
+  const PixelWindow& display = r.displayWindow;
+  if (display.width64() > kDeepExrMaxDimension || display.height64() > kDeepExrMaxDimension)
+    throw Error("the display window " + describe(display) + " is over " +
+                std::to_string(kDeepExrMaxDimension) +
+                " pixels on a side: write .exr, which keeps the data window");
+  Image out(display.width(), display.height(), background);
+  const PixelWindow both = intersectionOf(r.dataWindow, display);
+  for (int y = both.minY; y <= both.maxY; ++y)
+    for (int x = both.minX; x <= both.maxX; ++x)
+      out.at(x - display.minX, y - display.minY) =
+          flat.at(x - r.dataWindow.minX, y - r.dataWindow.minY);
+  return out;
+}
+
 int runFlatten(const FlattenOptions& o) {
-  imageFormatFor(o.output);  // refuse an unsupported extension before reading anything
+  const ImageFormat format = imageFormatFor(o.output);  // refused before reading anything
   const glm::vec4 background = parseBackground(o.background);
+  DeepReadOptions read;
+  if (!o.maxMemory.empty()) read.maxMemoryBytes = parseBytes(o.maxMemory);
+  Progress progress(!o.quiet);
+  progress.stage("flattening " + o.input);
+  read.progress = [&progress](double f) { progress.fraction(f); };
   DeepReadReport report;
-  const DeepImage deep = readDeepExr(o.input, &report);  // sorted front to back
+  const Image flat = flattenDeepExr(o.input, background, &report, read);
+  progress.done();
   for (const std::string& note : report.notes)
-    std::fprintf(stderr, "deepimage: note: %s\n", note.c_str());
-  Image image(deep.width(), deep.height());
-  for (size_t p = 0; p < deep.pixelCount(); ++p)
-    image.pixels[p] = compositeOver(deep.pixel(p), background);
-  writeImage(o.output, image);
-  std::printf("wrote %s (%dx%d, %llu samples)\n", o.output.c_str(), image.width, image.height,
-              static_cast<unsigned long long>(deep.fragmentCount()));
+    std::fprintf(stderr, "deepimage: note: %s
+", note.c_str());
+  if (format == ImageFormat::Png)
+    writePng(o.output, overDisplayWindow(flat, report, background));
+  else
+    writeExr(o.output, flat, report.dataWindow, report.displayWindow);
+  std::printf("wrote %s (%dx%d, data window %s, %llu samples)
+", o.output.c_str(),
+              format == ImageFormat::Png ? report.displayWindow.width() : flat.width,
+              format == ImageFormat::Png ? report.displayWindow.height() : flat.height,
+              describe(report.dataWindow).c_str(),
+              static_cast<unsigned long long>(report.samples));
   return 0;
 }
 
@@ -66,6 +99,9 @@ CommandRun addFlattenCommand(CLI::App& app) {
   cmd->add_option("input", o->input, "A deep OpenEXR file")->required();
   cmd->add_option("output", o->output, "The flat image (.png or .exr)")->required();
   cmd->add_option("--background", o->background, "Background colour r,g,b,a (default 0,0,0,0)");
+  cmd->add_option("--max-memory", o->maxMemory,
+                  "Memory the flat image may take, e.g. 8G (default: 3/4 of this machine's)");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   return [o] { return runFlatten(*o); };
 }
 

@@ -1,25 +1,51 @@
-// deepimage info: what a deep OpenEXR file holds: size, samples, depth complexity, channels,
-// state and compression, and anything the reader could not keep exactly.
+// deepimage info: what a deep OpenEXR file holds: size and windows, samples, depth complexity,
+// channels, state and compression. Only the sample counts are read, so a file of any size
+// answers in memory that does not grow with its samples.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "Commands.h"
+#include "Progress.h"
 #include "deepimage/DeepExr.h"
 
 namespace deepimage::cli {
 namespace {
 
-int runInfo(const std::string& path) {
+struct InfoOptions {
+  std::string path;
+  bool quiet = false;
+};
+
+int runInfo(const InfoOptions& o) {
   DeepReadReport report;
-  const DeepImage image = readDeepExr(path, &report);
-  const DepthComplexity dc = image.depthComplexity();
-  std::printf("%s: deep %s OpenEXR, %dx%d\n", path.c_str(), report.tiled ? "tiled" : "scanline",
-              image.width(), image.height());
-  std::printf("samples: %llu\n", static_cast<unsigned long long>(dc.totalFragments));
+  uint64_t covered = 0;
+  uint32_t peak = 0;
+  Progress progress(!o.quiet);
+  progress.stage("reading the sample counts of " + o.path);
+  DeepReadOptions read;
+  read.progress = [&progress](double f) { progress.fraction(f); };
+  readDeepExrCounts(
+      o.path,
+      [&](int, std::span<const uint32_t> row) {
+        for (uint32_t n : row) {
+          covered += n > 0;
+          peak = std::max(peak, n);
+        }
+      },
+      &report, read);
+  progress.done();
+  const uint64_t total = report.samples;
+  const double pixels = double(report.dataWindow.width64()) * double(report.dataWindow.height64());
+  std::printf("%s: deep %s OpenEXR, %dx%d\n", o.path.c_str(), report.tiled ? "tiled" : "scanline",
+              report.dataWindow.width(), report.dataWindow.height());
+  std::printf("data window: %s\n", describe(report.dataWindow).c_str());
+  std::printf("display window: %s\n", describe(report.displayWindow).c_str());
+  std::printf("samples: %llu\n", static_cast<unsigned long long>(total));
   std::printf("depth complexity: peak %u, mean %.2f over %llu covered pixels (%.2f over all)\n",
-              dc.peak, dc.meanOverCovered, static_cast<unsigned long long>(dc.coveredPixels),
-              image.pixelCount() ? double(dc.totalFragments) / double(image.pixelCount()) : 0.0);
+              peak, covered ? double(total) / double(covered) : 0.0,
+              static_cast<unsigned long long>(covered), pixels > 0 ? double(total) / pixels : 0.0);
   std::string channels;
   for (const std::string& c : report.channels) channels += (channels.empty() ? "" : ", ") + c;
   std::printf("channels: %s\n", channels.c_str());
@@ -33,9 +59,10 @@ int runInfo(const std::string& path) {
 
 CommandRun addInfoCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Describe a deep OpenEXR file");
-  auto path = std::make_shared<std::string>();
-  cmd->add_option("file", *path, "A deep OpenEXR file (scanline or tiled)")->required();
-  return [path] { return runInfo(*path); };
+  auto o = std::make_shared<InfoOptions>();
+  cmd->add_option("file", o->path, "A deep OpenEXR file (scanline or tiled)")->required();
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
+  return [o] { return runInfo(*o); };
 }
 
 }  // namespace deepimage::cli

@@ -61,12 +61,18 @@ int runStats(const StatsOptions& o) {
   if (asFile.extension() == ".exr") {
     // A deep OpenEXR file: its sample counts are its depth complexity.
     if (!o.view.empty() || size) throw Error("--view and --size do not apply to a deep file");
-    progress.stage("reading " + o.scene);
-    const DeepImage deep = readDeepExr(asFile);
+    // Only the counts are read: memory does not grow with the samples.
+    progress.stage("reading the sample counts of " + o.scene);
+    DeepReadOptions read;
+    read.progress = [&progress](double f) { progress.fraction(f); };
+    DeepReadReport report;
+    readDeepExrCounts(
+        asFile,
+        [&](int, std::span<const uint32_t> row) { counts.insert(counts.end(), row.begin(), row.end()); },
+        &report, read);
     progress.done();
-    counts = pixelCounts(deep);
-    width = deep.width();
-    height = deep.height();
+    width = report.dataWindow.width();
+    height = report.dataWindow.height();
     std::printf("deep file %s, %dx%d\n", o.scene.c_str(), width, height);
   } else {
     progress.stage("loading " + o.scene);

@@ -1,13 +1,22 @@
 #pragma once
 // Deep OpenEXR files: a DeepImage as a deep scanline file, and any deep scanline or deep tiled
 // file back as a DeepImage. OpenEXR deep samples are premultiplied; Fragments are straight, so
-// colour is multiplied by alpha on the way out and divided on the way in.
+// colour is multiplied by alpha on the way out and divided on the way in. Files keep their data
+// and display windows (PixelWindow.h) through every read and write.
+//
+// Fragments hold 8-bit colour; production files hold half or float HDR colour. What must not
+// lose it (merge, flatten) works on DeepSamples instead: the samples in float as the file has
+// them, premultiplied, with Z and ZBack.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "deepimage/DeepImage.h"
+#include "deepimage/Image.h"
+#include "deepimage/PixelWindow.h"
 
 namespace deepimage {
 
@@ -17,11 +26,41 @@ struct DeepExrOptions {
   bool halfChannels = false;
 };
 
-// Writes a deep scanline OpenEXR file (ZIPS): channels R, G, B, A (premultiplied), Z and
-// ZBack (= Z: fragments are point samples), each pixel's samples front to back, and a
-// deepImageState of tidy, or sorted when a pixel holds two samples at the same depth. The file
-// appears whole or not at all. Throws FileError naming the path.
+// Writes a deep scanline OpenEXR file (ZIPS) with the image's data and display windows:
+// channels R, G, B, A (premultiplied), Z and ZBack (= Z: fragments are point samples), each
+// pixel's samples front to back, and a deepImageState of tidy, or sorted when a pixel holds two
+// samples at the same depth. The file appears whole or not at all. Throws FileError naming the
+// path.
 void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
+                  DeepExrOptions options = {});
+
+// One deep sample as a file holds it: premultiplied colour, front depth Z and back depth ZBack.
+struct DeepSample {
+  float front = 0.0f;  // Z
+  float back = 0.0f;   // ZBack; equal to front for a point sample
+  float r = 0.0f, g = 0.0f, b = 0.0f, a = 0.0f;
+  bool isVolume() const { return back > front; }
+};
+
+// A deep image as float samples: pixel p of the data window (row by row) holds samples
+// offsets[p] .. offsets[p + 1].
+struct DeepSamples {
+  PixelWindow dataWindow;
+  PixelWindow displayWindow;
+  std::vector<uint64_t> offsets{0};
+  std::vector<DeepSample> samples;
+  bool halfColour = false;  // every colour channel the file had (R, G, B, A) was half
+
+  size_t pixelCount() const { return size_t(dataWindow.width()) * size_t(dataWindow.height()); }
+  std::span<const DeepSample> pixel(size_t p) const {
+    return {samples.data() + offsets[p], samples.data() + offsets[p + 1]};
+  }
+};
+
+// Writes DeepSamples as given (each pixel's samples must already be in file order), R, G, B, A
+// half when options.halfChannels. The deepImageState written is what the samples are: tidy,
+// sorted or messy.
+void writeDeepExr(const std::filesystem::path& path, const DeepSamples& image,
                   DeepExrOptions options = {});
 
 // What reading a file found beyond the pixels: its header, for `deepimage info`, and notes on
@@ -32,19 +71,63 @@ struct DeepReadReport {
   std::string compression;
   std::string deepImageState;  // "messy", "sorted", "non-overlapping", "tidy" or "none"
   bool tiled = false;
+  PixelWindow dataWindow;
+  PixelWindow displayWindow;
+  bool halfColour = false;  // every colour channel present (R, G, B, A) is half
+  uint64_t samples = 0;     // as the file's counts give them, before volume samples are split
 };
 
 // Limits that keep a hostile header from making the reader allocate without bound.
 inline constexpr int kDeepExrMaxDimension = 16384;
 inline constexpr uint64_t kDeepExrMaxSamples = uint64_t(1) << 31;
 
+// The memory a read may take when the caller names no budget: three quarters of this machine's
+// physical memory.
+uint64_t defaultDeepReadBudget();
+
+struct DeepReadOptions {
+  // Bytes the pixels read into memory may take; 0: defaultDeepReadBudget(). A file whose
+  // sample counts need more is refused (FileError) before its samples are read.
+  uint64_t maxMemoryBytes = 0;
+  // Called now and then with the fraction of the file read so far, from the reading thread.
+  std::function<void(double)> progress;
+};
+
 // Reads a deep scanline or deep tiled OpenEXR file (level 0 of a tiled one) with its samples
-// in any order; returns them sorted front to back. R, G, B, A are taken as premultiplied and
-// made straight RGBA8 (alpha 0 gives colour 0); a missing A means opaque; Z is required;
-// other channels are ignored with a note. Volume samples (ZBack > Z) are split and merged by
-// OpenEXR's rules until none overlap, each piece a fragment at its front depth, so flattening
-// the result is OpenEXR's flattening (a note counts them). Truncated, corrupt or hostile files,
-// NaN or negative depths throw FileError naming the path.
-DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report = nullptr);
+// in any order; returns them sorted front to back, with the file's windows. R, G, B, A are
+// taken as premultiplied and made straight RGBA8 (alpha 0 gives colour 0); a missing A means
+// opaque; Z is required; other channels are ignored with a note. Volume samples (ZBack > Z)
+// are split and merged by OpenEXR's rules until none overlap, each piece a fragment at its
+// front depth, so flattening the result is OpenEXR's flattening (a note counts them).
+// Truncated, corrupt or hostile files, NaN or negative depths throw FileError naming the path.
+DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report = nullptr,
+                      const DeepReadOptions& options = {});
+
+// The same file as float samples, as the file has them (volume samples kept, order kept).
+DeepSamples readDeepExrSamples(const std::filesystem::path& path,
+                               DeepReadReport* report = nullptr,
+                               const DeepReadOptions& options = {});
+
+// Only the sample counts, a row at a time (row y of the data window, first x first): what
+// `info` and `stats` need, in memory that does not grow with the samples.
+void readDeepExrCounts(const std::filesystem::path& path,
+                       const std::function<void(int y, std::span<const uint32_t> row)>& onRow,
+                       DeepReadReport* report = nullptr, const DeepReadOptions& options = {});
+
+// Composites every pixel of the file over background, a band of rows at a time in float from
+// the samples as the file has them (volume samples split by OpenEXR's rules, then `over` front
+// to back): no 8-bit rounding, memory bounded by the output image. The image covers the data
+// window; report->dataWindow and displayWindow say where it sits.
+Image flattenDeepExr(const std::filesystem::path& path, glm::vec4 background,
+                     DeepReadReport* report = nullptr, const DeepReadOptions& options = {});
+
+// One pixel's samples made tidy by OpenEXR's rules (split where they overlap, merged where they
+// coincide, sorted front to back), then composited over background.
+glm::vec4 flattenSamples(std::span<const DeepSample> samples, glm::vec4 background);
+
+// Deep merge: every input's samples over the union of their data windows (and of their
+// display windows), each pixel made tidy (OpenEXR's rules: volume samples split where samples
+// overlap, coincident samples merged, front to back). halfColour is set when every input's is.
+DeepSamples mergeDeep(std::span<const DeepSamples> inputs);
 
 }  // namespace deepimage

@@ -2,12 +2,15 @@
 // The canonical deep image: every pixel's fragments, packed like the linearized LFB
 // (offsets[p] .. offsets[p + 1] index pixel p's fragments). Every LFB exports to it; files,
 // statistics and tests read it. Order within a pixel is whatever the producer gave unless
-// sortPixels() was called.
+// sortPixels() was called. Pixel p is (dataWindow.minX + p % width, dataWindow.minY + p / width)
+// inside the display window, as an OpenEXR file places it; renders make both windows the
+// image, (0,0)-(width-1,height-1).
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "deepimage/Fragment.h"
+#include "deepimage/PixelWindow.h"
 
 namespace deepimage {
 
@@ -21,11 +24,18 @@ struct DepthComplexity {
 class DeepImage {
  public:
   DeepImage() = default;
+  // Data window = display window = (0,0)-(width-1,height-1).
   DeepImage(int width, int height, std::vector<uint64_t> offsets, std::vector<Fragment> fragments);
+  // The pixels of dataWindow (not empty), placed in displayWindow (any window, even disjoint).
+  DeepImage(PixelWindow dataWindow, PixelWindow displayWindow, std::vector<uint64_t> offsets,
+            std::vector<Fragment> fragments);
 
-  int width() const { return mWidth; }
-  int height() const { return mHeight; }
-  size_t pixelCount() const { return size_t(mWidth) * size_t(mHeight); }
+  const PixelWindow& dataWindow() const { return mDataWindow; }
+  const PixelWindow& displayWindow() const { return mDisplayWindow; }
+
+  int width() const { return mDataWindow.width(); }
+  int height() const { return mDataWindow.height(); }
+  size_t pixelCount() const { return size_t(width()) * size_t(height()); }
   uint64_t fragmentCount() const { return mFragments.size(); }
 
   std::span<const Fragment> pixel(size_t index) const {
@@ -44,8 +54,10 @@ class DeepImage {
   DepthComplexity depthComplexity() const;
 
  private:
-  int mWidth = 0;
-  int mHeight = 0;
+  void checkOffsets() const;
+
+  PixelWindow mDataWindow;
+  PixelWindow mDisplayWindow;
   std::vector<uint64_t> mOffsets{0};
   std::vector<Fragment> mFragments;
 };

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "deepimage/Image.h"
+#include "deepimage/PixelWindow.h"
 
 namespace deepimage {
 
@@ -16,6 +17,9 @@ ImageFormat imageFormatFor(const std::filesystem::path& path);
 void writePng(const std::filesystem::path& path, const Image& image);
 // Half-float RGBA OpenEXR, scanline, ZIP compression.
 void writeExr(const std::filesystem::path& path, const Image& image);
+// The same with the image as the pixels of dataWindow (its size) inside displayWindow.
+void writeExr(const std::filesystem::path& path, const Image& image, const PixelWindow& dataWindow,
+              const PixelWindow& displayWindow);
 void writeImage(const std::filesystem::path& path, const Image& image);
 
 // Reads an 8-bit PNG back (RGBA, values / 255); for tests and tools.

@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstdint>
 
 #include "deepimage/DepthComplexity.h"
 #include "deepimage/Error.h"
@@ -11,11 +12,26 @@ namespace deepimage {
 
 DeepImage::DeepImage(int width, int height, std::vector<uint64_t> offsets,
                      std::vector<Fragment> fragments)
-    : mWidth(width),
-      mHeight(height),
+    : mOffsets(std::move(offsets)), mFragments(std::move(fragments)) {
+  if (width < 0 || height < 0) throw Error("DeepImage: negative size");
+  mDataWindow = mDisplayWindow = PixelWindow::ofSize(width, height);
+  checkOffsets();
+}
+
+DeepImage::DeepImage(PixelWindow dataWindow, PixelWindow displayWindow,
+                     std::vector<uint64_t> offsets, std::vector<Fragment> fragments)
+    : mDataWindow(dataWindow),
+      mDisplayWindow(displayWindow),
       mOffsets(std::move(offsets)),
       mFragments(std::move(fragments)) {
-  if (width < 0 || height < 0 || mOffsets.size() != pixelCount() + 1 || mOffsets.front() != 0 ||
+  if (dataWindow.empty() || dataWindow.width64() > INT32_MAX ||
+      dataWindow.height64() > INT32_MAX || displayWindow.empty())
+    throw Error("DeepImage: empty or oversized window");
+  checkOffsets();
+}
+
+void DeepImage::checkOffsets() const {
+  if (mOffsets.size() != pixelCount() + 1 || mOffsets.front() != 0 ||
       mOffsets.back() != mFragments.size())
     throw Error("DeepImage: offsets do not match the size and fragment count");
 }

@@ -1,2 +1,2 @@
 target_sources(deepimage_lib PRIVATE AtomicFile.cpp PngIO.cpp ExrIO.cpp ImageIO.cpp
-                             DeepExrWriter.cpp DeepExrReader.cpp VolumeSamples.cpp)
+                             DeepExrWriter.cpp DeepExrReader.cpp VolumeSamples.cpp DeepMerge.cpp)

@@ -1,6 +1,8 @@
-// Reading deep OpenEXR files into a DeepImage. Files come from anywhere, so nothing in a header
-// is trusted: the size is capped, the sample counts are read (a band at a time) and summed
-// before any per-sample memory is allocated, and every OpenEXR exception becomes a FileError.
+// Reading deep OpenEXR files: as a DeepImage of fragments, as float samples, as counts only, or
+// flattened a band at a time. Files come from anywhere, so nothing in a header is trusted: the
+// size is capped, the sample counts are read (a band at a time) and summed, and what they need
+// checked against the memory budget, before any per-sample memory is allocated; every OpenEXR
+// exception becomes a FileError.
 #include <ImfChannelList.h>
 #include <ImfDeepFrameBuffer.h>
 #include <ImfDeepImageStateAttribute.h>
@@ -10,12 +12,16 @@
 #include <ImfMultiPartInputFile.h>
 #include <ImfPartType.h>
 #include <ImfTileDescription.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -34,8 +40,11 @@ namespace {
 // so a file cannot hold more sample bytes than this many times its size. Counts that claim
 // more are lies, refused before they cost memory.
 constexpr uint64_t kMaxExpansion = 2048;
-// Scanline bands grow to about this many samples, bounding the temporary channel buffers.
-constexpr uint64_t kBandSamples = uint64_t(1) << 24;
+// Sample bands grow to about this many samples, bounding the temporary channel buffers (about
+// 48 bytes a sample: six float channels and the samples made of them).
+constexpr uint64_t kBandSamples = uint64_t(1) << 21;
+// Scanline rows whose counts are read at once.
+constexpr int kCountRows = 64;
 
 std::string compressionName(Imf::Compression c) {
   switch (c) {
@@ -259,49 +268,93 @@ void checkHeaderSizes(const std::filesystem::path& path, uintmax_t fileSize) {
   }
 }
 
-DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
-  const std::string where = path.string();
+// An open deep part, its header checked and described in the report, read as bands of rows:
+// counts only, or counts and samples. Every product of this file (fragments, float samples,
+// counts, a flattened image) is one pass or two over it.
+class DeepExrFile {
+ public:
+  DeepExrFile(const std::filesystem::path& path, DeepReadReport& report,
+              const DeepReadOptions& options);
+
+  const PixelWindow& dataWindow() const { return mReport.dataWindow; }
+  size_t width() const { return mWidth; }
+  size_t pixelCount() const { return mWidth * size_t(mReport.dataWindow.height()); }
+
+  // Refuses (FileError) a read needing more than the memory budget.
+  void checkMemory(uint64_t bytes, const std::string& what) const;
+
+  // Rows [y0, y1) and their counts, first row first, read in bands; progress runs from `from`
+  // to `to` of the whole read.
+  using CountBand = std::function<void(int y0, int y1, const unsigned* counts)>;
+  void forEachCountBand(const CountBand& onBand, double from, double to);
+
+  // The same with the samples, in bands of at most about kBandSamples samples (unless one row
+  // of pixels or tiles holds more): counts[i] samples of pixel i of the band, in file order.
+  using SampleBand =
+      std::function<void(int y0, int y1, const unsigned* counts, const io::DeepSample* samples)>;
+  void forEachSampleBand(const SampleBand& onBand, double from, double to);
+
+ private:
+  enum { R, G, B, A, Z, ZBack, kChannels };
+  void readCountBand(int y0, int y1, std::vector<unsigned>& counts);
+  void checkTotal(uint64_t total) const;
+  void progress(double f) const {
+    if (mOptions.progress) mOptions.progress(f);
+  }
+
+  std::string mWhere;
+  DeepReadReport& mReport;
+  const DeepReadOptions& mOptions;
+  uint64_t mFileSize = 0;
+  std::unique_ptr<Imf::MultiPartInputFile> mFile;
+  std::unique_ptr<DeepSource> mSource;
+  size_t mWidth = 0;
+  bool mPresent[kChannels] = {};
+  uint64_t mPlausible = 0;
+};
+
+const char* const kChannelNames[] = {"R", "G", "B", "A", "Z", "ZBack"};
+
+DeepExrFile::DeepExrFile(const std::filesystem::path& path, DeepReadReport& report,
+                         const DeepReadOptions& options)
+    : mWhere(path.string()), mReport(report), mOptions(options) {
   std::error_code ec;
-  const uintmax_t fileSize = std::filesystem::file_size(path, ec);
-  if (ec) throw FileError(where, "cannot read: " + ec.message());
-  checkHeaderSizes(path, fileSize);
+  mFileSize = std::filesystem::file_size(path, ec);
+  if (ec) throw FileError(mWhere, "cannot read: " + ec.message());
+  checkHeaderSizes(path, mFileSize);
 
   io::useExrThreads();
-  Imf::MultiPartInputFile file(path.c_str());
-  if (file.parts() < 1) throw FileError(where, "no image parts");
-  const Imf::Header& header = file.header(0);
-  if (file.parts() > 1)
-    report.notes.push_back("the file has " + std::to_string(file.parts()) +
+  mFile = std::make_unique<Imf::MultiPartInputFile>(path.c_str());
+  if (mFile->parts() < 1) throw FileError(mWhere, "no image parts");
+  const Imf::Header& header = mFile->header(0);
+  if (mFile->parts() > 1)
+    report.notes.push_back("the file has " + std::to_string(mFile->parts()) +
                            " parts; only the first was read");
   const std::string type = header.hasType() ? header.type() : std::string("scanlineimage");
   if (type != Imf::DEEPSCANLINE && type != Imf::DEEPTILE)
-    throw FileError(where, "not a deep OpenEXR image (its type is " + type + ")");
+    throw FileError(mWhere, "not a deep OpenEXR image (its type is " + type + ")");
   report.tiled = type == Imf::DEEPTILE;
   report.compression = compressionName(header.compression());
   const auto* state = header.findTypedAttribute<Imf::DeepImageStateAttribute>("deepImageState");
   report.deepImageState = state ? stateName(state->value()) : "none";
 
   const Imath::Box2i dw = header.dataWindow();
-  const int64_t w64 = int64_t(dw.max.x) - dw.min.x + 1;
-  const int64_t h64 = int64_t(dw.max.y) - dw.min.y + 1;
+  const Imath::Box2i disp = header.displayWindow();
+  report.dataWindow = {dw.min.x, dw.min.y, dw.max.x, dw.max.y};
+  report.displayWindow = {disp.min.x, disp.min.y, disp.max.x, disp.max.y};
+  const int64_t w64 = report.dataWindow.width64();
+  const int64_t h64 = report.dataWindow.height64();
   if (w64 < 1 || h64 < 1 || w64 > kDeepExrMaxDimension || h64 > kDeepExrMaxDimension)
-    throw FileError(where, "data window of " + std::to_string(w64) + "x" + std::to_string(h64) +
-                               " pixels is outside 1.." + std::to_string(kDeepExrMaxDimension) +
-                               " on a side");
-  const int width = int(w64);
-  const int height = int(h64);
-  const size_t w = size_t(width);
-  if (header.displayWindow() != dw)
-    report.notes.push_back(
-        "the display window differs from the data window; the image is "
-        "the data window");
+    throw FileError(mWhere, "data window of " + std::to_string(w64) + "x" + std::to_string(h64) +
+                                " pixels is outside 1.." + std::to_string(kDeepExrMaxDimension) +
+                                " on a side");
+  if (report.displayWindow.empty()) throw FileError(mWhere, "the display window is empty");
+  mWidth = size_t(w64);
 
-  // The channels a Fragment holds; the rest are ignored, but their bytes still count toward
+  // The channels a sample holds here; the rest are ignored, but their bytes still count toward
   // what the file must contain.
-  enum { R, G, B, A, Z, ZBack, kChannels };
-  const char* names[kChannels] = {"R", "G", "B", "A", "Z", "ZBack"};
-  bool present[kChannels] = {};
   uint64_t bytesPerSample = 0;
+  bool allHalf = true;
   std::vector<std::string> ignored;
   for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
     const std::string name = it.name();
@@ -309,169 +362,246 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
     bytesPerSample += typeSize(it.channel().type);
     bool known = false;
     for (int c = 0; c < kChannels; ++c)
-      if (name == names[c]) present[c] = known = true;
+      if (name == kChannelNames[c]) {
+        mPresent[c] = known = true;
+        if (c <= A && it.channel().type != Imf::HALF) allHalf = false;
+      }
     if (!known) ignored.push_back(name);
   }
-  if (!present[Z]) throw FileError(where, "deep image has no Z channel");
+  if (!mPresent[Z]) throw FileError(mWhere, "deep image has no Z channel");
+  report.halfColour = allHalf && (mPresent[R] || mPresent[G] || mPresent[B] || mPresent[A]);
   if (!ignored.empty()) {
     std::string list;
     for (const std::string& n : ignored) list += (list.empty() ? "" : ", ") + n;
     report.notes.push_back("ignored channels: " + list);
   }
-  if (!present[A]) report.notes.push_back("no A channel: every sample is taken as opaque");
-  if (!present[R] || !present[G] || !present[B])
+  if (!mPresent[A]) report.notes.push_back("no A channel: every sample is taken as opaque");
+  if (!mPresent[R] || !mPresent[G] || !mPresent[B])
     report.notes.push_back("missing colour channels read as 0");
 
-  std::unique_ptr<DeepSource> source;
   if (report.tiled) {
     const Imf::TileDescription td = header.tileDescription();
     if (td.mode != Imf::ONE_LEVEL)
       report.notes.push_back("the file has mipmap or ripmap levels; only level 0 was read");
-    source = std::make_unique<TiledSource>(file, dw.min.y);
+    mSource = std::make_unique<TiledSource>(*mFile, dw.min.y);
   } else {
-    source = std::make_unique<ScanLineSource>(file);
+    mSource = std::make_unique<ScanLineSource>(*mFile);
   }
+  mPlausible =
+      std::max<uint64_t>(mFileSize, 1) * kMaxExpansion / std::max<uint64_t>(bytesPerSample, 1);
+}
 
-  // Pass 1: the sample counts, a band at a time, summed as they arrive so a lying file is
-  // refused before its samples are allocated, and a truncated one fails before its full size.
-  const uint64_t plausible =
-      std::max<uint64_t>(fileSize, 1) * kMaxExpansion / std::max<uint64_t>(bytesPerSample, 1);
-  std::vector<uint64_t> offsets{0};
+void DeepExrFile::checkMemory(uint64_t bytes, const std::string& what) const {
+  const uint64_t budget = mOptions.maxMemoryBytes ? mOptions.maxMemoryBytes : defaultDeepReadBudget();
+  if (bytes <= budget) return;
+  const auto mib = [](uint64_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; };
+  throw FileError(mWhere, what + " would take " + mib(bytes) + ", over the memory budget of " +
+                              mib(budget) +
+                              (mOptions.maxMemoryBytes ? " (--max-memory)"
+                                                       : " (3/4 of this machine's memory; "
+                                                         "--max-memory sets another)"));
+}
+
+void DeepExrFile::checkTotal(uint64_t total) const {
+  if (total > kDeepExrMaxSamples)
+    throw FileError(mWhere, "sample counts total more than " + std::to_string(kDeepExrMaxSamples) +
+                                " samples, the most this reader accepts");
+  if (total > mPlausible)
+    throw FileError(mWhere, "sample counts claim " + std::to_string(total) +
+                                " samples, more than a file of " + std::to_string(mFileSize) +
+                                " bytes can hold: the file is corrupt");
+}
+
+void DeepExrFile::readCountBand(int y0, int y1, std::vector<unsigned>& counts) {
+  counts.assign(size_t(y1 - y0) * mWidth, 0);
+  Imf::DeepFrameBuffer fb;
+  fb.insertSampleCountSlice(Imf::Slice(
+      Imf::UINT, sliceBase(counts.data(), sizeof(unsigned), dataWindow().minX, y0, mWidth),
+      sizeof(unsigned), sizeof(unsigned) * mWidth));
+  mSource->setFrameBuffer(fb);
+  mSource->readCounts(y0, y1);
+}
+
+// Counts a band at a time, summed as they arrive so a lying file is refused before its samples
+// are allocated, and a truncated one fails before its full size.
+void DeepExrFile::forEachCountBand(const CountBand& onBand, double from, double to) {
+  const PixelWindow& dw = dataWindow();
   std::vector<unsigned> counts;
-  std::vector<std::pair<int, int>> bands;  // data window rows [first, second)
-  for (int y0 = dw.min.y; y0 <= dw.max.y;) {
-    const int y1 = std::min(dw.max.y + 1, source->minimumBandEnd(y0) + (report.tiled ? 0 : 63));
-    counts.assign(size_t(y1 - y0) * w, 0);
-    Imf::DeepFrameBuffer fb;
-    fb.insertSampleCountSlice(
-        Imf::Slice(Imf::UINT, sliceBase(counts.data(), sizeof(unsigned), dw.min.x, y0, w),
-                   sizeof(unsigned), sizeof(unsigned) * w));
-    source->setFrameBuffer(fb);
-    source->readCounts(y0, y1);
-    offsets.reserve(offsets.size() + counts.size());
-    for (unsigned n : counts) offsets.push_back(offsets.back() + n);
-    const uint64_t total = offsets.back();
-    if (total > kDeepExrMaxSamples)
-      throw FileError(where, "sample counts total more than " + std::to_string(kDeepExrMaxSamples) +
-                                 " samples, the most this reader accepts");
-    if (total > plausible)
-      throw FileError(where, "sample counts claim " + std::to_string(total) +
-                                 " samples, more than a file of " + std::to_string(fileSize) +
-                                 " bytes can hold: the file is corrupt");
-    bands.push_back({y0, y1});
+  uint64_t total = 0;
+  for (int y0 = dw.minY; y0 <= dw.maxY;) {
+    const int y1 =
+        std::min(dw.maxY + 1, mSource->minimumBandEnd(y0) + (mReport.tiled ? 0 : kCountRows - 1));
+    readCountBand(y0, y1, counts);
+    for (unsigned n : counts) total += n;
+    checkTotal(total);
+    onBand(y0, y1, counts.data());
+    progress(from + (to - from) * double(y1 - dw.minY) / double(dw.height64()));
     y0 = y1;
   }
+  mReport.samples = total;
+}
 
-  // Bands for pass 2: scanline rows (tiled: rows of tiles, OpenEXR's smallest unit) merge
-  // while they hold at most about kBandSamples samples, which bounds the temporary channel
-  // buffers unless a single row or row of tiles holds more.
-  std::vector<std::pair<int, int>> units;
-  if (report.tiled) {
-    units = bands;
-  } else {
-    for (int y = dw.min.y; y <= dw.max.y; ++y) units.push_back({y, y + 1});
-  }
-  std::vector<std::pair<int, int>> dataBands;
-  for (const auto& unit : units) {
-    if (!dataBands.empty()) {
-      auto& last = dataBands.back();
-      const uint64_t n =
-          offsets[size_t(unit.second - dw.min.y) * w] - offsets[size_t(last.first - dw.min.y) * w];
-      if (n <= kBandSamples) {
-        last.second = unit.second;
-        continue;
-      }
-    }
-    dataBands.push_back(unit);
-  }
+void DeepExrFile::forEachSampleBand(const SampleBand& onBand, double from, double to) {
+  const PixelWindow& dw = dataWindow();
+  const size_t w = mWidth;
+  std::vector<unsigned> counts, bandCounts;
+  std::vector<float> channel[kChannels];
+  std::vector<float*> pointers[kChannels];
+  std::vector<io::DeepSample> samples;
+  uint64_t total = 0;
+  forEachCountBand(
+      [&](int cy0, int cy1, const unsigned* countBand) {
+        // Rows (tiled: the whole row of tiles, OpenEXR's smallest unit) grouped into bands of
+        // at most about kBandSamples samples.
+        std::vector<uint64_t> rowSamples(size_t(cy1 - cy0), 0);
+        for (size_t i = 0; i < rowSamples.size() * w; ++i) rowSamples[i / w] += countBand[i];
+        for (int y0 = cy0; y0 < cy1;) {
+          int y1 = y0 + 1;
+          uint64_t n = rowSamples[size_t(y0 - cy0)];
+          while (y1 < cy1 && (mReport.tiled || n + rowSamples[size_t(y1 - cy0)] <= kBandSamples))
+            n += rowSamples[size_t(y1++ - cy0)];
+          total += n;
+          checkTotal(total);
+
+          const size_t pixels = size_t(y1 - y0) * w;
+          const unsigned* expected = countBand + size_t(y0 - cy0) * w;
+          bandCounts.assign(expected, expected + pixels);
+          Imf::DeepFrameBuffer fb;
+          fb.insertSampleCountSlice(Imf::Slice(
+              Imf::UINT, sliceBase(bandCounts.data(), sizeof(unsigned), dw.minX, y0, w),
+              sizeof(unsigned), sizeof(unsigned) * w));
+          for (int c = 0; c < kChannels; ++c) {
+            if (!mPresent[c]) continue;
+            channel[c].assign(size_t(n), 0.0f);
+            pointers[c].resize(pixels);
+            size_t at = 0;
+            for (size_t p = 0; p < pixels; ++p) {
+              pointers[c][p] = channel[c].data() + at;
+              at += expected[p];
+            }
+            fb.insert(kChannelNames[c],
+                      Imf::DeepSlice(Imf::FLOAT,
+                                     sliceBase(pointers[c].data(), sizeof(float*), dw.minX, y0, w),
+                                     sizeof(float*), sizeof(float*) * w, sizeof(float)));
+          }
+          mSource->setFrameBuffer(fb);
+          // OpenEXR reads scanline samples only after the counts were read into this frame
+          // buffer; they must be the counts the buffers were sized for.
+          mSource->readCounts(y0, y1);
+          for (size_t p = 0; p < pixels; ++p)
+            if (bandCounts[p] != expected[p])
+              throw FileError(mWhere, "sample counts changed while reading");
+          mSource->readPixels(y0, y1);
+
+          // Each sample's depth checked (-0 read as +0, which would otherwise sort after every
+          // positive depth by key). A NaN or infinite ZBack cannot bound a volume: such a
+          // sample stays a point.
+          samples.resize(size_t(n));
+          size_t i = 0;
+          for (size_t p = 0; p < pixels; ++p) {
+            for (unsigned k = 0; k < expected[p]; ++k, ++i) {
+              const auto value = [&](int c, float otherwise) {
+                return mPresent[c] ? channel[c][i] : otherwise;
+              };
+              float depth = channel[Z][i];
+              if (std::isnan(depth) || depth < 0.0f)
+                throw FileError(mWhere, "pixel (" + std::to_string(dw.minX + int(p % w)) + ", " +
+                                            std::to_string(y0 + int(p / w)) + ") has a " +
+                                            (std::isnan(depth) ? "NaN" : "negative") +
+                                            " depth (" + std::to_string(depth) + ")");
+              if (depth == 0.0f) depth = 0.0f;
+              const float back = value(ZBack, depth);
+              samples[i] = io::DeepSample{depth,
+                                          std::isfinite(back) ? std::max(back, depth) : depth,
+                                          value(R, 0.0f),
+                                          value(G, 0.0f),
+                                          value(B, 0.0f),
+                                          value(A, 1.0f)};
+            }
+          }
+          onBand(y0, y1, expected, samples.data());
+          y0 = y1;
+        }
+      },
+      from, to);
+}
+
+// Offsets of every pixel of the file from its counts: the first of two passes.
+std::vector<uint64_t> readOffsets(DeepExrFile& file, uint64_t bytesPerSample,
+                                  const std::string& what, double progressTo) {
+  const size_t pixels = file.pixelCount();
+  file.checkMemory(uint64_t(pixels + 1) * sizeof(uint64_t), "the sample offsets of " + what);
+  std::vector<uint64_t> offsets(pixels + 1, 0);  // sized once: growing it per band is quadratic
+  file.forEachCountBand(
+      [&](int y0, int y1, const unsigned* counts) {
+        const size_t p0 = size_t(y0 - file.dataWindow().minY) * file.width();
+        const size_t n = size_t(y1 - y0) * file.width();
+        for (size_t i = 0; i < n; ++i) offsets[p0 + i + 1] = offsets[p0 + i] + counts[i];
+      },
+      0.0, progressTo);
+  file.checkMemory(uint64_t(pixels + 1) * sizeof(uint64_t) + offsets.back() * bytesPerSample,
+                   "the " + std::to_string(offsets.back()) + " samples of " + what);
+  return offsets;
+}
+
+DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report,
+                   const DeepReadOptions& options) {
+  const std::string where = path.string();
+  DeepExrFile file(path, report, options);
+  std::vector<uint64_t> offsets = readOffsets(file, sizeof(Fragment), "the image", 0.2);
 
   // Pass 2: the samples, converted to straight RGBA8 fragments.
   std::vector<Fragment> fragments(size_t(offsets.back()));
-  std::vector<float> channel[kChannels];
-  std::vector<float*> pointers[kChannels];
+  const size_t w = file.width();
+  const PixelWindow& dw = file.dataWindow();
   uint64_t volumeSamples = 0;
   uint64_t splitSamples = 0;
   StraightLosses losses;
   StraightLosses pieceLosses;  // not counted: the samples themselves already were
   std::vector<std::pair<size_t, std::vector<Fragment>>> tidied;  // pixels with volume samples
-  for (const auto& [y0, y1] : dataBands) {
-    const size_t p0 = size_t(y0 - dw.min.y) * w;
-    const size_t p1 = size_t(y1 - dw.min.y) * w;
-    const uint64_t s0 = offsets[p0];
-    const size_t samples = size_t(offsets[p1] - s0);
-    counts.resize(p1 - p0);
-    for (size_t p = p0; p < p1; ++p) counts[p - p0] = unsigned(offsets[p + 1] - offsets[p]);
-    Imf::DeepFrameBuffer fb;
-    fb.insertSampleCountSlice(
-        Imf::Slice(Imf::UINT, sliceBase(counts.data(), sizeof(unsigned), dw.min.x, y0, w),
-                   sizeof(unsigned), sizeof(unsigned) * w));
-    for (int c = 0; c < kChannels; ++c) {
-      if (!present[c]) continue;
-      channel[c].assign(samples, 0.0f);
-      pointers[c].resize(p1 - p0);
-      for (size_t p = p0; p < p1; ++p) pointers[c][p - p0] = channel[c].data() + (offsets[p] - s0);
-      fb.insert(
-          names[c],
-          Imf::DeepSlice(Imf::FLOAT, sliceBase(pointers[c].data(), sizeof(float*), dw.min.x, y0, w),
-                         sizeof(float*), sizeof(float*) * w, sizeof(float)));
-    }
-    source->setFrameBuffer(fb);
-    // OpenEXR reads scanline samples only after the counts were read into this frame buffer;
-    // they must be the counts pass 1 sized the buffers for.
-    source->readCounts(y0, y1);
-    for (size_t p = p0; p < p1; ++p)
-      if (counts[p - p0] != offsets[p + 1] - offsets[p])
-        throw FileError(where, "sample counts changed while reading");
-    source->readPixels(y0, y1);
-
-    // Sample s of pixel p as the file holds it, its depth checked (-0 read as +0, which would
-    // otherwise sort after every positive depth by key). A NaN or infinite ZBack cannot bound
-    // a volume: such a sample stays a point.
-    const auto sampleAt = [&](size_t p, uint64_t s) {
-      const size_t i = size_t(s - s0);
-      const auto value = [&](int c, float otherwise) {
-        return present[c] ? channel[c][i] : otherwise;
-      };
-      float depth = channel[Z][i];
-      if (std::isnan(depth) || depth < 0.0f)
-        throw FileError(where, "pixel (" + std::to_string(p % w) + ", " + std::to_string(p / w) +
-                                   ") has a " + (std::isnan(depth) ? "NaN" : "negative") +
-                                   " depth (" + std::to_string(depth) + ")");
-      if (depth == 0.0f) depth = 0.0f;
-      const float back = value(ZBack, depth);
-      return io::DeepSample{depth,          std::isfinite(back) ? std::max(back, depth) : depth,
-                            value(R, 0.0f), value(G, 0.0f),
-                            value(B, 0.0f), value(A, 1.0f)};
-    };
-    for (size_t p = p0; p < p1; ++p) {
-      bool hasVolume = false;
-      for (uint64_t s = offsets[p]; s < offsets[p + 1]; ++s) {
-        const io::DeepSample d = sampleAt(p, s);
-        if (d.isVolume()) {
-          hasVolume = true;
-          ++volumeSamples;
+  file.forEachSampleBand(
+      [&](int y0, int y1, const unsigned* counts, const io::DeepSample* samples) {
+        const size_t p0 = size_t(y0 - dw.minY) * w;
+        const size_t p1 = size_t(y1 - dw.minY) * w;
+        for (size_t p = p0; p < p1; ++p)
+          if (counts[p - p0] != offsets[p + 1] - offsets[p])
+            throw FileError(where, "sample counts changed while reading");
+        const io::DeepSample* pixelSamples = samples;
+        for (size_t p = p0; p < p1; ++p) {
+          const unsigned n = counts[p - p0];
+          bool hasVolume = false;
+          for (unsigned k = 0; k < n; ++k) {
+            const io::DeepSample& d = pixelSamples[k];
+            if (d.isVolume()) {
+              hasVolume = true;
+              ++volumeSamples;
+            }
+            fragments[size_t(offsets[p] + k)] =
+                straightFragment(d.r, d.g, d.b, d.a, d.front, losses);
+          }
+          if (hasVolume) {
+            std::vector<io::DeepSample> tidy;
+            try {
+              tidy = io::tidyVolumeSamples({pixelSamples, pixelSamples + n},
+                                           kDeepExrMaxSamples - splitSamples);
+            } catch (const std::length_error&) {
+              throw FileError(where, "the volume samples of pixel (" +
+                                         std::to_string(dw.minX + int(p % w)) + ", " +
+                                         std::to_string(dw.minY + int(p / w)) +
+                                         ") split into more than " +
+                                         std::to_string(kDeepExrMaxSamples) + " pieces");
+            }
+            std::vector<Fragment> pieces;
+            pieces.reserve(tidy.size());
+            for (const io::DeepSample& t : tidy)
+              pieces.push_back(straightFragment(t.r, t.g, t.b, t.a, t.front, pieceLosses));
+            splitSamples += pieces.size();
+            tidied.emplace_back(p, std::move(pieces));
+          }
+          pixelSamples += n;
         }
-        fragments[size_t(s)] = straightFragment(d.r, d.g, d.b, d.a, d.front, losses);
-      }
-      if (!hasVolume) continue;
-      std::vector<io::DeepSample> pixelSamples;
-      for (uint64_t s = offsets[p]; s < offsets[p + 1]; ++s) pixelSamples.push_back(sampleAt(p, s));
-      std::vector<io::DeepSample> tidy;
-      try {
-        tidy = io::tidyVolumeSamples(pixelSamples, kDeepExrMaxSamples - splitSamples);
-      } catch (const std::length_error&) {
-        throw FileError(where, "the volume samples of pixel (" + std::to_string(p % w) + ", " +
-                                   std::to_string(p / w) + ") split into more than " +
-                                   std::to_string(kDeepExrMaxSamples) + " pieces");
-      }
-      std::vector<Fragment> pieces;
-      pieces.reserve(tidy.size());
-      for (const io::DeepSample& t : tidy)
-        pieces.push_back(straightFragment(t.r, t.g, t.b, t.a, t.front, pieceLosses));
-      splitSamples += pieces.size();
-      tidied.emplace_back(p, std::move(pieces));
-    }
-  }
+      },
+      0.2, 1.0);
   if (volumeSamples) {
     report.notes.push_back(std::to_string(volumeSamples) + " volume samples (ZBack > Z) in " +
                            std::to_string(tidied.size()) +
@@ -489,19 +619,76 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report) {
     report.notes.push_back(std::to_string(losses.clamped) +
                            " samples with colour above alpha or alpha above 1 were clamped to 1");
 
-  DeepImage image(width, height, std::move(offsets), std::move(fragments));
+  DeepImage image(report.dataWindow, report.displayWindow, std::move(offsets),
+                  std::move(fragments));
   image.sortPixels();
   return image;
 }
 
-}  // namespace
+DeepSamples readSamplesFile(const std::filesystem::path& path, DeepReadReport& report,
+                            const DeepReadOptions& options) {
+  DeepExrFile file(path, report, options);
+  DeepSamples out;
+  out.offsets = readOffsets(file, sizeof(io::DeepSample), "the image", 0.2);
+  out.samples.resize(size_t(out.offsets.back()));
+  out.dataWindow = report.dataWindow;
+  out.displayWindow = report.displayWindow;
+  out.halfColour = report.halfColour;
+  file.forEachSampleBand(
+      [&](int y0, int y1, const unsigned* counts, const io::DeepSample* samples) {
+        const size_t p0 = size_t(y0 - file.dataWindow().minY) * file.width();
+        const size_t pixels = size_t(y1 - y0) * file.width();
+        uint64_t n = 0;
+        for (size_t p = 0; p < pixels; ++p) {
+          if (counts[p] != out.offsets[p0 + p + 1] - out.offsets[p0 + p])
+            throw FileError(path.string(), "sample counts changed while reading");
+          n += counts[p];
+        }
+        std::copy(samples, samples + n, out.samples.begin() + ptrdiff_t(out.offsets[p0]));
+      },
+      0.2, 1.0);
+  return out;
+}
 
-DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report) {
+Image flattenFile(const std::filesystem::path& path, glm::vec4 background,
+                  DeepReadReport& report, const DeepReadOptions& options) {
+  DeepExrFile file(path, report, options);
+  const size_t w = file.width();
+  const PixelWindow& dw = file.dataWindow();
+  // The flat image, and the channel buffers and samples of one band.
+  file.checkMemory(uint64_t(file.pixelCount()) * sizeof(glm::vec4) + kBandSamples * 48,
+                   "the flattened image");
+  Image image(int(w), dw.height());
+  uint64_t volumeSamples = 0;
+  file.forEachSampleBand(
+      [&](int y0, int y1, const unsigned* counts, const io::DeepSample* samples) {
+        const size_t p0 = size_t(y0 - dw.minY) * w;
+        const size_t pixels = size_t(y1 - y0) * w;
+        std::vector<uint64_t> first(pixels + 1, 0);
+        for (size_t p = 0; p < pixels; ++p) first[p + 1] = first[p] + counts[p];
+        for (uint64_t s = 0; s < first.back(); ++s) volumeSamples += samples[s].isVolume();
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 1024), [&](auto range) {
+          for (size_t p = range.begin(); p != range.end(); ++p)
+            image.pixels[p0 + p] = flattenSamples(
+                {samples + first[p], samples + first[p + 1]}, background);
+        });
+      },
+      0.0, 1.0);
+  if (volumeSamples)
+    report.notes.push_back(std::to_string(volumeSamples) +
+                           " volume samples (ZBack > Z) were split where samples overlap and "
+                           "merged where they coincide (the OpenEXR rules)");
+  return image;
+}
+
+// Every OpenEXR exception a FileError naming the path.
+template <typename Read>
+auto guarded(const std::filesystem::path& path, DeepReadReport* report, Read read) {
   DeepReadReport local;
   DeepReadReport& r = report ? *report : local;
   r = DeepReadReport{};
   try {
-    return readFile(path, r);
+    return read(r);
   } catch (const Error&) {
     throw;
   } catch (const std::bad_alloc&) {
@@ -510,6 +697,47 @@ DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report)
     // OpenEXR 3's Iex exceptions are std::exceptions: corrupt data, truncation, bad headers.
     throw FileError(path.string(), std::string("not a readable deep OpenEXR file: ") + e.what());
   }
+}
+
+}  // namespace
+
+uint64_t defaultDeepReadBudget() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long pageSize = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || pageSize <= 0) return uint64_t(16) << 30;
+  return uint64_t(pages) / 4 * 3 * uint64_t(pageSize);
+}
+
+DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report,
+                      const DeepReadOptions& options) {
+  return guarded(path, report, [&](DeepReadReport& r) { return readFile(path, r, options); });
+}
+
+DeepSamples readDeepExrSamples(const std::filesystem::path& path, DeepReadReport* report,
+                               const DeepReadOptions& options) {
+  return guarded(path, report,
+                 [&](DeepReadReport& r) { return readSamplesFile(path, r, options); });
+}
+
+void readDeepExrCounts(const std::filesystem::path& path,
+                       const std::function<void(int y, std::span<const uint32_t> row)>& onRow,
+                       DeepReadReport* report, const DeepReadOptions& options) {
+  guarded(path, report, [&](DeepReadReport& r) {
+    DeepExrFile file(path, r, options);
+    file.forEachCountBand(
+        [&](int y0, int y1, const unsigned* counts) {
+          for (int y = y0; y < y1; ++y)
+            onRow(y, {counts + size_t(y - y0) * file.width(), file.width()});
+        },
+        0.0, 1.0);
+    return 0;
+  });
+}
+
+Image flattenDeepExr(const std::filesystem::path& path, glm::vec4 background,
+                     DeepReadReport* report, const DeepReadOptions& options) {
+  return guarded(path, report,
+                 [&](DeepReadReport& r) { return flattenFile(path, background, r, options); });
 }
 
 }  // namespace deepimage

@@ -1,5 +1,6 @@
-// Writing a DeepImage as a deep scanline OpenEXR file, a band of rows at a time so the
-// per-sample buffers stay small however large the image is.
+// Writing a DeepImage (fragments) or DeepSamples (float samples) as a deep scanline OpenEXR
+// file with its windows, a band of rows at a time so the per-sample buffers stay small however
+// large the image is.
 #include <ImfChannelList.h>
 #include <ImfDeepFrameBuffer.h>
 #include <ImfDeepImageStateAttribute.h>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "deepimage/AtomicFile.h"
@@ -33,77 +35,111 @@ Imf::DeepImageState stateOf(const DeepImage& sorted) {
   return Imf::DIS_TIDY;
 }
 
-void writeFile(const std::filesystem::path& temp, const DeepImage& sorted, DeepExrOptions o) {
-  const int width = sorted.width();
-  const int height = sorted.height();
-  Imf::Header header(width, height);  // data window = display window, pixel aspect 1
+// Premultiplied R, G, B, A of a fragment, as the file holds colour.
+std::array<float, 4> premultiplied(const Fragment& f) {
+  const glm::vec4 c = unpackRgba8(f.rgba);
+  return {c.r * c.a, c.g * c.a, c.b * c.a, c.a};
+}
+
+// Point samples at one depth, or volumes that overlap, make a pixel only "sorted"; samples out
+// of depth order make it "messy".
+Imf::DeepImageState stateOf(const DeepSamples& image) {
+  Imf::DeepImageState state = Imf::DIS_TIDY;
+  for (size_t p = 0; p < image.pixelCount(); ++p) {
+    const auto list = image.pixel(p);
+    for (size_t i = 1; i < list.size(); ++i) {
+      const DeepSample& a = list[i - 1];
+      const DeepSample& b = list[i];
+      if (b.front < a.front || (b.front == a.front && b.back < a.back)) return Imf::DIS_MESSY;
+      if (b.front < a.back || (b.front == a.front && b.back == a.back)) state = Imf::DIS_SORTED;
+    }
+  }
+  return state;
+}
+
+// One band of rows for the file: each pixel's sample count and its samples, in order.
+struct Band {
+  std::vector<unsigned> counts;
+  std::array<std::vector<float>, 6> floats;  // R G B A Z ZBack
+};
+using FillBand = std::function<void(int y0, int y1, Band& band)>;
+
+void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
+               const PixelWindow& displayWindow, Imf::DeepImageState state, DeepExrOptions o,
+               const FillBand& fill) {
+  const Imath::Box2i display(Imath::V2i(displayWindow.minX, displayWindow.minY),
+                             Imath::V2i(displayWindow.maxX, displayWindow.maxY));
+  const Imath::Box2i data(Imath::V2i(dataWindow.minX, dataWindow.minY),
+                          Imath::V2i(dataWindow.maxX, dataWindow.maxY));
+  Imf::Header header(display, data);  // pixel aspect 1
   header.compression() = Imf::ZIPS_COMPRESSION;
   header.setType(Imf::DEEPSCANLINE);
   const Imf::PixelType colorType = o.halfChannels ? Imf::HALF : Imf::FLOAT;
   for (const char* name : {"R", "G", "B", "A"}) header.channels().insert(name, colorType);
   header.channels().insert("Z", Imf::FLOAT);
   header.channels().insert("ZBack", Imf::FLOAT);
-  header.insert("deepImageState", Imf::DeepImageStateAttribute(stateOf(sorted)));
+  header.insert("deepImageState", Imf::DeepImageStateAttribute(state));
   io::useExrThreads();
   Imf::DeepScanLineOutputFile file(temp.c_str(), header);
 
-  const size_t w = size_t(width);
-  std::vector<unsigned> counts;
-  std::array<std::vector<float>, 6> floats;  // R G B A Z ZBack
-  std::array<std::vector<half>, 4> halves;   // R G B A when halfChannels
+  const size_t w = size_t(dataWindow.width());
+  Band band;
+  std::array<std::vector<half>, 4> halves;  // R G B A when halfChannels
   std::array<std::vector<char*>, 6> pointers;
-  for (int y0 = 0; y0 < height; y0 += kBandRows) {
-    const int y1 = std::min(height, y0 + kBandRows);
-    const size_t p0 = size_t(y0) * w;
-    const size_t p1 = size_t(y1) * w;
-    const uint64_t s0 = sorted.offsets()[p0];
-    const size_t samples = size_t(sorted.offsets()[p1] - s0);
-    counts.assign(p1 - p0, 0);
-    for (auto& f : floats) f.resize(samples);
+  for (int y0 = dataWindow.minY; y0 <= dataWindow.maxY; y0 += kBandRows) {
+    const int y1 = std::min(dataWindow.maxY + 1, y0 + kBandRows);
+    const size_t pixels = size_t(y1 - y0) * w;
+    band.counts.assign(pixels, 0);
+    for (auto& f : band.floats) f.clear();
+    fill(y0, y1, band);
+    const size_t samples = band.floats[4].size();
     if (o.halfChannels)
-      for (auto& h : halves) h.resize(samples);
-    for (auto& ptrs : pointers) ptrs.assign(p1 - p0, nullptr);
-    for (size_t p = p0; p < p1; ++p) {
-      counts[p - p0] = sorted.count(p);
-      const size_t first = size_t(sorted.offsets()[p] - s0);
+      for (size_t k = 0; k < 4; ++k)
+        halves[k].assign(band.floats[k].begin(), band.floats[k].end());
+    for (auto& ptrs : pointers) ptrs.assign(pixels, nullptr);
+    size_t first = 0;
+    for (size_t p = 0; p < pixels; ++p) {
       for (size_t c = 0; c < 6; ++c) {
-        char* base = c < 4 && o.halfChannels ? reinterpret_cast<char*>(halves[c].data() + first)
-                                             : reinterpret_cast<char*>(floats[c].data() + first);
-        pointers[c][p - p0] = base;
+        char* base = c < 4 && o.halfChannels
+                         ? reinterpret_cast<char*>(halves[c].data() + first)
+                         : reinterpret_cast<char*>(band.floats[c].data() + first);
+        pointers[c][p] = base;
       }
+      first += band.counts[p];
     }
-    const std::span<const Fragment> frags(sorted.fragments().data() + s0, samples);
-    for (size_t s = 0; s < samples; ++s) {
-      const glm::vec4 c = unpackRgba8(frags[s].rgba);
-      const float premul[4] = {c.r * c.a, c.g * c.a, c.b * c.a, c.a};
-      for (size_t k = 0; k < 4; ++k) {
-        if (o.halfChannels)
-          halves[k][s] = half(premul[k]);
-        else
-          floats[k][s] = premul[k];
-      }
-      floats[4][s] = frags[s].depth;
-      floats[5][s] = frags[s].depth;
-    }
+    if (first != samples) throw Error("deep EXR writer: a band's counts and samples differ");
 
     // OpenEXR addresses pixel (x, y) as base + x * xStride + y * yStride, so the base points
-    // y0 rows before this band's buffers.
+    // (minX, y0) pixels before this band's buffers.
     Imf::DeepFrameBuffer fb;
-    const ptrdiff_t rowsBefore = ptrdiff_t(y0) * ptrdiff_t(w);
+    const ptrdiff_t before = ptrdiff_t(y0) * ptrdiff_t(w) + dataWindow.minX;
     fb.insertSampleCountSlice(Imf::Slice(Imf::UINT,
-                                         reinterpret_cast<char*>(counts.data() - rowsBefore),
+                                         reinterpret_cast<char*>(band.counts.data() - before),
                                          sizeof(unsigned), sizeof(unsigned) * w));
     const char* names[6] = {"R", "G", "B", "A", "Z", "ZBack"};
     for (size_t c = 0; c < 6; ++c) {
       const bool isHalf = c < 4 && o.halfChannels;
       fb.insert(names[c], Imf::DeepSlice(isHalf ? Imf::HALF : Imf::FLOAT,
-                                         reinterpret_cast<char*>(pointers[c].data() - rowsBefore),
+                                         reinterpret_cast<char*>(pointers[c].data() - before),
                                          sizeof(char*), sizeof(char*) * w,
                                          isHalf ? sizeof(half) : sizeof(float)));
     }
     file.setFrameBuffer(fb);
     file.writePixels(y1 - y0);
   }
+}
+
+void writeAtomicallyAs(const std::filesystem::path& path,
+                       const std::function<void(const std::filesystem::path&)>& write) {
+  io::writeAtomically(path, [&](const std::filesystem::path& temp) {
+    try {
+      write(temp);
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw FileError(path.string(), std::string("OpenEXR: ") + e.what());
+    }
+  });
 }
 
 }  // namespace
@@ -114,14 +150,48 @@ void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
     throw FileError(path.string(), "cannot write an empty deep image");
   DeepImage sorted = image;
   sorted.sortPixels();
-  io::writeAtomically(path, [&](const std::filesystem::path& temp) {
-    try {
-      writeFile(temp, sorted, options);
-    } catch (const Error&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw FileError(path.string(), std::string("OpenEXR: ") + e.what());
-    }
+  const size_t w = size_t(sorted.width());
+  const int minY = sorted.dataWindow().minY;
+  writeAtomicallyAs(path, [&](const std::filesystem::path& temp) {
+    writeFile(temp, sorted.dataWindow(), sorted.displayWindow(), stateOf(sorted), options,
+              [&](int y0, int y1, Band& band) {
+                const size_t p0 = size_t(y0 - minY) * w;
+                const size_t p1 = size_t(y1 - minY) * w;
+                for (size_t p = p0; p < p1; ++p) {
+                  band.counts[p - p0] = sorted.count(p);
+                  for (const Fragment& f : sorted.pixel(p)) {
+                    const std::array<float, 4> c = premultiplied(f);
+                    for (size_t k = 0; k < 4; ++k) band.floats[k].push_back(c[k]);
+                    band.floats[4].push_back(f.depth);
+                    band.floats[5].push_back(f.depth);
+                  }
+                }
+              });
+  });
+}
+
+void writeDeepExr(const std::filesystem::path& path, const DeepSamples& image,
+                  DeepExrOptions options) {
+  if (image.dataWindow.empty() || image.displayWindow.empty())
+    throw FileError(path.string(), "cannot write a deep image with an empty window");
+  if (image.offsets.size() != image.pixelCount() + 1 ||
+      image.offsets.back() != image.samples.size())
+    throw Error("writeDeepExr: offsets do not match the window and sample count");
+  const size_t w = size_t(image.dataWindow.width());
+  const int minY = image.dataWindow.minY;
+  writeAtomicallyAs(path, [&](const std::filesystem::path& temp) {
+    writeFile(temp, image.dataWindow, image.displayWindow, stateOf(image), options,
+              [&](int y0, int y1, Band& band) {
+                const size_t p0 = size_t(y0 - minY) * w;
+                const size_t p1 = size_t(y1 - minY) * w;
+                for (size_t p = p0; p < p1; ++p) {
+                  band.counts[p - p0] = unsigned(image.offsets[p + 1] - image.offsets[p]);
+                  for (const DeepSample& s : image.pixel(p)) {
+                    const float values[6] = {s.r, s.g, s.b, s.a, s.front, s.back};
+                    for (size_t k = 0; k < 6; ++k) band.floats[k].push_back(values[k]);
+                  }
+                }
+              });
   });
 }
 

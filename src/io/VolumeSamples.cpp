@@ -114,4 +114,27 @@ std::vector<DeepSample> tidyVolumeSamples(const std::vector<DeepSample>& samples
   return out;
 }
 
+void sortSamples(std::vector<DeepSample>& samples) {
+  std::stable_sort(samples.begin(), samples.end(), [](const DeepSample& x, const DeepSample& y) {
+    return x.front < y.front || (x.front == y.front && x.back < y.back);
+  });
+}
+
+std::vector<DeepSample> tidyDeepPixel(std::vector<DeepSample> samples, uint64_t maxPieces) {
+  if (std::any_of(samples.begin(), samples.end(), [](const DeepSample& s) { return s.isVolume(); }))
+    samples = tidyVolumeSamples(samples, maxPieces);
+  sortSamples(samples);
+  size_t kept = 0;
+  for (size_t i = 0; i < samples.size();) {
+    size_t j = i + 1;
+    while (j < samples.size() && samples[j].front == samples[i].front &&
+           samples[j].back == samples[i].back)
+      ++j;
+    samples[kept++] = merge(samples.data() + i, samples.data() + j);
+    i = j;
+  }
+  samples.resize(kept);
+  return samples;
+}
+
 }  // namespace deepimage::io

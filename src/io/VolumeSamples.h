@@ -8,15 +8,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "deepimage/DeepExr.h"
+
 namespace deepimage::io {
 
-// One deep sample as a file holds it: premultiplied colour.
-struct DeepSample {
-  float front = 0.0f;  // Z
-  float back = 0.0f;   // ZBack; equal to front for a point sample
-  float r = 0.0f, g = 0.0f, b = 0.0f, a = 0.0f;
-  bool isVolume() const { return back > front; }
-};
+using deepimage::DeepSample;
 
 // Replaces the samples of one pixel by non-overlapping ones; point samples pass unchanged. A
 // piece that starts where a point sample sits is moved one float step back so the point stays
@@ -24,5 +20,14 @@ struct DeepSample {
 // into more than maxPieces pieces (a hostile file: n overlapping volumes can make n^2 pieces).
 std::vector<DeepSample> tidyVolumeSamples(const std::vector<DeepSample>& samples,
                                           uint64_t maxPieces);
+
+// A pixel made tidy as a deep merge leaves it: volume samples split as above, then sorted front
+// to back (by Z, then ZBack), and samples over the same interval (point samples at one depth
+// from different files) merged by the same rule. Throws std::length_error as above.
+std::vector<DeepSample> tidyDeepPixel(std::vector<DeepSample> samples, uint64_t maxPieces);
+
+// Front to back by Z, then ZBack, keeping the given order among equal ones (a renderer's
+// order for fragments at one depth).
+void sortSamples(std::vector<DeepSample>& samples);
 
 }  // namespace deepimage::io
