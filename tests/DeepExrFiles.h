@@ -68,18 +68,19 @@ inline void writeLayer(const std::filesystem::path& path, const LayerFile& layer
   const char* names[6] = {"R", "G", "B", "A", "Z", "ZBack"};
   for (size_t c = 0; c < (layer.withZBack ? 6u : 5u); ++c) {
     const bool isHalf = c < 4 && layer.halfColour;
-    fb.insert(names[c], Imf::DeepSlice(isHalf ? Imf::HALF : Imf::FLOAT,
-                                       reinterpret_cast<char*>(pointers[c].data() - before),
-                                       sizeof(char*), sizeof(char*) * size_t(width),
-                                       isHalf ? sizeof(half) : sizeof(float)));
+    fb.insert(names[c],
+              Imf::DeepSlice(isHalf ? Imf::HALF : Imf::FLOAT,
+                             reinterpret_cast<char*>(pointers[c].data() - before), sizeof(char*),
+                             sizeof(char*) * size_t(width), isHalf ? sizeof(half) : sizeof(float)));
   }
   Imf::DeepScanLineOutputFile file(path.c_str(), header);
   file.setFrameBuffer(fb);
   file.writePixels(layer.dataWindow.max.y - layer.dataWindow.min.y + 1);
 }
 
-// A layer of a shot over dataWindow: about `fill` of its pixels hold 1-3 samples, some HDR
-// (colour above 1), some volumes (ZBack > Z) when withZBack, depths in [1, 9).
+// A layer of a shot over dataWindow, tidy as renderers write them: about `fill` of its pixels
+// hold 1-3 samples front to back that do not overlap, some HDR (colour above 1), some volumes
+// (ZBack > Z) when withZBack, depths in [1, 13).
 inline LayerFile randomLayer(Imath::Box2i dataWindow, Imath::Box2i displayWindow, uint32_t seed,
                              double fill = 0.7) {
   std::mt19937 rng(seed);
@@ -93,6 +94,7 @@ inline LayerFile randomLayer(Imath::Box2i dataWindow, Imath::Box2i displayWindow
   for (auto& list : layer.pixels) {
     if (unit(rng) >= fill) continue;
     const int n = 1 + int(rng() % 3);
+    float z = 1.0f;
     for (int i = 0; i < n; ++i) {
       LayerSample s;
       s.a = unit(rng) < 0.2f ? 1.0f : 0.1f + 0.8f * unit(rng);
@@ -100,8 +102,9 @@ inline LayerFile randomLayer(Imath::Box2i dataWindow, Imath::Box2i displayWindow
       s.r = s.a * unit(rng) * hdr;
       s.g = s.a * unit(rng);
       s.b = s.a * unit(rng);
-      s.z = 1.0f + 8.0f * unit(rng);
+      s.z = z + 0.01f + 2.0f * unit(rng);
       s.zBack = unit(rng) < 0.3f ? s.z + 2.0f * unit(rng) : s.z;
+      z = s.zBack;
       list.push_back(s);
     }
   }

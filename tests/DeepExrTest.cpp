@@ -14,8 +14,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -491,7 +491,6 @@ TEST(DeepExr, CliInfoAndFlatten) {
   EXPECT_EQ(r.exitCode, 2) << r.output;
 }
 
-
 // ---- Data and display windows, float samples, merge (issue 25) ----
 
 using deepimage::PixelWindow;
@@ -661,13 +660,15 @@ TEST(DeepExrMerge, FilesWithoutSamplesAddOnlyTheirWindows) {
   const Result r = run("merge " + (dir / "empty.exr").string() + " " +
                        (dir / "empty.exr").string() + " -q -o " + (dir / "e2.exr").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_EQ(deepWindowsOf(dir / "e2.exr"), std::pair(PixelWindow{4, 4, 4, 4}, PixelWindow{0, 0, 7, 7}));
+  EXPECT_EQ(deepWindowsOf(dir / "e2.exr"),
+            std::pair(PixelWindow{4, 4, 4, 4}, PixelWindow{0, 0, 7, 7}));
 }
 
 TEST(DeepExrCli, InfoPrintsBothWindowsAndFlattenKeepsThem) {
   const fs::path dir = tempDir();
   const fs::path file = dir / "layer.exr";
-  deepimage::test::writeLayer(file, deepimage::test::randomLayer(box(3, 2, 12, 6), box(0, 0, 15, 9), 4));
+  deepimage::test::writeLayer(file,
+                              deepimage::test::randomLayer(box(3, 2, 12, 6), box(0, 0, 15, 9), 4));
   Result r = run("info " + file.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("data window: (3,2)-(12,6) 10x5"), std::string::npos) << r.output;
@@ -734,7 +735,8 @@ TEST(DeepExrCli, MergeWritesHalfWhenTheInputsAreAndFloatWhenAsked) {
   }
   // Bad inputs: a clear error naming the file, exit 2, nothing written.
   const fs::path never = dir / "never.exr";
-  r = run("merge " + a.string() + " " + (dir / "missing.exr").string() + " -q -o " + never.string());
+  r = run("merge " + a.string() + " " + (dir / "missing.exr").string() + " -q -o " +
+          never.string());
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("missing.exr"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(never));
@@ -748,7 +750,8 @@ TEST(DeepExrCli, MergeWritesHalfWhenTheInputsAreAndFloatWhenAsked) {
 TEST(DeepExrLimits, ReadsBeyondTheMemoryBudgetAreRefused) {
   const fs::path dir = tempDir();
   const fs::path file = dir / "budget.exr";
-  deepimage::test::writeLayer(file, deepimage::test::randomLayer(box(0, 0, 63, 63), box(0, 0, 63, 63), 7, 1.0));
+  deepimage::test::writeLayer(
+      file, deepimage::test::randomLayer(box(0, 0, 63, 63), box(0, 0, 63, 63), 7, 1.0));
   deepimage::DeepReadOptions small;
   small.maxMemoryBytes = 16 << 10;  // 16 KiB: less than the offsets alone
   try {
@@ -760,10 +763,11 @@ TEST(DeepExrLimits, ReadsBeyondTheMemoryBudgetAreRefused) {
   EXPECT_THROW(deepimage::readDeepExrSamples(file, nullptr, small), deepimage::FileError);
   // The counts need no per-sample memory: they read under any budget.
   uint64_t rows = 0;
-  deepimage::readDeepExrCounts(file, [&](int, std::span<const uint32_t>) { ++rows; }, nullptr, small);
+  deepimage::readDeepExrCounts(
+      file, [&](int, std::span<const uint32_t>) { ++rows; }, nullptr, small);
   EXPECT_EQ(rows, 64u);
-  const Result r = run("flatten " + file.string() + " " + (dir / "b.exr").string() +
-                       " --max-memory 16K -q");
+  const Result r =
+      run("flatten " + file.string() + " " + (dir / "b.exr").string() + " --max-memory 16K -q");
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("--max-memory"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;

@@ -53,9 +53,9 @@ int main(int argc, char** argv) {
                                   sizeof(float*), 0, sizeof(float)));
     if (rgba)
       for (const char* c : {"R", "G", "B", "A"})
-        fb.insert(c, Imf::DeepSlice(Imf::HALF,
-                                    reinterpret_cast<char*>(colourPointers.data() - before),
-                                    sizeof(half*), 0, sizeof(half)));
+        fb.insert(c,
+                  Imf::DeepSlice(Imf::HALF, reinterpret_cast<char*>(colourPointers.data() - before),
+                                 sizeof(half*), 0, sizeof(half)));
     file.setFrameBuffer(fb);
     file.writePixels(1);
   }

@@ -5,9 +5,9 @@
 #include <ImfRgbaFile.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
-#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -97,7 +97,6 @@ TEST_F(OiioInterop, WeReadAndFlattenADeepFileOiiotoolWrote) {
   flattenBothAndCompare(deep);
 }
 
-
 // What oiiotool says a file's windows are: "minx, miny, maxx, maxy / ..." (data / display).
 std::string oiioWindows(const fs::path& path) {
   const std::string cmd =
@@ -134,15 +133,16 @@ FlatFile readFlatWindowed(const fs::path& path) {
 }
 
 // The share of pixels of window where a and b agree within tolerance in every channel.
-double agreement(const FlatFile& a, const FlatFile& b, const Imath::Box2i& window,
-                 float tolerance, float* worst = nullptr) {
+double agreement(const FlatFile& a, const FlatFile& b, const Imath::Box2i& window, float tolerance,
+                 float* worst = nullptr) {
   uint64_t good = 0, all = 0;
   float most = 0.0f;
   for (int y = window.min.y; y <= window.max.y; ++y)
     for (int x = window.min.x; x <= window.max.x; ++x) {
       const Imf::Rgba p = a.at(x, y), q = b.at(x, y);
-      const float d = std::max({std::abs(float(p.r) - float(q.r)), std::abs(float(p.g) - float(q.g)),
-                                std::abs(float(p.b) - float(q.b)), std::abs(float(p.a) - float(q.a))});
+      const float d =
+          std::max({std::abs(float(p.r) - float(q.r)), std::abs(float(p.g) - float(q.g)),
+                    std::abs(float(p.b) - float(q.b)), std::abs(float(p.a) - float(q.a))});
       most = std::max(most, d);
       good += d <= tolerance;
       ++all;
@@ -165,8 +165,8 @@ TEST_F(OiioInterop, MergeOfOffsetLayersFlattensLikeOiiotoolDeepmerge) {
   deepimage::test::writeLayer(l3, deepimage::test::randomLayer(box(-8, 30, 30, 55), display, 13));
   const fs::path merged = mDir / "merged.exr", ours = mDir / "merged-flat.exr";
   const fs::path theirs = mDir / "oiio-merged-flat.exr";
-  const auto m = runCli("merge " + l1.string() + " " + l2.string() + " " + l3.string() +
-                        " -q -o " + merged.string());
+  const auto m = runCli("merge " + l1.string() + " " + l2.string() + " " + l3.string() + " -q -o " +
+                        merged.string());
   ASSERT_EQ(m.exitCode, 0) << m.output;
   ASSERT_EQ(runCli("flatten -q " + merged.string() + " " + ours.string()).exitCode, 0);
   ASSERT_EQ(shell("oiiotool " + l1.string() + " " + l2.string() + " --deepmerge " + l3.string() +
@@ -183,9 +183,9 @@ TEST_F(OiioInterop, MergeOfOffsetLayersFlattensLikeOiiotoolDeepmerge) {
   EXPECT_GE(share, 0.9999) << "worst difference " << worst;
   // oiiotool flattens our merged file the same way.
   const fs::path theirsOfOurs = mDir / "oiio-flat-of-ours.exr";
-  ASSERT_EQ(shell("oiiotool " + merged.string() + " --flatten --ch R,G,B,A -o " +
-                  theirsOfOurs.string()),
-            0);
+  ASSERT_EQ(
+      shell("oiiotool " + merged.string() + " --flatten --ch R,G,B,A -o " + theirsOfOurs.string()),
+      0);
   EXPECT_GE(agreement(readFlatWindowed(ours), readFlatWindowed(theirsOfOurs), box(-8, 0, 63, 55),
                       2.0f / 255.0f),
             0.9999);
@@ -193,8 +193,8 @@ TEST_F(OiioInterop, MergeOfOffsetLayersFlattensLikeOiiotoolDeepmerge) {
 
 TEST_F(OiioInterop, OiiotoolSeesTheInputsWindowsInOurOutputs) {
   const fs::path layer = mDir / "windowed.exr";
-  deepimage::test::writeLayer(layer,
-                              deepimage::test::randomLayer(box(5, 9, 40, 30), box(0, 0, 47, 35), 21));
+  deepimage::test::writeLayer(
+      layer, deepimage::test::randomLayer(box(5, 9, 40, 30), box(0, 0, 47, 35), 21));
   ASSERT_EQ(oiioWindows(layer), "5, 9, 40, 30 / 0, 0, 47, 35");
   const fs::path flat = mDir / "windowed-flat.exr", merged = mDir / "windowed-merged.exr";
   ASSERT_EQ(runCli("flatten -q " + layer.string() + " " + flat.string()).exitCode, 0);

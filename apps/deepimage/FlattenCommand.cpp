@@ -76,18 +76,15 @@ int runFlatten(const FlattenOptions& o) {
   const Image flat = flattenDeepExr(o.input, background, &report, read);
   progress.done();
   for (const std::string& note : report.notes)
-    std::fprintf(stderr, "deepimage: note: %s
-", note.c_str());
+    std::fprintf(stderr, "deepimage: note: %s\n", note.c_str());
   if (format == ImageFormat::Png)
     writePng(o.output, overDisplayWindow(flat, report, background));
   else
     writeExr(o.output, flat, report.dataWindow, report.displayWindow);
-  std::printf("wrote %s (%dx%d, data window %s, %llu samples)
-", o.output.c_str(),
+  std::printf("wrote %s (%dx%d, data window %s, %llu samples)\n", o.output.c_str(),
               format == ImageFormat::Png ? report.displayWindow.width() : flat.width,
               format == ImageFormat::Png ? report.displayWindow.height() : flat.height,
-              describe(report.dataWindow).c_str(),
-              static_cast<unsigned long long>(report.samples));
+              describe(report.dataWindow).c_str(), static_cast<unsigned long long>(report.samples));
   return 0;
 }
 

@@ -31,8 +31,7 @@ int runMerge(const MergeOptions& o) {
     throw FileError(o.output, "merge writes a deep OpenEXR file: the output must end in .exr");
   for (const std::string& in : o.inputs) {
     std::error_code ec;
-    if (fs::equivalent(in, o.output, ec))
-      throw FileError(o.output, "the output is also an input");
+    if (fs::equivalent(in, o.output, ec)) throw FileError(o.output, "the output is also an input");
   }
   // Inputs may take half the budget; the merged image takes about as much again.
   const uint64_t budget = o.maxMemory.empty() ? defaultDeepReadBudget() : parseBytes(o.maxMemory);

@@ -68,7 +68,9 @@ int runStats(const StatsOptions& o) {
     DeepReadReport report;
     readDeepExrCounts(
         asFile,
-        [&](int, std::span<const uint32_t> row) { counts.insert(counts.end(), row.begin(), row.end()); },
+        [&](int, std::span<const uint32_t> row) {
+          counts.insert(counts.end(), row.begin(), row.end());
+        },
         &report, read);
     progress.done();
     width = report.dataWindow.width();

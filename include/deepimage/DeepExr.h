@@ -104,8 +104,7 @@ DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report 
                       const DeepReadOptions& options = {});
 
 // The same file as float samples, as the file has them (volume samples kept, order kept).
-DeepSamples readDeepExrSamples(const std::filesystem::path& path,
-                               DeepReadReport* report = nullptr,
+DeepSamples readDeepExrSamples(const std::filesystem::path& path, DeepReadReport* report = nullptr,
                                const DeepReadOptions& options = {});
 
 // Only the sample counts, a row at a time (row y of the data window, first x first): what

@@ -24,8 +24,8 @@ DeepImage::DeepImage(PixelWindow dataWindow, PixelWindow displayWindow,
       mDisplayWindow(displayWindow),
       mOffsets(std::move(offsets)),
       mFragments(std::move(fragments)) {
-  if (dataWindow.empty() || dataWindow.width64() > INT32_MAX ||
-      dataWindow.height64() > INT32_MAX || displayWindow.empty())
+  if (dataWindow.empty() || dataWindow.width64() > INT32_MAX || dataWindow.height64() > INT32_MAX ||
+      displayWindow.empty())
     throw Error("DeepImage: empty or oversized window");
   checkOffsets();
 }

@@ -392,7 +392,8 @@ DeepExrFile::DeepExrFile(const std::filesystem::path& path, DeepReadReport& repo
 }
 
 void DeepExrFile::checkMemory(uint64_t bytes, const std::string& what) const {
-  const uint64_t budget = mOptions.maxMemoryBytes ? mOptions.maxMemoryBytes : defaultDeepReadBudget();
+  const uint64_t budget =
+      mOptions.maxMemoryBytes ? mOptions.maxMemoryBytes : defaultDeepReadBudget();
   if (bytes <= budget) return;
   const auto mib = [](uint64_t b) { return std::to_string((b + (1 << 20) - 1) >> 20) + " MiB"; };
   throw FileError(mWhere, what + " would take " + mib(bytes) + ", over the memory budget of " +
@@ -467,9 +468,9 @@ void DeepExrFile::forEachSampleBand(const SampleBand& onBand, double from, doubl
           const unsigned* expected = countBand + size_t(y0 - cy0) * w;
           bandCounts.assign(expected, expected + pixels);
           Imf::DeepFrameBuffer fb;
-          fb.insertSampleCountSlice(Imf::Slice(
-              Imf::UINT, sliceBase(bandCounts.data(), sizeof(unsigned), dw.minX, y0, w),
-              sizeof(unsigned), sizeof(unsigned) * w));
+          fb.insertSampleCountSlice(
+              Imf::Slice(Imf::UINT, sliceBase(bandCounts.data(), sizeof(unsigned), dw.minX, y0, w),
+                         sizeof(unsigned), sizeof(unsigned) * w));
           for (int c = 0; c < kChannels; ++c) {
             if (!mPresent[c]) continue;
             channel[c].assign(size_t(n), 0.0f);
@@ -507,16 +508,14 @@ void DeepExrFile::forEachSampleBand(const SampleBand& onBand, double from, doubl
               if (std::isnan(depth) || depth < 0.0f)
                 throw FileError(mWhere, "pixel (" + std::to_string(dw.minX + int(p % w)) + ", " +
                                             std::to_string(y0 + int(p / w)) + ") has a " +
-                                            (std::isnan(depth) ? "NaN" : "negative") +
-                                            " depth (" + std::to_string(depth) + ")");
+                                            (std::isnan(depth) ? "NaN" : "negative") + " depth (" +
+                                            std::to_string(depth) + ")");
               if (depth == 0.0f) depth = 0.0f;
               const float back = value(ZBack, depth);
-              samples[i] = io::DeepSample{depth,
-                                          std::isfinite(back) ? std::max(back, depth) : depth,
-                                          value(R, 0.0f),
-                                          value(G, 0.0f),
-                                          value(B, 0.0f),
-                                          value(A, 1.0f)};
+              samples[i] = io::DeepSample{
+                  depth,          std::isfinite(back) ? std::max(back, depth) : depth,
+                  value(R, 0.0f), value(G, 0.0f),
+                  value(B, 0.0f), value(A, 1.0f)};
             }
           }
           onBand(y0, y1, expected, samples.data());
@@ -650,8 +649,8 @@ DeepSamples readSamplesFile(const std::filesystem::path& path, DeepReadReport& r
   return out;
 }
 
-Image flattenFile(const std::filesystem::path& path, glm::vec4 background,
-                  DeepReadReport& report, const DeepReadOptions& options) {
+Image flattenFile(const std::filesystem::path& path, glm::vec4 background, DeepReadReport& report,
+                  const DeepReadOptions& options) {
   DeepExrFile file(path, report, options);
   const size_t w = file.width();
   const PixelWindow& dw = file.dataWindow();
@@ -669,8 +668,8 @@ Image flattenFile(const std::filesystem::path& path, glm::vec4 background,
         for (uint64_t s = 0; s < first.back(); ++s) volumeSamples += samples[s].isVolume();
         tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, 1024), [&](auto range) {
           for (size_t p = range.begin(); p != range.end(); ++p)
-            image.pixels[p0 + p] = flattenSamples(
-                {samples + first[p], samples + first[p + 1]}, background);
+            image.pixels[p0 + p] =
+                flattenSamples({samples + first[p], samples + first[p + 1]}, background);
         });
       },
       0.0, 1.0);

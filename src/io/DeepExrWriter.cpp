@@ -94,8 +94,7 @@ void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
     fill(y0, y1, band);
     const size_t samples = band.floats[4].size();
     if (o.halfChannels)
-      for (size_t k = 0; k < 4; ++k)
-        halves[k].assign(band.floats[k].begin(), band.floats[k].end());
+      for (size_t k = 0; k < 4; ++k) halves[k].assign(band.floats[k].begin(), band.floats[k].end());
     for (auto& ptrs : pointers) ptrs.assign(pixels, nullptr);
     size_t first = 0;
     for (size_t p = 0; p < pixels; ++p) {
@@ -119,10 +118,10 @@ void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
     const char* names[6] = {"R", "G", "B", "A", "Z", "ZBack"};
     for (size_t c = 0; c < 6; ++c) {
       const bool isHalf = c < 4 && o.halfChannels;
-      fb.insert(names[c], Imf::DeepSlice(isHalf ? Imf::HALF : Imf::FLOAT,
-                                         reinterpret_cast<char*>(pointers[c].data() - before),
-                                         sizeof(char*), sizeof(char*) * w,
-                                         isHalf ? sizeof(half) : sizeof(float)));
+      fb.insert(names[c],
+                Imf::DeepSlice(isHalf ? Imf::HALF : Imf::FLOAT,
+                               reinterpret_cast<char*>(pointers[c].data() - before), sizeof(char*),
+                               sizeof(char*) * w, isHalf ? sizeof(half) : sizeof(float)));
     }
     file.setFrameBuffer(fb);
     file.writePixels(y1 - y0);

@@ -30,12 +30,11 @@ void writeExr(const std::filesystem::path& path, const Image& image, const Pixel
       const auto box = [](const PixelWindow& w) {
         return Imath::Box2i(Imath::V2i(w.minX, w.minY), Imath::V2i(w.maxX, w.maxY));
       };
-      Imf::RgbaOutputFile file(temp.c_str(), box(displayWindow), box(dataWindow),
-                               Imf::WRITE_RGBA);
+      Imf::RgbaOutputFile file(temp.c_str(), box(displayWindow), box(dataWindow), Imf::WRITE_RGBA);
       // OpenEXR addresses pixel (x, y) as base + x + y * width.
-      file.setFrameBuffer(pixels.data() - dataWindow.minX -
-                              ptrdiff_t(dataWindow.minY) * ptrdiff_t(image.width),
-                          1, size_t(image.width));
+      file.setFrameBuffer(
+          pixels.data() - dataWindow.minX - ptrdiff_t(dataWindow.minY) * ptrdiff_t(image.width), 1,
+          size_t(image.width));
       file.writePixels(image.height);
     } catch (const std::exception& e) {
       throw FileError(path.string(), std::string("OpenEXR: ") + e.what());
