@@ -27,7 +27,8 @@ binary="$work/deep-exr-fuzzer"
 # The reader and what it links; the binary is rebuilt when any of them, or a header, changed.
 sources=("$root/fuzz/DeepExrFuzzer.cpp" "$root/src/io/DeepExrReader.cpp"
          "$root/src/deep/DeepImage.cpp" "$root/src/deep/DepthComplexity.cpp"
-         "$root/src/io/AtomicFile.cpp" "$root/src/io/VolumeSamples.cpp")
+         "$root/src/io/AtomicFile.cpp" "$root/src/io/VolumeSamples.cpp"
+         "$root/src/io/DeepMerge.cpp")
 stale=0
 [[ -x "$binary" ]] || stale=1
 for f in "${sources[@]}" "$root"/include/deepimage/*.h "$root"/src/io/*.h; do

@@ -79,10 +79,10 @@ inline void writeLayer(const std::filesystem::path& path, const LayerFile& layer
 }
 
 // A layer of a shot over dataWindow, tidy as renderers write them: about `fill` of its pixels
-// hold 1-3 samples front to back that do not overlap, some HDR (colour above 1), some volumes
-// (ZBack > Z) when withZBack, depths in [1, 13).
+// hold 1-3 samples front to back that do not overlap, some HDR (colour above 1), about
+// volumeShare of them volumes (ZBack > Z), depths in [1, 13).
 inline LayerFile randomLayer(Imath::Box2i dataWindow, Imath::Box2i displayWindow, uint32_t seed,
-                             double fill = 0.7) {
+                             double fill = 0.7, float volumeShare = 0.3f) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   LayerFile layer;
@@ -103,7 +103,7 @@ inline LayerFile randomLayer(Imath::Box2i dataWindow, Imath::Box2i displayWindow
       s.g = s.a * unit(rng);
       s.b = s.a * unit(rng);
       s.z = z + 0.01f + 2.0f * unit(rng);
-      s.zBack = unit(rng) < 0.3f ? s.z + 2.0f * unit(rng) : s.z;
+      s.zBack = unit(rng) < volumeShare ? s.z + 2.0f * unit(rng) : s.z;
       z = s.zBack;
       list.push_back(s);
     }

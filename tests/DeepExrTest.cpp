@@ -694,7 +694,9 @@ TEST(DeepExrCli, InfoPrintsBothWindowsAndFlattenKeepsThem) {
   for (int y = 2; y <= 6; ++y)
     for (int x = 3; x <= 12; ++x) {
       const bool empty = s.pixel(size_t(y - 2) * 10 + size_t(x - 3)).empty();
-      if (empty) EXPECT_EQ(flat.at(x, y), blue) << x << "," << y;
+      if (empty) {
+        EXPECT_EQ(flat.at(x, y), blue) << x << "," << y;
+      }
       covered += !empty && flat.at(x, y) != blue;
     }
   EXPECT_GT(covered, 10);
@@ -774,32 +776,28 @@ TEST(DeepExrLimits, ReadsBeyondTheMemoryBudgetAreRefused) {
 }
 
 // Issue 15, item 3: the offsets grew by one band at a time (quadratic in the pixel count), so
-// a 4096x4096 file of empty pixels took 12.5 s. Read linearly it takes well under a second.
-TEST(DeepExrLimits, ReadingIsLinearInThePixelCount) {
-  const fs::path file = tempDir() / "empty4k.exr";
-  {
-    Imf::Header header(4096, 4096);
-    header.compression() = Imf::ZIPS_COMPRESSION;
-    header.setType(Imf::DEEPSCANLINE);
-    header.channels().insert("Z", Imf::FLOAT);
-    std::vector<unsigned> counts(4096, 0);
-    Imf::DeepScanLineOutputFile out(file.c_str(), header);
-    for (int y = 0; y < 4096; ++y) {
-      Imf::DeepFrameBuffer fb;
-      fb.insertSampleCountSlice(
-          Imf::Slice(Imf::UINT, reinterpret_cast<char*>(counts.data() - ptrdiff_t(y) * 4096),
-                     sizeof(unsigned), 0));
-      out.setFrameBuffer(fb);
-      out.writePixels(1);
-    }
-  }
+// a 4096x4096 file of empty pixels took 12.5 s, 4096x1024 well under a second. Read linearly,
+// four times the pixels take about four times as long.
+void writeEmptyDeepFile(const fs::path& file, int width, int height) {
+  deepimage::writeDeepExr(
+      file,
+      DeepImage(width, height, std::vector<uint64_t>(size_t(width) * size_t(height) + 1, 0), {}));
+}
+
+double secondsToRead(const fs::path& file) {
   const auto start = std::chrono::steady_clock::now();
   const DeepImage image = deepimage::readDeepExr(file);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_EQ(image.pixelCount(), size_t(4096) * 4096);
   EXPECT_EQ(image.fragmentCount(), 0u);
-  EXPECT_LT(seconds, 5.0);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TEST(DeepExrLimits, ReadingIsLinearInThePixelCount) {
+  const fs::path small = tempDir() / "empty4kx1k.exr", big = tempDir() / "empty4k.exr";
+  writeEmptyDeepFile(small, 4096, 1024);
+  writeEmptyDeepFile(big, 4096, 4096);
+  const double a = secondsToRead(small);
+  const double b = secondsToRead(big);
+  EXPECT_LT(b, 8.0 * a + 0.5) << "4096x1024: " << a << " s, 4096x4096: " << b << " s";
 }
 
 }  // namespace

@@ -44,18 +44,16 @@ int main(int argc, char** argv) {
     colourPointers[x] = colour.data() + x * n;
   }
   for (int y = 0; y < height; ++y) {
-    // One row's buffers, addressed as row y: base + x * xStride + y * yStride.
-    const ptrdiff_t before = ptrdiff_t(y) * ptrdiff_t(w);
+    // The same row's buffers for every row: a y stride of 0.
     Imf::DeepFrameBuffer fb;
-    fb.insertSampleCountSlice(Imf::Slice(Imf::UINT, reinterpret_cast<char*>(counts.data() - before),
-                                         sizeof(unsigned), 0));
-    fb.insert("Z", Imf::DeepSlice(Imf::FLOAT, reinterpret_cast<char*>(zPointers.data() - before),
+    fb.insertSampleCountSlice(
+        Imf::Slice(Imf::UINT, reinterpret_cast<char*>(counts.data()), sizeof(unsigned), 0));
+    fb.insert("Z", Imf::DeepSlice(Imf::FLOAT, reinterpret_cast<char*>(zPointers.data()),
                                   sizeof(float*), 0, sizeof(float)));
     if (rgba)
       for (const char* c : {"R", "G", "B", "A"})
-        fb.insert(c,
-                  Imf::DeepSlice(Imf::HALF, reinterpret_cast<char*>(colourPointers.data() - before),
-                                 sizeof(half*), 0, sizeof(half)));
+        fb.insert(c, Imf::DeepSlice(Imf::HALF, reinterpret_cast<char*>(colourPointers.data()),
+                                    sizeof(half*), 0, sizeof(half)));
     file.setFrameBuffer(fb);
     file.writePixels(1);
   }

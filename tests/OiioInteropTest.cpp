@@ -155,14 +155,18 @@ Imath::Box2i box(int x0, int y0, int x1, int y1) {
   return Imath::Box2i(Imath::V2i(x0, y0), Imath::V2i(x1, y1));
 }
 
-// Three layers of a shot, offset and overlapping only in part, half HDR colour and volumes:
-// deepimage's merge then flatten against oiiotool's --deepmerge then --flatten.
+// Three layers of a shot, offset and overlapping only in part, half HDR colour, point samples
+// as renderers write them: deepimage's merge then flatten against oiiotool's --deepmerge then
+// --flatten. (With volumes the two part where a point sample of one file starts a split piece
+// of another's volume: oiiotool 2.4 sorts by Z alone and may put the volume piece in front;
+// deepimage sorts by Z then ZBack, the point first. DeepExrMerge tests cover volumes.)
 TEST_F(OiioInterop, MergeOfOffsetLayersFlattensLikeOiiotoolDeepmerge) {
   const Imath::Box2i display = box(0, 0, 63, 47);
   const fs::path l1 = mDir / "layer1.exr", l2 = mDir / "layer2.exr", l3 = mDir / "layer3.exr";
-  deepimage::test::writeLayer(l1, deepimage::test::randomLayer(box(0, 0, 47, 31), display, 11));
-  deepimage::test::writeLayer(l2, deepimage::test::randomLayer(box(20, 10, 63, 47), display, 12));
-  deepimage::test::writeLayer(l3, deepimage::test::randomLayer(box(-8, 30, 30, 55), display, 13));
+  using deepimage::test::randomLayer;
+  deepimage::test::writeLayer(l1, randomLayer(box(0, 0, 47, 31), display, 11, 0.7, 0.0f));
+  deepimage::test::writeLayer(l2, randomLayer(box(20, 10, 63, 47), display, 12, 0.7, 0.0f));
+  deepimage::test::writeLayer(l3, randomLayer(box(-8, 30, 30, 55), display, 13, 0.7, 0.0f));
   const fs::path merged = mDir / "merged.exr", ours = mDir / "merged-flat.exr";
   const fs::path theirs = mDir / "oiio-merged-flat.exr";
   const auto m = runCli("merge " + l1.string() + " " + l2.string() + " " + l3.string() + " -q -o " +

@@ -120,8 +120,9 @@ void readDeepExrCounts(const std::filesystem::path& path,
 Image flattenDeepExr(const std::filesystem::path& path, glm::vec4 background,
                      DeepReadReport* report = nullptr, const DeepReadOptions& options = {});
 
-// One pixel's samples made tidy by OpenEXR's rules (split where they overlap, merged where they
-// coincide, sorted front to back), then composited over background.
+// One pixel's samples composited over background: volume samples split and merged by
+// OpenEXR's rules, then `over` front to back (samples at one depth in the given order, as a
+// renderer's fragments are), in premultiplied float.
 glm::vec4 flattenSamples(std::span<const DeepSample> samples, glm::vec4 background);
 
 // Deep merge: every input's samples over the union of their data windows (and of their
