@@ -103,7 +103,8 @@ struct DeepReadOptions {
 DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report = nullptr,
                       const DeepReadOptions& options = {});
 
-// The same file as float samples, as the file has them (volume samples kept, order kept).
+// The same file as float samples in the file's order, volume samples kept; depths are checked
+// as above, -0 reads as 0, and a ZBack below Z or not finite reads as Z.
 DeepSamples readDeepExrSamples(const std::filesystem::path& path, DeepReadReport* report = nullptr,
                                const DeepReadOptions& options = {});
 

@@ -529,7 +529,9 @@ void DeepExrFile::forEachSampleBand(const SampleBand& onBand, double from, doubl
 std::vector<uint64_t> readOffsets(DeepExrFile& file, uint64_t bytesPerSample,
                                   const std::string& what, double progressTo) {
   const size_t pixels = file.pixelCount();
-  file.checkMemory(uint64_t(pixels + 1) * sizeof(uint64_t), "the sample offsets of " + what);
+  // OpenEXR 3.1 itself keeps a 4-byte sample count for every pixel of a deep scanline part.
+  file.checkMemory(uint64_t(pixels + 1) * sizeof(uint64_t) + uint64_t(pixels) * 4,
+                   "the sample offsets of " + what);
   std::vector<uint64_t> offsets(pixels + 1, 0);  // sized once: growing it per band is quadratic
   file.forEachCountBand(
       [&](int y0, int y1, const unsigned* counts) {
@@ -538,7 +540,8 @@ std::vector<uint64_t> readOffsets(DeepExrFile& file, uint64_t bytesPerSample,
         for (size_t i = 0; i < n; ++i) offsets[p0 + i + 1] = offsets[p0 + i] + counts[i];
       },
       0.0, progressTo);
-  file.checkMemory(uint64_t(pixels + 1) * sizeof(uint64_t) + offsets.back() * bytesPerSample,
+  file.checkMemory(uint64_t(pixels + 1) * sizeof(uint64_t) + uint64_t(pixels) * 4 +
+                       offsets.back() * bytesPerSample,
                    "the " + std::to_string(offsets.back()) + " samples of " + what);
   return offsets;
 }
@@ -655,7 +658,7 @@ Image flattenFile(const std::filesystem::path& path, glm::vec4 background, DeepR
   const size_t w = file.width();
   const PixelWindow& dw = file.dataWindow();
   // The flat image, and the channel buffers and samples of one band.
-  file.checkMemory(uint64_t(file.pixelCount()) * sizeof(glm::vec4) + kBandSamples * 48,
+  file.checkMemory(uint64_t(file.pixelCount()) * (sizeof(glm::vec4) + 4) + kBandSamples * 48,
                    "the flattened image");
   Image image(int(w), dw.height());
   uint64_t volumeSamples = 0;

@@ -1,5 +1,6 @@
 #include <ImfRgbaFile.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -20,22 +21,28 @@ void writeExr(const std::filesystem::path& path, const Image& image, const Pixel
   if (dataWindow.width() != image.width || dataWindow.height() != image.height)
     throw Error("writeExr: the data window is not the image's size");
   io::writeAtomically(path, [&](const std::filesystem::path& temp) {
-    std::vector<Imf::Rgba> pixels(image.pixels.size());
-    for (size_t i = 0; i < pixels.size(); ++i) {
-      const glm::vec4& c = image.pixels[i];
-      pixels[i] = Imf::Rgba(c.r, c.g, c.b, c.a);
-    }
     try {
       io::useExrThreads();
       const auto box = [](const PixelWindow& w) {
         return Imath::Box2i(Imath::V2i(w.minX, w.minY), Imath::V2i(w.maxX, w.maxY));
       };
       Imf::RgbaOutputFile file(temp.c_str(), box(displayWindow), box(dataWindow), Imf::WRITE_RGBA);
-      // OpenEXR addresses pixel (x, y) as base + x + y * width.
-      file.setFrameBuffer(
-          pixels.data() - dataWindow.minX - ptrdiff_t(dataWindow.minY) * ptrdiff_t(image.width), 1,
-          size_t(image.width));
-      file.writePixels(image.height);
+      // Halves a band of rows at a time: a copy of the whole image would double its memory.
+      constexpr int kBandRows = 64;
+      const size_t w = size_t(image.width);
+      std::vector<Imf::Rgba> band;
+      for (int r0 = 0; r0 < image.height; r0 += kBandRows) {
+        const int r1 = std::min(image.height, r0 + kBandRows);
+        band.resize(size_t(r1 - r0) * w);
+        for (size_t i = 0; i < band.size(); ++i) {
+          const glm::vec4& c = image.pixels[size_t(r0) * w + i];
+          band[i] = Imf::Rgba(c.r, c.g, c.b, c.a);
+        }
+        // OpenEXR addresses pixel (x, y) as base + x + y * width.
+        const int y0 = dataWindow.minY + r0;
+        file.setFrameBuffer(band.data() - dataWindow.minX - ptrdiff_t(y0) * ptrdiff_t(w), 1, w);
+        file.writePixels(r1 - r0);
+      }
     } catch (const std::exception& e) {
       throw FileError(path.string(), std::string("OpenEXR: ") + e.what());
     }
