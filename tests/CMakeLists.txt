@@ -20,6 +20,8 @@ add_executable(deepimage_tests
   LoaderTest.cpp
   TextureTest.cpp
   CliTest.cpp
+  WritePathTest.cpp
+  HostileInputTest.cpp
   DeepExrTest.cpp
   OiioInteropTest.cpp
   EmbreeTest.cpp
@@ -49,8 +51,9 @@ if(NOT DEEPIMAGE_SANITIZE)
   set_tests_properties(Package.InstalledLibraryBuildsAConsumer PROPERTIES TIMEOUT 600)
 endif()
 
-# The deep OpenEXR reader under libFuzzer (clang, ASan + UBSan) for a fixed 20 s.
+# The readers of hostile input under libFuzzer (clang, ASan + UBSan) for a fixed 20 s in all:
+# the deep OpenEXR reader, the glTF checker and the JSON scene loader.
 add_test(NAME DeepExrFuzz
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz-deep-exr.sh $<TARGET_FILE:deepimage>
-                 ${CMAKE_BINARY_DIR}/fuzz 20)
+                 ${CMAKE_BINARY_DIR}/fuzz 20 $<TARGET_FILE:deepimage_lib>)
 set_tests_properties(DeepExrFuzz PROPERTIES TIMEOUT 600)

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -870,6 +871,163 @@ TEST_F(LoaderTest, DataPathsRequireAndHas) {
 }
 
 // ---- real meshes, when present ----
+
+// ---- hostile input (issue 15) ----
+
+// A glTF whose node i lists node i+1 twice: 2^depth copies of the last node's quad once
+// expanded, from a file of a few hundred bytes.
+std::string sharedChildrenGltf(int depth, size_t bufferLength, const std::string& uri) {
+  std::string nodes;
+  for (int i = 0; i < depth; ++i)
+    nodes += "{\"children\":[" + std::to_string(i + 1) + "," + std::to_string(i + 1) + "]},";
+  nodes += "{\"mesh\":0}";
+  return R"({"asset":{"version":"2.0"},
+  "buffers":[{"byteLength":)" + std::to_string(bufferLength) + R"(,"uri":")" + uri + R"("}],
+  "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},
+                 {"buffer":0,"byteOffset":80,"byteLength":12}],
+  "accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3",
+                "min":[0,0,0],"max":[2,1,0]},
+               {"bufferView":1,"componentType":5123,"count":6,"type":"SCALAR"}],
+  "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],
+  "nodes":[)" + nodes + R"(],"scenes":[{"nodes":[0]}],"scene":0})";
+}
+
+TEST_F(LoaderTest, GltfSharedChildrenAreCountedBeforeExpanding) {
+  const std::string buffer = quadBuffer();
+  write("quad.bin", buffer);
+  // Three levels: eight copies of the quad, as assimp expands them.
+  const Scene small = loadMeshFile(write("small.gltf", sharedChildrenGltf(3, buffer.size(),
+                                                                          "quad.bin")));
+  EXPECT_EQ(small.instances.size(), 8u);
+  EXPECT_EQ(small.triangleCount(), 16u);
+  // Twenty-two levels: four million copies. Refused with the counts, before any expanding.
+  const auto start = std::chrono::steady_clock::now();
+  expectMeshError(write("bomb.gltf", sharedChildrenGltf(22, buffer.size(), "quad.bin")),
+                  "expands to 8388607 node instances and 8388608 triangles");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  // A cycle never ends: refused too.
+  std::string cycle = sharedChildrenGltf(1, buffer.size(), "quad.bin");
+  cycle.replace(cycle.find("{\"mesh\":0}"), 10, "{\"mesh\":0,\"children\":[0]}");
+  expectMeshError(write("cycle.gltf", cycle), "its own descendant");
+}
+
+// A PNG of `width` x `height` grey texels, written row by row: no image of that size in memory.
+fs::path wideGreyPng(const fs::path& path, int width, int height) {
+  std::vector<uint8_t> grey(size_t(width) * height, 128);
+  EXPECT_NE(stbi_write_png(path.string().c_str(), width, height, 1, grey.data(), width), 0);
+  return path;
+}
+
+TEST_F(LoaderTest, TexturesOverTheLimitAreRefusedFromTheHeader) {
+  const fs::path wide = wideGreyPng(mDir / "wide.png", 16385, 1);
+  expectFileError([&] { loadTexture(wide); }, wide, "16385x1 texels; textures are limited");
+  // A header that claims 23000x23000 (2 GB of RGBA) over a few bytes of data: refused for
+  // what it claims, not for its broken data, so nothing is allocated for it.
+  std::string png = read(wideGreyPng(mDir / "small.png", 4, 4));
+  const auto be32 = [](uint32_t v) {
+    return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+  };
+  png.replace(16, 8, be32(23000) + be32(23000));  // IHDR's width and height (CRC now wrong)
+  const fs::path bomb = write("bomb.png", png);
+  expectFileError([&] { loadTexture(bomb); }, bomb, "23000x23000 texels");
+  EXPECT_EQ(loadTexture(wideGreyPng(mDir / "edge.png", 16384, 1)).width(), 16384);
+}
+
+TEST_F(LoaderTest, ATextureUnderSeveralNamesLoadsOnce) {
+  writePng("tex/a.png");
+  fs::create_hard_link(mDir / "tex/a.png", mDir / "tex/b.png");
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n";
+  write("m.mtl", "newmtl one\nmap_Kd tex/a.png\nnewmtl two\nmap_Kd tex/b.png\n"
+                 "newmtl three\nmap_Kd tex/../tex/a.png\n");
+  const Scene obj = loadMeshFile(write("m.obj", "mtllib m.mtl\n" + tri +
+                                                    "usemtl one\nf 1/1 2/2 3/3\n"
+                                                    "usemtl two\nf 1/1 3/3 2/2\n"
+                                                    "usemtl three\nf 2/2 1/1 3/3\n"));
+  EXPECT_EQ(obj.textures.size(), 1u);
+  // A JSON scene: its own materials and the mesh file's name the same file.
+  write("o.obj", "mtllib m.mtl\n" + tri + "usemtl one\nf 1/1 2/2 3/3\n");
+  const Scene json = loadJsonScene(write("s.json", R"({
+      "materials": [{"name": "x", "texture": "tex/b.png"}, {"name": "y", "texture": "tex/a.png"}],
+      "objects": [{"mesh": "o.obj"}, {"mesh": "o.obj", "material": "x"}]})"),
+                                   mData);
+  EXPECT_EQ(json.textures.size(), 1u);
+  for (const Material& m : json.materials)
+    if (m.diffuseTexture >= 0) EXPECT_EQ(m.diffuseTexture, 0) << m.name;
+}
+
+TEST_F(LoaderTest, MalformedJsonValuesAreFileErrors) {
+  write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  expectSceneError(write("a.json", R"({"objects": [{"mesh": "tri.obj",
+      "transform": {"translate": [0, 1e400, 0]}}]})"),
+                   "objects[0].transform.translate[1]: number out of range");
+  expectSceneError(write("b.json", R"({"objects": [{"mesh": "tri.obj"}],
+      "views": [{"eye": [0, 0, 1], "fov": -1e999}]})"),
+                   "views[0].fov: number out of range");
+  expectSceneError(write("c.json", R"({"objects": [{"mesh": "tri.obj",
+      "matrix": [3e38, 0, 0, 3e38,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]}]})"),
+                   "objects[0].matrix: places the mesh's positions out of the float range");
+  const std::string buffer = quadBuffer();
+  std::string gltf = quadGltfJson(buffer.size(),
+                                  "data:application/octet-stream;base64," + base64(buffer));
+  gltf.replace(gltf.find("[2,1,0]"), 7, "[2,1e999,0]");
+  expectMeshError(write("max.gltf", gltf), "\"max\": a number out of range");
+  // A node's matrix that takes the mesh out of the float range.
+  gltf = quadGltfJson(buffer.size(), "data:application/octet-stream;base64," + base64(buffer));
+  gltf.replace(gltf.find("\"scale\":[2,2,2]"), 15, "\"scale\":[3e38,3e38,3e38]");
+  gltf.replace(gltf.find("\"translation\":[1,2,3]"), 21, "\"translation\":[3e38,0,0]");
+  expectMeshError(write("far.gltf", gltf), "out of the float range");
+}
+
+TEST_F(LoaderTest, ReferencesOutsideTheFolderAreRefusedUnlessAllowed) {
+  write("outside/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n");
+  writePng("outside/t.png");
+  write("outside/lib.mtl", "newmtl m\nmap_Kd t.png\n");
+  write("scene/sub/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string abs = (mDir / "outside/t.png").string();
+  const std::vector<std::pair<fs::path, std::string>> cases = {
+      {write("scene/rel.json", R"({"objects": [{"mesh": "../outside/tri.obj"}]})"), "mesh"},
+      {write("scene/tex.json", R"({"materials": [{"name": "m", "texture": ")" + abs +
+                                   R"("}], "objects": [{"mesh": "sub/tri.obj"}]})"),
+       "texture"},
+      {write("scene/mtl.obj", "mtllib ../outside/lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+       "material library"},
+      {write("scene/abs.mtl.obj", "mtllib abs.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
+                                  "usemtl m\nf 1/1 2/1 3/1\n"),
+       "texture"}};
+  write("scene/abs.mtl", "newmtl m\nmap_Kd " + abs + "\n");
+  // A link inside the folder to a file outside it is outside too.
+  fs::create_symlink(mDir / "outside/tri.obj", mDir / "scene/link.obj");
+  const fs::path viaLink = write("scene/link.json", R"({"objects": [{"mesh": "link.obj"}]})");
+  for (const auto& [file, what] : cases) {
+    const auto load = [&, file = file] { loadSceneFile(file, mData); };
+    expectFileError(load, file, "lies outside the scene file's folder");
+    expectFileError(load, file, what);
+  }
+  expectFileError([&] { loadSceneFile(viaLink, mData); }, viaLink, "outside");
+  setAllowOutsidePaths(true);
+  for (const auto& [file, what] : cases) EXPECT_EQ(loadSceneFile(file, mData).triangleCount(), 1u);
+  setAllowOutsidePaths(false);
+  EXPECT_EQ(loadSceneFile(write("scene/in.json", R"({"objects": [{"mesh": "sub/tri.obj"}]})"),
+                          mData)
+                .triangleCount(),
+            1u);
+}
+
+TEST_F(LoaderTest, PrintableEscapesControlBytesAndCutsLongText) {
+  EXPECT_EQ(printable("a\x1b]0;x\x07z"), "a\\x1b]0;x\\x07z");
+  EXPECT_EQ(printable("caf\xc3\xa9"), "caf\xc3\xa9");          // UTF-8 stays
+  EXPECT_EQ(printable("\xc2\x9b" "2J"), "\\xc2\\x9b" "2J");    // C1 CSI does not
+  EXPECT_EQ(printable("\xff\xfe"), "\\xff\\xfe");
+  const std::string cut = printable(std::string(100000, 'a'), 256);
+  EXPECT_LE(cut.size(), 256u);
+  EXPECT_NE(cut.find("..."), std::string::npos);
+  try {
+    throw FileError(std::string(5000, 'p') + "\n", "problem");
+  } catch (const FileError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 300u);
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  }
+}
 
 TEST(RealMeshTest, StanfordBunny) {
   const DataPaths data = DataPaths::fromEnvironment();

@@ -385,12 +385,11 @@ int runBench(const BenchOptions& o) {
     else
       layouts.push_back(parseLfbLayout(l));
   }
-  for (const std::string& path : {o.json, o.markdown})
-    if (!path.empty()) {
-      const auto parent = std::filesystem::path(path).parent_path();
-      if (!parent.empty() && !std::filesystem::is_directory(parent))
-        throw FileError(path, "the folder " + parent.string() + " does not exist");
-    }
+  if (report)
+    checkOutputs({{"--out", (std::filesystem::path(o.out) / "bench.json").string(), ".json"},
+                  {"--out", (std::filesystem::path(o.out) / "bench.md").string(), ".md"}});
+  else
+    checkOutputs({{"--json", o.json, ".json"}, {"--markdown", o.markdown, ".md"}});
 
   if (o.table != "techniques" && o.table != "lfb")
     throw Error("--table '" + o.table + "': techniques or lfb");

@@ -2,13 +2,17 @@
 
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 
+#include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
 #include "deepimage/SceneLibrary.h"
 #include "deepimage/SceneLoader.h"
 
 namespace deepimage::cli {
+
+namespace fs = std::filesystem;
 
 Size parseSize(const std::string& text) {
   const size_t x = text.find_first_of("xX");
@@ -19,9 +23,9 @@ Size parseSize(const std::string& text) {
   };
   if (x == std::string::npos || !parse(std::string_view(text).substr(0, x), s.width) ||
       !parse(std::string_view(text).substr(x + 1), s.height))
-    throw Error("--size '" + text + "': expected WIDTHxHEIGHT, for example 1920x1080");
+    throw Error("--size '" + printable(text, 64) + "': expected WIDTHxHEIGHT, for example 1920x1080");
   if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
-    throw Error("--size '" + text + "': each side must be between 1 and 16384");
+    throw Error("--size '" + printable(text, 64) + "': each side must be between 1 and 16384");
   return s;
 }
 
@@ -44,27 +48,82 @@ uint64_t parseBytes(const std::string& text) {
     scale = 1024.0 * 1024.0;
   else if (unit == "G" || unit == "GB" || unit == "GIB")
     scale = 1024.0 * 1024.0 * 1024.0;
-  if (used == 0 || scale == 0.0 || !(value > 0.0))
-    throw Error("'" + text + "': expected a positive size such as 512M or 2G");
-  return uint64_t(value * scale);
+  const std::string given = "'" + printable(text, 64) + "'";
+  if (used == 0 || scale == 0.0 || !(value > 0.0) || !std::isfinite(value))
+    throw Error(given + ": expected a positive size such as 512M or 2G");
+  // 0 means "no budget" below: a budget that rounds to nothing, or that no uint64_t holds,
+  // must not silently become that.
+  const double bytes = value * scale;
+  if (bytes < 1.0) throw Error(given + ": less than one byte");
+  if (!(bytes <= 0x1p62)) throw Error(given + ": more than 4 EiB");
+  return uint64_t(bytes);
+}
+
+namespace {
+
+// The output named for the messages: "-o out.png".
+std::string describe(const OutputFile& o) {
+  return std::string(o.option) + " " + printable(o.path);
+}
+
+// The same file whether it exists yet or not: inode identity when both exist (hard links,
+// symlinked folders), else the normalized absolute paths.
+bool sameFile(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) {
+    const bool same = fs::equivalent(a, b, ec);
+    if (!ec) return same;
+  }
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ec), ec);
+  const fs::path cb = fs::weakly_canonical(fs::absolute(b, ec), ec);
+  return ca == cb;
+}
+
+}  // namespace
+
+void checkOutputs(const std::vector<OutputFile>& outputs, const std::vector<std::string>& inputs) {
+  std::vector<const OutputFile*> given;
+  for (const OutputFile& o : outputs) {
+    if (o.path.empty()) continue;
+    io::checkOutputPath(o.path, o.extension);
+    if (io::isPassThroughOutput(o.path)) continue;
+    for (const OutputFile* earlier : given)
+      if (sameFile(earlier->path, o.path))
+        throw Error(describe(*earlier) + " and " + describe(o) +
+                    " name the same file: give each output its own path");
+    for (const std::string& input : inputs)
+      if (!input.empty() && fs::exists(input) && sameFile(input, o.path))
+        throw Error(describe(o) + " is also the input " + printable(input) +
+                    ": writing it would replace what is read; give another path");
+    given.push_back(&o);
+  }
 }
 
 Scene loadScene(const std::string& nameOrPath, const DataPaths& data) {
   if (isLibraryScene(nameOrPath)) return makeLibraryScene(nameOrPath, data);
-  if (std::filesystem::exists(nameOrPath)) return loadSceneFile(nameOrPath, data);
+  std::error_code ec;
+  if (fs::exists(nameOrPath, ec)) {
+    // A FIFO or a device would block the read or never end: only regular files are scenes.
+    if (!fs::is_regular_file(nameOrPath, ec))
+      throw FileError(nameOrPath, fs::is_directory(nameOrPath, ec)
+                                      ? "is a directory, not a scene file"
+                                      : "not a regular file (a FIFO or a device?)");
+    return loadSceneFile(nameOrPath, data);
+  }
   std::string names;
   for (const SceneInfo& info : sceneLibrary()) names += (names.empty() ? "" : ", ") + info.name;
-  throw Error("--scene '" + nameOrPath + "': no such scene or file (scenes: " + names +
+  throw Error("--scene '" + printable(nameOrPath) + "': no such scene or file (scenes: " + names +
               "; or give an OBJ, PLY, glTF or JSON scene file)");
 }
 
 const View& findView(const Scene& scene, const std::string& name) {
-  if (scene.views.empty()) throw Error("scene '" + scene.name + "' has no views");
+  if (scene.views.empty()) throw Error("scene '" + printable(scene.name) + "' has no views");
   if (name.empty()) return scene.views.front();
   if (const View* v = scene.findView(name)) return *v;
   std::string names;
   for (const View& v : scene.views) names += (names.empty() ? "" : ", ") + v.name;
-  throw Error("--view '" + name + "': scene '" + scene.name + "' has the views " + names);
+  throw Error("--view '" + printable(name) + "': scene '" + printable(scene.name) +
+              "' has the views " + printable(names, 1024));
 }
 
 }  // namespace deepimage::cli

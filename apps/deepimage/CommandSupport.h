@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "deepimage/DataPaths.h"
 #include "deepimage/Scene.h"
@@ -20,8 +21,22 @@ struct Size {
 // "WxH" with both sides in 1..16384; throws Error otherwise.
 Size parseSize(const std::string& text);
 
-// "512M", "2G", "1.5GiB", "4096" (bytes); binary units. Throws Error otherwise.
+// "512M", "2G", "1.5GiB", "4096" (bytes); binary units. Throws Error otherwise, also for less
+// than one byte and for infinite or absurd sizes (which would otherwise read as "no budget").
 uint64_t parseBytes(const std::string& text);
+
+// One output of a command: its option (for messages), its path, and the extension its format
+// fixes ("" when the format follows the extension, as for images).
+struct OutputFile {
+  const char* option;
+  std::string path;
+  std::string extension;
+};
+
+// Before any work: every output passes the output-path policy (io::checkOutputPath), no two
+// name the same file, and none is one of the inputs. Empty paths are skipped. Throws Error.
+void checkOutputs(const std::vector<OutputFile>& outputs,
+                  const std::vector<std::string>& inputs = {});
 
 // A library scene by name, else a scene file (OBJ, PLY, glTF, JSON). Throws Error/FileError.
 Scene loadScene(const std::string& nameOrPath, const DataPaths& data);

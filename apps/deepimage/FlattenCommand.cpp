@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "CommandSupport.h"
 #include "Commands.h"
 #include "deepimage/Composite.h"
 #include "deepimage/DeepExr.h"
@@ -44,6 +45,7 @@ glm::vec4 parseBackground(const std::string& text) {
 
 int runFlatten(const FlattenOptions& o) {
   imageFormatFor(o.output);  // refuse an unsupported extension before reading anything
+  checkOutputs({{"output", o.output, ""}}, {o.input});
   const glm::vec4 background = parseBackground(o.background);
   DeepReadReport report;
   const DeepImage deep = readDeepExr(o.input, &report);  // sorted front to back

@@ -1,6 +1,7 @@
 // deepimage render: capture every fragment of a scene view into an LFB, resolve it exactly,
 // write the image, and say what it cost.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -47,25 +48,17 @@ struct RenderOptions {
   std::string glResolve = "fragment";
 };
 
-void checkOutputPath(const std::string& path, bool image) {
-  if (path.empty()) return;
-  if (image) imageFormatFor(path);
-  const auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent))
-    throw FileError(path, "the folder " + parent.string() + " does not exist");
-}
-
 int runRender(const RenderOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto ms = [](Clock::time_point t) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
   };
   // Check everything that can be checked before any work: a typo costs nothing, writes nothing.
-  checkOutputPath(o.output, true);
-  checkOutputPath(o.statsJson, false);
-  checkOutputPath(o.deepOut, false);
-  if (!o.deepOut.empty() && std::filesystem::path(o.deepOut).extension() != ".exr")
-    throw FileError(o.deepOut, "a deep image is written as OpenEXR: use the .exr extension");
+  if (!o.output.empty()) imageFormatFor(o.output);
+  checkOutputs({{"-o", o.output, ""}, {"--deep-out", o.deepOut, ".exr"},
+                {"--stats-json", o.statsJson, ".json"}},
+               {o.scene});
+  if (!std::isfinite(o.earlyExit)) throw Error("--early-exit: expected a number in [0, 0.99]");
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
   const LfbLayout layout = o.lfb.parsedLayout();

@@ -1,5 +1,7 @@
 #include "Report.h"
 
+#include <cerrno>
+
 #include <tbb/info.h>
 
 #include <cstdio>
@@ -33,6 +35,11 @@ void printDepthComplexity(const DepthComplexity& dc) {
   std::printf("fragments: %s total, peak %u per pixel, mean %.2f over %s covered pixels\n",
               withCommas(dc.totalFragments).c_str(), dc.peak, dc.meanOverCovered,
               withCommas(dc.coveredPixels).c_str());
+  // An empty image is almost always a wrong view or a broken file, not the intent.
+  if (dc.totalFragments == 0)
+    std::fprintf(stderr,
+                 "deepimage: warning: no fragments: the view sees none of the scene's triangles "
+                 "(check --view, the scene's views and its scale)\n");
 }
 
 void printLfbNotes(const LfbStats& s) {
@@ -111,9 +118,10 @@ void writeStatsJson(const std::string& path, const std::string& scene, const std
 void writeTextFile(const std::string& path, const std::string& text) {
   io::writeAtomically(path, [&](const std::filesystem::path& temp) {
     std::ofstream out(temp);
+    errno = 0;
     out << text;
     out.flush();
-    if (!out) throw FileError(path, "cannot write");
+    if (!out) throw FileError(path, "cannot write: " + io::systemReason("write failed"));
   });
 }
 

@@ -52,6 +52,7 @@ void printHistogram(const std::vector<uint64_t>& histogram) {
 
 int runStats(const StatsOptions& o) {
   if (!o.dcImage.empty()) imageFormatFor(o.dcImage);
+  checkOutputs({{"--histogram", o.histogram, ".csv"}, {"--dc-image", o.dcImage, ""}}, {o.scene});
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
   Progress progress(!o.quiet);

@@ -8,7 +8,9 @@
 
 #include "CommandSupport.h"
 #include "Commands.h"
+#include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
+#include "deepimage/SceneLoader.h"
 
 int main(int argc, char** argv) {
   using namespace deepimage::cli;
@@ -33,6 +35,15 @@ int main(int argc, char** argv) {
   add(addInfoCommand);
   add(addFlattenCommand);
 
+  bool allowOutside = false;
+  app.add_flag("--allow-outside-paths", allowOutside,
+               "Let scene files name files outside their own folder (also "
+               "DEEPIMAGE_ALLOW_OUTSIDE_PATHS=1); refused by default");
+  // Options of the app are accepted after the command too: `render --allow-outside-paths`.
+  app.fallthrough();
+  // An interrupted write leaves no temporary file behind.
+  deepimage::io::removeTempFilesOnSignal();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -45,17 +56,26 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitUsage;
   }
+  if (allowOutside) deepimage::setAllowOutsidePaths(true);
+  // Messages quote files and arguments: whatever got through unescaped is escaped here, and no
+  // message runs to pages.
+  const auto say = [](const char* kind, const char* what) {
+    std::fprintf(stderr, "deepimage: %s: %s\n", kind, deepimage::printable(what, 4096).c_str());
+  };
   try {
     for (auto& [sub, run] : commands)
       if (sub->parsed()) return run();
   } catch (const deepimage::Error& e) {
-    std::fprintf(stderr, "deepimage: error: %s\n", e.what());
+    say("error", e.what());
     return kExitUsage;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "deepimage: error: out of memory\n");
-    return 1;
+    // Running out of memory is the size of the work the user asked for: a budget they can set.
+    say("error",
+        "out of memory; a smaller --size, or --max-memory (render, bench) to be told what the "
+        "LFB would need, fits the machine");
+    return kExitUsage;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "deepimage: internal error: %s\n", e.what());
+    say("internal error", e.what());
     return 1;
   }
   return 1;

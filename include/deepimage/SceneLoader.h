@@ -19,6 +19,13 @@ Scene loadJsonScene(const std::filesystem::path& path, const DataPaths& data);
 // Dispatches on the extension: .json, else loadMeshFile.
 Scene loadSceneFile(const std::filesystem::path& path, const DataPaths& data);
 
+// Scene files may name files only in their own folder and below it (textures, meshes, material
+// libraries, glTF buffers); anything else is a FileError unless allowed here (the CLI's
+// --allow-outside-paths) or by DEEPIMAGE_ALLOW_OUTSIDE_PATHS=1. A JSON scene's relative names
+// found in the data directories (DataPaths) are always allowed.
+void setAllowOutsidePaths(bool allow);
+bool allowOutsidePaths();
+
 // Decodes an image file (PNG, JPEG, TGA, BMP) into a Texture with mips.
 Texture loadTexture(const std::filesystem::path& path);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <fstream>
 
 #include "deepimage/AtomicFile.h"
@@ -61,11 +62,12 @@ void writeHistogramCsv(const std::filesystem::path& path, std::span<const uint64
   io::writeAtomically(path, [&](const std::filesystem::path& temp) {
     std::ofstream out(temp);
     if (!out) throw FileError(path.string(), "cannot open for writing");
+    errno = 0;
     out << "depth_complexity,pixels\n";
     for (size_t n = 0; n < histogram.size(); ++n)
       if (histogram[n]) out << n << ',' << histogram[n] << '\n';
     out.flush();
-    if (!out) throw FileError(path.string(), "write failed");
+    if (!out) throw FileError(path.string(), "cannot write: " + io::systemReason("write failed"));
   });
 }
 

@@ -21,6 +21,7 @@
 #include "gl/EglContext.h"
 #include "gl/ProgramCache.h"
 #include "gl/RegisterSortGenerator.h"
+#include "lfb/LfbBase.h"
 #include "lfb/TilesIndex.h"
 #include "raster/TriangleSetup.h"
 
@@ -625,9 +626,8 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
                 std::to_string(lo.pageSize));
   auto checkBudget = [&](uint64_t bytes, const std::string& what) {
     if (lo.maxMemoryBytes && bytes > lo.maxMemoryBytes)
-      throw Error("the LFB needs " + std::to_string(bytes >> 20) + " MiB for " + what +
-                  ", over the --max-memory budget of " + std::to_string(lo.maxMemoryBytes >> 20) +
-                  " MiB");
+      throw Error("the LFB needs " + lfb::formatBytes(bytes) + " for " + what +
+                  ", over the --max-memory budget of " + lfb::formatBytes(lo.maxMemoryBytes));
   };
 
   auto t = Clock::now();

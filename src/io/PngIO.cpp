@@ -1,5 +1,6 @@
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -17,7 +18,10 @@ struct FileCloser {
 
 [[noreturn]] void pngError(png_structp png, png_const_charp message) {
   auto* path = static_cast<const std::string*>(png_get_error_ptr(png));
-  throw FileError(*path, std::string("PNG: ") + message);
+  // libpng's "Write Error" is a failed fwrite: say why (a full disk, a quota).
+  std::string why;
+  if (std::string(message) == "Write Error" && errno != 0) why = ": " + io::systemReason("");
+  throw FileError(*path, std::string("PNG: ") + message + why);
 }
 
 void pngWarning(png_structp, png_const_charp) {}
@@ -28,7 +32,8 @@ void writePng(const std::filesystem::path& path, const Image& image) {
   io::writeAtomically(path, [&](const std::filesystem::path& temp) {
     const std::string name = path.string();
     std::unique_ptr<FILE, FileCloser> file(std::fopen(temp.c_str(), "wb"));
-    if (!file) throw FileError(name, "cannot open for writing");
+    if (!file) throw FileError(name, "cannot open for writing: " + io::systemReason("unknown"));
+    errno = 0;
     png_structp png = png_create_write_struct(
         PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&name), pngError, pngWarning);
     png_infop info = png_create_info_struct(png);
@@ -57,7 +62,8 @@ void writePng(const std::filesystem::path& path, const Image& image) {
       png_write_row(png, row.data());
     }
     png_write_end(png, nullptr);
-    if (std::fflush(file.get()) != 0) throw FileError(name, "write failed (disk full?)");
+    if (std::fflush(file.get()) != 0)
+      throw FileError(name, "cannot write: " + io::systemReason("write failed"));
   });
 }
 

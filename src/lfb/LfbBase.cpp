@@ -13,8 +13,12 @@ std::string formatBytes(uint64_t bytes) {
   char buf[32];
   if (bytes >= (uint64_t(1) << 30))
     std::snprintf(buf, sizeof buf, "%.2f GiB", double(bytes) / double(1 << 30));
-  else
+  else if (bytes >= (uint64_t(1) << 20))
     std::snprintf(buf, sizeof buf, "%.1f MiB", double(bytes) / double(1 << 20));
+  else if (bytes >= 1024)  // small budgets (--max-memory 1K) in their own unit, not "0.0 MiB"
+    std::snprintf(buf, sizeof buf, "%.1f KiB", double(bytes) / 1024.0);
+  else
+    std::snprintf(buf, sizeof buf, "%llu bytes", static_cast<unsigned long long>(bytes));
   return buf;
 }
 

@@ -46,19 +46,24 @@ std::pair<glm::vec3, glm::vec3> Scene::bounds() const {
 
 View Scene::framingView(const std::string& viewName) const {
   auto [lo, hi] = bounds();
-  const glm::vec3 centre = 0.5f * (lo + hi);
-  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  // In double: hi - lo and its length overflow float for coordinates near 1e19 and beyond, and
+  // no fixed floor on the radius may swallow a mesh 3e-5 across.
+  const glm::dvec3 dlo(lo), dhi(hi);
+  const glm::dvec3 centre = 0.5 * (dlo + dhi);
+  double radius = 0.5 * glm::length(dhi - dlo);
+  // A single point (or no geometry): some size, relative to where it is.
+  if (!(radius > 0.0)) radius = std::max(1e-6 * glm::length(centre), 1e-6);
   Camera cam;
   cam.projection = Projection::Perspective;
   cam.fovYDegrees = 45.0f;
   // Far enough that the bounding sphere fits the vertical field of view, from slightly above.
-  const float distance = radius / std::sin(glm::radians(0.5f * cam.fovYDegrees)) * 1.05f;
-  const glm::vec3 dir = glm::normalize(glm::vec3(0.35f, 0.3f, 1.0f));
-  cam.eye = centre + dir * distance;
-  cam.target = centre;
+  const double distance = radius / std::sin(glm::radians(0.5 * double(cam.fovYDegrees))) * 1.05;
+  const glm::dvec3 dir = glm::normalize(glm::dvec3(0.35, 0.3, 1.0));
+  cam.eye = glm::vec3(centre + dir * distance);
+  cam.target = glm::vec3(centre);
   cam.up = glm::vec3(0.0f, 1.0f, 0.0f);
-  cam.nearPlane = std::max(distance - radius * 1.1f, distance * 1e-3f);
-  cam.farPlane = distance + radius * 1.1f;
+  cam.nearPlane = float(std::max(distance - radius * 1.1, distance * 1e-3));
+  cam.farPlane = float(distance + radius * 1.1);
   return {viewName, cam};
 }
 

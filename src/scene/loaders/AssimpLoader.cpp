@@ -142,18 +142,20 @@ class MeshFileLoader {
       return embeddedTexture(*embedded, reference);
 
     fs::path resolved = resolveTexture(reference);
-    const std::string key = resolved.empty() ? "?" + reference : resolved.string();
+    if (!resolved.empty()) detail::checkInsideFolder(mPath, resolved, "texture");
+    // By file identity, so a texture under two names (hard links, "a/../b") loads once.
+    const std::string key = resolved.empty() ? "?" + reference : detail::fileIdentity(resolved);
     if (auto it = mTextureByPath.find(key); it != mTextureByPath.end()) return it->second;
     int32_t index = -1;
     if (resolved.empty()) {
-      warn(mPath, "texture '" + reference + "' of material '" + material +
+      warn(mPath, "texture '" + printable(reference) + "' of material '" + printable(material) +
                       "' not found; the material renders untextured");
     } else {
       try {
         mScene.textures.push_back(loadTexture(resolved));
         index = static_cast<int32_t>(mScene.textures.size() - 1);
       } catch (const FileError& e) {
-        warn(mPath, std::string("texture of material '") + material + "' unusable: " + e.what());
+        warn(mPath, "texture of material '" + printable(material) + "' unusable: " + e.what());
       }
     }
     mTextureByPath[key] = index;
@@ -210,7 +212,7 @@ class MeshFileLoader {
       const aiMesh& src = *ai.mMeshes[i];
       const std::string where =
           "mesh " + std::to_string(i) +
-          (src.mName.length ? " '" + std::string(src.mName.C_Str()) + "'" : std::string());
+          (src.mName.length ? " '" + printable(src.mName.C_Str(), 80) + "'" : std::string());
       Mesh mesh;
       mesh.name = src.mName.length ? src.mName.C_Str() : mScene.name + std::to_string(i);
       mesh.material =
@@ -267,8 +269,11 @@ class MeshFileLoader {
     const glm::mat4 world = parent * toGlm(node.mTransformation);
     for (unsigned i = 0; i < node.mNumMeshes; ++i) {
       if (node.mMeshes[i] >= ai.mNumMeshes)
-        fail("node '" + std::string(node.mName.C_Str()) + "' refers to a missing mesh");
+        fail("node '" + printable(node.mName.C_Str(), 80) + "' refers to a missing mesh");
       if (mScene.meshes[node.mMeshes[i]].indices.empty()) continue;
+      if (!detail::placesFinitely(mScene.meshes[node.mMeshes[i]], world))
+        fail("node '" + printable(node.mName.C_Str(), 80) +
+             "': its transform takes the mesh's positions out of the float range");
       mScene.instances.push_back({node.mMeshes[i], world, std::nullopt});
     }
     for (unsigned c = 0; c < node.mNumChildren; ++c) walkNodes(ai, *node.mChildren[c], world);

@@ -4,4 +4,5 @@ target_sources(deepimage_lib PRIVATE
   JsonSceneLoader.cpp
   ObjCheck.cpp
   PlyCheck.cpp
+  ReferencedFiles.cpp
   TextureLoader.cpp)

@@ -3,6 +3,8 @@
 // triangles whose indices point past the vertex data. This pass gives a parse error with line
 // and column, checks the GLB container, that every buffer is present and long enough, that
 // views and accessors fit, and that triangle indices are in range.
+#include <algorithm>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -22,6 +24,12 @@ namespace {
 constexpr uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr uint32_t kChunkJson = 0x4E4F534A;
 constexpr uint32_t kChunkBin = 0x004E4942;
+
+// Past these a glTF file is refused before assimp reads it: node instances after expanding
+// shared children, and the triangles they place. (The power plant, 12.7M triangles, is far under.)
+constexpr uint64_t kMaxInstancedNodes = uint64_t(1) << 20;
+constexpr uint64_t kMaxInstancedTriangles = uint64_t(1) << 28;
+constexpr int kMaxNodeDepth = 1000;
 
 uint32_t readU32(std::string_view bytes, size_t at) {
   uint32_t v = 0;
@@ -108,6 +116,16 @@ class GltfChecker {
       : mPath(path), mBytes(bytes), mBinary(binary) {}
 
   void run() {
+    try {
+      check();
+    } catch (const json::exception& e) {
+      // A value of an unexpected type that a check below did not foresee: still the file's error.
+      fail(std::string("unexpected JSON: ") + e.what());
+    }
+  }
+
+ private:
+  void check() {
     std::string_view jsonText = mBytes;
     if (mBinary) jsonText = parseGlbContainer();
     parseJson(jsonText);
@@ -123,9 +141,9 @@ class GltfChecker {
     checkAccessors();
     checkMeshes();
     checkNodes();
+    checkInstancing();
   }
 
- private:
   [[noreturn]] void fail(const std::string& problem) const {
     throw FileError(mPath.string(), problem);
   }
@@ -162,10 +180,19 @@ class GltfChecker {
   }
 
   void parseJson(std::string_view text) {
+    std::string lastKey;
+    // Remembers the last key, to say where a number too large for a double was.
+    const json::parser_callback_t track = [&lastKey](int, json::parse_event_t event, json& j) {
+      if (event == json::parse_event_t::key && j.is_string()) lastKey = j.get<std::string>();
+      return true;
+    };
     try {
-      mRoot = json::parse(text.begin(), text.end());
+      mRoot = json::parse(text.begin(), text.end(), track);
     } catch (const json::parse_error& e) {
       fail(describeJsonError(text, e.byte, e.what()));
+    } catch (const json::exception& e) {
+      fail((lastKey.empty() ? "" : "\"" + printable(lastKey, 64) + "\": ") +
+           "a number out of range (" + e.what() + ")");
     }
   }
 
@@ -226,8 +253,9 @@ class GltfChecker {
           const fs::path file = mPath.parent_path() / percentDecode(uri);
           std::error_code ec;
           if (!fs::exists(file, ec))
-            fail(where + ": buffer file '" + uri + "' not found (looked for " + file.string() +
-                 ")");
+            fail(where + ": buffer file '" + printable(uri) + "' not found (looked for " +
+                 printable(file.string()) + ")");
+          checkInsideFolder(mPath, file, where + ": buffer file");
           mBuffers[i] = readFileBytes(file);
         }
         data = mBuffers[i];
@@ -311,6 +339,10 @@ class GltfChecker {
           !meshes[m]["primitives"].is_array())
         fail(meshWhere + ": no primitives array");
       const json& prims = meshes[m]["primitives"];
+      mMeshTriangles.push_back(0);
+      const auto addTriangles = [&](uint64_t mode, uint64_t count) {
+        mMeshTriangles.back() += mode == 4 ? count / 3 : count - 2;
+      };
       for (size_t p = 0; p < prims.size(); ++p) {
         const std::string where = meshWhere + ".primitives[" + std::to_string(p) + "]";
         const uint64_t mode = uintField(prims[p], "mode", where, 4);
@@ -327,6 +359,7 @@ class GltfChecker {
           if (mode == 4 ? vertexCount % 3 != 0 || vertexCount == 0 : vertexCount < 3)
             fail(where + ": " + std::to_string(vertexCount) +
                  " vertices do not make whole triangles");
+          addTriangles(mode, vertexCount);
           continue;
         }
         const uint64_t indices = indexInto(prims[p], "indices", where, "accessors");
@@ -334,6 +367,7 @@ class GltfChecker {
         const uint64_t count = a["count"].get<uint64_t>();
         if (mode == 4 ? count % 3 != 0 || count == 0 : count < 3)
           fail(where + ": " + std::to_string(count) + " indices do not make whole triangles");
+        addTriangles(mode, count);
         const uint64_t type = a["componentType"].get<uint64_t>();
         if (type != 5121 && type != 5123 && type != 5125)
           fail(where + ": indices must be unsigned bytes, shorts or ints");
@@ -374,6 +408,69 @@ class GltfChecker {
     }
   }
 
+  // A node listed as the child of several nodes (or twice by one) is expanded by assimp once per
+  // path to it: 1 KB of nodes that each list the next twice is 2^depth copies. Count the copies
+  // and their triangles before assimp expands anything; refuse cycles, which never end.
+  void checkInstancing() {
+    const json& nodes = array("nodes");
+    std::vector<uint8_t> state(nodes.size(), 0);  // 0 new, 1 on the current path, 2 counted
+    std::vector<double> copies(nodes.size(), 0.0), triangles(nodes.size(), 0.0);
+    std::vector<int> height(nodes.size(), 0);
+    const auto visit = [&](auto&& self, size_t n, int depth) -> void {
+      if (state[n] == 2) return;
+      if (state[n] == 1) fail("nodes[" + std::to_string(n) + "] is its own descendant (a cycle)");
+      // Assimp walks the hierarchy recursively, as this does: bound the depth for both.
+      if (depth > kMaxNodeDepth)
+        fail("the node hierarchy is deeper than " + std::to_string(kMaxNodeDepth) + " levels");
+      state[n] = 1;
+      double c = 1.0, t = 0.0;
+      if (nodes[n].contains("mesh")) t = double(mMeshTriangles[nodes[n]["mesh"].get<size_t>()]);
+      if (nodes[n].contains("children"))
+        for (const json& child : nodes[n]["children"]) {
+          const size_t k = child.get<size_t>();
+          self(self, k, depth + 1);
+          c += copies[k];
+          t += triangles[k];
+          height[n] = std::max(height[n], height[k] + 1);
+        }
+      if (height[n] > kMaxNodeDepth)
+        fail("the node hierarchy is deeper than " + std::to_string(kMaxNodeDepth) + " levels");
+      copies[n] = c;
+      triangles[n] = t;
+      state[n] = 2;
+    };
+    double totalCopies = 0.0, totalTriangles = 0.0;
+    const json& scenes = array("scenes");
+    std::vector<size_t> roots;
+    for (const json& scene : scenes)
+      if (scene.is_object() && scene.contains("nodes"))
+        for (const json& r : scene["nodes"]) roots.push_back(r.get<size_t>());
+    if (scenes.empty()) {  // no scenes: every node without a parent is a root
+      std::vector<bool> hasParent(nodes.size(), false);
+      for (const json& node : nodes)
+        if (node.contains("children"))
+          for (const json& child : node["children"]) hasParent[child.get<size_t>()] = true;
+      for (size_t n = 0; n < nodes.size(); ++n)
+        if (!hasParent[n]) roots.push_back(n);
+    }
+    for (size_t n = 0; n < nodes.size(); ++n) visit(visit, n, 0);
+    for (size_t r : roots) {
+      totalCopies += copies[r];
+      totalTriangles += triangles[r];
+    }
+    if (totalCopies > double(kMaxInstancedNodes) || totalTriangles > double(kMaxInstancedTriangles))
+      fail("the node hierarchy expands to " + approx(totalCopies) + " node instances and " +
+           approx(totalTriangles) + " triangles (nodes shared by several parents are copied " +
+           "for each); the limits are " + std::to_string(kMaxInstancedNodes) + " and " +
+           std::to_string(kMaxInstancedTriangles));
+  }
+
+  static std::string approx(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, v < 1e15 ? "%.0f" : "%.3g", v);
+    return buf;
+  }
+
   fs::path mPath;
   std::string_view mBytes;
   bool mBinary;
@@ -382,6 +479,7 @@ class GltfChecker {
   bool mHasGlbBin = false;
   std::vector<std::string> mBuffers;          // decoded or read buffers (not GLB's)
   std::vector<std::string_view> mBufferData;  // each buffer's first byteLength bytes
+  std::vector<uint64_t> mMeshTriangles;       // per mesh, all its primitives
 };
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <initializer_list>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -54,6 +55,16 @@ class JsonSceneLoader {
       : mPath(path), mFolder(path.parent_path()), mData(data) {}
 
   Scene load() {
+    try {
+      return loadChecked();
+    } catch (const json::exception& e) {
+      // A value of a type no check below foresaw: still this file's error, not an internal one.
+      fail("", std::string("unexpected JSON: ") + e.what());
+    }
+  }
+
+ private:
+  Scene loadChecked() {
     const std::string text = detail::readFileBytes(mPath);
     const json root = parse(text);
     expectObject(root, "");
@@ -72,16 +83,44 @@ class JsonSceneLoader {
     return std::move(mScene);
   }
 
- private:
   [[noreturn]] void fail(const std::string& where, const std::string& problem) const {
     throw FileError(mPath.string(), (where.empty() ? "" : where + ": ") + problem);
   }
 
   json parse(const std::string& text) const {
+    // Keys and array positions on the way down, to name the value a number too large for a
+    // double (1e999) stopped the parser at: out_of_range carries no position of its own.
+    std::vector<std::string> path;
+    std::vector<size_t> index;
+    std::string key;
+    const json::parser_callback_t track = [&](int, json::parse_event_t event, json& j) {
+      using E = json::parse_event_t;
+      if (event == E::key && j.is_string()) key = j.get<std::string>();
+      if (event == E::object_start || event == E::array_start) {
+        std::string at = path.empty() ? "" : path.back();
+        if (!index.empty() && index.back() != size_t(-1)) at = item(at, index.back());
+        else if (!key.empty()) at = child(at, key);
+        path.push_back(at);
+        index.push_back(event == E::array_start ? 0 : size_t(-1));
+        key.clear();
+      } else if (event == E::object_end || event == E::array_end) {
+        if (!path.empty()) path.pop_back(), index.pop_back();
+        if (!index.empty() && index.back() != size_t(-1)) ++index.back();
+        key.clear();
+      } else if (event == E::value && !index.empty() && index.back() != size_t(-1)) {
+        ++index.back();
+      }
+      return true;
+    };
     try {
-      return json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+      return json::parse(text, track, /*allow_exceptions=*/true, /*ignore_comments=*/true);
     } catch (const json::parse_error& e) {
       fail("", detail::describeJsonError(text, e.byte, e.what()));
+    } catch (const json::exception& e) {
+      std::string where = path.empty() ? "" : path.back();
+      if (!index.empty() && index.back() != size_t(-1)) where = item(where, index.back());
+      else if (!key.empty()) where = child(where, key);
+      fail(printable(where, 128), std::string("number out of range (") + e.what() + ")");
     }
   }
 
@@ -148,27 +187,37 @@ class JsonSceneLoader {
   fs::path resolve(const std::string& name, const std::string& where) const {
     const fs::path given(name);
     std::error_code ec;
+    const auto usable = [&](const fs::path& file) {
+      try {
+        detail::requireRegularFile(file);
+      } catch (const FileError& e) {
+        rethrowWithContext(e, mPath.string() + " " + where);
+      }
+      detail::checkInsideFolder(mPath, file, where + ":");
+      return file;
+    };
     if (given.is_absolute()) {
-      if (fs::exists(given, ec)) return given;
-      throw FileError(given.string(),
-                      "no such file (named by " + mPath.string() + " " + where + ")");
+      if (fs::exists(given, ec)) return usable(given);
+      throw FileError(given.string(), "no such file (named by " + printable(mPath.string()) +
+                                          " " + where + ")");
     }
     const fs::path local = (mFolder / given).lexically_normal();
-    if (fs::exists(local, ec)) return local;
+    if (fs::exists(local, ec)) return usable(local);
     if (mData.has(given)) return mData.require(given);
     std::string also;
     if (!mData.data.empty()) also += (mData.data / given).string();
     if (!mData.cache.empty())
       also += (also.empty() ? "" : " and ") + (mData.cache / given).string();
-    throw FileError(local.string(), "no such file (named by " + mPath.string() + " " + where +
-                                        (also.empty() ? "" : "; also looked in " + also) +
+    throw FileError(local.string(), "no such file (named by " + printable(mPath.string()) + " " +
+                                        where +
+                                        (also.empty() ? "" : "; also looked in " + printable(also)) +
                                         "; set DEEPIMAGE_DATA to the folder holding it)");
   }
 
   // A broken mesh file is that file's error; say which object named it.
   [[noreturn]] static void rethrowWithContext(const FileError& e, const std::string& context) {
     std::string problem = e.what();
-    const std::string prefix = e.path() + ": ";
+    const std::string prefix = printable(e.path()) + ": ";
     if (problem.rfind(prefix, 0) == 0) problem = problem.substr(prefix.size());
     throw FileError(e.path(), problem + " (named by " + context + ")");
   }
@@ -234,7 +283,8 @@ class JsonSceneLoader {
   }
 
   int32_t texture(const fs::path& file, const std::string& where) {
-    const std::string key = file.string();
+    // By file identity: one texture under two names (hard links, "a/../b") loads once.
+    const std::string key = detail::fileIdentity(file);
     if (auto it = mTextureByPath.find(key); it != mTextureByPath.end()) return it->second;
     try {
       mScene.textures.push_back(loadTexture(file));
@@ -286,6 +336,11 @@ class JsonSceneLoader {
       for (const Instance& inst : part.instances) {
         Instance placed = inst;
         placed.transform = transform * inst.transform;
+        if (!detail::placesFinitely(mScene.meshes[placed.mesh], placed.transform))
+          fail(o.contains("transform") ? child(where, "transform")
+               : o.contains("matrix")  ? child(where, "matrix")
+                                       : where,
+               "places the mesh's positions out of the float range (non-finite)");
         if (material) placed.material = material;
         mScene.instances.push_back(placed);
       }
@@ -329,12 +384,25 @@ class JsonSceneLoader {
 
   // Appends a sub-scene's textures, materials and meshes, renumbering their references.
   Part merge(Scene sub) {
-    const auto textureBase = static_cast<int32_t>(mScene.textures.size());
     const auto materialBase = static_cast<uint32_t>(mScene.materials.size());
     const auto meshBase = static_cast<uint32_t>(mScene.meshes.size());
-    for (Texture& t : sub.textures) mScene.textures.push_back(std::move(t));
+    // A texture file that another object (or this scene's materials) already brought is kept
+    // once: the sub-scene's copy is dropped and its materials point at the first.
+    std::vector<int32_t> textureIndex;
+    for (Texture& t : sub.textures) {
+      std::error_code ec;
+      const bool isFile = fs::is_regular_file(t.name(), ec);
+      const std::string key = isFile ? detail::fileIdentity(t.name()) : "";
+      if (auto it = mTextureByPath.find(key); isFile && it != mTextureByPath.end()) {
+        textureIndex.push_back(it->second);
+        continue;
+      }
+      textureIndex.push_back(static_cast<int32_t>(mScene.textures.size()));
+      if (isFile) mTextureByPath[key] = textureIndex.back();
+      mScene.textures.push_back(std::move(t));
+    }
     for (Material& m : sub.materials) {
-      if (m.diffuseTexture >= 0) m.diffuseTexture += textureBase;
+      if (m.diffuseTexture >= 0) m.diffuseTexture = textureIndex[size_t(m.diffuseTexture)];
       mScene.materials.push_back(std::move(m));
     }
     if (sub.materials.empty()) mScene.materials.push_back(Material{"default"});
@@ -411,8 +479,10 @@ class JsonSceneLoader {
   void readViews(const json& j) {
     if (!j.is_array()) fail("views", "expected an array");
     const auto [lo, hi] = mScene.bounds();
-    const glm::vec3 centre = 0.5f * (lo + hi);
-    const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+    // In double, as Scene::framingView: float overflows for coordinates near 1e19.
+    const glm::vec3 centre = glm::vec3(0.5 * (glm::dvec3(lo) + glm::dvec3(hi)));
+    const float radius = std::max(float(0.5 * glm::length(glm::dvec3(hi) - glm::dvec3(lo))),
+                                  std::numeric_limits<float>::min());
     for (size_t i = 0; i < j.size(); ++i) {
       const std::string where = item("views", i);
       const json& v = j[i];
@@ -451,7 +521,7 @@ class JsonSceneLoader {
         if (cam.orthoHeight <= 0.0f) fail(child(where, "height"), "expected a positive number");
       }
       // Omitted clip planes hug the scene's bounding sphere, for depth precision.
-      const float distance = glm::length(centre - cam.eye);
+      const float distance = float(glm::length(glm::dvec3(centre) - glm::dvec3(cam.eye)));
       const float farAuto = distance + radius * 1.1f;
       cam.farPlane = v.contains("far") ? number(v["far"], child(where, "far")) : farAuto;
       cam.nearPlane = v.contains("near") ? number(v["near"], child(where, "near"))

@@ -8,14 +8,39 @@
 #include <string>
 #include <string_view>
 
+#include "deepimage/Scene.h"
 #include "deepimage/Texture.h"
 
 namespace deepimage::detail {
 
-// Decodes PNG/JPEG/TGA/BMP bytes; throws FileError(name, reason) on failure.
+// Textures larger than this are refused from their header, before decoding (a 16384-texel
+// square, 1 GiB of RGBA8, is the largest).
+inline constexpr int kMaxTextureSide = 16384;
+inline constexpr uint64_t kMaxTexturePixels = uint64_t(1) << 28;
+
+// Decodes PNG/JPEG/TGA/BMP bytes; throws FileError(name, reason) on failure, and for images
+// over the limits above.
 Texture decodeTexture(const std::string& name, const uint8_t* bytes, size_t size);
 
-// Reads a whole file; throws FileError on failure.
+// Whether every corner of the mesh's box stays finite under `transform`: finite inputs whose
+// product overflows (scale 3e38, translate 3e38) are refused like non-finite vertices.
+bool placesFinitely(const Mesh& mesh, const glm::mat4& transform);
+
+// The same file under any name (hard links, "a/../b"): device and inode, for "load once".
+std::string fileIdentity(const std::filesystem::path& path);
+
+// Throws FileError unless `path` is a regular file (after links): a FIFO would block the read.
+void requireRegularFile(const std::filesystem::path& path);
+
+// Whether `target` lies in `folder` or below it, after resolving "..", links and absolute names.
+bool isInsideFolder(const std::filesystem::path& folder, const std::filesystem::path& target);
+
+// Throws FileError(referrer, ...) when `target`, which `referrer` names as `what` ("texture"),
+// lies outside referrer's folder, unless allowOutsidePaths().
+void checkInsideFolder(const std::filesystem::path& referrer, const std::filesystem::path& target,
+                       const std::string& what);
+
+// Reads a whole regular file; throws FileError on failure.
 std::string readFileBytes(const std::filesystem::path& path);
 
 // "truncated JSON at line L, column C: reason" or "invalid JSON ...", from the byte offset and

@@ -110,7 +110,7 @@ class ObjChecker {
     } else if (kw == "mtllib") {
       checkMtllib(line, lineNo);
     } else if (!isKnown(kw)) {
-      fail(lineNo, "unknown statement '" + std::string(kw.substr(0, 40)) + "'");
+      fail(lineNo, "unknown statement '" + printable(kw, 40) + "'");
     }
   }
 
@@ -133,11 +133,11 @@ class ObjChecker {
     for (size_t i = 1; i < mTokens.size(); ++i) {
       double value = 0.0;
       if (!parseFloat(mTokens[i], value))
-        fail(lineNo, std::string(what) + ": '" + std::string(mTokens[i].substr(0, 40)) +
+        fail(lineNo, std::string(what) + ": '" + printable(mTokens[i], 40) +
                          "' is not a number");
       if (!std::isfinite(value))
         fail(lineNo,
-             std::string(what) + ": '" + std::string(mTokens[i]) + "' is not a finite number");
+             std::string(what) + ": '" + printable(mTokens[i], 40) + "' is not a finite number");
     }
   }
 
@@ -148,14 +148,14 @@ class ObjChecker {
     size_t start = 0;
     for (size_t i = 0; i <= ref.size(); ++i) {
       if (i == ref.size() || ref[i] == '/') {
-        if (n == 3) fail(lineNo, "malformed face vertex '" + std::string(ref) + "'");
+        if (n == 3) fail(lineNo, "malformed face vertex '" + printable(ref, 40) + "'");
         parts[n++] = ref.substr(start, i - start);
         start = i + 1;
       }
     }
     // "v/" and "v/vt/" are cut short; "v//vn" (no texture coordinate) is fine.
     if (parts[0].empty() || (n == 2 && parts[1].empty()) || (n == 3 && parts[2].empty()))
-      fail(lineNo, "malformed face vertex '" + std::string(ref) + "'");
+      fail(lineNo, "malformed face vertex '" + printable(ref, 40) + "'");
     checkIndex(lineNo, ref, parts[0], mCounts.v, mMaxV, "vertex");
     if (n >= 2 && !parts[1].empty())
       checkIndex(lineNo, ref, parts[1], mCounts.vt, mMaxVt, "texture coordinate");
@@ -166,7 +166,7 @@ class ObjChecker {
                   MaxRef& maxRef, const char* what) const {
     long long index = 0;
     if (!parseInt(text, index))
-      fail(lineNo, "malformed face vertex '" + std::string(ref.substr(0, 40)) + "'");
+      fail(lineNo, "malformed face vertex '" + printable(ref, 40) + "'");
     if (index == 0) fail(lineNo, std::string(what) + " index 0 (OBJ indices start at 1)");
     if (index < 0) {
       if (-index > count)
@@ -192,14 +192,26 @@ class ObjChecker {
     if (rest.empty()) fail(lineNo, "mtllib without a file name");
     std::error_code ec;
     const fs::path folder = mPath.parent_path();
-    if (fs::exists(folder / std::string(rest), ec)) return;
+    // Assimp reads what is named without asking: it must be a regular file in the OBJ's folder
+    // (a FIFO would block it, a directory gives "File read error" without a name).
+    const auto usable = [&](std::string_view name) {
+      const fs::path file = folder / std::string(name);
+      if (!fs::exists(file, ec)) return false;
+      try {
+        requireRegularFile(file);
+      } catch (const FileError& e) {
+        fail(lineNo, std::string("mtllib: ") + e.what());
+      }
+      checkInsideFolder(mPath, file, "material library");
+      return true;
+    };
+    if (usable(rest)) return;
     // Several libraries may be listed on one line.
     bool all = mTokens.size() > 2;
-    for (size_t i = 1; i < mTokens.size(); ++i)
-      all = all && fs::exists(folder / std::string(mTokens[i]), ec);
+    for (size_t i = 1; i < mTokens.size(); ++i) all = usable(mTokens[i]) && all;
     if (!all)
       std::cerr << "deepimage: warning: " << mPath.string() << ": line " << lineNo
-                << ": material library '" << rest << "' not found; using default materials\n";
+                << ": material library '" << printable(rest) << "' not found; using default materials\n";
   }
 
   fs::path mPath;

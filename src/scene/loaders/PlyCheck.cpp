@@ -142,7 +142,7 @@ class PlyChecker {
         else if (words[1] == "binary_big_endian")
           mFormat = Format::BinaryBig;
         else
-          fail(where + "unknown format '" + std::string(words[1]) + "'");
+          fail(where + "unknown format '" + printable(words[1], 40) + "'");
         sawFormat = true;
       } else if (words[0] == "element") {
         if (words.size() != 3) fail(where + "malformed element line");
@@ -151,7 +151,7 @@ class PlyChecker {
         const auto [p, ec] =
             std::from_chars(words[2].data(), words[2].data() + words[2].size(), e.count);
         if (ec != std::errc() || p != words[2].data() + words[2].size())
-          fail(where + "element count '" + std::string(words[2]) + "' is not a number");
+          fail(where + "element count '" + printable(words[2], 40) + "' is not a number");
         mElements.push_back(std::move(e));
       } else if (words[0] == "property") {
         if (mElements.empty()) fail(where + "property before any element");
@@ -169,13 +169,13 @@ class PlyChecker {
         } else {
           if (words.size() != 3) fail(where + "malformed property line");
           const auto type = parseType(words[1]);
-          if (!type) fail(where + "unknown property type '" + std::string(words[1]) + "'");
+          if (!type) fail(where + "unknown property type '" + printable(words[1], 40) + "'");
           prop.type = *type;
           prop.name = words[2];
         }
         mElements.back().properties.push_back(std::move(prop));
       } else {
-        fail(where + "unknown header keyword '" + std::string(words[0].substr(0, 40)) + "'");
+        fail(where + "unknown header keyword '" + printable(words[0], 40) + "'");
       }
     }
     if (!sawEnd) fail("truncated header (no end_header line)");
@@ -306,7 +306,7 @@ class PlyChecker {
       if (ec == std::errc() && end == last) return value;
     }
     fail(e.name + " " + std::to_string(i) + ": property '" + p.name + "': '" +
-         std::string(tok.substr(0, 40)) + "' is not " + (integer ? "an integer" : "a number") +
+         printable(tok, 40) + "' is not " + (integer ? "an integer" : "a number") +
          lineSuffix());
   }
 
@@ -336,7 +336,7 @@ class PlyChecker {
     const std::string_view extra = nextToken();
     if (!extra.empty())
       fail("data continues after the elements the header declares ('" +
-           std::string(extra.substr(0, 40)) + "' at line " + std::to_string(mLine) + ")");
+           printable(extra, 40) + "' at line " + std::to_string(mLine) + ")");
   }
 
   // ---- binary ----

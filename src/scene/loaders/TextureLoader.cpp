@@ -1,5 +1,7 @@
 #include <stb_image.h>
 
+#include <sys/stat.h>
+
 #include <climits>
 #include <fstream>
 #include <system_error>
@@ -24,10 +26,15 @@ std::string stbReason() {
 
 namespace detail {
 
+std::string fileIdentity(const fs::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0)
+    return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+  return "path:" + path.lexically_normal().string();
+}
+
 std::string readFileBytes(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw FileError(path.string(), "no such file");
-  if (fs::is_directory(path, ec)) throw FileError(path.string(), "is a directory, not a file");
+  requireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path.string(), "cannot open for reading");
   std::string bytes;
@@ -44,6 +51,15 @@ Texture decodeTexture(const std::string& name, const uint8_t* bytes, size_t size
   if (size == 0) throw FileError(name, "empty image file");
   if (size > static_cast<size_t>(INT_MAX)) throw FileError(name, "image file too large");
   int width = 0, height = 0, channels = 0;
+  // The header first: a few hundred compressed bytes can claim gigabytes of texels.
+  if (!stbi_info_from_memory(bytes, static_cast<int>(size), &width, &height, &channels))
+    throw FileError(name, "cannot decode image: " + stbReason());
+  if (width > kMaxTextureSide || height > kMaxTextureSide ||
+      uint64_t(width) * uint64_t(height) > kMaxTexturePixels)
+    throw FileError(name, "the image is " + std::to_string(width) + "x" +
+                              std::to_string(height) + " texels; textures are limited to " +
+                              std::to_string(kMaxTextureSide) + " on a side and " +
+                              std::to_string(kMaxTexturePixels >> 20) + " M texels");
   // Four channels whatever the file has, so every texture has the same layout.
   stbi_uc* pixels =
       stbi_load_from_memory(bytes, static_cast<int>(size), &width, &height, &channels, 4);
