@@ -74,7 +74,7 @@ build() {
   if (( stale )); then
     # shellcheck disable=SC2046
     clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-      -I"$root/include" -I"$root/src" $(pkg-config --cflags OpenEXR) "$@" \
+      -I"$root/include" -I"$root/src" $(pkg-config --cflags OpenEXR stb) "$@" \
       $(pkg-config --libs OpenEXR) -ltbb -o "$binary"
   fi
 }

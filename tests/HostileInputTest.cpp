@@ -3,6 +3,7 @@
 // scene files that reach out of their folder. Each is a clear one-line error and exit 2.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -30,6 +31,19 @@ fs::path spit(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
   std::ofstream(p, std::ios::binary) << text;
   return p;
+}
+
+// A shell command line as it is, stdout and stderr together (runCli puts the binary first).
+CliResult runShell(const std::string& command) {
+  CliResult r{-1, ""};
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+  const int status = pclose(pipe);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
@@ -123,7 +137,7 @@ TEST(Hostile, FifosAreNeverReadAsInputs) {
       "buffers": [{"byteLength": 36, "uri": "buffer.bin"}]})");
   // `timeout`: today's reader would wait for a writer forever.
   for (const fs::path& input : {scene, textured, obj, gltf}) {
-    const CliResult r = runCli("timeout 20 " + std::string(DEEPIMAGE_CLI) +
+    const CliResult r = runShell("timeout 20 " + std::string(DEEPIMAGE_CLI) +
                                " render -q --size 16x12 --scene " + input.string());
     EXPECT_EQ(r.exitCode, 2) << input << "\n" << r.output;
     EXPECT_NE(r.output.find("not a regular file"), std::string::npos) << r.output;
@@ -142,7 +156,7 @@ TEST(Hostile, MaterialLibraryThatIsAFolderIsNamed) {
 
 TEST(Hostile, OutOfMemoryIsExitTwoWithAHint) {
   // 1.5 GB of address space: the LFB of a 16384x16384 render of the grids does not fit.
-  const CliResult r = runCli("bash -c 'ulimit -v 1500000; exec " + std::string(DEEPIMAGE_CLI) +
+  const CliResult r = runShell("bash -c 'ulimit -v 1500000; exec " + std::string(DEEPIMAGE_CLI) +
                              " render -q --threads 1 --scene grids --size 16384x16384'");
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("out of memory"), std::string::npos) << r.output;

@@ -927,7 +927,13 @@ TEST_F(LoaderTest, TexturesOverTheLimitAreRefusedFromTheHeader) {
   const auto be32 = [](uint32_t v) {
     return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
   };
-  png.replace(16, 8, be32(23000) + be32(23000));  // IHDR's width and height (CRC now wrong)
+  png.replace(16, 8, be32(23000) + be32(23000));  // IHDR's width and height
+  uint32_t crc = 0xffffffffu;  // the chunk's CRC-32 over its type and data, bytes 12..28
+  for (size_t i = 12; i < 29; ++i) {
+    crc ^= uint8_t(png[i]);
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  png.replace(29, 4, be32(~crc));
   const fs::path bomb = write("bomb.png", png);
   expectFileError([&] { loadTexture(bomb); }, bomb, "23000x23000 texels");
   EXPECT_EQ(loadTexture(wideGreyPng(mDir / "edge.png", 16384, 1)).width(), 16384);
@@ -952,7 +958,9 @@ TEST_F(LoaderTest, ATextureUnderSeveralNamesLoadsOnce) {
                                    mData);
   EXPECT_EQ(json.textures.size(), 1u);
   for (const Material& m : json.materials)
-    if (m.diffuseTexture >= 0) EXPECT_EQ(m.diffuseTexture, 0) << m.name;
+    if (m.diffuseTexture >= 0) {
+      EXPECT_EQ(m.diffuseTexture, 0) << m.name;
+    }
 }
 
 TEST_F(LoaderTest, MalformedJsonValuesAreFileErrors) {

@@ -165,7 +165,7 @@ TEST(WritePath, ReadOnlyFolderWritesNothingAndSaysWhy) {
     fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
     reason = "Permission denied";
   }
-  for (const std::string& option : {"-o out.png", "-o out.exr", "--deep-out deep.exr",
+  for (const std::string option : {"-o out.png", "-o out.exr", "--deep-out deep.exr",
                                     "--stats-json stats.json"}) {
     const std::string file = option.substr(option.find(' ') + 1);
     const CliResult r =
@@ -182,18 +182,19 @@ TEST(WritePath, FullDiskWritesNothingAndSaysWhy) {
   const fs::path dir = freshDir("full");
   ScopedTmpfs tmpfs(dir, "size=96k");
   if (!tmpfs.mounted()) GTEST_SKIP() << tmpfs.why() << " (needs root or CAP_SYS_ADMIN)";
-  // Each output is larger than the disk (the deep file, the EXR), or meets a disk that a filler
-  // has left almost no room on (the PNG, the JSON).
+  // The deep file is larger than the disk; the others meet a disk that a filler has left full
+  // (a page freed again for the PNG: its header fits, its rows do not).
   struct Case {
     std::string args;
     std::string file;
-    size_t leave;  // bytes left free before the run, 0 for all of the disk
-  } cases[] = {{"render --scene grids -q --size 160x120 --deep-out", "deep.exr", 0},
-               {"render --scene grids -q --size 320x240 -o", "big.exr", 0},
-               {"render --scene grids -q --size 320x240 -o", "big.png", 4096},
-               {kRender + " --stats-json", "stats.json", 0}};
+    bool fill;
+    size_t leave;  // bytes freed again after filling
+  } cases[] = {{"render --scene grids -q --size 160x120 --deep-out", "deep.exr", false, 0},
+               {"render --scene grids -q --size 320x240 -o", "big.exr", true, 0},
+               {"render --scene hairball -q --size 640x480 -o", "big.png", true, 4096},
+               {kRender + " --stats-json", "stats.json", true, 0}};
   for (const Case& c : cases) {
-    if (c.file == "stats.json" || c.leave) {
+    if (c.fill) {
       // Fill the disk: write until it refuses, then free `leave` bytes.
       std::ofstream filler(dir / "filler", std::ios::binary);
       const std::string block(4096, 'x');

@@ -22,6 +22,13 @@ int main(int argc, char** argv) {
   CLI::App app{"deepimage: deep image rendering and exact order-independent transparency"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "deepimage 0.1.0");
+  bool allowOutside = false;
+  app.add_flag("--allow-outside-paths", allowOutside,
+               "Let scene files name files outside their own folder (also "
+               "DEEPIMAGE_ALLOW_OUTSIDE_PATHS=1); refused by default");
+  // Options of the app are accepted after the command too (`render --allow-outside-paths`);
+  // commands take this setting when they are added, so it comes first.
+  app.fallthrough();
   std::map<CLI::App*, CommandRun> commands;
   auto add = [&](CommandRun (*addCommand)(CLI::App&)) {
     const size_t before = app.get_subcommands({}).size();
@@ -35,12 +42,6 @@ int main(int argc, char** argv) {
   add(addInfoCommand);
   add(addFlattenCommand);
 
-  bool allowOutside = false;
-  app.add_flag("--allow-outside-paths", allowOutside,
-               "Let scene files name files outside their own folder (also "
-               "DEEPIMAGE_ALLOW_OUTSIDE_PATHS=1); refused by default");
-  // Options of the app are accepted after the command too: `render --allow-outside-paths`.
-  app.fallthrough();
   // An interrupted write leaves no temporary file behind.
   deepimage::io::removeTempFilesOnSignal();
 

@@ -121,12 +121,16 @@ void writeAtomically(const fs::path& path,
   // opens (and truncates) a file of ours; and a folder we cannot write is reported once, here.
   std::error_code ignored;
   fs::remove(temp, ignored);
+  // Registered before it exists, so that no moment has the file on disk and unknown to the
+  // signal handler.
+  const int slot = registerTemp(temp);
   errno = 0;
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
-  if (fd < 0)
-    throw FileError(path.string(), "cannot write in " + printable(parent.string()) + ": " +
-                                       systemReason("cannot create a file"));
-  const int slot = registerTemp(temp);
+  if (fd < 0) {
+    const std::string reason = systemReason("cannot create a file");
+    unregisterTemp(slot);
+    throw FileError(path.string(), "cannot write in " + printable(parent.string()) + ": " + reason);
+  }
   ::close(fd);
   try {
     write(temp);

@@ -1,5 +1,8 @@
 #include <ImfRgbaFile.h>
+#include <ImfStdIO.h>
 
+#include <cerrno>
+#include <fstream>
 #include <vector>
 
 #include "deepimage/AtomicFile.h"
@@ -16,14 +19,24 @@ void writeExr(const std::filesystem::path& path, const Image& image) {
       const glm::vec4& c = image.pixels[i];
       pixels[i] = Imf::Rgba(c.r, c.g, c.b, c.a);
     }
+    // Our own stream, flushed and checked here: OpenEXR's file flushes in its destructor and a
+    // full disk there went unnoticed (an empty file, reported as written).
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw FileError(path.string(), "cannot open for writing: " + io::systemReason("?"));
+    errno = 0;  // what a failed write below leaves in errno is the reason given
     try {
       io::useExrThreads();
-      Imf::RgbaOutputFile file(temp.c_str(), image.width, image.height, Imf::WRITE_RGBA);
-      file.setFrameBuffer(pixels.data(), 1, size_t(image.width));
-      file.writePixels(image.height);
+      Imf::StdOFStream stream(out, temp.c_str());
+      {
+        Imf::RgbaOutputFile file(stream, Imf::Header(image.width, image.height), Imf::WRITE_RGBA);
+        file.setFrameBuffer(pixels.data(), 1, size_t(image.width));
+        file.writePixels(image.height);
+      }  // the destructor writes the line offset table
     } catch (const std::exception& e) {
       throw FileError(path.string(), std::string("OpenEXR: ") + e.what());
     }
+    out.flush();
+    if (!out) throw FileError(path.string(), "cannot write: " + io::systemReason("write failed"));
   });
 }
 
