@@ -68,8 +68,9 @@ TEST(Hostile, MaxMemoryRefusesBudgetsThatMeanNothing) {
 }
 
 TEST(Hostile, EarlyExitNanIsRefused) {
-  const CliResult r = runCli("render --scene planes -q --size 32x24 --composite under "
-                             "--early-exit nan");
+  const CliResult r = runCli(
+      "render --scene planes -q --size 32x24 --composite under "
+      "--early-exit nan");
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("--early-exit"), std::string::npos) << r.output;
 }
@@ -103,8 +104,8 @@ TEST(Hostile, NumbersOutOfRangeNameTheFileAndTheKey) {
 
 TEST(Hostile, ControlCharactersFromFilesAreEscapedAndLongInputIsCut) {
   const fs::path dir = freshDir("escape");
-  const fs::path obj = spit(dir / "title.obj", std::string(kTriangle) +
-                                                   "\x1b]0;PWNED\x07\x1b[2J 1 2\n");
+  const fs::path obj =
+      spit(dir / "title.obj", std::string(kTriangle) + "\x1b]0;PWNED\x07\x1b[2J 1 2\n");
   CliResult r = runCli("render -q --size 16x12 --scene " + obj.string());
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << r.output;
@@ -138,7 +139,7 @@ TEST(Hostile, FifosAreNeverReadAsInputs) {
   // `timeout`: today's reader would wait for a writer forever.
   for (const fs::path& input : {scene, textured, obj, gltf}) {
     const CliResult r = runShell("timeout 20 " + std::string(DEEPIMAGE_CLI) +
-                               " render -q --size 16x12 --scene " + input.string());
+                                 " render -q --size 16x12 --scene " + input.string());
     EXPECT_EQ(r.exitCode, 2) << input << "\n" << r.output;
     EXPECT_NE(r.output.find("not a regular file"), std::string::npos) << r.output;
   }
@@ -157,7 +158,7 @@ TEST(Hostile, MaterialLibraryThatIsAFolderIsNamed) {
 TEST(Hostile, OutOfMemoryIsExitTwoWithAHint) {
   // 1.5 GB of address space: the LFB of a 16384x16384 render of the grids does not fit.
   const CliResult r = runShell("bash -c 'ulimit -v 1500000; exec " + std::string(DEEPIMAGE_CLI) +
-                             " render -q --threads 1 --scene grids --size 16384x16384'");
+                               " render -q --threads 1 --scene grids --size 16384x16384'");
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("out of memory"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("--max-memory"), std::string::npos) << r.output;
@@ -169,9 +170,9 @@ TEST(Hostile, SceneFilesCannotReachOutOfTheirFolderUnlessAllowed) {
   spit(dir / "secret.bin", std::string(36, '\0'));
   const fs::path relative =
       spit(dir / "scenes/rel.json", R"({"objects": [{"mesh": "../shared/tri.obj"}]})");
-  const fs::path absolute = spit(dir / "scenes/abs.json", R"({"objects": [{"mesh": ")" +
-                                                              (dir / "shared/tri.obj").string() +
-                                                              R"("}]})");
+  const fs::path absolute =
+      spit(dir / "scenes/abs.json",
+           R"({"objects": [{"mesh": ")" + (dir / "shared/tri.obj").string() + R"("}]})");
   const fs::path gltf = spit(dir / "scenes/buffer.gltf", R"({"asset": {"version": "2.0"},
       "buffers": [{"byteLength": 36, "uri": "../secret.bin"}]})");
   for (const fs::path& scene : {relative, absolute, gltf}) {
@@ -198,8 +199,9 @@ TEST(Hostile, SceneFilesCannotReachOutOfTheirFolderUnlessAllowed) {
 TEST(Hostile, TinyAndHugeMeshesAreFramed) {
   const fs::path dir = freshDir("framing");
   const fs::path tiny = spit(dir / "tiny.obj", "v 0 0 0\nv 3e-5 0 0\nv 0 3e-5 0\nf 1 2 3\n");
-  const fs::path huge = spit(dir / "huge.obj", "v 1e19 1e19 1e19\nv 3e19 1e19 1e19\n"
-                                               "v 1e19 3e19 1e19\nf 1 2 3\n");
+  const fs::path huge = spit(dir / "huge.obj",
+                             "v 1e19 1e19 1e19\nv 3e19 1e19 1e19\n"
+                             "v 1e19 3e19 1e19\nf 1 2 3\n");
   for (const fs::path& mesh : {tiny, huge}) {
     const CliResult r = runCli("render -q --size 64x48 --scene " + mesh.string());
     EXPECT_EQ(r.exitCode, 0) << r.output;

@@ -882,22 +882,24 @@ std::string sharedChildrenGltf(int depth, size_t bufferLength, const std::string
     nodes += "{\"children\":[" + std::to_string(i + 1) + "," + std::to_string(i + 1) + "]},";
   nodes += "{\"mesh\":0}";
   return R"({"asset":{"version":"2.0"},
-  "buffers":[{"byteLength":)" + std::to_string(bufferLength) + R"(,"uri":")" + uri + R"("}],
+  "buffers":[{"byteLength":)" +
+         std::to_string(bufferLength) + R"(,"uri":")" + uri + R"("}],
   "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},
                  {"buffer":0,"byteOffset":80,"byteLength":12}],
   "accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3",
                 "min":[0,0,0],"max":[2,1,0]},
                {"bufferView":1,"componentType":5123,"count":6,"type":"SCALAR"}],
   "meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],
-  "nodes":[)" + nodes + R"(],"scenes":[{"nodes":[0]}],"scene":0})";
+  "nodes":[)" +
+         nodes + R"(],"scenes":[{"nodes":[0]}],"scene":0})";
 }
 
 TEST_F(LoaderTest, GltfSharedChildrenAreCountedBeforeExpanding) {
   const std::string buffer = quadBuffer();
   write("quad.bin", buffer);
   // Three levels: eight copies of the quad, as assimp expands them.
-  const Scene small = loadMeshFile(write("small.gltf", sharedChildrenGltf(3, buffer.size(),
-                                                                          "quad.bin")));
+  const Scene small =
+      loadMeshFile(write("small.gltf", sharedChildrenGltf(3, buffer.size(), "quad.bin")));
   EXPECT_EQ(small.instances.size(), 8u);
   EXPECT_EQ(small.triangleCount(), 16u);
   // Twenty-two levels: four million copies. Refused with the counts, before any expanding.
@@ -943,8 +945,9 @@ TEST_F(LoaderTest, ATextureUnderSeveralNamesLoadsOnce) {
   writePng("tex/a.png");
   fs::create_hard_link(mDir / "tex/a.png", mDir / "tex/b.png");
   const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n";
-  write("m.mtl", "newmtl one\nmap_Kd tex/a.png\nnewmtl two\nmap_Kd tex/b.png\n"
-                 "newmtl three\nmap_Kd tex/../tex/a.png\n");
+  write("m.mtl",
+        "newmtl one\nmap_Kd tex/a.png\nnewmtl two\nmap_Kd tex/b.png\n"
+        "newmtl three\nmap_Kd tex/../tex/a.png\n");
   const Scene obj = loadMeshFile(write("m.obj", "mtllib m.mtl\n" + tri +
                                                     "usemtl one\nf 1/1 2/2 3/3\n"
                                                     "usemtl two\nf 1/1 3/3 2/2\n"
@@ -975,8 +978,8 @@ TEST_F(LoaderTest, MalformedJsonValuesAreFileErrors) {
       "matrix": [3e38, 0, 0, 3e38,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]}]})"),
                    "objects[0].matrix: places the mesh's positions out of the float range");
   const std::string buffer = quadBuffer();
-  std::string gltf = quadGltfJson(buffer.size(),
-                                  "data:application/octet-stream;base64," + base64(buffer));
+  std::string gltf =
+      quadGltfJson(buffer.size(), "data:application/octet-stream;base64," + base64(buffer));
   gltf.replace(gltf.find("[2,1,0]"), 7, "[2,1e999,0]");
   expectMeshError(write("max.gltf", gltf), "\"max\": a number out of range");
   // A node's matrix that takes the mesh out of the float range.
@@ -999,8 +1002,9 @@ TEST_F(LoaderTest, ReferencesOutsideTheFolderAreRefusedUnlessAllowed) {
        "texture"},
       {write("scene/mtl.obj", "mtllib ../outside/lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
        "material library"},
-      {write("scene/abs.mtl.obj", "mtllib abs.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
-                                  "usemtl m\nf 1/1 2/1 3/1\n"),
+      {write("scene/abs.mtl.obj",
+             "mtllib abs.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
+             "usemtl m\nf 1/1 2/1 3/1\n"),
        "texture"}};
   write("scene/abs.mtl", "newmtl m\nmap_Kd " + abs + "\n");
   // A link inside the folder to a file outside it is outside too.
@@ -1015,16 +1019,19 @@ TEST_F(LoaderTest, ReferencesOutsideTheFolderAreRefusedUnlessAllowed) {
   setAllowOutsidePaths(true);
   for (const auto& [file, what] : cases) EXPECT_EQ(loadSceneFile(file, mData).triangleCount(), 1u);
   setAllowOutsidePaths(false);
-  EXPECT_EQ(loadSceneFile(write("scene/in.json", R"({"objects": [{"mesh": "sub/tri.obj"}]})"),
-                          mData)
-                .triangleCount(),
-            1u);
+  EXPECT_EQ(
+      loadSceneFile(write("scene/in.json", R"({"objects": [{"mesh": "sub/tri.obj"}]})"), mData)
+          .triangleCount(),
+      1u);
 }
 
 TEST_F(LoaderTest, PrintableEscapesControlBytesAndCutsLongText) {
   EXPECT_EQ(printable("a\x1b]0;x\x07z"), "a\\x1b]0;x\\x07z");
-  EXPECT_EQ(printable("caf\xc3\xa9"), "caf\xc3\xa9");          // UTF-8 stays
-  EXPECT_EQ(printable("\xc2\x9b" "2J"), "\\xc2\\x9b" "2J");    // C1 CSI does not
+  EXPECT_EQ(printable("caf\xc3\xa9"), "caf\xc3\xa9");  // UTF-8 stays
+  EXPECT_EQ(printable("\xc2\x9b"
+                      "2J"),
+            "\\xc2\\x9b"
+            "2J");  // C1 CSI does not
   EXPECT_EQ(printable("\xff\xfe"), "\\xff\\xfe");
   const std::string cut = printable(std::string(100000, 'a'), 256);
   EXPECT_LE(cut.size(), 256u);

@@ -12,9 +12,9 @@
 
 #include <chrono>
 #include <cstring>
-#include <memory>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -104,10 +104,10 @@ TEST(WritePath, OutputsRefuseWhatIsNotARegularFile) {
   }
   EXPECT_EQ(slurp(dir / "target.json"), "keep me");
   // Where the format is fixed, so is the extension.
-  for (const std::string& args : {kRender + " --stats-json " + (dir / "stats.txt").string(),
-                                  "stats --scene planes -q --size 16x12 --histogram " +
-                                      (dir / "h.json").string(),
-                                  kRender + " --deep-out " + (dir / "deep.png").string()}) {
+  for (const std::string& args :
+       {kRender + " --stats-json " + (dir / "stats.txt").string(),
+        "stats --scene planes -q --size 16x12 --histogram " + (dir / "h.json").string(),
+        kRender + " --deep-out " + (dir / "deep.png").string()}) {
     const CliResult r = runCli(args);
     EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find("extension"), std::string::npos) << r.output;
@@ -128,8 +128,8 @@ TEST(WritePath, TwoOutputsOnOneFileOrAnOutputThatIsAnInputAreRefused) {
   const std::string a = (dir / "a.exr").string();
   const std::string viaDots = (dir / "sub" / ".." / "a.exr").string();
   fs::create_directory(dir / "sub");
-  for (const std::string& args :
-       {kRender + " -o " + a + " --deep-out " + a, kRender + " -o " + a + " --deep-out " + viaDots}) {
+  for (const std::string& args : {kRender + " -o " + a + " --deep-out " + a,
+                                  kRender + " -o " + a + " --deep-out " + viaDots}) {
     const CliResult r = runCli(args);
     EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find("name the same file"), std::string::npos) << r.output;
@@ -140,9 +140,8 @@ TEST(WritePath, TwoOutputsOnOneFileOrAnOutputThatIsAnInputAreRefused) {
   ASSERT_EQ(runCli(kRender + " --deep-out " + deep).exitCode, 0);
   fs::create_hard_link(deep, dir / "linked.exr");
   const std::string before = slurp(deep);
-  for (const std::string& args :
-       {"stats -q --scene " + deep + " --dc-image " + deep,
-        "flatten " + deep + " " + (dir / "linked.exr").string()}) {
+  for (const std::string& args : {"stats -q --scene " + deep + " --dc-image " + deep,
+                                  "flatten " + deep + " " + (dir / "linked.exr").string()}) {
     const CliResult r = runCli(args);
     EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find("is also the input"), std::string::npos) << r.output;
@@ -165,8 +164,8 @@ TEST(WritePath, ReadOnlyFolderWritesNothingAndSaysWhy) {
     fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
     reason = "Permission denied";
   }
-  for (const std::string option : {"-o out.png", "-o out.exr", "--deep-out deep.exr",
-                                    "--stats-json stats.json"}) {
+  for (const std::string option :
+       {"-o out.png", "-o out.exr", "--deep-out deep.exr", "--stats-json stats.json"}) {
     const std::string file = option.substr(option.find(' ') + 1);
     const CliResult r =
         runCli(kRender + " " + option.substr(0, option.find(' ') + 1) + (dir / file).string());

@@ -23,7 +23,8 @@ Size parseSize(const std::string& text) {
   };
   if (x == std::string::npos || !parse(std::string_view(text).substr(0, x), s.width) ||
       !parse(std::string_view(text).substr(x + 1), s.height))
-    throw Error("--size '" + printable(text, 64) + "': expected WIDTHxHEIGHT, for example 1920x1080");
+    throw Error("--size '" + printable(text, 64) +
+                "': expected WIDTHxHEIGHT, for example 1920x1080");
   if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
     throw Error("--size '" + printable(text, 64) + "': each side must be between 1 and 16384");
   return s;

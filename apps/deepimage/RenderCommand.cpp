@@ -55,7 +55,8 @@ int runRender(const RenderOptions& o) {
   };
   // Check everything that can be checked before any work: a typo costs nothing, writes nothing.
   if (!o.output.empty()) imageFormatFor(o.output);
-  checkOutputs({{"-o", o.output, ""}, {"--deep-out", o.deepOut, ".exr"},
+  checkOutputs({{"-o", o.output, ""},
+                {"--deep-out", o.deepOut, ".exr"},
                 {"--stats-json", o.statsJson, ".json"}},
                {o.scene});
   if (!std::isfinite(o.earlyExit)) throw Error("--early-exit: expected a number in [0, 0.99]");

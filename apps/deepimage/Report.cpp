@@ -1,9 +1,8 @@
 #include "Report.h"
 
-#include <cerrno>
-
 #include <tbb/info.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>

@@ -105,8 +105,7 @@ void checkOutputPath(const fs::path& path, const std::string& extension) {
                             "the link's target; /dev/stdout and /dev/stderr pass through)");
 }
 
-void writeAtomically(const fs::path& path,
-                     const std::function<void(const fs::path&)>& write) {
+void writeAtomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
   checkOutputPath(path);
   if (isPassThroughOutput(path)) {
     write(path);

@@ -98,8 +98,10 @@ class JsonSceneLoader {
       if (event == E::key && j.is_string()) key = j.get<std::string>();
       if (event == E::object_start || event == E::array_start) {
         std::string at = path.empty() ? "" : path.back();
-        if (!index.empty() && index.back() != size_t(-1)) at = item(at, index.back());
-        else if (!key.empty()) at = child(at, key);
+        if (!index.empty() && index.back() != size_t(-1))
+          at = item(at, index.back());
+        else if (!key.empty())
+          at = child(at, key);
         path.push_back(at);
         index.push_back(event == E::array_start ? 0 : size_t(-1));
         key.clear();
@@ -118,8 +120,10 @@ class JsonSceneLoader {
       fail("", detail::describeJsonError(text, e.byte, e.what()));
     } catch (const json::exception& e) {
       std::string where = path.empty() ? "" : path.back();
-      if (!index.empty() && index.back() != size_t(-1)) where = item(where, index.back());
-      else if (!key.empty()) where = child(where, key);
+      if (!index.empty() && index.back() != size_t(-1))
+        where = item(where, index.back());
+      else if (!key.empty())
+        where = child(where, key);
       fail(printable(where, 128), std::string("number out of range (") + e.what() + ")");
     }
   }
@@ -198,8 +202,8 @@ class JsonSceneLoader {
     };
     if (given.is_absolute()) {
       if (fs::exists(given, ec)) return usable(given);
-      throw FileError(given.string(), "no such file (named by " + printable(mPath.string()) +
-                                          " " + where + ")");
+      throw FileError(given.string(),
+                      "no such file (named by " + printable(mPath.string()) + " " + where + ")");
     }
     const fs::path local = (mFolder / given).lexically_normal();
     if (fs::exists(local, ec)) return usable(local);
@@ -208,10 +212,10 @@ class JsonSceneLoader {
     if (!mData.data.empty()) also += (mData.data / given).string();
     if (!mData.cache.empty())
       also += (also.empty() ? "" : " and ") + (mData.cache / given).string();
-    throw FileError(local.string(), "no such file (named by " + printable(mPath.string()) + " " +
-                                        where +
-                                        (also.empty() ? "" : "; also looked in " + printable(also)) +
-                                        "; set DEEPIMAGE_DATA to the folder holding it)");
+    throw FileError(local.string(),
+                    "no such file (named by " + printable(mPath.string()) + " " + where +
+                        (also.empty() ? "" : "; also looked in " + printable(also)) +
+                        "; set DEEPIMAGE_DATA to the folder holding it)");
   }
 
   // A broken mesh file is that file's error; say which object named it.

@@ -133,8 +133,7 @@ class ObjChecker {
     for (size_t i = 1; i < mTokens.size(); ++i) {
       double value = 0.0;
       if (!parseFloat(mTokens[i], value))
-        fail(lineNo, std::string(what) + ": '" + printable(mTokens[i], 40) +
-                         "' is not a number");
+        fail(lineNo, std::string(what) + ": '" + printable(mTokens[i], 40) + "' is not a number");
       if (!std::isfinite(value))
         fail(lineNo,
              std::string(what) + ": '" + printable(mTokens[i], 40) + "' is not a finite number");
@@ -165,8 +164,7 @@ class ObjChecker {
   void checkIndex(size_t lineNo, std::string_view ref, std::string_view text, long long count,
                   MaxRef& maxRef, const char* what) const {
     long long index = 0;
-    if (!parseInt(text, index))
-      fail(lineNo, "malformed face vertex '" + printable(ref, 40) + "'");
+    if (!parseInt(text, index)) fail(lineNo, "malformed face vertex '" + printable(ref, 40) + "'");
     if (index == 0) fail(lineNo, std::string(what) + " index 0 (OBJ indices start at 1)");
     if (index < 0) {
       if (-index > count)
@@ -211,7 +209,8 @@ class ObjChecker {
     for (size_t i = 1; i < mTokens.size(); ++i) all = usable(mTokens[i]) && all;
     if (!all)
       std::cerr << "deepimage: warning: " << mPath.string() << ": line " << lineNo
-                << ": material library '" << printable(rest) << "' not found; using default materials\n";
+                << ": material library '" << printable(rest)
+                << "' not found; using default materials\n";
   }
 
   fs::path mPath;

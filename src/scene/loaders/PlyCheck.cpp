@@ -305,9 +305,8 @@ class PlyChecker {
       const auto [end, ec] = std::from_chars(first, last, value);
       if (ec == std::errc() && end == last) return value;
     }
-    fail(e.name + " " + std::to_string(i) + ": property '" + p.name + "': '" +
-         printable(tok, 40) + "' is not " + (integer ? "an integer" : "a number") +
-         lineSuffix());
+    fail(e.name + " " + std::to_string(i) + ": property '" + p.name + "': '" + printable(tok, 40) +
+         "' is not " + (integer ? "an integer" : "a number") + lineSuffix());
   }
 
   void walkAscii() {
@@ -335,8 +334,8 @@ class PlyChecker {
     }
     const std::string_view extra = nextToken();
     if (!extra.empty())
-      fail("data continues after the elements the header declares ('" +
-           printable(extra, 40) + "' at line " + std::to_string(mLine) + ")");
+      fail("data continues after the elements the header declares ('" + printable(extra, 40) +
+           "' at line " + std::to_string(mLine) + ")");
   }
 
   // ---- binary ----

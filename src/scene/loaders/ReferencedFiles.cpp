@@ -73,11 +73,10 @@ bool placesFinitely(const Mesh& mesh, const glm::mat4& transform) {
     hi = glm::max(hi, p);
   }
   for (int corner = 0; corner < 8; ++corner) {
-    const glm::vec4 w = transform * glm::vec4((corner & 1) ? hi.x : lo.x,
-                                              (corner & 2) ? hi.y : lo.y,
-                                              (corner & 4) ? hi.z : lo.z, 1.0f);
-    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z) ||
-        !std::isfinite(w.w))
+    const glm::vec4 w =
+        transform * glm::vec4((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y,
+                              (corner & 4) ? hi.z : lo.z, 1.0f);
+    if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z) || !std::isfinite(w.w))
       return false;
   }
   return true;

@@ -1,6 +1,5 @@
 #include <png.h>
 #include <stb_image.h>
-
 #include <sys/stat.h>
 
 #include <climits>
