@@ -28,7 +28,9 @@ void writeExr(const std::filesystem::path& path, const Image& image) {
       io::useExrThreads();
       Imf::StdOFStream stream(out, temp.c_str());
       {
-        Imf::RgbaOutputFile file(stream, Imf::Header(image.width, image.height), Imf::WRITE_RGBA);
+        Imf::Header header(image.width, image.height);
+        header.compression() = Imf::PIZ_COMPRESSION;  // RgbaOutputFile's default for a name
+        Imf::RgbaOutputFile file(stream, header, Imf::WRITE_RGBA);
         file.setFrameBuffer(pixels.data(), 1, size_t(image.width));
         file.writePixels(image.height);
       }  // the destructor writes the line offset table
