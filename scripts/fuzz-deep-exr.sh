@@ -84,8 +84,8 @@ fuzz() {
   local binary=$1 corpus=$2 seeds=$3 time=$4 name=$5
   local status=0
   "$binary" "$corpus" "$seeds" -seed=1 -max_total_time="$time" -rss_limit_mb=2048 \
-    -malloc_limit_mb=1024 -timeout=10 -print_final_stats=1 > "$work/$name.log" 2>&1 || status=$?
-  tail -n 12 "$work/$name.log"
+    -malloc_limit_mb=1024 -timeout=10 -print_final_stats=1 > "$work/${binary##*/}.log" 2>&1 || status=$?
+  tail -n 12 "$work/${binary##*/}.log"
   echo "fuzz: $name ran ${time}s, exit status $status"
   return "$status"
 }
