@@ -156,8 +156,12 @@ TEST(Hostile, MaterialLibraryThatIsAFolderIsNamed) {
 }
 
 TEST(Hostile, OutOfMemoryIsExitTwoWithAHint) {
-  // 1.5 GB of address space: the LFB of a 16384x16384 render of the grids does not fit.
-  const CliResult r = runShell("bash -c 'ulimit -v 1500000; exec " + std::string(DEEPIMAGE_CLI) +
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer reserves terabytes of address space at start: no ulimit -v run can start.
+  GTEST_SKIP() << "an address-space limit cannot be set under AddressSanitizer";
+#endif
+  // 700 MB of address space: the 1 GiB count table of a 16384x16384 render does not fit.
+  const CliResult r = runShell("bash -c 'ulimit -v 700000; exec " + std::string(DEEPIMAGE_CLI) +
                                " render -q --threads 1 --scene grids --size 16384x16384'");
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_NE(r.output.find("out of memory"), std::string::npos) << r.output;
