@@ -66,6 +66,7 @@ Image overDisplayWindow(const Image& flat, const DeepReadReport& r, glm::vec4 ba
 
 int runFlatten(const FlattenOptions& o) {
   const ImageFormat format = imageFormatFor(o.output);  // refused before reading anything
+  checkOutputs({{"output", o.output, ""}}, {o.input});
   const glm::vec4 background = parseBackground(o.background);
   DeepReadOptions read;
   if (!o.maxMemory.empty()) read.maxMemoryBytes = parseBytes(o.maxMemory);

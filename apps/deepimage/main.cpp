@@ -8,7 +8,9 @@
 
 #include "CommandSupport.h"
 #include "Commands.h"
+#include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
+#include "deepimage/SceneLoader.h"
 
 int main(int argc, char** argv) {
   using namespace deepimage::cli;
@@ -20,6 +22,13 @@ int main(int argc, char** argv) {
   CLI::App app{"deepimage: deep image rendering and exact order-independent transparency"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "deepimage 0.1.0");
+  bool allowOutside = false;
+  app.add_flag("--allow-outside-paths", allowOutside,
+               "Let scene files name files outside their own folder (also "
+               "DEEPIMAGE_ALLOW_OUTSIDE_PATHS=1); refused by default");
+  // Options of the app are accepted after the command too (`render --allow-outside-paths`);
+  // commands take this setting when they are added, so it comes first.
+  app.fallthrough();
   std::map<CLI::App*, CommandRun> commands;
   auto add = [&](CommandRun (*addCommand)(CLI::App&)) {
     const size_t before = app.get_subcommands({}).size();
@@ -34,6 +43,9 @@ int main(int argc, char** argv) {
   add(addFlattenCommand);
   add(addMergeCommand);
 
+  // An interrupted write leaves no temporary file behind.
+  deepimage::io::removeTempFilesOnSignal();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -46,17 +58,26 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitUsage;
   }
+  if (allowOutside) deepimage::setAllowOutsidePaths(true);
+  // Messages quote files and arguments: whatever got through unescaped is escaped here, and no
+  // message runs to pages.
+  const auto say = [](const char* kind, const char* what) {
+    std::fprintf(stderr, "deepimage: %s: %s\n", kind, deepimage::printable(what, 4096).c_str());
+  };
   try {
     for (auto& [sub, run] : commands)
       if (sub->parsed()) return run();
   } catch (const deepimage::Error& e) {
-    std::fprintf(stderr, "deepimage: error: %s\n", e.what());
+    say("error", e.what());
     return kExitUsage;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "deepimage: error: out of memory\n");
-    return 1;
+    // Running out of memory is the size of the work the user asked for: a budget they can set.
+    say("error",
+        "out of memory; a smaller --size, or --max-memory (render, bench) to be told what the "
+        "LFB would need, fits the machine");
+    return kExitUsage;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "deepimage: internal error: %s\n", e.what());
+    say("internal error", e.what());
     return 1;
   }
   return 1;
