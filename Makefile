@@ -31,8 +31,10 @@ demo: build
 		$(DEEPIMAGE) render --scene powerplant --view v3 --size $(DEMO_SIZE) -o out/demo.png --stats; \
 	fi
 
+# ctest, then how many tests skipped and why; with CI=true, a skip for anything but missing
+# hardware (AVX2/AVX-512, a GPU) fails.
 test: build
-	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+	@bash scripts/ctest-summary.sh $(BUILD) $(JOBS)
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log out

@@ -1,8 +1,8 @@
 // The GL backend against the CPU backend on small views of thesis scenes, for every layout and
-// technique the GL backend runs: images agree (>= 99.9% of pixels within 1/255 per channel)
-// and per-pixel fragment counts are equal except where the two rasterizers' sub-pixel edge
-// decisions differ (< 0.1% of pixels); the compute resolve equals the fragment resolve to the
-// bit. Figures are printed.
+// technique the GL backend runs: the images are bit-identical, the per-pixel fragment counts
+// equal, and the fragments read back from the GPU are the CPU's, fragment by fragment; the
+// compute resolve equals the fragment resolve to the bit. (GL's native rasterization, the one
+// option that is not exact, is held to a tolerance.) Figures are printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -52,6 +52,9 @@ struct Agreement {
 Agreement compare(const Image& cpu, const std::vector<uint32_t>& cpuCounts, const GlFrame& gl) {
   Agreement a;
   a.pixels = cpu.pixels.size();
+  EXPECT_EQ(gl.image.pixels.size(), a.pixels);
+  EXPECT_EQ(gl.counts.size(), cpuCounts.size());
+  if (gl.image.pixels.size() != a.pixels || gl.counts.size() != cpuCounts.size()) return a;
   for (size_t p = 0; p < a.pixels; ++p) {
     float e = 0.0f;
     for (int c = 0; c < 4; ++c) e = std::max(e, std::abs(cpu.pixels[p][c] - gl.image.pixels[p][c]));
@@ -62,6 +65,21 @@ Agreement compare(const Image& cpu, const std::vector<uint32_t>& cpuCounts, cons
     if (cpuCounts[p] != gl.counts[p]) ++a.countMismatches;
   }
   return a;
+}
+
+// Every fragment of the GL capture, read back, against the CPU's LFB: the same lists once each
+// is put in the total order (the layouts store them in different orders).
+void expectSameFragments(GlRenderer& gl, const GlRenderOptions& go, const GlFrame& frame,
+                         const Lfb& cpu) {
+  DeepImage fromGpu = gl.readDeepImage(go, frame);
+  DeepImage fromCpu = cpu.toDeepImage();
+  fromGpu.sortPixels();
+  fromCpu.sortPixels();
+  ASSERT_EQ(fromGpu.offsets(), fromCpu.offsets()) << "per-pixel counts differ";
+  size_t differing = 0;
+  for (size_t i = 0; i < fromCpu.fragments().size(); ++i)
+    differing += !(fromGpu.fragments()[i] == fromCpu.fragments()[i]);
+  EXPECT_EQ(differing, 0u) << "of " << fromCpu.fragments().size() << " fragments";
 }
 
 bool glRuns(LfbLayout layout, const Technique& t) {
@@ -123,6 +141,10 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
     go.lfb = lo;
     GlFrame frame = gl.capture(scene, view, go);
     EXPECT_GT(frame.lfb.fragments, 0u);
+    {
+      SCOPED_TRACE(std::string(toString(layout)) + " deep read-back");
+      expectSameFragments(gl, go, frame, *cpu);
+    }
     bool sortedInPlace = false;
     for (const Technique& t : allTechniques(true)) {
       if (!glRuns(layout, t)) continue;
@@ -153,17 +175,15 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
         EXPECT_TRUE(computed.image.pixels == frame.image.pixels) << "the compute resolve differs";
         EXPECT_EQ(computed.resolve.intervalPixels, frame.resolve.intervalPixels);
         EXPECT_EQ(computed.resolve.sortedPixels, frame.resolve.sortedPixels);
-        const double within = double(a.within) / double(a.pixels);
-        const double mismatched = double(a.countMismatches) / double(a.pixels);
         std::printf(
-            "  %-14s %-13s %-10s %-5s within 1/255: %7.3f%%  identical %7.3f%%  max error %.4f  "
-            "count mismatches: %zu (%.3f%%)  fragments %llu\n",
+            "  %-14s %-13s %-10s %-5s identical %7.3f%%  max error %.4f  count mismatches %zu  "
+            "fragments %llu\n",
             name.c_str(), toString(layout), t.name().c_str(),
-            op == CompositeOperator::Under ? "under" : "over", 100.0 * within,
+            op == CompositeOperator::Under ? "under" : "over",
             100.0 * double(a.equal) / double(a.pixels), a.maxError, a.countMismatches,
-            100.0 * mismatched, static_cast<unsigned long long>(frame.lfb.fragments));
-        EXPECT_GE(within, 0.999);
-        EXPECT_LT(mismatched, 0.001);
+            static_cast<unsigned long long>(frame.lfb.fragments));
+        EXPECT_EQ(a.equal, a.pixels) << "pixels differ from the CPU's; max error " << a.maxError;
+        EXPECT_EQ(a.countMismatches, 0u);
         // Until RBS-G sorts the lists in place (on each backend its own way), the templates
         // see the same lists and sort the same pixels.
         if (t.presort && !sortedInPlace) {
@@ -227,7 +247,8 @@ TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
       std::printf("  smoke %-10s %-15s identical %7.3f%%  max error %.4f\n", name,
                   variant == 0 ? "max-frags 20" : "early exit 0.2",
                   100.0 * double(a.equal) / double(a.pixels), a.maxError);
-      EXPECT_GE(double(a.within) / double(a.pixels), 0.999);
+      EXPECT_EQ(a.equal, a.pixels) << "pixels differ from the CPU's; max error " << a.maxError;
+      EXPECT_EQ(a.countMismatches, 0u);
       if (variant == 0) {
         EXPECT_GT(frame.resolve.droppedFragments, 0u);
         // Counts agree exactly here, so the drops do too.
@@ -351,7 +372,7 @@ TEST(GlBackendOptions, CountSummaryMatchesTheCounts) {
     GlFrame without = gl.capture(scene, view, go);
     EXPECT_TRUE(without.counts.empty());
     EXPECT_EQ(without.lfb.fragments, withCounts.lfb.fragments);
-    EXPECT_EQ(gl.readDeepImage(go, without).fragmentCount(), withCounts.lfb.fragments);
+    expectSameFragments(gl, go, without, *cpu);
     for (GlResolveStage stage : {GlResolveStage::Fragment, GlResolveStage::Compute}) {
       go.resolveStage = stage;
       gl.resolve(scene.background, go, without);
@@ -444,7 +465,7 @@ TEST(GlBackendOptions, DispatchesBeyondOneAxisOfWorkGroups) {
   GlFrame frame = gl.capture(scene, view, go);
   EXPECT_EQ(frame.lfb.fragments, cpuStats.fragments);
   EXPECT_GT(frame.lfb.fragments, uint64_t(kSide) * kSide / 2);
-  EXPECT_EQ(gl.readDeepImage(go, frame).fragmentCount(), cpuStats.fragments);
+  expectSameFragments(gl, go, frame, *cpu);
   gl.resolve(scene.background, go, frame);
   ASSERT_EQ(frame.resolve.intervalPixels.size(), 1u);
   EXPECT_GT(frame.resolve.intervalPixels[0], 65535u * 64u);

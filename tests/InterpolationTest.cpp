@@ -48,6 +48,7 @@ TEST(Interpolation, OrthographicDepthIsLinearEyeDistance) {
   // A slanted triangle under the pixel camera: depth = 10 - z at every covered pixel.
   Scene s = triangleScene({{0, 0, -5}, {64, 0, 5}, {0, 48, 0}}, {0, 1, 2});
   const DeepImage deep = captureAll(s, pixelView(64, 48), 64, 48);
+  size_t checked = 0;
   for (int y = 0; y < 48; ++y)
     for (int x = 0; x < 64; ++x)
       for (const Fragment& f : deep.pixel(size_t(y) * 64 + size_t(x))) {
@@ -55,7 +56,11 @@ TEST(Interpolation, OrthographicDepthIsLinearEyeDistance) {
         const float px = float(x) + 0.5f, py = float(47 - y) + 0.5f;
         const float z = -5.0f + 10.0f * px / 64.0f + 5.0f * py / 48.0f;
         ASSERT_NEAR(f.depth, 10.0f - z, 1e-4f);
+        ++checked;
       }
+  // The triangle covers half the image, one fragment a pixel: the loop above checked them.
+  EXPECT_GT(checked, size_t(64 * 48 / 2 - 64));
+  EXPECT_EQ(checked, deep.fragmentCount());
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // On every view of the thesis scene set, at a small size, all five LFB layouts hold the same
 // fragments as the reference capture, and every resolve technique on every layout, with one
-// and two threads, gives an image bit-identical to the reference resolve.
+// and two threads, over and under, gives an image bit-identical to the reference resolve.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "TestScenes.h"
+#include "deepimage/Composite.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/ReferenceResolve.h"
 #include "deepimage/Technique.h"
@@ -33,9 +34,15 @@ TEST_P(LfbScene, AllLayoutsAndTechniquesMatchTheReference) {
     DeepImageCapture capture;
     rasterize(scene, view, raster, capture);
     DeepImage reference = capture.finish();
-    const Image expected = referenceResolve(reference, scene.background);
     reference.sortPixels();
     ASSERT_GT(reference.fragmentCount(), 0u);
+    // The expected images, from the reference capture: the reference resolve for over, and
+    // its sorted lists composited front to back for under.
+    std::map<CompositeOperator, Image> expected;
+    expected[CompositeOperator::Over] = referenceResolve(reference, scene.background);
+    Image& under = expected[CompositeOperator::Under] = Image(kW, kH);
+    for (size_t p = 0; p < reference.pixelCount(); ++p)
+      under.pixels[p] = compositeUnder(reference.pixel(p), scene.background);
     for (LfbLayout layout : kAllLfbLayouts) {
       SCOPED_TRACE(toString(layout));
       LfbOptions options;
@@ -45,25 +52,25 @@ TEST_P(LfbScene, AllLayoutsAndTechniquesMatchTheReference) {
       const LfbStats stats = captureLfb(*lfb, scene, view, raster);
       EXPECT_EQ(stats.droppedFragments, 0u);
       DeepImage deep = lfb->toDeepImage();
-      const Image image = referenceResolve(deep, scene.background);
       deep.sortPixels();
       ASSERT_EQ(deep.offsets(), reference.offsets());
       ASSERT_TRUE(deep.fragments() == reference.fragments());
-      ASSERT_TRUE(image.pixels == expected.pixels);
 
-      int run = 0;
-      for (const Technique& t : test::exactTechniques()) {
-        SCOPED_TRACE(t.name());
-        ResolveOptions ro;
-        ro.technique = t;
-        ro.threads = 1 + run++ % 2;
-        if (t.sort == SortKind::RegisterBlockGlobal) {
-          captureLfb(*lfb, scene, view, raster);  // it sorts in place: start from a capture
-        }
-        ResolveStats rs;
-        const Image resolved = resolveLfb(*lfb, scene.background, ro, &rs);
-        ASSERT_TRUE(resolved.pixels == expected.pixels);
-      }
+      for (const Technique& t : test::exactTechniques())
+        for (CompositeOperator op : {CompositeOperator::Over, CompositeOperator::Under})
+          for (int threads : {1, 2}) {
+            SCOPED_TRACE(t.name() + (op == CompositeOperator::Over ? " over " : " under ") +
+                         std::to_string(threads) + " threads");
+            ResolveOptions ro;
+            ro.technique = t;
+            ro.op = op;
+            ro.threads = threads;
+            if (t.sort == SortKind::RegisterBlockGlobal) {
+              captureLfb(*lfb, scene, view, raster);  // it sorts in place: start from a capture
+            }
+            const Image resolved = resolveLfb(*lfb, scene.background, ro);
+            ASSERT_TRUE(resolved.pixels == expected[op].pixels);
+          }
     }
   }
 }

@@ -7,8 +7,10 @@
 #include <cmath>
 
 #include "TestScenes.h"
+#include "deepimage/DataPaths.h"
 #include "deepimage/Rasterizer.h"
 #include "deepimage/ReferenceResolve.h"
+#include "deepimage/SceneLibrary.h"
 #include "raster/MipLog2.h"
 
 namespace deepimage {
@@ -54,14 +56,14 @@ INSTANTIATE_TEST_SUITE_P(ThesisScenes, SpanShader,
 
 // The same on every SIMD target this build has and this CPU runs (the test above takes the
 // best one): the vector width, and on AVX-512 the conversion of the exact edge values, differ
-// from target to target. Built-in scenes only, the fence textured, at their first view.
+// from target to target. Built-in scenes only (no data set needed), planes and smoke textured,
+// at their first view.
 TEST(SpanShader, EveryTargetMatchesTheScalarShader) {
   const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
   ASSERT_FALSE(targets.empty());
-  for (const char* name : {"fence", "planes", "tori"}) {
-    std::string missing;
-    const std::optional<Scene> scene = test::sceneIfDataPresent(name, missing);
-    ASSERT_TRUE(scene) << name << ": " << missing;
+  for (const char* name : {"smoke", "planes", "tori"}) {
+    ASSERT_TRUE(test::dataFilesOf(name).empty()) << name << " is not built in";
+    const std::optional<Scene> scene = makeLibraryScene(name, DataPaths::fromEnvironment());
     const View& view = scene->views.front();
     for (Shading shading : {Shading::Lit, Shading::Unlit, Shading::Uv, Shading::Normal}) {
       const DeepImage scalar = capture(*scene, view, shading, false);

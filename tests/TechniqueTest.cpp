@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <span>
 
 #include "TestScenes.h"
 #include "deepimage/Composite.h"
@@ -29,7 +30,9 @@ void feed(Lfb& lfb, int w, int h, const std::vector<PixelFragment>& frags) {
 }
 
 // One pixel per adversarial list: empty, 1, block boundaries, sorted, reverse, all equal,
-// equal depths with different colours, few distinct, random, and up to thousands.
+// equal depths with different colours, few distinct, random, and up to thousands. Lists of
+// low alpha (1-4/255) keep their farthest fragments visible, so a misordering deep in a long
+// list changes the image's bits.
 std::vector<PixelFragment> adversarialImage(int& w, int& h) {
   TestRandom rng(42);
   std::vector<std::vector<Fragment>> lists;
@@ -55,6 +58,18 @@ std::vector<PixelFragment> adversarialImage(int& w, int& h) {
     for (int i = 0; i < n; ++i) few.push_back(sorted[size_t(rng.next() % 3)]);
     lists.push_back(few);
   }
+  for (int n : {33, 64, 65, 129, 300, 513, 1025}) {
+    std::vector<Fragment> faint;  // alpha 1-4/255: behind 1000 of them, 1e-4 still shows
+    for (int i = 0; i < n; ++i) {
+      const uint32_t alpha = 1u + uint32_t(rng.next() % 4);
+      faint.push_back({(uint32_t(rng.next()) & 0x00FFFFFFu) | alpha << 24,
+                       rng.uniform(0.1f, 100.0f)});
+    }
+    lists.push_back(faint);
+    auto reversed = faint;  // the same, far to near
+    std::sort(reversed.begin(), reversed.end(), [](auto& a, auto& b) { return a.key() > b.key(); });
+    lists.push_back(reversed);
+  }
   w = 8;
   h = int((lists.size() + 7) / 8);
   std::vector<PixelFragment> frags;
@@ -63,17 +78,47 @@ std::vector<PixelFragment> adversarialImage(int& w, int& h) {
   return frags;
 }
 
-Image reference(const Lfb& lfb, glm::vec4 bg, CompositeOperator op, uint32_t maxFrags = 0) {
-  DeepImage d = lfb.toDeepImage();
-  d.sortPixels();
-  Image out(d.width(), d.height());
-  for (size_t p = 0; p < d.pixelCount(); ++p) {
-    auto list = d.pixel(p);
+// The input's lists, pixel by pixel, sorted by key (the total order): what any LFB must hold.
+std::vector<std::vector<Fragment>> sortedLists(const std::vector<PixelFragment>& frags, int w,
+                                               int h) {
+  std::vector<std::vector<Fragment>> lists(size_t(w) * size_t(h));
+  for (const PixelFragment& f : frags) lists[f.pixel].push_back(f.fragment);
+  for (auto& l : lists)
+    std::sort(l.begin(), l.end(), [](auto& a, auto& b) { return a.key() < b.key(); });
+  return lists;
+}
+
+// The expected image, from the fragments fed in and not from what an LFB captured (a capture
+// that loses or reorders fragments must not hide in its own expectation): each sorted list,
+// its nearest maxFrags when capped, composited by the project's compositing functions.
+Image reference(const std::vector<PixelFragment>& frags, int w, int h, glm::vec4 bg,
+                CompositeOperator op, uint32_t maxFrags = 0) {
+  const auto lists = sortedLists(frags, w, h);
+  Image out(w, h);
+  for (size_t p = 0; p < lists.size(); ++p) {
+    std::span<const Fragment> list(lists[p]);
     if (maxFrags && list.size() > maxFrags) list = list.first(maxFrags);
     out.pixels[p] =
         op == CompositeOperator::Over ? compositeOver(list, bg) : compositeUnder(list, bg);
   }
   return out;
+}
+
+// The faint lists are there to bite: exchanging the two farthest fragments of each of its 14
+// faint lists (all longer than 32) changes the image, over and under.
+TEST(Technique, AdversarialListsShowAMisorderingDeepInALongList) {
+  int w = 0, h = 0;
+  const auto frags = adversarialImage(w, h);
+  const glm::vec4 bg(0.1f, 0.2f, 0.3f, 1.0f);
+  size_t shown = 0;
+  for (const auto& sorted : sortedLists(frags, w, h)) {
+    if (sorted.size() <= 32 || sorted[sorted.size() - 1] == sorted[sorted.size() - 2]) continue;
+    auto swapped = sorted;
+    std::swap(swapped[swapped.size() - 1], swapped[swapped.size() - 2]);
+    shown += compositeOver(swapped, bg) != compositeOver(sorted, bg) &&
+             compositeUnder(swapped, bg) != compositeUnder(sorted, bg);
+  }
+  EXPECT_GE(shown, 14u);
 }
 
 TEST(Technique, AdversarialListsResolveExactlyWithEveryTechniqueAndLayout) {
@@ -84,9 +129,9 @@ TEST(Technique, AdversarialListsResolveExactlyWithEveryTechniqueAndLayout) {
     LfbOptions lo;
     lo.bruteForceLayers = 3000;
     for (CompositeOperator op : {CompositeOperator::Over, CompositeOperator::Under}) {
+      const Image expected = reference(frags, w, h, bg, op);
       auto lfb = makeLfb(layout, lo);
       feed(*lfb, w, h, frags);
-      const Image expected = reference(*lfb, bg, op);
       for (const Technique& t : test::exactTechniques()) {
         SCOPED_TRACE(std::string(toString(layout)) + " " + t.name());
         ResolveOptions ro;
@@ -115,10 +160,10 @@ TEST(Technique, MaxFragsKeepsTheNearestAndCountsTheRest) {
     lo.bruteForceLayers = 3000;
     auto lfb = makeLfb(layout, lo);
     feed(*lfb, w, h, frags);
-    const Image expected = reference(*lfb, bg, CompositeOperator::Over, 64);
+    const Image expected = reference(frags, w, h, bg, CompositeOperator::Over, 64);
     uint64_t overPixels = 0, overFragments = 0;
-    for (size_t p = 0; p < lfb->pixelCount(); ++p)
-      if (lfb->count(p) > 64) ++overPixels, overFragments += lfb->count(p) - 64;
+    for (const auto& list : sortedLists(frags, w, h))
+      if (list.size() > 64) ++overPixels, overFragments += list.size() - 64;
     for (const char* name :
          {"BASE-IS", "BMA-IMS", "BMA-RBS-L", "RBS-G", "RBS-G+PRESORT", "BASE-RBS-L+PRESORT"}) {
       SCOPED_TRACE(std::string(toString(layout)) + " " + name);
@@ -145,7 +190,7 @@ TEST(Technique, EarlyExitIsOptInAndOnlyFrontToBack) {
   EXPECT_THROW(resolveLfb(*lfb, glm::vec4(0, 0, 0, 1), ro), Error);  // over: refused
   ro.op = CompositeOperator::Under;
   const Image approx = resolveLfb(*lfb, glm::vec4(0, 0, 0, 1), ro);
-  const Image exact = reference(*lfb, glm::vec4(0, 0, 0, 1), CompositeOperator::Under);
+  const Image exact = reference(frags, w, h, glm::vec4(0, 0, 0, 1), CompositeOperator::Under);
   // Stopping below 1% visibility moves no channel by more than 1%.
   for (size_t p = 0; p < exact.pixels.size(); ++p)
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(approx.pixels[p][c], exact.pixels[p][c], 0.0101f);

@@ -1,5 +1,7 @@
 #include "TestScenes.h"
 
+#include <map>
+
 #include "deepimage/DataPaths.h"
 #include "deepimage/Error.h"
 #include "deepimage/ReferenceResolve.h"
@@ -56,13 +58,35 @@ DeepImage captureAll(const Scene& scene, const View& view, int width, int height
   return capture.finish();
 }
 
-std::optional<Scene> sceneIfDataPresent(const std::string& name, std::string& missing) {
-  try {
-    return makeLibraryScene(name, DataPaths::fromEnvironment());
-  } catch (const FileError& e) {
-    missing = e.what();
-    return std::nullopt;
+std::vector<std::string> dataFilesOf(const std::string& scene) {
+  static const std::map<std::string, std::vector<std::string>> kFiles = {
+      {"fence", {"stanford-dragon/dragon_vrip.ply"}},
+      {"dragon", {"stanford-dragon/dragon_vrip.ply"}},
+      {"atrium", {"crytek-sponza-partial/sponza.obj"}},
+      {"bunny", {"stanford-bunny/bunny.obj"}},
+  };
+  for (const SceneInfo& info : sceneLibrary()) {
+    if (info.name != scene) continue;
+    if (!info.needsData) return {};
+    const auto found = kFiles.find(scene);
+    if (found == kFiles.end())
+      throw Error("tests: scene '" + scene + "' needs data; add its files to dataFilesOf()");
+    return found->second;
   }
+  throw Error("unknown scene '" + scene + "'");
+}
+
+std::optional<Scene> sceneIfDataPresent(const std::string& name, std::string& missing) {
+  const DataPaths data = DataPaths::fromEnvironment();
+  for (const std::string& file : dataFilesOf(name))
+    if (!data.has(file)) {
+      missing = file + " is in neither " +
+                (data.data.empty() ? std::string("(no data directory)") : data.data.string()) +
+                " nor " + data.cache.string() +
+                " (set DEEPIMAGE_DATA, or run scripts/install-deps.sh)";
+      return std::nullopt;
+    }
+  return makeLibraryScene(name, data);
 }
 
 }  // namespace deepimage::test

@@ -32,9 +32,14 @@ class TestRandom {
   uint64_t mState;
 };
 
+// The files a library scene reads from the data directory or cache (none for procedural
+// scenes). Throws Error for a real-mesh scene this list does not know, so a new one is added.
+std::vector<std::string> dataFilesOf(const std::string& scene);
+
 // The library scene `name`, with the data set that DEEPIMAGE_DATA (or the default) points at;
-// nothing, and why in `missing`, when its data is not there. Callers GTEST_SKIP() then: the
-// real-mesh scenes need the data set.
+// nothing, and which file is missing in `missing`, when its data is not there (callers
+// GTEST_SKIP() with "data missing: "; the CI run fails such skips). The data is looked for
+// first: a loader error on data that is present throws, and fails the test.
 std::optional<Scene> sceneIfDataPresent(const std::string& name, std::string& missing);
 
 // Renders and returns every fragment, in primitive order per pixel.

@@ -72,7 +72,7 @@ struct Row {
   uint64_t fragments = 0;
   uint32_t peak = 0;
   double presortShare = 0;
-  bool exact = true;  // GL: agrees with the CPU reference (>= 99.9% of pixels within 1/255)
+  bool exact = true;  // GL: every frame's image is the CPU reference's, to the bit
   // Peers (EMBREE) cannot be bit-identical: the share of pixels within 2/255 of the reference.
   double agreement = -1.0;
   double identical = -1;  // GL: fraction of pixels bit-identical to the CPU reference
@@ -483,7 +483,7 @@ int runBench(const BenchOptions& o) {
               if (stage.rfind("resolve: ", 0) == 0) row.resolveStages[stage.substr(9)] = median(v);
             row.fragments = dc.totalFragments;
             row.peak = dc.peak;
-            row.exact = g.withinFraction >= 0.999;
+            row.exact = g.identicalFraction == 1.0;
             row.identical = g.identicalFraction;
             rows.push_back(row);
           }

@@ -36,10 +36,11 @@ GlBenchResult benchGl(GlRenderer& renderer, const Scene& scene, const View& view
   for (int i = 0; i < warmup + repeat; ++i) {
     GlFrame frame = renderer.capture(scene, view, o);
     renderer.resolve(scene.background, o, frame);
+    // Every frame against the CPU's image: the worst of them is the row's.
+    const auto [within, identical] = agreement(expected, frame.image);
+    r.withinFraction = i == 0 ? within : std::min(r.withinFraction, within);
+    r.identicalFraction = i == 0 ? identical : std::min(r.identicalFraction, identical);
     if (i == 0) {
-      const auto [within, identical] = agreement(expected, frame.image);
-      r.withinFraction = within;
-      r.identicalFraction = identical;
       r.memory = frame.lfb.memory;
       r.fragments = frame.lfb.fragments;
       r.peak = frame.resolve.peak;

@@ -17,7 +17,9 @@ struct GlBenchResult {
   std::vector<MemoryPart> memory;
   uint64_t fragments = 0;
   uint32_t peak = 0;
-  double withinFraction = 0.0;  // pixels within 1/255 of the CPU reference, every channel
+  // Over every frame, the least share of pixels within 1/255 of the CPU reference in every
+  // channel, and bit-identical to it.
+  double withinFraction = 0.0;
   double identicalFraction = 0.0;
 };
 
