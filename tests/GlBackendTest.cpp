@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <ostream>
 
 #include "GlTestSupport.h"
 #include "TestScenes.h"
@@ -105,6 +106,8 @@ struct SceneView {
   std::string scene, view;
   Coverage coverage;
 };
+// Names the parameter in test listings (ctest's names), not as "72-byte object <...>".
+void PrintTo(const SceneView& v, std::ostream* os) { *os << v.scene << " " << v.view; }
 
 class GlBackend : public ::testing::TestWithParam<SceneView> {};
 

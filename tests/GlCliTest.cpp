@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "CliRunner.h"
@@ -54,12 +55,20 @@ TEST(GlCli, StatsJsonNamesTheDeviceAndResolveStage) {
   EXPECT_GT(j.at("fragments").get<uint64_t>(), 0u);
 }
 
+// Exit 2 is also what a machine without a GL context gets: each refusal must say why.
 TEST(GlCli, RefusesWhatTheGlBackendCannotDo) {
-  for (const char* args : {"--technique REFERENCE", "--lfb ll --technique RBS-G",
-                           "--technique RBS-G --max-frags 8", "--threads 2", "--backend vulkan",
-                           "--gl-resolve vertex"}) {
+  const std::pair<const char*, const char*> refusals[] = {
+      {"--technique REFERENCE", "no REFERENCE technique"},
+      {"--lfb ll --technique RBS-G", "addressable lists"},
+      {"--technique RBS-G --max-frags 8", "--max-frags is not supported"},
+      {"--threads 2", "no meaning with --backend gl"},
+      {"--backend vulkan", "vulkan"},
+      {"--gl-resolve vertex", "vertex"}};
+  for (const auto& [args, why] : refusals) {
     const auto r = runCli(std::string("render --backend gl --scene tori --size 16x16 -q ") + args);
     EXPECT_EQ(r.exitCode, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(why), std::string::npos) << args << ": " << r.output;
+    EXPECT_EQ(r.output.find("no headless OpenGL"), std::string::npos) << args << ": " << r.output;
   }
   // GL options on the other backends are mistakes, not silently ignored.
   for (const char* args : {"render --scene tori --size 16x16 -q --gl-resolve compute",

@@ -3,14 +3,21 @@
 // and two threads, over and under, gives an image bit-identical to the reference resolve.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 
 #include "TestScenes.h"
 #include "deepimage/Composite.h"
+#include "deepimage/Error.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/ReferenceResolve.h"
+#include "deepimage/SceneLibrary.h"
 #include "deepimage/Technique.h"
 
 namespace deepimage {
@@ -79,6 +86,52 @@ INSTANTIATE_TEST_SUITE_P(ThesisScenes, LfbScene,
                          ::testing::Values("grids", "planes", "tori", "hairball", "smoke", "fence",
                                            "powerplant", "atrium", "dragon", "bunny"),
                          [](const auto& param) { return param.param; });
+
+// The scene tests skip only when a scene's data is absent; data that is present but broken
+// fails them. (sceneIfDataPresent used to turn the loader's FileError into a skip.)
+class TestScenesData : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    mDir = std::filesystem::path(::testing::TempDir()) /
+           ("deepimage-test-scenes-" + std::to_string(getpid()));
+    std::filesystem::create_directories(mDir / "cache");
+    for (const char* name : {"DEEPIMAGE_DATA", "DEEPIMAGE_CACHE"})
+      if (const char* v = std::getenv(name)) mSaved[name] = v;
+    setenv("DEEPIMAGE_DATA", mDir.c_str(), 1);
+    setenv("DEEPIMAGE_CACHE", (mDir / "cache").c_str(), 1);
+  }
+  void TearDown() override {
+    for (const char* name : {"DEEPIMAGE_DATA", "DEEPIMAGE_CACHE"}) {
+      if (mSaved.count(name))
+        setenv(name, mSaved[name].c_str(), 1);
+      else
+        unsetenv(name);
+    }
+    std::filesystem::remove_all(mDir);
+  }
+  std::filesystem::path mDir;
+  std::map<std::string, std::string> mSaved;
+};
+
+TEST_F(TestScenesData, AbsentDataIsReportedAndBrokenDataThrows) {
+  std::string missing;
+  EXPECT_FALSE(test::sceneIfDataPresent("bunny", missing));
+  EXPECT_NE(missing.find("stanford-bunny/bunny.obj"), std::string::npos) << missing;
+  std::filesystem::create_directories(mDir / "stanford-bunny");
+  std::ofstream(mDir / "stanford-bunny" / "bunny.obj") << "this is not an OBJ file\nf 1 2 9\n";
+  EXPECT_THROW(test::sceneIfDataPresent("bunny", missing), Error);
+  // Built-in scenes need nothing.
+  EXPECT_TRUE(test::sceneIfDataPresent("tori", missing));
+}
+
+TEST(TestScenes, KnowsTheDataOfEveryLibraryScene) {
+  for (const SceneInfo& info : sceneLibrary()) {
+    SCOPED_TRACE(info.name);
+    std::vector<std::string> files;
+    ASSERT_NO_THROW(files = test::dataFilesOf(info.name));
+    EXPECT_EQ(files.empty(), !info.needsData);
+  }
+}
 
 }  // namespace
 }  // namespace deepimage

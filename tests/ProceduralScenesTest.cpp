@@ -344,6 +344,8 @@ struct RealScene {
   const char* name;
   const char* file;
 };
+// Names the parameter in test listings (ctest's names), not as "16-byte object <...>".
+void PrintTo(const RealScene& s, std::ostream* os) { *os << s.name << " (" << s.file << ")"; }
 
 class RealMeshScene : public testing::TestWithParam<RealScene> {};
 
