@@ -110,7 +110,9 @@ TEST(Determinism, ThreadCountsAreNotCappedAtTheCores) {
     std::printf("  an arena of %d threads ran on %zu (%u cores)\n", threads, seen,
                 std::thread::hardware_concurrency());
     EXPECT_LE(seen, size_t(threads));
-    if (threads > 1) EXPECT_GT(seen, 1u) << threads;
+    if (threads > 1) {
+      EXPECT_GT(seen, 1u) << threads;
+    }
   }
 }
 
