@@ -62,8 +62,8 @@ TEST(GlCli, RefusesWhatTheGlBackendCannotDo) {
       {"--lfb ll --technique RBS-G", "addressable lists"},
       {"--technique RBS-G --max-frags 8", "--max-frags is not supported"},
       {"--threads 2", "no meaning with --backend gl"},
-      {"--backend vulkan", "vulkan"},
-      {"--gl-resolve vertex", "vertex"}};
+      {"--backend vulkan", "vulkan not in"},
+      {"--gl-resolve vertex", "vertex not in"}};
   for (const auto& [args, why] : refusals) {
     const auto r = runCli(std::string("render --backend gl --scene tori --size 16x16 -q ") + args);
     EXPECT_EQ(r.exitCode, 2) << args << ": " << r.output;
