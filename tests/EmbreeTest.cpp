@@ -1,5 +1,6 @@
 // The Embree peer against the rasterizer's reference: on every view of the thesis scene set,
-// at the size LfbSceneTest uses, at least 99.5% of pixels agree within 2/255 per channel;
+// at the size LfbSceneTest uses, at least 99.5% of pixels agree within 2/255 per channel (the
+// README's figure; the least measured, powerplant v2, is 99.64%);
 // analytic quads give the exact composite; culling and the deep image match the rasterizer's;
 // the CLI renders with --backend embree and refuses LFB options.
 #include <gtest/gtest.h>
@@ -25,6 +26,7 @@ namespace {
 constexpr int kW = 128;
 constexpr int kH = 72;
 constexpr float kTolerance = 2.0f / 255.0f;
+constexpr double kLeastAgreement = 0.995;  // of pixels within kTolerance, on every view
 
 struct Agreement {
   double fraction = 0.0;  // pixels with every channel within kTolerance
@@ -80,7 +82,7 @@ TEST_P(EmbreePeer, AgreesWithTheReference) {
         GetParam().c_str(), view.name.c_str(), 100.0 * a.fraction, a.maxDiff,
         100.0 * a.countFraction, (unsigned long long)result.stats.totalHits,
         (unsigned long long)reference.fragmentCount());
-    EXPECT_GE(a.fraction, 0.995);
+    EXPECT_GE(a.fraction, kLeastAgreement);
   }
 }
 
@@ -177,7 +179,7 @@ TEST(Embree, CullingMatchesTheRasterizer) {
                                 pixelCounts(reference));
     std::printf("[ embree   ] tori cull %s: pixels within 2/255 %.3f%%, same count %.3f%%\n",
                 toString(cull), 100.0 * a.fraction, 100.0 * a.countFraction);
-    EXPECT_GE(a.fraction, 0.995);
+    EXPECT_GE(a.fraction, kLeastAgreement);
     EXPECT_GE(a.countFraction, 0.995);
   }
 }

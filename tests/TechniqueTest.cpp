@@ -59,7 +59,7 @@ std::vector<PixelFragment> adversarialImage(int& w, int& h) {
     lists.push_back(few);
   }
   for (int n : {33, 64, 65, 129, 300, 513, 1025}) {
-    std::vector<Fragment> faint;  // alpha 1-4/255: behind 1000 of them, 1e-4 still shows
+    std::vector<Fragment> faint;  // alpha 1-4/255: behind 500 of them, 1/150 still shows
     for (int i = 0; i < n; ++i) {
       const uint32_t alpha = 1u + uint32_t(rng.next() % 4);
       faint.push_back({(uint32_t(rng.next()) & 0x00FFFFFFu) | alpha << 24,
@@ -104,8 +104,9 @@ Image reference(const std::vector<PixelFragment>& frags, int w, int h, glm::vec4
   return out;
 }
 
-// The faint lists are there to bite: exchanging the two farthest fragments of each of its 14
-// faint lists (all longer than 32) changes the image, over and under.
+// The faint lists are there to bite: exchanging the two farthest fragments of each faint list
+// up to 513 long (12 lists, all longer than 32) changes the image, over and under. (Behind
+// 1025 of them, such a swap moves a pixel by less than a float's rounding.)
 TEST(Technique, AdversarialListsShowAMisorderingDeepInALongList) {
   int w = 0, h = 0;
   const auto frags = adversarialImage(w, h);
@@ -118,7 +119,7 @@ TEST(Technique, AdversarialListsShowAMisorderingDeepInALongList) {
     shown += compositeOver(swapped, bg) != compositeOver(sorted, bg) &&
              compositeUnder(swapped, bg) != compositeUnder(sorted, bg);
   }
-  EXPECT_GE(shown, 14u);
+  EXPECT_GE(shown, 12u);
 }
 
 TEST(Technique, AdversarialListsResolveExactlyWithEveryTechniqueAndLayout) {
