@@ -27,15 +27,24 @@ fi
 export CCACHE_BASEDIR="$work"
 export CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache
 
-# name | file | the line as it is (an exact, unique substring) | the line mutated | the
-# ctest regex of the families that claim to cover it | what the bug is
+# name @ file @ the line as it is (an exact, unique substring) @ the line mutated @ the ctest
+# regex of the families that claim to cover it @ what the bug is
+# The families, by ctest regex. The slowest runs are left out to keep a mutant to minutes on
+# 2 cores: LfbScene's hairball and power plant, and the GL grid's four heaviest views (atrium,
+# planes, power plant, hairball: ten minutes each on llvmpipe when the machine is busy).
+lfbScene='ThesisScenes/LfbScene\.[A-Za-z]+/(grids|planes|tori|smoke|fence|atrium|dragon|bunny) '
+glGrid='ThesisScenes/GlBackend\.[A-Za-z]+/(tori|grids|fence)_'
+cpu="^(Lfb|Technique)\.|^$lfbScene"
+
+# name @ file @ the line as it is (an exact, unique substring) @ the line mutated @ the ctest
+# regex of the families that claim to cover it @ what the bug is
 mutants=(
-  "gl-background-1000|src/gl/shaders/resolve.glsl|  if (count == 0u) return uBackground;|  if (count == 0u || pixel == 1000u) return uBackground;|^(ThesisScenes/GlBackend|GlBackendOptions|GlCli)\\.|the GL resolve returns the background for pixel 1000 (both resolve stages)"
-  "ims-swap-farthest|src/sort/ScalarSorts.h|    mergeSort(keys, n, scratch);|    mergeSort(keys, n, scratch), std::swap(keys[n - 1], keys[n - 2]);|^(Technique|ThesisScenes/LfbScene)\\.|the IMS kernel swaps the two farthest fragments of lists over 32"
-  "ll-last-node|src/lfb/LinkedListLfb.cpp|  for (size_t i = 0; i < fit; ++i) {|  for (size_t i = 0; i < fit - (first + fit == mCapacity); ++i) {|^(Lfb|Technique|ThesisScenes/LfbScene|Determinism)\\.|the linked-list LFB never links the last node of an exactly sized allocation"
-  "gl-export-depth|src/gl/shaders/lfb_export.comp|exportData[o++] = lfbLoad(it);|exportData[o++] = lfbLoad(it) + uvec2(0u, pixel == 1000u ? 1u : 0u);|^(ThesisScenes/GlBackend|GlBackendOptions)\\.|the GL deep read-back moves pixel 1000's depths by one ulp"
-  "bf-keeps-first|src/lfb/BruteForceLfb.cpp|    if (pf.fragment.key() < layers[farthest].key()) layers[farthest] = pf.fragment;|    if (pf.fragment.key() > layers[farthest].key()) layers[farthest] = pf.fragment;|^(Lfb|Technique|ThesisScenes/LfbScene|ThesisScenes/GlBackend|GlBackendOptions)\\.|the brute-force LFB keeps the first fragments past its layers, not the nearest"
-  "presort-last-key|src/resolve/Presort.h|    for (uint32_t i = 1; i < n; ++i) {|    for (uint32_t i = 1; i + 1 < n; ++i) {|^(Technique|ThesisScenes/LfbScene)\\.|PRESORT neither checks nor writes the last key of a template"
+  "ims-swap-farthest@src/sort/ScalarSorts.h@    mergeSort(keys, n, scratch);@    mergeSort(keys, n, scratch), std::swap(keys[n - 1], keys[n - 2]);@^Technique\.|^$lfbScene@the IMS kernel swaps the two farthest fragments of lists over 32"
+  "ll-last-node@src/lfb/LinkedListLfb.cpp@  for (size_t i = 0; i < fit; ++i) {@  for (size_t i = 0; i < fit - (first + fit == mCapacity); ++i) {@$cpu|^Determinism\.@the linked-list LFB never links the last node of an exactly sized allocation"
+  "bf-keeps-first@src/lfb/BruteForceLfb.cpp@    if (pf.fragment.key() < layers[farthest].key()) layers[farthest] = pf.fragment;@    if (pf.fragment.key() > layers[farthest].key()) layers[farthest] = pf.fragment;@$cpu@the brute-force LFB keeps the first fragments past its layers, not the nearest"
+  "presort-last-key@src/resolve/Presort.h@    for (uint32_t i = 1; i < n; ++i) {@    for (uint32_t i = 1; i + 1 < n; ++i) {@^Technique\.|^$lfbScene@PRESORT neither checks nor writes the last key of a template"
+  "gl-background-1000@src/gl/shaders/resolve.glsl@  if (count == 0u) return uBackground;@  if (count == 0u || pixel == 1000u) return uBackground;@^$glGrid|^(GlBackendOptions|GlCli)\.@the GL resolve returns the background for pixel 1000 (both resolve stages)"
+  "gl-export-depth@src/gl/shaders/lfb_export.comp@exportData[o++] = lfbLoad(it);@exportData[o++] = lfbLoad(it) + uvec2(0u, pixel == 1000u ? 1u : 0u);@^$glGrid|^GlBackendOptions\.(CountSummary|Dispatches)@the GL deep read-back moves pixel 1000's depths by one float step"
 )
 
 selected() {
@@ -78,7 +87,7 @@ PY
 
 table=()
 for m in "${mutants[@]}"; do
-  IFS='|' read -r name file from to regex what <<<"$m"
+  IFS='@' read -r name file from to regex what <<<"$m"
   selected "$name" || continue
   echo "mutation-check: $name: $what" >&2
   edit "$file" "$from" "$to"
