@@ -116,6 +116,8 @@ for case in ET.parse(sys.argv[1]).getroot().iter("testcase"):
 print(",".join(failed) or "-", ok, skipped)
 PY
   )
+  # Parameterised runs by their suite and parameter alone, to keep the table readable.
+  caught=$(sed -E 's#ThesisScenes/(LfbScene|GlBackend)\.[A-Za-z]+/#\1/#g' <<<"$caught")
   caughtText=${caught//,/, }
   [[ $caught == - ]] && caughtText="**nothing**"
   table+=("| $what | $caughtText | $passed passed, $skipped skipped | $((SECONDS - start)) s |")

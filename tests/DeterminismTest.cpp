@@ -2,7 +2,6 @@
 // bit-identical: the same fragments in the same per-pixel order, and the same resolved image;
 // through an LFB and a technique, the same fragments once sorted and the same image.
 #include <gtest/gtest.h>
-
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>

@@ -116,8 +116,8 @@ DeepImage expectSameFragments(GlRenderer& gl, const GlRenderOptions& go, const G
       }
       if (++differing > 3) continue;
       char buf[160];
-      std::snprintf(buf, sizeof buf, "\n  pixel %zu #%zu: GL depth %.9g rgba %08x, CPU %.9g %08x", p,
-                    i, double(g[i].depth), g[i].rgba, double(c[i].depth), c[i].rgba);
+      std::snprintf(buf, sizeof buf, "\n  pixel %zu #%zu: GL depth %.9g rgba %08x, CPU %.9g %08x",
+                    p, i, double(g[i].depth), g[i].rgba, double(c[i].depth), c[i].rgba);
       first += buf;
     }
   }
@@ -167,7 +167,9 @@ struct SceneView {
   bool knownDefect = false;
 };
 // Names the parameter in test listings (ctest's names), not as "72-byte object <...>".
-void PrintTo(const SceneView& v, std::ostream* os) { *os << v.scene << " " << v.view; }
+void PrintTo(const SceneView& v, std::ostream* os) {
+  *os << v.scene << " " << v.view;
+}
 
 class GlBackend : public ::testing::TestWithParam<SceneView> {};
 
@@ -270,17 +272,16 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   std::printf("  %s: %d combinations in %.1f s (CPU and GL, llvmpipe)\n", name.c_str(), combos, s);
 }
 
-INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
-                         ::testing::Values(SceneView{"tori", "default", Coverage::Every},
-                                           SceneView{"grids", "oblique", Coverage::Every},
-                                           SceneView{"fence", "default", Coverage::Every},
-                                           SceneView{"atrium", "v1", Coverage::Every, true},
-                                           SceneView{"planes", "rev", Coverage::Cross},
-                                           SceneView{"powerplant", "v1", Coverage::Cross},
-                                           SceneView{"hairball", "fwd", Coverage::Linearized, true}),
-                         [](const auto& param) {
-                           return param.param.scene + "_" + param.param.view;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    ThesisScenes, GlBackend,
+    ::testing::Values(SceneView{"tori", "default", Coverage::Every},
+                      SceneView{"grids", "oblique", Coverage::Every},
+                      SceneView{"fence", "default", Coverage::Every},
+                      SceneView{"atrium", "v1", Coverage::Every, true},
+                      SceneView{"planes", "rev", Coverage::Cross},
+                      SceneView{"powerplant", "v1", Coverage::Cross},
+                      SceneView{"hairball", "fwd", Coverage::Linearized, true}),
+    [](const auto& param) { return param.param.scene + "_" + param.param.view; });
 
 // MAX_FRAGS keeps the nearest fragments on both backends, and early exit stops at the same
 // fragment, so even these inexact resolves agree.
@@ -510,10 +511,13 @@ TEST(GlBackendOptions, DispatchesBeyondOneAxisOfWorkGroups) {
   GlRenderer& gl = test::sharedGlRenderer();
   // Two overlapping triangles: every pixel of the lower left holds one or two fragments.
   const float s = float(kSide);
-  const Scene scene = test::triangleScene(
-      {{0.0f, 0.0f, 0.0f}, {s, 0.0f, 0.0f}, {0.0f, s, 0.0f}, {s, s, 0.5f}, {0.0f, s * 0.25f, 0.5f},
-       {s * 0.75f, 0.0f, 0.5f}},
-      {0, 1, 2, 3, 4, 5}, glm::vec4(0.25f, 0.5f, 1.0f, 0.5f));
+  const Scene scene = test::triangleScene({{0.0f, 0.0f, 0.0f},
+                                           {s, 0.0f, 0.0f},
+                                           {0.0f, s, 0.0f},
+                                           {s, s, 0.5f},
+                                           {0.0f, s * 0.25f, 0.5f},
+                                           {s * 0.75f, 0.0f, 0.5f}},
+                                          {0, 1, 2, 3, 4, 5}, glm::vec4(0.25f, 0.5f, 1.0f, 0.5f));
   const View view = test::pixelView(kSide, kSide);
   RasterOptions raster;
   raster.width = kSide;

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <utility>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "CliRunner.h"
 #include "deepimage/ImageIO.h"
@@ -41,9 +41,10 @@ TEST(GlCli, RenderWritesTheSameImageAsTheCpu) {
 
 TEST(GlCli, StatsJsonNamesTheDeviceAndResolveStage) {
   const fs::path json = deepimage::test::cliTempDir("GlCli") / "gl-stats.json";
-  const auto r = runCli("render --backend gl --gl-resolve compute --scene tori --size 32x24 -q "
-                        "--technique RBS-G --stats-json " +
-                        json.string());
+  const auto r = runCli(
+      "render --backend gl --gl-resolve compute --scene tori --size 32x24 -q "
+      "--technique RBS-G --stats-json " +
+      json.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::ifstream in(json);
   const nlohmann::json j = nlohmann::json::parse(in);

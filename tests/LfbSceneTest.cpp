@@ -2,7 +2,6 @@
 // fragments as the reference capture, and every resolve technique on every layout, with one
 // and two threads, over and under, gives an image bit-identical to the reference resolve.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>

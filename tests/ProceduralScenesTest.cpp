@@ -345,7 +345,9 @@ struct RealScene {
   const char* file;
 };
 // Names the parameter in test listings (ctest's names), not as "16-byte object <...>".
-void PrintTo(const RealScene& s, std::ostream* os) { *os << s.name << " (" << s.file << ")"; }
+void PrintTo(const RealScene& s, std::ostream* os) {
+  *os << s.name << " (" << s.file << ")";
+}
 
 class RealMeshScene : public testing::TestWithParam<RealScene> {};
 

@@ -62,8 +62,8 @@ std::vector<PixelFragment> adversarialImage(int& w, int& h) {
     std::vector<Fragment> faint;  // alpha 1-4/255: behind 500 of them, 1/150 still shows
     for (int i = 0; i < n; ++i) {
       const uint32_t alpha = 1u + uint32_t(rng.next() % 4);
-      faint.push_back({(uint32_t(rng.next()) & 0x00FFFFFFu) | alpha << 24,
-                       rng.uniform(0.1f, 100.0f)});
+      faint.push_back(
+          {(uint32_t(rng.next()) & 0x00FFFFFFu) | alpha << 24, rng.uniform(0.1f, 100.0f)});
     }
     lists.push_back(faint);
     auto reversed = faint;  // the same, far to near
