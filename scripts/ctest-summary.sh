@@ -9,7 +9,7 @@ set -u
 build=${1:?usage: scripts/ctest-summary.sh BUILD_DIR [JOBS] [ctest arguments]}
 jobs=${2:-$(nproc)}
 shift $(($# < 2 ? $# : 2))
-# Skip reasons that only say what this machine lacks.
+# Skip reasons that only say what this machine lacks (matched ignoring case).
 hardware=${DEEPIMAGE_HARDWARE_SKIPS:-'AVX2|AVX-?512|instruction set|GPU'}
 
 build=$(cd "$build" && pwd) || exit 2
@@ -52,7 +52,7 @@ if ((count)); then
   # Grouped by reason, each with how many and the first test that gave it.
   printf '%s\n' "$skips" | awk -F'\t' '{n[$2]++; if (!($2 in first)) first[$2] = $1}
     END {for (r in n) printf "  %3d  %s (e.g. %s)\n", n[r], r, first[r]}' | sort -k1,1nr
-  unexplained=$(printf '%s\n' "$skips" | cut -f2 | grep -Evc -- "$hardware")
+  unexplained=$(printf '%s\n' "$skips" | cut -f2 | grep -Eivc -- "$hardware")
 fi
 if ((status)); then exit "$status"; fi
 if [[ ${CI:-} == true ]] && ((unexplained)); then
