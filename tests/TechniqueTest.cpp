@@ -152,6 +152,51 @@ TEST(Technique, AdversarialListsResolveExactlyWithEveryTechniqueAndLayout) {
   }
 }
 
+// PRESORT's templates must apply to be tested: one 16x16 tile whose every pixel holds 40
+// fragments in the centre's depth order (each pixel's depths shifted alike, colours its own),
+// and a quarter of the pixels in another order, where the template fails and the sort runs.
+std::vector<PixelFragment> coherentTile(int& w, int& h) {
+  TestRandom rng(7);
+  w = h = 16;
+  std::vector<float> depths(40);
+  for (float& d : depths) d = rng.uniform(1.0f, 50.0f);
+  std::vector<PixelFragment> frags;
+  for (uint32_t p = 0; p < uint32_t(w * h); ++p)
+    for (size_t i = 0; i < depths.size(); ++i) {
+      const bool reordered = p % 4 == 1;
+      const float d = depths[reordered ? depths.size() - 1 - i : i] + 0.01f * float(p);
+      frags.push_back({p, {(uint32_t(rng.next()) & 0x00FFFFFFu) | 0x30000000u, d}});
+    }
+  return frags;
+}
+
+TEST(Technique, PresortTemplatesApplyAndStayExact) {
+  int w = 0, h = 0;
+  const auto frags = coherentTile(w, h);
+  const glm::vec4 bg(0.1f, 0.2f, 0.3f, 1.0f);
+  for (LfbLayout layout : kAllLfbLayouts) {
+    LfbOptions lo;
+    lo.bruteForceLayers = 64;
+    auto lfb = makeLfb(layout, lo);
+    for (CompositeOperator op : {CompositeOperator::Over, CompositeOperator::Under}) {
+      const Image expected = reference(frags, w, h, bg, op);
+      for (const Technique& t : test::exactTechniques()) {
+        if (!t.presort) continue;
+        SCOPED_TRACE(std::string(toString(layout)) + " " + t.name());
+        feed(*lfb, w, h, frags);  // RBS-G sorts in place: start from a fresh capture
+        ResolveOptions ro;
+        ro.technique = t;
+        ro.op = op;
+        ResolveStats stats;
+        const Image image = resolveLfb(*lfb, bg, ro, &stats);
+        ASSERT_TRUE(image.pixels == expected.pixels);
+        EXPECT_GT(stats.presortedPixels, uint64_t(w * h / 2));  // the templates applied
+        EXPECT_LT(stats.presortedPixels, uint64_t(w * h));      // and failed where they must
+      }
+    }
+  }
+}
+
 TEST(Technique, MaxFragsKeepsTheNearestAndCountsTheRest) {
   int w = 0, h = 0;
   const auto frags = adversarialImage(w, h);
