@@ -2,7 +2,8 @@
 // technique the GL backend runs: the images are bit-identical, the per-pixel fragment counts
 // equal, and the fragments read back from the GPU are the CPU's, fragment by fragment; the
 // compute resolve equals the fragment resolve to the bit. (GL's native rasterization, the one
-// option that is not exact, is held to a tolerance.) Figures are printed.
+// option that is not exact, is held to a tolerance; two views carry a measured known defect,
+// SceneView::knownDefect.) Figures are printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
