@@ -1,18 +1,23 @@
 // The GL backend against the CPU backend on small views of thesis scenes, for every layout and
-// technique the GL backend runs: images agree (>= 99.9% of pixels within 1/255 per channel)
-// and per-pixel fragment counts are equal except where the two rasterizers' sub-pixel edge
-// decisions differ (< 0.1% of pixels); the compute resolve equals the fragment resolve to the
-// bit. Figures are printed.
+// technique the GL backend runs: the images are bit-identical, the per-pixel fragment counts
+// equal, and the fragments read back from the GPU are the CPU's, fragment by fragment; the
+// compute resolve equals the fragment resolve to the bit. (GL's native rasterization, the one
+// option that is not exact, is held to a tolerance; two views carry a measured known defect,
+// SceneView::knownDefect.) Figures are printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <ostream>
+#include <vector>
 
 #include "GlTestSupport.h"
 #include "TestScenes.h"
+#include "deepimage/Composite.h"
 #include "deepimage/DataPaths.h"
 #include "deepimage/DepthComplexity.h"
 #include "deepimage/Error.h"
@@ -52,6 +57,9 @@ struct Agreement {
 Agreement compare(const Image& cpu, const std::vector<uint32_t>& cpuCounts, const GlFrame& gl) {
   Agreement a;
   a.pixels = cpu.pixels.size();
+  EXPECT_EQ(gl.image.pixels.size(), a.pixels);
+  EXPECT_EQ(gl.counts.size(), cpuCounts.size());
+  if (gl.image.pixels.size() != a.pixels || gl.counts.size() != cpuCounts.size()) return a;
   for (size_t p = 0; p < a.pixels; ++p) {
     float e = 0.0f;
     for (int c = 0; c < 4; ++c) e = std::max(e, std::abs(cpu.pixels[p][c] - gl.image.pixels[p][c]));
@@ -62,6 +70,72 @@ Agreement compare(const Image& cpu, const std::vector<uint32_t>& cpuCounts, cons
     if (cpuCounts[p] != gl.counts[p]) ++a.countMismatches;
   }
   return a;
+}
+
+// Every fragment of the GL capture, read back, against the CPU's LFB: the same lists once each
+// is put in the total order (the layouts store them in different orders).
+// Every fragment of the GL capture, read back, against the CPU's LFB: the same lists once each
+// is put in the total order (the layouts store them in different orders). Returns the GL's
+// fragments, each pixel's in that order.
+DeepImage expectSameFragments(GlRenderer& gl, const GlRenderOptions& go, const GlFrame& frame,
+                              const Lfb& cpu, bool knownDefect = false) {
+  DeepImage fromGpu = gl.readDeepImage(go, frame);
+  DeepImage fromCpu = cpu.toDeepImage();
+  fromGpu.sortPixels();
+  fromCpu.sortPixels();
+  EXPECT_EQ(fromGpu.offsets(), fromCpu.offsets()) << "per-pixel counts differ";
+  if (fromGpu.offsets() != fromCpu.offsets()) return fromGpu;
+  size_t differing = 0, inexact = 0;
+  std::string first;  // the first few, to say what differs
+  auto close = [](const Fragment& a, const Fragment& b) {
+    if (std::abs(int64_t(std::bit_cast<uint32_t>(a.depth)) -
+                 int64_t(std::bit_cast<uint32_t>(b.depth))) > 2)
+      return false;
+    for (int shift = 0; shift < 32; shift += 8)
+      if (std::abs(int((a.rgba >> shift) & 0xffu) - int((b.rgba >> shift) & 0xffu)) > 1)
+        return false;
+    return true;
+  };
+  for (size_t p = 0; p < fromCpu.pixelCount(); ++p) {
+    const auto g = fromGpu.pixel(p), c = fromCpu.pixel(p);
+    std::vector<bool> used(g.size(), false);
+    for (size_t i = 0; i < c.size(); ++i) {
+      if (g[i] == c[i] && !used[i]) {
+        used[i] = true;
+        continue;
+      }
+      // The known defect: a GL fragment within 2 float steps of depth and one 8-bit step of
+      // each channel (near-equal depths may then swap places in the order).
+      size_t match = g.size();
+      if (knownDefect)
+        for (size_t j = 0; j < g.size() && match == g.size(); ++j)
+          if (!used[j] && (g[j] == c[i] || close(g[j], c[i]))) match = j;
+      if (match < g.size()) {
+        used[match] = true;
+        ++inexact;
+        continue;
+      }
+      if (++differing > 3) continue;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "\n  pixel %zu #%zu: GL depth %.9g rgba %08x, CPU %.9g %08x",
+                    p, i, double(g[i].depth), g[i].rgba, double(c[i].depth), c[i].rgba);
+      first += buf;
+    }
+  }
+  if (knownDefect)
+    std::printf("  GL fragments not bit-identical to the CPU's (the known defect): %zu of %zu\n",
+                inexact, fromCpu.fragments().size());
+  EXPECT_EQ(differing, 0u) << "of " << fromCpu.fragments().size() << " fragments" << first;
+  return fromGpu;
+}
+
+// The reference resolve of a deep image's sorted lists.
+Image compositeSorted(const DeepImage& sorted, glm::vec4 background, CompositeOperator op) {
+  Image out(sorted.width(), sorted.height());
+  for (size_t p = 0; p < sorted.pixelCount(); ++p)
+    out.pixels[p] = op == CompositeOperator::Over ? compositeOver(sorted.pixel(p), background)
+                                                  : compositeUnder(sorted.pixel(p), background);
+  return out;
 }
 
 bool glRuns(LfbLayout layout, const Technique& t) {
@@ -86,7 +160,17 @@ enum class Coverage {
 struct SceneView {
   std::string scene, view;
   Coverage coverage;
+  // A known defect, measured at 64x48: a few GL fragments differ from the CPU's, depth by up
+  // to 2 float steps and a channel by one 8-bit step (atrium: 83-127 of 20-24 thousand;
+  // hairball: 2 of 221,827; counts equal), which can reorder near-equal depths. There the GL
+  // images are held, to the bit, to the reference resolve of the GL's own fragments instead
+  // of to the CPU's image.
+  bool knownDefect = false;
 };
+// Names the parameter in test listings (ctest's names), not as "72-byte object <...>".
+void PrintTo(const SceneView& v, std::ostream* os) {
+  *os << v.scene << " " << v.view;
+}
 
 class GlBackend : public ::testing::TestWithParam<SceneView> {};
 
@@ -123,6 +207,11 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
     go.lfb = lo;
     GlFrame frame = gl.capture(scene, view, go);
     EXPECT_GT(frame.lfb.fragments, 0u);
+    DeepImage glDeep;
+    {
+      SCOPED_TRACE(std::string(toString(layout)) + " deep read-back");
+      glDeep = expectSameFragments(gl, go, frame, *cpu, GetParam().knownDefect);
+    }
     bool sortedInPlace = false;
     for (const Technique& t : allTechniques(true)) {
       if (!glRuns(layout, t)) continue;
@@ -140,7 +229,9 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
         ResolveOptions ro;
         ro.technique = t;
         ro.op = op;
-        const Image cpuImage = resolveLfb(*cpu, scene.background, ro);
+        const Image cpuImage = GetParam().knownDefect
+                                   ? compositeSorted(glDeep, scene.background, op)
+                                   : resolveLfb(*cpu, scene.background, ro);
         go.resolve = ro;
         go.resolveStage = GlResolveStage::Fragment;
         gl.resolve(scene.background, go, frame);
@@ -153,17 +244,15 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
         EXPECT_TRUE(computed.image.pixels == frame.image.pixels) << "the compute resolve differs";
         EXPECT_EQ(computed.resolve.intervalPixels, frame.resolve.intervalPixels);
         EXPECT_EQ(computed.resolve.sortedPixels, frame.resolve.sortedPixels);
-        const double within = double(a.within) / double(a.pixels);
-        const double mismatched = double(a.countMismatches) / double(a.pixels);
         std::printf(
-            "  %-14s %-13s %-10s %-5s within 1/255: %7.3f%%  identical %7.3f%%  max error %.4f  "
-            "count mismatches: %zu (%.3f%%)  fragments %llu\n",
+            "  %-14s %-13s %-10s %-5s identical %7.3f%%  max error %.4f  count mismatches %zu  "
+            "fragments %llu\n",
             name.c_str(), toString(layout), t.name().c_str(),
-            op == CompositeOperator::Under ? "under" : "over", 100.0 * within,
+            op == CompositeOperator::Under ? "under" : "over",
             100.0 * double(a.equal) / double(a.pixels), a.maxError, a.countMismatches,
-            100.0 * mismatched, static_cast<unsigned long long>(frame.lfb.fragments));
-        EXPECT_GE(within, 0.999);
-        EXPECT_LT(mismatched, 0.001);
+            static_cast<unsigned long long>(frame.lfb.fragments));
+        EXPECT_EQ(a.equal, a.pixels) << "pixels differ from the CPU's; max error " << a.maxError;
+        EXPECT_EQ(a.countMismatches, 0u);
         // Until RBS-G sorts the lists in place (on each backend its own way), the templates
         // see the same lists and sort the same pixels.
         if (t.presort && !sortedInPlace) {
@@ -184,17 +273,16 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   std::printf("  %s: %d combinations in %.1f s (CPU and GL, llvmpipe)\n", name.c_str(), combos, s);
 }
 
-INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
-                         ::testing::Values(SceneView{"tori", "default", Coverage::Every},
-                                           SceneView{"grids", "oblique", Coverage::Every},
-                                           SceneView{"fence", "default", Coverage::Every},
-                                           SceneView{"atrium", "v1", Coverage::Every},
-                                           SceneView{"planes", "rev", Coverage::Cross},
-                                           SceneView{"powerplant", "v1", Coverage::Cross},
-                                           SceneView{"hairball", "fwd", Coverage::Linearized}),
-                         [](const auto& param) {
-                           return param.param.scene + "_" + param.param.view;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    ThesisScenes, GlBackend,
+    ::testing::Values(SceneView{"tori", "default", Coverage::Every},
+                      SceneView{"grids", "oblique", Coverage::Every},
+                      SceneView{"fence", "default", Coverage::Every},
+                      SceneView{"atrium", "v1", Coverage::Every, true},
+                      SceneView{"planes", "rev", Coverage::Cross},
+                      SceneView{"powerplant", "v1", Coverage::Cross},
+                      SceneView{"hairball", "fwd", Coverage::Linearized, true}),
+    [](const auto& param) { return param.param.scene + "_" + param.param.view; });
 
 // MAX_FRAGS keeps the nearest fragments on both backends, and early exit stops at the same
 // fragment, so even these inexact resolves agree.
@@ -227,7 +315,8 @@ TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
       std::printf("  smoke %-10s %-15s identical %7.3f%%  max error %.4f\n", name,
                   variant == 0 ? "max-frags 20" : "early exit 0.2",
                   100.0 * double(a.equal) / double(a.pixels), a.maxError);
-      EXPECT_GE(double(a.within) / double(a.pixels), 0.999);
+      EXPECT_EQ(a.equal, a.pixels) << "pixels differ from the CPU's; max error " << a.maxError;
+      EXPECT_EQ(a.countMismatches, 0u);
       if (variant == 0) {
         EXPECT_GT(frame.resolve.droppedFragments, 0u);
         // Counts agree exactly here, so the drops do too.
@@ -351,7 +440,7 @@ TEST(GlBackendOptions, CountSummaryMatchesTheCounts) {
     GlFrame without = gl.capture(scene, view, go);
     EXPECT_TRUE(without.counts.empty());
     EXPECT_EQ(without.lfb.fragments, withCounts.lfb.fragments);
-    EXPECT_EQ(gl.readDeepImage(go, without).fragmentCount(), withCounts.lfb.fragments);
+    expectSameFragments(gl, go, without, *cpu);
     for (GlResolveStage stage : {GlResolveStage::Fragment, GlResolveStage::Compute}) {
       go.resolveStage = stage;
       gl.resolve(scene.background, go, without);
@@ -423,10 +512,13 @@ TEST(GlBackendOptions, DispatchesBeyondOneAxisOfWorkGroups) {
   GlRenderer& gl = test::sharedGlRenderer();
   // Two overlapping triangles: every pixel of the lower left holds one or two fragments.
   const float s = float(kSide);
-  const Scene scene = test::triangleScene(
-      {{0.0f, 0.0f, 0.0f}, {s, 0.0f, 0.0f}, {0.0f, s, 0.0f}, {s, s, 0.5f}, {0.0f, s * 0.25f, 0.5f},
-       {s * 0.75f, 0.0f, 0.5f}},
-      {0, 1, 2, 3, 4, 5}, glm::vec4(0.25f, 0.5f, 1.0f, 0.5f));
+  const Scene scene = test::triangleScene({{0.0f, 0.0f, 0.0f},
+                                           {s, 0.0f, 0.0f},
+                                           {0.0f, s, 0.0f},
+                                           {s, s, 0.5f},
+                                           {0.0f, s * 0.25f, 0.5f},
+                                           {s * 0.75f, 0.0f, 0.5f}},
+                                          {0, 1, 2, 3, 4, 5}, glm::vec4(0.25f, 0.5f, 1.0f, 0.5f));
   const View view = test::pixelView(kSide, kSide);
   RasterOptions raster;
   raster.width = kSide;
@@ -444,7 +536,7 @@ TEST(GlBackendOptions, DispatchesBeyondOneAxisOfWorkGroups) {
   GlFrame frame = gl.capture(scene, view, go);
   EXPECT_EQ(frame.lfb.fragments, cpuStats.fragments);
   EXPECT_GT(frame.lfb.fragments, uint64_t(kSide) * kSide / 2);
-  EXPECT_EQ(gl.readDeepImage(go, frame).fragmentCount(), cpuStats.fragments);
+  expectSameFragments(gl, go, frame, *cpu);
   gl.resolve(scene.background, go, frame);
   ASSERT_EQ(frame.resolve.intervalPixels.size(), 1u);
   EXPECT_GT(frame.resolve.intervalPixels[0], 65535u * 64u);

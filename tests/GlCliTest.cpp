@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "CliRunner.h"
 #include "deepimage/ImageIO.h"
@@ -40,9 +41,10 @@ TEST(GlCli, RenderWritesTheSameImageAsTheCpu) {
 
 TEST(GlCli, StatsJsonNamesTheDeviceAndResolveStage) {
   const fs::path json = deepimage::test::cliTempDir("GlCli") / "gl-stats.json";
-  const auto r = runCli("render --backend gl --gl-resolve compute --scene tori --size 32x24 -q "
-                        "--technique RBS-G --stats-json " +
-                        json.string());
+  const auto r = runCli(
+      "render --backend gl --gl-resolve compute --scene tori --size 32x24 -q "
+      "--technique RBS-G --stats-json " +
+      json.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::ifstream in(json);
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -54,12 +56,20 @@ TEST(GlCli, StatsJsonNamesTheDeviceAndResolveStage) {
   EXPECT_GT(j.at("fragments").get<uint64_t>(), 0u);
 }
 
+// Exit 2 is also what a machine without a GL context gets: each refusal must say why.
 TEST(GlCli, RefusesWhatTheGlBackendCannotDo) {
-  for (const char* args : {"--technique REFERENCE", "--lfb ll --technique RBS-G",
-                           "--technique RBS-G --max-frags 8", "--threads 2", "--backend vulkan",
-                           "--gl-resolve vertex"}) {
+  const std::pair<const char*, const char*> refusals[] = {
+      {"--technique REFERENCE", "no REFERENCE technique"},
+      {"--lfb ll --technique RBS-G", "addressable lists"},
+      {"--technique RBS-G --max-frags 8", "--max-frags is not supported"},
+      {"--threads 2", "no meaning with --backend gl"},
+      {"--backend vulkan", "vulkan not in"},
+      {"--gl-resolve vertex", "vertex not in"}};
+  for (const auto& [args, why] : refusals) {
     const auto r = runCli(std::string("render --backend gl --scene tori --size 16x16 -q ") + args);
     EXPECT_EQ(r.exitCode, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(why), std::string::npos) << args << ": " << r.output;
+    EXPECT_EQ(r.output.find("no headless OpenGL"), std::string::npos) << args << ": " << r.output;
   }
   // GL options on the other backends are mistakes, not silently ignored.
   for (const char* args : {"render --scene tori --size 16x16 -q --gl-resolve compute",

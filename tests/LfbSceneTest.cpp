@@ -1,15 +1,22 @@
 // On every view of the thesis scene set, at a small size, all five LFB layouts hold the same
 // fragments as the reference capture, and every resolve technique on every layout, with one
-// and two threads, gives an image bit-identical to the reference resolve.
+// and two threads, over and under, gives an image bit-identical to the reference resolve.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 
 #include "TestScenes.h"
+#include "deepimage/Composite.h"
+#include "deepimage/Error.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/ReferenceResolve.h"
+#include "deepimage/SceneLibrary.h"
 #include "deepimage/Technique.h"
 
 namespace deepimage {
@@ -33,9 +40,15 @@ TEST_P(LfbScene, AllLayoutsAndTechniquesMatchTheReference) {
     DeepImageCapture capture;
     rasterize(scene, view, raster, capture);
     DeepImage reference = capture.finish();
-    const Image expected = referenceResolve(reference, scene.background);
     reference.sortPixels();
     ASSERT_GT(reference.fragmentCount(), 0u);
+    // The expected images, from the reference capture: the reference resolve for over, and
+    // its sorted lists composited front to back for under.
+    std::map<CompositeOperator, Image> expected;
+    expected[CompositeOperator::Over] = referenceResolve(reference, scene.background);
+    Image& under = expected[CompositeOperator::Under] = Image(kW, kH);
+    for (size_t p = 0; p < reference.pixelCount(); ++p)
+      under.pixels[p] = compositeUnder(reference.pixel(p), scene.background);
     for (LfbLayout layout : kAllLfbLayouts) {
       SCOPED_TRACE(toString(layout));
       LfbOptions options;
@@ -45,25 +58,25 @@ TEST_P(LfbScene, AllLayoutsAndTechniquesMatchTheReference) {
       const LfbStats stats = captureLfb(*lfb, scene, view, raster);
       EXPECT_EQ(stats.droppedFragments, 0u);
       DeepImage deep = lfb->toDeepImage();
-      const Image image = referenceResolve(deep, scene.background);
       deep.sortPixels();
       ASSERT_EQ(deep.offsets(), reference.offsets());
       ASSERT_TRUE(deep.fragments() == reference.fragments());
-      ASSERT_TRUE(image.pixels == expected.pixels);
 
-      int run = 0;
-      for (const Technique& t : test::exactTechniques()) {
-        SCOPED_TRACE(t.name());
-        ResolveOptions ro;
-        ro.technique = t;
-        ro.threads = 1 + run++ % 2;
-        if (t.sort == SortKind::RegisterBlockGlobal) {
-          captureLfb(*lfb, scene, view, raster);  // it sorts in place: start from a capture
-        }
-        ResolveStats rs;
-        const Image resolved = resolveLfb(*lfb, scene.background, ro, &rs);
-        ASSERT_TRUE(resolved.pixels == expected.pixels);
-      }
+      for (const Technique& t : test::exactTechniques())
+        for (CompositeOperator op : {CompositeOperator::Over, CompositeOperator::Under})
+          for (int threads : {1, 2}) {
+            SCOPED_TRACE(t.name() + (op == CompositeOperator::Over ? " over " : " under ") +
+                         std::to_string(threads) + " threads");
+            ResolveOptions ro;
+            ro.technique = t;
+            ro.op = op;
+            ro.threads = threads;
+            if (t.sort == SortKind::RegisterBlockGlobal) {
+              captureLfb(*lfb, scene, view, raster);  // it sorts in place: start from a capture
+            }
+            const Image resolved = resolveLfb(*lfb, scene.background, ro);
+            ASSERT_TRUE(resolved.pixels == expected[op].pixels);
+          }
     }
   }
 }
@@ -72,6 +85,52 @@ INSTANTIATE_TEST_SUITE_P(ThesisScenes, LfbScene,
                          ::testing::Values("grids", "planes", "tori", "hairball", "smoke", "fence",
                                            "powerplant", "atrium", "dragon", "bunny"),
                          [](const auto& param) { return param.param; });
+
+// The scene tests skip only when a scene's data is absent; data that is present but broken
+// fails them. (sceneIfDataPresent used to turn the loader's FileError into a skip.)
+class TestScenesData : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    mDir = std::filesystem::path(::testing::TempDir()) /
+           ("deepimage-test-scenes-" + std::to_string(getpid()));
+    std::filesystem::create_directories(mDir / "cache");
+    for (const char* name : {"DEEPIMAGE_DATA", "DEEPIMAGE_CACHE"})
+      if (const char* v = std::getenv(name)) mSaved[name] = v;
+    setenv("DEEPIMAGE_DATA", mDir.c_str(), 1);
+    setenv("DEEPIMAGE_CACHE", (mDir / "cache").c_str(), 1);
+  }
+  void TearDown() override {
+    for (const char* name : {"DEEPIMAGE_DATA", "DEEPIMAGE_CACHE"}) {
+      if (mSaved.count(name))
+        setenv(name, mSaved[name].c_str(), 1);
+      else
+        unsetenv(name);
+    }
+    std::filesystem::remove_all(mDir);
+  }
+  std::filesystem::path mDir;
+  std::map<std::string, std::string> mSaved;
+};
+
+TEST_F(TestScenesData, AbsentDataIsReportedAndBrokenDataThrows) {
+  std::string missing;
+  EXPECT_FALSE(test::sceneIfDataPresent("bunny", missing));
+  EXPECT_NE(missing.find("stanford-bunny/bunny.obj"), std::string::npos) << missing;
+  std::filesystem::create_directories(mDir / "stanford-bunny");
+  std::ofstream(mDir / "stanford-bunny" / "bunny.obj") << "this is not an OBJ file\nf 1 2 9\n";
+  EXPECT_THROW(test::sceneIfDataPresent("bunny", missing), Error);
+  // Built-in scenes need nothing.
+  EXPECT_TRUE(test::sceneIfDataPresent("tori", missing));
+}
+
+TEST(TestScenes, KnowsTheDataOfEveryLibraryScene) {
+  for (const SceneInfo& info : sceneLibrary()) {
+    SCOPED_TRACE(info.name);
+    std::vector<std::string> files;
+    ASSERT_NO_THROW(files = test::dataFilesOf(info.name));
+    EXPECT_EQ(files.empty(), !info.needsData);
+  }
+}
 
 }  // namespace
 }  // namespace deepimage
