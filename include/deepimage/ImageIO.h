@@ -20,5 +20,8 @@ void writeImage(const std::filesystem::path& path, const Image& image);
 
 // Reads an 8-bit PNG back (RGBA, values / 255); for tests and tools.
 Image readPng(const std::filesystem::path& path);
+// Reads a flat RGBA OpenEXR as stored (premultiplied); a missing channel reads as 0 (A as 1),
+// pixels outside the data window as 0. A deep file is refused (flatten it first).
+Image readExr(const std::filesystem::path& path);
 
 }  // namespace deepimage

@@ -1,2 +1,2 @@
-target_sources(deepimage_lib PRIVATE AtomicFile.cpp PngIO.cpp ExrIO.cpp ImageIO.cpp
+target_sources(deepimage_lib PRIVATE AtomicFile.cpp PngIO.cpp ExrIO.cpp FlatExrReader.cpp ImageIO.cpp
                              DeepExrWriter.cpp DeepExrReader.cpp VolumeSamples.cpp)
