@@ -22,8 +22,8 @@
 namespace deepimage {
 namespace {
 
-const std::vector<std::string> kProceduralScenes = {"grids",    "planes", "tori",
-                                                    "hairball", "smoke",  "powerplant"};
+const std::vector<std::string> kProceduralScenes = {"grids", "planes",     "tori", "hairball",
+                                                    "smoke", "powerplant", "ship"};
 
 // Building the large scenes takes a fraction of a second; build each once for the whole binary.
 const Scene& libraryScene(const std::string& name) {
@@ -138,8 +138,8 @@ TEST(SceneLibrary, ListsTheThesisScenes) {
     EXPECT_FALSE(info.views.empty());
     EXPECT_TRUE(isLibraryScene(info.name));
   }
-  for (const char* name : {"grids", "planes", "tori", "hairball", "smoke", "powerplant", "fence",
-                           "atrium", "dragon", "bunny"})
+  for (const char* name : {"grids", "planes", "tori", "hairball", "smoke", "powerplant", "ship",
+                           "fence", "atrium", "dragon", "bunny"})
     EXPECT_TRUE(names.count(name)) << name;
   for (const std::string& name : kProceduralScenes) EXPECT_FALSE(infoFor(name).needsData);
   for (const char* name : {"fence", "atrium", "dragon", "bunny"})
@@ -324,6 +324,28 @@ TEST(ProceduralScenes, SmokeIsDeep) {
   const DepthComplexitySink sink = measure(libraryScene("smoke"), "default");
   EXPECT_GT(sink.peak(), 100u);
   EXPECT_GT(sink.total(), 5'000'000u);
+}
+
+// Fig 7.18(c): glass walls (inner and outer, front and back) around a ship whose rigging and
+// sails are thin; side on, a ray through the masts meets at least six surfaces.
+TEST(ProceduralScenes, ShipInBottleRendersThinPartsBehindGlass) {
+  const Scene& scene = libraryScene("ship");
+  std::set<std::string> meshes;
+  for (const Mesh& mesh : scene.meshes) meshes.insert(mesh.name);
+  for (const char* name : {"bottle", "hull", "spars", "sails"}) EXPECT_TRUE(meshes.count(name));
+  for (const Material& m : scene.materials) {
+    if (m.name == "glass") {
+      EXPECT_LT(m.opacity, 0.5f);
+    }
+  }
+  RasterOptions options;
+  options.width = 480;
+  options.height = 270;
+  options.shading = Shading::Unlit;
+  DepthComplexitySink sink;
+  rasterize(scene, *scene.findView("side"), options, sink);
+  EXPECT_GE(sink.peak(), 6u);
+  EXPECT_GT(sink.total(), 4u * 480u * 100u);  // the bottle fills most of the frame, 4 walls deep
 }
 
 TEST(ProceduralScenes, PowerPlantViewOneIsVeryDeep) {

@@ -21,6 +21,8 @@ Scene makeFence(const DataPaths& data);       // Fig 8.12: chain-link fence befo
 Scene makeAtrium(const DataPaths& data);      // Fig 1.1, 3.8, 5.3(d, e): Crytek Sponza
 Scene makeDragon(const DataPaths& data);      // Fig 3.7, 7.18(b): the Stanford dragon
 Scene makeBunny(const DataPaths& data);       // the Stanford bunny
+// Fig 7.18(c): a ship with thin masts, rigging and sails in a glass bottle.
+Scene makeShipInBottle(const DataPaths& data);
 
 // Shared by the fence and dragon scenes: a mesh file loaded and placed with its largest extent
 // `size`, centred on the y axis and standing on y = 0, every material set to colour and opacity.
