@@ -28,7 +28,9 @@ add_executable(deepimage_tests
   GlShaderTest.cpp
   GlCliTest.cpp
   ImageCompareTest.cpp
-  ConnectivityTest.cpp)
+  ConnectivityTest.cpp
+  RaycastPrimitivesTest.cpp
+  DeepRaycastTest.cpp)
 target_include_directories(deepimage_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(deepimage_tests PRIVATE
   DEEPIMAGE_CLI="$<TARGET_FILE:deepimage>" DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,274 @@
+#include "sampling/DeepRaycast.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "deepimage/Composite.h"
+#include "sampling/SpaceLeaping.h"
+
+namespace deepimage::sampling {
+namespace {
+
+struct Primitive {
+  enum class Kind : uint8_t { Triangle, Patch, Quad };
+  Kind kind;
+  // Patch corners: p00 (slot 0), p10 (slot 1), p11 (slot 3), p01 (slot 2); triangle and quad
+  // corners in group (ring) order.
+  glm::vec3 corner[4];
+  glm::vec4 colour[4];  // straight RGBA
+  uint64_t id;          // the smallest member fragment: one primitive, one id
+};
+
+struct Hit {
+  float t;
+  glm::vec4 colour;
+  uint64_t id;
+};
+
+// The primitives of every overlapping tile, tile by tile.
+struct TilePrimitives {
+  std::vector<uint64_t> offsets{0};
+  std::vector<Primitive> primitives;
+};
+
+TilePrimitives buildPrimitives(const GeometricDeepImage& deep, const Connectivity& c,
+                               RaycastStats& stats) {
+  TilePrimitives out;
+  const auto& frags = deep.image.fragments();
+  std::vector<uint8_t> connected(frags.size(), 0);
+  for (size_t t = 0; t < c.tileCount(); ++t) {
+    const int x0 = c.tileOriginX(int(t % size_t(c.tilesX)));
+    const int y0 = c.tileOriginY(int(t / size_t(c.tilesX)));
+    for (uint64_t g = c.tileOffsets[t]; g < c.tileOffsets[t + 1]; ++g) {
+      const FragmentGroup& grp = c.groups[g];
+      if (grp.size >= 2)
+        for (int m = 0; m < grp.size; ++m) connected[grp.fragment[m]] = 1;
+      if (grp.size < 3) continue;
+      Primitive p{};
+      p.id = *std::min_element(grp.fragment, grp.fragment + grp.size);
+      auto set = [&](int corner, int member) {
+        const uint64_t f = grp.fragment[member];
+        const int s = grp.slot[member];
+        p.corner[corner] = deep.position(f, x0 + kSlotDx[s], y0 + kSlotDy[s]);
+        p.colour[corner] = unpackRgba8(frags[f].rgba);
+      };
+      if (grp.kind == FragmentGroup::Kind::Silhouette) {
+        p.kind = Primitive::Kind::Quad;
+        for (int m = 0; m < 4; ++m) set(m, m);
+      } else if (grp.size == 3) {
+        p.kind = Primitive::Kind::Triangle;
+        for (int m = 0; m < 3; ++m) set(m, m);
+      } else {
+        p.kind = Primitive::Kind::Patch;
+        constexpr int kCornerOfSlot[4] = {0, 1, 3, 2};
+        for (int m = 0; m < 4; ++m) set(kCornerOfSlot[grp.slot[m]], m);
+      }
+      out.primitives.push_back(p);
+    }
+    out.offsets.push_back(out.primitives.size());
+  }
+  stats.primitives = out.primitives.size();
+  stats.lonelyFragments = uint64_t(std::count(connected.begin(), connected.end(), 0));
+  return out;
+}
+
+// Straight colour at the hit: the corners' colours by the hit's weights.
+void intersect(const Primitive& p, const Ray& ray, float t0, float t1, std::vector<Hit>& hits) {
+  switch (p.kind) {
+    case Primitive::Kind::Triangle:
+    case Primitive::Kind::Quad: {
+      auto h = p.kind == Primitive::Kind::Triangle
+                   ? intersectTriangle(ray, p.corner[0], p.corner[1], p.corner[2], t0, t1)
+                   : intersectQuad(ray, p.corner[0], p.corner[1], p.corner[2], p.corner[3], t0, t1);
+      if (!h) return;
+      glm::vec4 c(0.0f);
+      for (int i = 0; i < 4; ++i) c += h->weights[size_t(i)] * p.colour[i];
+      hits.push_back({h->t, c, p.id});
+      return;
+    }
+    case Primitive::Kind::Patch: {
+      auto h =
+          intersectBilinearPatch(ray, p.corner[0], p.corner[1], p.corner[3], p.corner[2], t0, t1);
+      if (!h) return;
+      const auto w = bilinearWeights(h->u, h->v);
+      glm::vec4 c(0.0f);
+      for (int i = 0; i < 4; ++i) c += w[size_t(i)] * p.colour[i];
+      hits.push_back({h->t, c, p.id});
+      return;
+    }
+  }
+}
+
+glm::vec4 composite(std::vector<Hit>& hits, glm::vec4 background) {
+  std::sort(hits.begin(), hits.end(),
+            [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.id < b.id); });
+  // A primitive met twice (at a tile wall, where walks overlap by a hair) counts once.
+  hits.erase(std::unique(hits.begin(), hits.end(),
+                         [](const Hit& a, const Hit& b) { return a.id == b.id; }),
+             hits.end());
+  glm::vec3 colour(0.0f);
+  float visibility = 1.0f;
+  for (const Hit& h : hits) {
+    const glm::vec4 f = glm::clamp(h.colour, 0.0f, 1.0f);
+    colour += glm::vec3(f) * (f.a * visibility);
+    visibility *= 1.0f - f.a;
+  }
+  return {colour + glm::vec3(background) * visibility, 1.0f - visibility * (1.0f - background.a)};
+}
+
+}  // namespace
+
+Ray viewRay(const Camera& view, int width, int height, float px, float py,
+            const glm::mat4& worldToCapture) {
+  const float aspect = float(width) / float(height);
+  const float ndcX = 2.0f * px / float(width) - 1.0f, ndcY = 1.0f - 2.0f * py / float(height);
+  const glm::mat4 eyeToWorld = glm::inverse(view.viewMatrix());
+  glm::vec3 origin, direction;
+  if (view.projection == Projection::Orthographic) {
+    const float half = 0.5f * view.orthoHeight;
+    origin = glm::vec3(eyeToWorld * glm::vec4(ndcX * half * aspect, ndcY * half, 0.0f, 1.0f));
+    direction = glm::vec3(eyeToWorld * glm::vec4(0.0f, 0.0f, -1.0f, 0.0f));
+  } else {
+    const float tanHalf = std::tan(glm::radians(view.fovYDegrees) * 0.5f);
+    origin = view.eye;
+    direction =
+        glm::vec3(eyeToWorld * glm::vec4(ndcX * tanHalf * aspect, ndcY * tanHalf, -1.0f, 0.0f));
+  }
+  return {glm::vec3(worldToCapture * glm::vec4(origin, 1.0f)),
+          glm::normalize(glm::vec3(worldToCapture * glm::vec4(direction, 0.0f)))};
+}
+
+Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToCapture,
+                       const Camera& view, int width, int height, const RaycastOptions& options,
+                       RaycastStats* statsOut) {
+  RaycastStats stats;
+  const DeepImage& image = deep.image;
+  const auto& frags = image.fragments();
+  float dMin = std::numeric_limits<float>::max(), dMax = 0.0f;
+  for (const Fragment& f : frags) {
+    dMin = std::min(dMin, f.depth);
+    dMax = std::max(dMax, f.depth);
+  }
+  Image out(width, height, options.background);
+  if (frags.empty() || image.width() < 2 || image.height() < 2) {
+    if (statsOut) *statsOut = stats;
+    return out;
+  }
+  // A margin so surfaces at the extremes are inside the clipped volume.
+  const float margin = 1e-3f * std::max(dMax - dMin, 1.0f);
+  dMin = std::max(dMin - margin, 1e-6f);
+  dMax += margin;
+  const PrismWalls walls{deep.camera};
+
+  TilePrimitives tiles;
+  std::optional<SpaceLeapGrid> grid;
+  float cellEye = 0.0f;  // a grid cell's width in eye space
+  if (!options.quadsOnly) {
+    const Connectivity c = connectTiles(deep, TileMode::Overlapping, options.connect);
+    tiles = buildPrimitives(deep, c, stats);
+    if (options.spaceLeaping) {
+      const int cellPixels = std::max(options.leapCellPixels, 1);
+      cellEye = float(cellPixels) * deep.camera.pixelSize(0.5f * (dMin + dMax));
+      int depthCells = options.leapDepthCells;
+      float gridMax = dMax;
+      if (depthCells <= 0) {
+        depthCells = std::clamp(int(std::ceil((dMax - dMin) / cellEye)), 1, 1024);
+        gridMax = std::max(dMax, dMin + cellEye * float(depthCells));
+      }
+      grid.emplace(deep.camera, cellPixels, dMin, gridMax, depthCells);
+      for (const Primitive& p : tiles.primitives) {
+        glm::vec2 lo(1e30f), hi(-1e30f);
+        float d0 = 1e30f, d1 = -1e30f;
+        const int n = p.kind == Primitive::Kind::Triangle ? 3 : 4;
+        for (int i = 0; i < n; ++i) {
+          const glm::vec2 q = walls.imagePosition(p.corner[i]);
+          lo = glm::min(lo, q);
+          hi = glm::max(hi, q);
+          d0 = std::min(d0, -p.corner[i].z);
+          d1 = std::max(d1, -p.corner[i].z);
+        }
+        grid->mark(lo, hi, d0, d1);
+      }
+      grid->finish();
+    }
+  }
+
+  std::atomic<uint64_t> hitCount{0}, tileCount{0}, leapCount{0};
+  const int tilesX = std::max(1, image.width() - 1);
+  tbb::parallel_for(0, height, [&](int y) {
+    std::vector<Hit> hits;
+    uint64_t rowHits = 0, rowTiles = 0, rowLeaps = 0;
+    for (int x = 0; x < width; ++x) {
+      const Ray ray =
+          viewRay(view, width, height, float(x) + 0.5f, float(y) + 0.5f, worldToCapture);
+      hits.clear();
+      if (options.quadsOnly) {
+        // Each fragment a quad across its pixel at its depth: the plane -z = depth, inside the
+        // pixel's prism.
+        const TraversalGrid pixels{0.0f, 0, image.width() - 1, image.height() - 1};
+        traverseCells(walls, pixels, ray, 0.0f, 1e30f, dMin, dMax,
+                      [&](int ix, int iy, float t0, float t1) {
+                        ++rowTiles;
+                        const size_t p = size_t(iy) * size_t(image.width()) + size_t(ix);
+                        for (uint64_t f = image.offsets()[p]; f < image.offsets()[p + 1]; ++f) {
+                          const float t = PrismWalls::depth(frags[f].depth).at(ray);
+                          if (t >= t0 && t < t1) hits.push_back({t, unpackRgba8(frags[f].rgba), f});
+                        }
+                        return true;
+                      });
+      } else {
+        const TraversalGrid between{0.5f, 0, image.width() - 2, image.height() - 2};
+        auto visitTile = [&](int ix, int iy, float t0, float t1) {
+          ++rowTiles;
+          const size_t t = size_t(iy) * size_t(tilesX) + size_t(ix);
+          const float slack = 1e-5f * std::max(1.0f, t1);
+          for (uint64_t i = tiles.offsets[t]; i < tiles.offsets[t + 1]; ++i)
+            intersect(tiles.primitives[i], ray, t0 - slack, t1 + slack, hits);
+          return true;
+        };
+        float t0 = 0.0f, t1 = 1e30f;
+        if (clipToPrisms(walls, 0.5f, float(image.width()) - 0.5f, 0.5f,
+                         float(image.height()) - 0.5f, dMin, dMax, ray, t0, t1)) {
+          if (!grid) {
+            traverseCells(walls, between, ray, t0, t1, dMin, dMax, visitTile);
+          } else {
+            // Leap across empty cubes; walk marked cells tile by tile. A cell is looked up a
+            // thousandth of a cell past t, so a point on a wall is read as in the cell it
+            // enters; walks start at t itself, so nothing just past a wall is skipped.
+            const float hair = 1e-3f * cellEye;
+            float t = t0;
+            while (t < t1) {
+              const glm::ivec3 cell = grid->cellOf(ray.origin + (t + hair) * ray.direction);
+              float next = grid->leap(ray, t, cell, t1);
+              if (next > t) {
+                ++rowLeaps;
+              } else {
+                next = grid->cellExit(ray, t, cell, t1);
+                traverseCells(walls, between, ray, t, std::max(next, t + hair), dMin, dMax,
+                              visitTile);
+              }
+              t = std::max(next, t + hair);  // progress even where a wall is met twice
+            }
+          }
+        }
+      }
+      rowHits += hits.size();
+      out.at(x, y) = composite(hits, options.background);
+    }
+    hitCount += rowHits;
+    tileCount += rowTiles;
+    leapCount += rowLeaps;
+  });
+  stats.hits = hitCount;
+  stats.tilesVisited = tileCount;
+  stats.leaps = leapCount;
+  if (statsOut) *statsOut = stats;
+  return out;
+}
+
+}  // namespace deepimage::sampling
