@@ -10,6 +10,12 @@ namespace {
 // cap where not yet reached). The search widens from i and stops once the radius alone is no
 // better than what was found, so it costs about the distance, not the line's length.
 void passLine(const uint16_t* in, uint16_t* out, int n, size_t stride, uint16_t cap) {
+  bool any = false;  // a line with nothing in reach stays at cap: no search at all
+  for (int i = 0; i < n && !any; ++i) any = in[size_t(i) * stride] < cap;
+  if (!any) {
+    for (int i = 0; i < n; ++i) out[size_t(i) * stride] = cap;
+    return;
+  }
   for (int i = 0; i < n; ++i) {
     int best = in[size_t(i) * stride];
     for (int r = 1; r < best; ++r) {
