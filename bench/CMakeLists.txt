@@ -8,3 +8,7 @@ endif()
 add_executable(deepimage_sort_bench SortKernelsBench.cpp)
 target_link_libraries(deepimage_sort_bench PRIVATE deepimage_sort deepimage_warnings
                                                    benchmark::benchmark)
+
+add_executable(deepimage_raycast_bench DeepRaycastBench.cpp)
+target_link_libraries(deepimage_raycast_bench PRIVATE deepimage_sampling deepimage_warnings
+                                                      benchmark::benchmark)

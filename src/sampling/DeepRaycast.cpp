@@ -20,8 +20,9 @@ struct Primitive {
   // Patch corners: p00 (slot 0), p10 (slot 1), p11 (slot 3), p01 (slot 2); triangle and quad
   // corners in group (ring) order.
   glm::vec3 corner[4];
-  glm::vec4 colour[4];  // straight RGBA
-  uint64_t id;          // the smallest member fragment: one primitive, one id
+  glm::vec4 colour[4];       // straight RGBA
+  uint64_t id;               // the smallest member fragment: one primitive, one id
+  float depthMin, depthMax;  // over the corners: the primitive lies in their convex hull
 };
 
 struct Hit {
@@ -30,20 +31,26 @@ struct Hit {
   uint64_t id;
 };
 
-// The primitives of every overlapping tile, tile by tile.
+// The primitives of every overlapping tile, tile by tile (tile t's are primitives[offsets[t] ..
+// offsets[t + 1]]), with each tile's depth bounds so a ray's step through it is rejected at once
+// when its depths miss them.
 struct TilePrimitives {
   std::vector<uint64_t> offsets{0};
   std::vector<Primitive> primitives;
+  std::vector<glm::vec2> depthRange;  // per tile: (min, max) over its primitives
 };
 
 TilePrimitives buildPrimitives(const GeometricDeepImage& deep, const Connectivity& c,
                                RaycastStats& stats) {
   TilePrimitives out;
+  out.offsets.reserve(c.tileCount() + 1);
+  out.depthRange.reserve(c.tileCount());
   const auto& frags = deep.image.fragments();
   std::vector<uint8_t> connected(frags.size(), 0);
   for (size_t t = 0; t < c.tileCount(); ++t) {
     const int x0 = c.tileOriginX(int(t % size_t(c.tilesX)));
     const int y0 = c.tileOriginY(int(t / size_t(c.tilesX)));
+    glm::vec2 range(std::numeric_limits<float>::max(), -std::numeric_limits<float>::max());
     for (uint64_t g = c.tileOffsets[t]; g < c.tileOffsets[t + 1]; ++g) {
       const FragmentGroup& grp = c.groups[g];
       if (grp.size >= 2)
@@ -68,9 +75,17 @@ TilePrimitives buildPrimitives(const GeometricDeepImage& deep, const Connectivit
         constexpr int kCornerOfSlot[4] = {0, 1, 3, 2};
         for (int m = 0; m < 4; ++m) set(kCornerOfSlot[grp.slot[m]], m);
       }
+      const int n = p.kind == Primitive::Kind::Triangle ? 3 : 4;
+      p.depthMin = p.depthMax = -p.corner[0].z;
+      for (int i = 1; i < n; ++i) {
+        p.depthMin = std::min(p.depthMin, -p.corner[i].z);
+        p.depthMax = std::max(p.depthMax, -p.corner[i].z);
+      }
+      range = {std::min(range.x, p.depthMin), std::max(range.y, p.depthMax)};
       out.primitives.push_back(p);
     }
     out.offsets.push_back(out.primitives.size());
+    out.depthRange.push_back(range);
   }
   stats.primitives = out.primitives.size();
   stats.lonelyFragments = uint64_t(std::count(connected.begin(), connected.end(), 0));
@@ -123,24 +138,34 @@ glm::vec4 composite(std::vector<Hit>& hits, glm::vec4 background) {
 
 }  // namespace
 
+ViewRays::ViewRays(const Camera& view, int width, int height, const glm::mat4& worldToCapture)
+    : mView(view),
+      mWorldToCapture(worldToCapture),
+      mEyeToWorld(glm::inverse(view.viewMatrix())),
+      mWidth(float(width)),
+      mHeight(float(height)),
+      mAspect(float(width) / float(height)),
+      mTanHalf(std::tan(glm::radians(view.fovYDegrees) * 0.5f)) {}
+
+Ray ViewRays::at(float px, float py) const {
+  const float ndcX = 2.0f * px / mWidth - 1.0f, ndcY = 1.0f - 2.0f * py / mHeight;
+  glm::vec3 origin, direction;
+  if (mView.projection == Projection::Orthographic) {
+    const float half = 0.5f * mView.orthoHeight;
+    origin = glm::vec3(mEyeToWorld * glm::vec4(ndcX * half * mAspect, ndcY * half, 0.0f, 1.0f));
+    direction = glm::vec3(mEyeToWorld * glm::vec4(0.0f, 0.0f, -1.0f, 0.0f));
+  } else {
+    origin = mView.eye;
+    direction =
+        glm::vec3(mEyeToWorld * glm::vec4(ndcX * mTanHalf * mAspect, ndcY * mTanHalf, -1.0f, 0.0f));
+  }
+  return {glm::vec3(mWorldToCapture * glm::vec4(origin, 1.0f)),
+          glm::normalize(glm::vec3(mWorldToCapture * glm::vec4(direction, 0.0f)))};
+}
+
 Ray viewRay(const Camera& view, int width, int height, float px, float py,
             const glm::mat4& worldToCapture) {
-  const float aspect = float(width) / float(height);
-  const float ndcX = 2.0f * px / float(width) - 1.0f, ndcY = 1.0f - 2.0f * py / float(height);
-  const glm::mat4 eyeToWorld = glm::inverse(view.viewMatrix());
-  glm::vec3 origin, direction;
-  if (view.projection == Projection::Orthographic) {
-    const float half = 0.5f * view.orthoHeight;
-    origin = glm::vec3(eyeToWorld * glm::vec4(ndcX * half * aspect, ndcY * half, 0.0f, 1.0f));
-    direction = glm::vec3(eyeToWorld * glm::vec4(0.0f, 0.0f, -1.0f, 0.0f));
-  } else {
-    const float tanHalf = std::tan(glm::radians(view.fovYDegrees) * 0.5f);
-    origin = view.eye;
-    direction =
-        glm::vec3(eyeToWorld * glm::vec4(ndcX * tanHalf * aspect, ndcY * tanHalf, -1.0f, 0.0f));
-  }
-  return {glm::vec3(worldToCapture * glm::vec4(origin, 1.0f)),
-          glm::normalize(glm::vec3(worldToCapture * glm::vec4(direction, 0.0f)))};
+  return ViewRays(view, width, height, worldToCapture).at(px, py);
 }
 
 Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToCapture,
@@ -198,14 +223,14 @@ Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToC
     }
   }
 
+  const ViewRays rays(view, width, height, worldToCapture);
   std::atomic<uint64_t> hitCount{0}, tileCount{0}, leapCount{0};
   const int tilesX = std::max(1, image.width() - 1);
   tbb::parallel_for(0, height, [&](int y) {
     std::vector<Hit> hits;
     uint64_t rowHits = 0, rowTiles = 0, rowLeaps = 0;
     for (int x = 0; x < width; ++x) {
-      const Ray ray =
-          viewRay(view, width, height, float(x) + 0.5f, float(y) + 0.5f, worldToCapture);
+      const Ray ray = rays.at(float(x) + 0.5f, float(y) + 0.5f);
       hits.clear();
       if (options.quadsOnly) {
         // Each fragment a quad across its pixel at its depth: the plane -z = depth, inside the
@@ -226,9 +251,23 @@ Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToC
         auto visitTile = [&](int ix, int iy, float t0, float t1) {
           ++rowTiles;
           const size_t t = size_t(iy) * size_t(tilesX) + size_t(ix);
+          const uint64_t first = tiles.offsets[t], last = tiles.offsets[t + 1];
+          if (first == last) return true;
           const float slack = 1e-5f * std::max(1.0f, t1);
-          for (uint64_t i = tiles.offsets[t]; i < tiles.offsets[t + 1]; ++i)
-            intersect(tiles.primitives[i], ray, t0 - slack, t1 + slack, hits);
+          const float ta = t0 - slack, tb = t1 + slack;
+          // The depths the ray spans in this step, widened by far more than any rounding of a
+          // hit: a primitive (or tile) wholly outside them cannot be hit here.
+          const float da = -(ray.origin.z + ta * ray.direction.z);
+          const float db = -(ray.origin.z + tb * ray.direction.z);
+          const float pad = 1e-4f * (1.0f + std::max(std::abs(da), std::abs(db)));
+          const float lo = std::min(da, db) - pad, hi = std::max(da, db) + pad;
+          const glm::vec2 range = tiles.depthRange[t];
+          if (range.y < lo || range.x > hi) return true;
+          for (uint64_t i = first; i < last; ++i) {
+            const Primitive& p = tiles.primitives[i];
+            if (p.depthMax < lo || p.depthMin > hi) continue;
+            intersect(p, ray, ta, tb, hits);
+          }
           return true;
         };
         float t0 = 0.0f, t1 = 1e30f;

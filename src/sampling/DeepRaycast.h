@@ -35,8 +35,18 @@ struct RaycastStats {
   uint64_t leaps = 0;
 };
 
-// A view's ray through image position (px, py) in pixels, in the capture's eye space:
-// worldToCapture is the capture camera's view matrix.
+// A view's rays through image positions (px, py) in pixels, in the capture's eye space:
+// worldToCapture is the capture camera's view matrix. The view's constants are worked out once.
+class ViewRays {
+ public:
+  ViewRays(const Camera& view, int width, int height, const glm::mat4& worldToCapture);
+  Ray at(float px, float py) const;
+
+ private:
+  Camera mView;
+  glm::mat4 mWorldToCapture, mEyeToWorld;
+  float mWidth, mHeight, mAspect, mTanHalf;
+};
 Ray viewRay(const Camera& view, int width, int height, float px, float py,
             const glm::mat4& worldToCapture);
 

@@ -29,11 +29,37 @@ struct EyePlane {
 struct PrismWalls {
   CaptureCamera camera;
 
+  // The camera's constants, worked out once: a ray's walk asks for thousands of walls.
+  explicit PrismWalls(const CaptureCamera& c);
   EyePlane column(float x) const;
   EyePlane row(float y) const;
   static EyePlane depth(float d) { return {{0.0f, 0.0f, -1.0f}, d}; }  // -z = d
   glm::vec2 imagePosition(glm::vec3 eye) const;                        // in pixels
+
+ private:
+  bool mOrtho;
+  float mAspect, mTanHalf, mWidth, mHeight;
 };
+
+// Orthographic: x_eye = ndc * halfWidth, a plane of constant x. Perspective: x_eye = ndc *
+// tan * aspect * (-z), the plane x + s z = 0 through the eye.
+inline EyePlane PrismWalls::column(float x) const {
+  const float ndc = 2.0f * x / mWidth - 1.0f;
+  if (mOrtho) return {{1.0f, 0.0f, 0.0f}, ndc * 0.5f * camera.orthoHeight * mAspect};
+  return {{1.0f, 0.0f, ndc * mTanHalf * mAspect}, 0.0f};
+}
+
+inline EyePlane PrismWalls::row(float y) const {
+  const float ndc = 1.0f - 2.0f * y / mHeight;
+  if (mOrtho) return {{0.0f, 1.0f, 0.0f}, ndc * 0.5f * camera.orthoHeight};
+  return {{0.0f, 1.0f, ndc * mTanHalf}, 0.0f};
+}
+
+inline glm::vec2 PrismWalls::imagePosition(glm::vec3 eye) const {
+  const float half = mOrtho ? 0.5f * camera.orthoHeight : -eye.z * mTanHalf;
+  const float ndcX = eye.x / (half * mAspect), ndcY = eye.y / half;
+  return {0.5f * (ndcX + 1.0f) * mWidth, 0.5f * (1.0f - ndcY) * mHeight};
+}
 
 struct TraversalGrid {
   // Cell i covers image coordinates [offset + i, offset + i + 1): offset 0 visits pixels,
