@@ -10,5 +10,5 @@ target_link_libraries(deepimage_sort_bench PRIVATE deepimage_sort deepimage_warn
                                                    benchmark::benchmark)
 
 add_executable(deepimage_raycast_bench DeepRaycastBench.cpp)
-target_link_libraries(deepimage_raycast_bench PRIVATE deepimage_sampling deepimage_warnings
+target_link_libraries(deepimage_raycast_bench PRIVATE deepimage_sampling deepimage_warnings TBB::tbb
                                                       benchmark::benchmark)

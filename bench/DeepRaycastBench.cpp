@@ -1,10 +1,13 @@
 // Raycasting a deep image (thesis 7.5): a 512x512 orthographic capture of a transparent sphere
 // in front of an opaque plane, built analytically (front and back of the sphere, then the
 // plane, in every pixel they cover), reprojected at 800x600 to a view orbited 30 degrees about
-// the capture's target, with and without space leaping. The setup (connectivity, primitives,
-// the leap grid) is timed on its own and inside each raycast, as a user of
-// raycastDeepImage() pays it. Wall-clock time (the raycast runs on every TBB thread).
+// the capture's target, with and without space leaping. Setup (connectivity, primitives, the
+// leap grid: once per deep image) and render (the rays: once per view) are timed apart.
+// Times are wall clock (the work runs on every TBB thread); cpu_ms is the process's CPU time
+// per iteration, all threads, which on a loaded machine says what idle cores would take.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <vector>
@@ -82,30 +85,76 @@ const Scene& scene() {
   return s;
 }
 
-void raycast(benchmark::State& state, bool leaping) {
-  const Scene& s = scene();
-  RaycastOptions options;
-  options.spaceLeaping = leaping;
-  RaycastStats stats;
-  for (auto _ : state) {
-    Image img = raycastDeepImage(s.view(), s.worldToCapture, orbitedView(), kWidth, kHeight,
-                                 options, &stats);
-    benchmark::DoNotOptimize(img.pixels.data());
-  }
+// CPU seconds of the whole process (every thread), so a loaded machine's figure can be read
+// as the time the work would take on idle cores.
+double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+RaycastOptions options(bool leaping, int cellPixels = 8) {
+  RaycastOptions o;
+  o.spaceLeaping = leaping;
+  o.leapCellPixels = cellPixels;
+  return o;
+}
+
+void report(benchmark::State& state, double cpu0, const RaycastStats& stats) {
+  state.counters["cpu_ms"] =
+      benchmark::Counter(1e3 * (processCpuSeconds() - cpu0) / double(state.iterations()));
+  state.counters["threads"] = double(tbb::this_task_arena::max_concurrency());
   state.counters["hits"] = double(stats.hits);
   state.counters["tiles"] = double(stats.tilesVisited);
   state.counters["leaps"] = double(stats.leaps);
-  state.counters["primitives"] = double(stats.primitives);
 }
 
-void BM_RaycastSpaceLeaping(benchmark::State& state) {
-  raycast(state, true);
+// Connectivity, primitives and (with leaping) the grid: once per deep image.
+void setup(benchmark::State& state, bool leaping) {
+  const Scene& s = scene();
+  const double cpu0 = processCpuSeconds();
+  for (auto _ : state) {
+    DeepRaycaster r(s.view(), options(leaping));
+    benchmark::DoNotOptimize(&r);
+  }
+  report(state, cpu0, {});
 }
-void BM_RaycastNoSpaceLeaping(benchmark::State& state) {
-  raycast(state, false);
+
+// The rays alone: once per view.
+void render(benchmark::State& state, bool leaping) {
+  const Scene& s = scene();
+  const DeepRaycaster r(s.view(), options(leaping, state.range(0)));
+  RaycastStats stats;
+  const double cpu0 = processCpuSeconds();
+  for (auto _ : state) {
+    Image img = r.render(s.worldToCapture, orbitedView(), kWidth, kHeight, &stats);
+    benchmark::DoNotOptimize(img.pixels.data());
+  }
+  report(state, cpu0, stats);
 }
-BENCHMARK(BM_RaycastSpaceLeaping)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RaycastNoSpaceLeaping)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_SetupSpaceLeaping(benchmark::State& state) {
+  setup(state, true);
+}
+void BM_SetupNoSpaceLeaping(benchmark::State& state) {
+  setup(state, false);
+}
+void BM_RenderSpaceLeaping(benchmark::State& state) {
+  render(state, true);
+}
+void BM_RenderNoSpaceLeaping(benchmark::State& state) {
+  render(state, false);
+}
+BENCHMARK(BM_SetupSpaceLeaping)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SetupNoSpaceLeaping)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderSpaceLeaping)
+    ->Arg(8)
+    ->Arg(4)
+    ->Arg(16)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_RenderNoSpaceLeaping)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

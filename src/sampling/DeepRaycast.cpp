@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <optional>
 
@@ -40,55 +41,86 @@ struct TilePrimitives {
   std::vector<glm::vec2> depthRange;  // per tile: (min, max) over its primitives
 };
 
+// One tile's primitives (groups of three or four) appended to `out`; its depth bounds back.
+glm::vec2 tilePrimitives(const GeometricDeepImage& deep, const Connectivity& c, size_t t,
+                         std::vector<Primitive>& out, std::vector<uint8_t>& connected) {
+  const auto& frags = deep.image.fragments();
+  const int x0 = c.tileOriginX(int(t % size_t(c.tilesX)));
+  const int y0 = c.tileOriginY(int(t / size_t(c.tilesX)));
+  glm::vec2 range(std::numeric_limits<float>::max(), -std::numeric_limits<float>::max());
+  for (uint64_t g = c.tileOffsets[t]; g < c.tileOffsets[t + 1]; ++g) {
+    const FragmentGroup& grp = c.groups[g];
+    // Rows run in parallel and neighbouring rows share fragments: every writer stores 1.
+    if (grp.size >= 2)
+      for (int m = 0; m < grp.size; ++m)
+        std::atomic_ref<uint8_t>(connected[grp.fragment[m]]).store(1, std::memory_order_relaxed);
+    if (grp.size < 3) continue;
+    Primitive p{};
+    p.id = *std::min_element(grp.fragment, grp.fragment + grp.size);
+    auto set = [&](int corner, int member) {
+      const uint64_t f = grp.fragment[member];
+      const int s = grp.slot[member];
+      p.corner[corner] = deep.position(f, x0 + kSlotDx[s], y0 + kSlotDy[s]);
+      p.colour[corner] = unpackRgba8(frags[f].rgba);
+    };
+    if (grp.kind == FragmentGroup::Kind::Silhouette) {
+      p.kind = Primitive::Kind::Quad;
+      for (int m = 0; m < 4; ++m) set(m, m);
+    } else if (grp.size == 3) {
+      p.kind = Primitive::Kind::Triangle;
+      for (int m = 0; m < 3; ++m) set(m, m);
+    } else {
+      p.kind = Primitive::Kind::Patch;
+      constexpr int kCornerOfSlot[4] = {0, 1, 3, 2};
+      for (int m = 0; m < 4; ++m) set(kCornerOfSlot[grp.slot[m]], m);
+    }
+    const int n = p.kind == Primitive::Kind::Triangle ? 3 : 4;
+    p.depthMin = p.depthMax = -p.corner[0].z;
+    for (int i = 1; i < n; ++i) {
+      p.depthMin = std::min(p.depthMin, -p.corner[i].z);
+      p.depthMax = std::max(p.depthMax, -p.corner[i].z);
+    }
+    range = {std::min(range.x, p.depthMin), std::max(range.y, p.depthMax)};
+    out.push_back(p);
+  }
+  return range;
+}
+
+// Every tile's primitives, rows of tiles in parallel, then laid end to end in tile order.
 TilePrimitives buildPrimitives(const GeometricDeepImage& deep, const Connectivity& c,
                                RaycastStats& stats) {
+  const DeepImage& image = deep.image;
+  std::vector<uint8_t> connected(image.fragments().size(), 0);
+  std::vector<std::vector<Primitive>> rows(size_t(c.tilesY));
+  std::vector<std::vector<uint32_t>> rowCounts(size_t(c.tilesY));
   TilePrimitives out;
-  out.offsets.reserve(c.tileCount() + 1);
-  out.depthRange.reserve(c.tileCount());
-  const auto& frags = deep.image.fragments();
-  std::vector<uint8_t> connected(frags.size(), 0);
-  for (size_t t = 0; t < c.tileCount(); ++t) {
-    const int x0 = c.tileOriginX(int(t % size_t(c.tilesX)));
-    const int y0 = c.tileOriginY(int(t / size_t(c.tilesX)));
-    glm::vec2 range(std::numeric_limits<float>::max(), -std::numeric_limits<float>::max());
-    for (uint64_t g = c.tileOffsets[t]; g < c.tileOffsets[t + 1]; ++g) {
-      const FragmentGroup& grp = c.groups[g];
-      if (grp.size >= 2)
-        for (int m = 0; m < grp.size; ++m) connected[grp.fragment[m]] = 1;
-      if (grp.size < 3) continue;
-      Primitive p{};
-      p.id = *std::min_element(grp.fragment, grp.fragment + grp.size);
-      auto set = [&](int corner, int member) {
-        const uint64_t f = grp.fragment[member];
-        const int s = grp.slot[member];
-        p.corner[corner] = deep.position(f, x0 + kSlotDx[s], y0 + kSlotDy[s]);
-        p.colour[corner] = unpackRgba8(frags[f].rgba);
-      };
-      if (grp.kind == FragmentGroup::Kind::Silhouette) {
-        p.kind = Primitive::Kind::Quad;
-        for (int m = 0; m < 4; ++m) set(m, m);
-      } else if (grp.size == 3) {
-        p.kind = Primitive::Kind::Triangle;
-        for (int m = 0; m < 3; ++m) set(m, m);
-      } else {
-        p.kind = Primitive::Kind::Patch;
-        constexpr int kCornerOfSlot[4] = {0, 1, 3, 2};
-        for (int m = 0; m < 4; ++m) set(kCornerOfSlot[grp.slot[m]], m);
-      }
-      const int n = p.kind == Primitive::Kind::Triangle ? 3 : 4;
-      p.depthMin = p.depthMax = -p.corner[0].z;
-      for (int i = 1; i < n; ++i) {
-        p.depthMin = std::min(p.depthMin, -p.corner[i].z);
-        p.depthMax = std::max(p.depthMax, -p.corner[i].z);
-      }
-      range = {std::min(range.x, p.depthMin), std::max(range.y, p.depthMax)};
-      out.primitives.push_back(p);
+  out.depthRange.resize(c.tileCount());
+  tbb::parallel_for(0, c.tilesY, [&](int ty) {
+    for (int tx = 0; tx < c.tilesX; ++tx) {
+      const size_t t = size_t(ty) * size_t(c.tilesX) + size_t(tx), before = rows[size_t(ty)].size();
+      out.depthRange[t] = tilePrimitives(deep, c, t, rows[size_t(ty)], connected);
+      rowCounts[size_t(ty)].push_back(uint32_t(rows[size_t(ty)].size() - before));
     }
-    out.offsets.push_back(out.primitives.size());
-    out.depthRange.push_back(range);
+  });
+  out.offsets.reserve(c.tileCount() + 1);
+  size_t total = 0;
+  for (const auto& row : rows) total += row.size();
+  out.primitives.reserve(total);
+  for (int ty = 0; ty < c.tilesY; ++ty) {
+    for (uint32_t n : rowCounts[size_t(ty)]) out.offsets.push_back(out.offsets.back() + n);
+    out.primitives.insert(out.primitives.end(), rows[size_t(ty)].begin(), rows[size_t(ty)].end());
   }
   stats.primitives = out.primitives.size();
   stats.lonelyFragments = uint64_t(std::count(connected.begin(), connected.end(), 0));
+  // A covered pixel is lost (in part) when one of its fragments connects to nothing.
+  for (size_t p = 0; p < image.pixelCount(); ++p) {
+    const uint64_t first = image.offsets()[p], last = image.offsets()[p + 1];
+    if (first == last) continue;
+    ++stats.coveredPixels;
+    stats.lostPixels +=
+        std::find(connected.begin() + ptrdiff_t(first), connected.begin() + ptrdiff_t(last), 0) !=
+        connected.begin() + ptrdiff_t(last);
+  }
   return out;
 }
 
@@ -168,10 +200,21 @@ Ray viewRay(const Camera& view, int width, int height, float px, float py,
   return ViewRays(view, width, height, worldToCapture).at(px, py);
 }
 
-Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToCapture,
-                       const Camera& view, int width, int height, const RaycastOptions& options,
-                       RaycastStats* statsOut) {
-  RaycastStats stats;
+struct DeepRaycaster::Prepared {
+  GeometricDeepImage deep;
+  RaycastOptions options;
+  RaycastStats stats;  // what setup counted
+  bool empty = true;
+  float dMin = 0.0f, dMax = 0.0f;
+  PrismWalls walls;
+  TilePrimitives tiles;
+  std::optional<SpaceLeapGrid> grid;
+  float cellEye = 0.0f;  // a grid cell's width in eye space
+};
+
+DeepRaycaster::DeepRaycaster(const GeometricDeepImage& deep, const RaycastOptions& options)
+    : m(new Prepared{deep, options, {}, true, 0.0f, 0.0f, PrismWalls{deep.camera}, {}, {}, 0.0f}) {
+  RaycastStats& stats = m->stats;
   const DeepImage& image = deep.image;
   const auto& frags = image.fragments();
   float dMin = std::numeric_limits<float>::max(), dMax = 0.0f;
@@ -179,20 +222,18 @@ Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToC
     dMin = std::min(dMin, f.depth);
     dMax = std::max(dMax, f.depth);
   }
-  Image out(width, height, options.background);
-  if (frags.empty() || image.width() < 2 || image.height() < 2) {
-    if (statsOut) *statsOut = stats;
-    return out;
-  }
+  if (frags.empty() || image.width() < 2 || image.height() < 2) return;
+  m->empty = false;
   // A margin so surfaces at the extremes are inside the clipped volume.
   const float margin = 1e-3f * std::max(dMax - dMin, 1.0f);
   dMin = std::max(dMin - margin, 1e-6f);
   dMax += margin;
-  const PrismWalls walls{deep.camera};
-
-  TilePrimitives tiles;
-  std::optional<SpaceLeapGrid> grid;
-  float cellEye = 0.0f;  // a grid cell's width in eye space
+  m->dMin = dMin;
+  m->dMax = dMax;
+  const PrismWalls& walls = m->walls;
+  TilePrimitives& tiles = m->tiles;
+  std::optional<SpaceLeapGrid>& grid = m->grid;
+  float& cellEye = m->cellEye;
   if (!options.quadsOnly) {
     const Connectivity c = connectTiles(deep, TileMode::Overlapping, options.connect);
     tiles = buildPrimitives(deep, c, stats);
@@ -222,7 +263,29 @@ Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToC
       grid->finish();
     }
   }
+}
 
+DeepRaycaster::~DeepRaycaster() = default;
+
+const RaycastStats& DeepRaycaster::setupStats() const {
+  return m->stats;
+}
+
+Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view, int width,
+                            int height, RaycastStats* statsOut) const {
+  RaycastStats stats = m->stats;
+  const RaycastOptions& options = m->options;
+  Image out(width, height, options.background);
+  if (m->empty) {
+    if (statsOut) *statsOut = stats;
+    return out;
+  }
+  const DeepImage& image = m->deep.image;
+  const auto& frags = image.fragments();
+  const float dMin = m->dMin, dMax = m->dMax, cellEye = m->cellEye;
+  const PrismWalls& walls = m->walls;
+  const TilePrimitives& tiles = m->tiles;
+  const std::optional<SpaceLeapGrid>& grid = m->grid;
   const ViewRays rays(view, width, height, worldToCapture);
   std::atomic<uint64_t> hitCount{0}, tileCount{0}, leapCount{0};
   const int tilesX = std::max(1, image.width() - 1);
@@ -308,6 +371,12 @@ Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToC
   stats.leaps = leapCount;
   if (statsOut) *statsOut = stats;
   return out;
+}
+
+Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToCapture,
+                       const Camera& view, int width, int height, const RaycastOptions& options,
+                       RaycastStats* stats) {
+  return DeepRaycaster(deep, options).render(worldToCapture, view, width, height, stats);
 }
 
 }  // namespace deepimage::sampling

@@ -8,6 +8,7 @@
 // baseline of Fig 7.1(a): every fragment a projection-aligned quad filling its pixel.
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <memory>
 
 #include "deepimage/Camera.h"
 #include "deepimage/Image.h"
@@ -30,6 +31,12 @@ struct RaycastOptions {
 struct RaycastStats {
   uint64_t primitives = 0;       // triangles, patches and quads built from the groups
   uint64_t lonelyFragments = 0;  // fragments in no group of two or more: not drawn
+  uint64_t coveredPixels = 0;    // capture pixels with a fragment
+  uint64_t lostPixels = 0;       // of those, pixels with a lonely fragment: not reproduced
+  // The share of covered pixels lost to fragments that connect to nothing.
+  double lostPixelShare() const {
+    return coveredPixels ? double(lostPixels) / double(coveredPixels) : 0.0;
+  }
   uint64_t hits = 0;
   uint64_t tilesVisited = 0;
   uint64_t leaps = 0;
@@ -50,8 +57,24 @@ class ViewRays {
 Ray viewRay(const Camera& view, int width, int height, float px, float py,
             const glm::mat4& worldToCapture);
 
-// Renders width x height pixels of `view`, one ray through each pixel centre; rows in
-// parallel. The result is premultiplied, as a resolve's.
+// A deep image made ready for raycasting: connectivity, primitives and the leap grid, built
+// once (in parallel) and then rendered from any number of views. `deep` must outlive it.
+class DeepRaycaster {
+ public:
+  DeepRaycaster(const GeometricDeepImage& deep, const RaycastOptions& options);
+  ~DeepRaycaster();
+  // Renders width x height pixels of `view`, one ray through each pixel centre; rows in
+  // parallel. The result is premultiplied, as a resolve's.
+  Image render(const glm::mat4& worldToCapture, const Camera& view, int width, int height,
+               RaycastStats* stats = nullptr) const;
+  const RaycastStats& setupStats() const;  // primitives, lonely fragments, lost pixels
+
+ private:
+  struct Prepared;
+  std::unique_ptr<Prepared> m;
+};
+
+// DeepRaycaster(deep, options).render(...): setup and render in one call.
 Image raycastDeepImage(const GeometricDeepImage& deep, const glm::mat4& worldToCapture,
                        const Camera& view, int width, int height, const RaycastOptions& options,
                        RaycastStats* stats = nullptr);
