@@ -72,6 +72,7 @@ TEST(DeepRaycast, TheCaptureCameraGivesBackTheFragments) {
     const Image img =
         raycastDeepImage(d.view(), d.worldToCapture, captureCamera(), kSize, kSize, o, &stats);
     EXPECT_EQ(stats.lonelyFragments, 0u);
+    EXPECT_EQ(stats.lostPixelShare(), 0.0);
     // Every ray through an interior pixel centre meets both planes at that pixel's fragments.
     for (int y = 1; y < kSize - 1; ++y)
       for (int x = 1; x < kSize - 1; ++x) {
@@ -92,6 +93,35 @@ Camera orbitCamera() {
   c.target = {0, 0, 0};
   c.fovYDegrees = 40.0f;
   return c;
+}
+
+TEST(DeepRaycast, ReportsTheShareOfCoveredPixelsLostToLonelyFragments) {
+  // A plane in every pixel, and in two pixels a speck far in front of it that connects to
+  // nothing: those two of the 48 x 48 covered pixels are not reproduced.
+  const PlaneDeep plane({0.0f}, [](int x, int y, int) { return gradient({x, y}); });
+  std::vector<uint64_t> offsets{0};
+  std::vector<Fragment> frags;
+  std::vector<FragmentGeometry> geometry;
+  for (size_t p = 0; p < plane.image.pixelCount(); ++p) {
+    if (p == 10 * kSize + 10 || p == 30 * kSize + 5) {
+      frags.push_back({packRgba8({1, 0, 0, 1}), 3.0f});
+      geometry.push_back({encodeOctahedral({0, 0, 1})});
+    }
+    frags.push_back(plane.image.fragments()[p]);
+    geometry.push_back(plane.geometry[p]);
+    offsets.push_back(frags.size());
+  }
+  const DeepImage image(kSize, kSize, std::move(offsets), std::move(frags));
+  const DeepRaycaster raycaster({image, geometry, plane.camera}, {});
+  const RaycastStats& stats = raycaster.setupStats();
+  EXPECT_EQ(stats.lonelyFragments, 2u);
+  EXPECT_EQ(stats.coveredPixels, uint64_t(kSize * kSize));
+  EXPECT_EQ(stats.lostPixels, 2u);
+  EXPECT_DOUBLE_EQ(stats.lostPixelShare(), 2.0 / double(kSize * kSize));
+  // The plane alone loses nothing.
+  const DeepRaycaster whole(plane.view(), {});
+  EXPECT_EQ(whole.setupStats().lostPixels, 0u);
+  EXPECT_EQ(whole.setupStats().lostPixelShare(), 0.0);
 }
 
 TEST(DeepRaycast, AnOrbitedPlaneMatchesItsDirectRender) {

@@ -342,19 +342,30 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
             // Leap across empty cubes; walk marked cells tile by tile. A cell is looked up a
             // thousandth of a cell past t, so a point on a wall is read as in the cell it
             // enters; walks start at t itself, so nothing just past a wall is skipped.
+            // A run of marked cells is walked in one go, as without leaping.
             const float hair = 1e-3f * cellEye;
+            auto cellAt = [&](float at) {
+              return grid->cellOf(ray.origin + (at + hair) * ray.direction);
+            };
             float t = t0;
+            glm::ivec3 cell = cellAt(t);
             while (t < t1) {
-              const glm::ivec3 cell = grid->cellOf(ray.origin + (t + hair) * ray.direction);
               float next = grid->leap(ray, t, cell, t1);
               if (next > t) {
                 ++rowLeaps;
               } else {
-                next = grid->cellExit(ray, t, cell, t1);
-                traverseCells(walls, between, ray, t, std::max(next, t + hair), dMin, dMax,
-                              visitTile);
+                float end = t;
+                do {
+                  end = std::max(grid->cellExit(ray, end, cell, t1), end + hair);
+                  if (end >= t1) break;
+                  cell = cellAt(end);
+                } while (grid->marked(cell.x, cell.y, cell.z));
+                traverseCells(walls, between, ray, t, std::min(end, t1), dMin, dMax, visitTile);
+                t = end;
+                continue;
               }
               t = std::max(next, t + hair);  // progress even where a wall is met twice
+              if (t < t1) cell = cellAt(t);
             }
           }
         }

@@ -85,22 +85,28 @@ glm::ivec3 SpaceLeapGrid::cellOf(glm::vec3 eye) const {
           std::clamp(int(std::floor(p.y)), 0, mNy - 1), std::clamp(int(std::floor(d)), 0, mNz - 1)};
 }
 
-// The first of the box's six walls the ray meets after t. A wall through the eye can also meet
-// the line behind it; such a crossing only shortens the step, so the leap stays safe.
+// The first of the box's walls the ray meets after t. Only walls it moves out through count
+// (from inside, a wall it moves into lies behind it), so an ortho box costs three divisions. A
+// wall through the eye can also meet the line behind it; such a crossing only shortens the
+// step, so the leap stays safe.
 float SpaceLeapGrid::boxExit(const Ray& ray, float t, glm::ivec3 lo, glm::ivec3 hi,
                              float tMax) const {
   const float cp = float(mCellPixels);
-  const EyePlane walls[6] = {mWalls.column(float(lo.x) * cp),
-                             mWalls.column(float(hi.x + 1) * cp),
-                             mWalls.row(float(lo.y) * cp),
-                             mWalls.row(float(hi.y + 1) * cp),
-                             PrismWalls::depth(mDepthMin + float(lo.z) * mDepthStep),
-                             PrismWalls::depth(mDepthMin + float(hi.z + 1) * mDepthStep)};
   float exit = tMax;
-  for (const EyePlane& w : walls) {
-    const float c = w.at(ray);
+  // Inside is side > 0 of the low column and depth walls and of the high row wall (rows grow
+  // downwards), side < 0 of the others: out through a wall is dot(n, d) against that side.
+  auto consider = [&](const EyePlane& w, bool insidePositive) {
+    const float den = glm::dot(w.n, ray.direction);
+    if (insidePositive ? !(den < 0.0f) : !(den > 0.0f)) return;
+    const float c = (w.h - glm::dot(w.n, ray.origin)) / den;
     if (c > t && c < exit) exit = c;
-  }
+  };
+  consider(mWalls.column(float(lo.x) * cp), true);
+  consider(mWalls.column(float(hi.x + 1) * cp), false);
+  consider(mWalls.row(float(lo.y) * cp), false);
+  consider(mWalls.row(float(hi.y + 1) * cp), true);
+  consider(PrismWalls::depth(mDepthMin + float(lo.z) * mDepthStep), true);
+  consider(PrismWalls::depth(mDepthMin + float(hi.z + 1) * mDepthStep), false);
   return exit;
 }
 
