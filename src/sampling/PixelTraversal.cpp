@@ -15,6 +15,10 @@ PrismWalls::PrismWalls(const CaptureCamera& c)
       mAspect(float(c.width) / float(c.height)),
       mTanHalf(tanHalfFov(c)),
       mWidth(float(c.width)),
-      mHeight(float(c.height)) {}
+      mHeight(float(c.height)),
+      mInvHalfOrtho(1.0f / (0.5f * c.orthoHeight)),
+      mInvAspect(float(c.height) / float(c.width)),
+      mInvWidth(1.0f / float(c.width)),
+      mInvHeight(1.0f / float(c.height)) {}
 
 }  // namespace deepimage::sampling

@@ -35,29 +35,31 @@ struct PrismWalls {
   EyePlane row(float y) const;
   static EyePlane depth(float d) { return {{0.0f, 0.0f, -1.0f}, d}; }  // -z = d
   glm::vec2 imagePosition(glm::vec3 eye) const;                        // in pixels
+  bool orthographic() const { return mOrtho; }
 
  private:
   bool mOrtho;
-  float mAspect, mTanHalf, mWidth, mHeight;
+  float mAspect, mTanHalf, mWidth, mHeight, mInvHalfOrtho, mInvAspect, mInvWidth, mInvHeight;
 };
 
 // Orthographic: x_eye = ndc * halfWidth, a plane of constant x. Perspective: x_eye = ndc *
 // tan * aspect * (-z), the plane x + s z = 0 through the eye.
 inline EyePlane PrismWalls::column(float x) const {
-  const float ndc = 2.0f * x / mWidth - 1.0f;
+  const float ndc = 2.0f * x * mInvWidth - 1.0f;
   if (mOrtho) return {{1.0f, 0.0f, 0.0f}, ndc * 0.5f * camera.orthoHeight * mAspect};
   return {{1.0f, 0.0f, ndc * mTanHalf * mAspect}, 0.0f};
 }
 
 inline EyePlane PrismWalls::row(float y) const {
-  const float ndc = 1.0f - 2.0f * y / mHeight;
+  const float ndc = 1.0f - 2.0f * y * mInvHeight;
   if (mOrtho) return {{0.0f, 1.0f, 0.0f}, ndc * 0.5f * camera.orthoHeight};
   return {{0.0f, 1.0f, ndc * mTanHalf}, 0.0f};
 }
 
 inline glm::vec2 PrismWalls::imagePosition(glm::vec3 eye) const {
-  const float half = mOrtho ? 0.5f * camera.orthoHeight : -eye.z * mTanHalf;
-  const float ndcX = eye.x / (half * mAspect), ndcY = eye.y / half;
+  // Orthographic: reciprocals worked out once (the hot path of a ray's walk divides nothing).
+  const float inv = mOrtho ? mInvHalfOrtho : 1.0f / (-eye.z * mTanHalf);
+  const float ndcX = eye.x * inv * mInvAspect, ndcY = eye.y * inv;
   return {0.5f * (ndcX + 1.0f) * mWidth, 0.5f * (1.0f - ndcY) * mHeight};
 }
 
@@ -121,11 +123,18 @@ void traverseCells(const PrismWalls& walls, const TraversalGrid& grid, const Ray
   float t = t0;
   // A wall the segment never reaches may still meet the line (behind the eye): not a step.
   auto ahead = [&](float crossing) { return crossing >= t ? crossing : kInf; };
+  // Orthographic walls are planes x = h and y = h: one multiply by the direction's reciprocal.
+  const bool ortho = walls.orthographic();
+  const float invDx = 1.0f / ray.direction.x, invDy = 1.0f / ray.direction.y;
   auto nextX = [&] {
-    return sx == 0 ? kInf : ahead(walls.column(grid.offset + float(ix + (sx > 0 ? 1 : 0))).at(ray));
+    if (sx == 0) return kInf;
+    const EyePlane w = walls.column(grid.offset + float(ix + (sx > 0 ? 1 : 0)));
+    return ahead(ortho ? (w.h - ray.origin.x) * invDx : w.at(ray));
   };
   auto nextY = [&] {
-    return sy == 0 ? kInf : ahead(walls.row(grid.offset + float(iy + (sy > 0 ? 1 : 0))).at(ray));
+    if (sy == 0) return kInf;
+    const EyePlane w = walls.row(grid.offset + float(iy + (sy > 0 ? 1 : 0)));
+    return ahead(ortho ? (w.h - ray.origin.y) * invDy : w.at(ray));
   };
   float tx = nextX(), ty = nextY();
   for (;;) {

@@ -53,7 +53,9 @@ SpaceLeapGrid::SpaceLeapGrid(const CaptureCamera& camera, int cellPixels, float 
       mNx((camera.width + mCellPixels - 1) / mCellPixels),
       mNy((camera.height + mCellPixels - 1) / mCellPixels),
       mNz(std::max(depthCells, 1)),
-      mOccupied(size_t(mNx) * size_t(mNy) * size_t(mNz), 0) {}
+      mOccupied(size_t(mNx) * size_t(mNy) * size_t(mNz), 0),
+      mInvCellPixels(1.0f / float(mCellPixels)),
+      mInvDepthStep(1.0f / mDepthStep) {}
 
 void SpaceLeapGrid::mark(glm::vec2 imageMin, glm::vec2 imageMax, float depthMin, float depthMax) {
   auto cellX = [&](float x) {
@@ -72,17 +74,6 @@ void SpaceLeapGrid::mark(glm::vec2 imageMin, glm::vec2 imageMax, float depthMin,
 
 void SpaceLeapGrid::finish() {
   mDistance = chessboardDistance(mOccupied, mNx, mNy, mNz);
-}
-
-uint16_t SpaceLeapGrid::distance(int cx, int cy, int cz) const {
-  return mDistance[index(cx, cy, cz)];
-}
-
-glm::ivec3 SpaceLeapGrid::cellOf(glm::vec3 eye) const {
-  const glm::vec2 p = mWalls.imagePosition(eye) / float(mCellPixels);
-  const float d = (-eye.z - mDepthMin) / mDepthStep;
-  return {std::clamp(int(std::floor(p.x)), 0, mNx - 1),
-          std::clamp(int(std::floor(p.y)), 0, mNy - 1), std::clamp(int(std::floor(d)), 0, mNz - 1)};
 }
 
 // The first of the box's walls the ray meets after t. Only walls it moves out through count

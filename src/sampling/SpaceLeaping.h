@@ -31,10 +31,16 @@ class SpaceLeapGrid {
   // The distance transform; call once after marking, before distance() and leap().
   void finish();
 
-  uint16_t distance(int cx, int cy, int cz) const;
+  uint16_t distance(int cx, int cy, int cz) const { return mDistance[index(cx, cy, cz)]; }
   bool marked(int cx, int cy, int cz) const { return distance(cx, cy, cz) == 0; }
   // The cell of an eye-space point, clamped into the grid.
-  glm::ivec3 cellOf(glm::vec3 eye) const;
+  glm::ivec3 cellOf(glm::vec3 eye) const {
+    const glm::vec2 p = mWalls.imagePosition(eye) * mInvCellPixels;
+    const float d = (-eye.z - mDepthMin) * mInvDepthStep;
+    return {std::clamp(int(std::floor(p.x)), 0, mNx - 1),
+            std::clamp(int(std::floor(p.y)), 0, mNy - 1),
+            std::clamp(int(std::floor(d)), 0, mNz - 1)};
+  }
   // The ray parameter where the ray, at parameter t in cell `cell`, leaves the empty cube the
   // distance transform guarantees around it (t itself when the cell is marked). Never past
   // tMax. The point at t must lie inside the cell (not on its far wall): step past walls.
@@ -54,6 +60,7 @@ class SpaceLeapGrid {
   int mNx, mNy, mNz;
   std::vector<uint8_t> mOccupied;
   std::vector<uint16_t> mDistance;
+  float mInvCellPixels, mInvDepthStep;  // the lookups multiply
 };
 
 }  // namespace deepimage::sampling
