@@ -94,10 +94,11 @@ double processCpuSeconds() {
          1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-RaycastOptions options(bool leaping, int cellPixels = 8) {
+RaycastOptions options(bool leaping, int cellPixels = 8, int depthCells = 0) {
   RaycastOptions o;
   o.spaceLeaping = leaping;
   o.leapCellPixels = cellPixels;
+  o.leapDepthCells = depthCells;
   return o;
 }
 
@@ -124,7 +125,7 @@ void setup(benchmark::State& state, bool leaping) {
 // The rays alone: once per view.
 void render(benchmark::State& state, bool leaping) {
   const Scene& s = scene();
-  const DeepRaycaster r(s.view(), options(leaping, state.range(0)));
+  const DeepRaycaster r(s.view(), options(leaping, int(state.range(0)), int(state.range(1))));
   RaycastStats stats;
   const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
@@ -149,12 +150,12 @@ void BM_RenderNoSpaceLeaping(benchmark::State& state) {
 BENCHMARK(BM_SetupSpaceLeaping)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SetupNoSpaceLeaping)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderSpaceLeaping)
-    ->Arg(8)
-    ->Arg(4)
-    ->Arg(16)
+    ->Args({8, 0})
+    ->Args({4, 0})
+    ->Args({16, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_RenderNoSpaceLeaping)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderNoSpaceLeaping)->Args({8, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

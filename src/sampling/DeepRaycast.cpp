@@ -344,28 +344,36 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
             // enters; walks start at t itself, so nothing just past a wall is skipped.
             // A run of marked cells is walked in one go, as without leaping.
             const float hair = 1e-3f * cellEye;
-            auto cellAt = [&](float at) {
-              return grid->cellOf(ray.origin + (at + hair) * ray.direction);
-            };
-            float t = t0;
-            glm::ivec3 cell = cellAt(t);
-            while (t < t1) {
-              float next = grid->leap(ray, t, cell, t1);
-              if (next > t) {
-                ++rowLeaps;
-              } else {
+            auto walk = [&](auto cellAt, auto leap, auto cellExit) {
+              float t = t0;
+              glm::ivec3 cell = cellAt(t);
+              while (t < t1) {
+                const float next = leap(t, cell);
+                if (next > t) {
+                  ++rowLeaps;
+                  t = std::max(next, t + hair);  // progress even where a wall is met twice
+                  if (t < t1) cell = cellAt(t);
+                  continue;
+                }
                 float end = t;
                 do {
-                  end = std::max(grid->cellExit(ray, end, cell, t1), end + hair);
+                  end = std::max(cellExit(end, cell), end + hair);
                   if (end >= t1) break;
                   cell = cellAt(end);
                 } while (grid->marked(cell.x, cell.y, cell.z));
                 traverseCells(walls, between, ray, t, std::min(end, t1), dMin, dMax, visitTile);
                 t = end;
-                continue;
               }
-              t = std::max(next, t + hair);  // progress even where a wall is met twice
-              if (t < t1) cell = cellAt(t);
+            };
+            if (grid->affine()) {
+              const SpaceLeapGrid::GridRay g = grid->gridRay(ray);
+              walk([&](float at) { return grid->cellAt(g, at + hair); },
+                   [&](float at, glm::ivec3 c) { return grid->leap(g, at, c, t1); },
+                   [&](float at, glm::ivec3 c) { return grid->cellExit(g, at, c, t1); });
+            } else {
+              walk([&](float at) { return grid->cellOf(ray.origin + (at + hair) * ray.direction); },
+                   [&](float at, glm::ivec3 c) { return grid->leap(ray, at, c, t1); },
+                   [&](float at, glm::ivec3 c) { return grid->cellExit(ray, at, c, t1); });
             }
           }
         }

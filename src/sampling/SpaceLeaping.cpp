@@ -114,6 +114,17 @@ float SpaceLeapGrid::leap(const Ray& ray, float t, glm::ivec3 cell, float tMax) 
   return boxExit(ray, t, lo, hi, tMax);
 }
 
+// Image position is affine in eye x and y when orthographic, depth is -z: cell units follow.
+SpaceLeapGrid::GridRay SpaceLeapGrid::gridRay(const Ray& ray) const {
+  const glm::vec3 o = ray.origin, d = ray.direction;
+  const glm::vec2 p0 = mWalls.imagePosition(o), p1 = mWalls.imagePosition(o + d);
+  GridRay r;
+  r.g0 = {p0 * mInvCellPixels, (-o.z - mDepthMin) * mInvDepthStep};
+  r.gd = {(p1 - p0) * mInvCellPixels, -d.z * mInvDepthStep};
+  r.inv = 1.0f / r.gd;
+  return r;
+}
+
 float SpaceLeapGrid::cellExit(const Ray& ray, float t, glm::ivec3 cell, float tMax) const {
   return boxExit(ray, t, cell, cell, tMax);
 }

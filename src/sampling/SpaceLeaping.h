@@ -4,6 +4,8 @@
 // hold geometry marked conservatively, then a chessboard distance transform in three separable
 // passes. A cell at distance d has an empty cube of side 2d - 1 cells around it, which a ray may
 // cross in one step.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -48,8 +50,47 @@ class SpaceLeapGrid {
   // Where the ray leaves the cell itself (for walking a marked cell tile by tile).
   float cellExit(const Ray& ray, float t, glm::ivec3 cell, float tMax) const;
 
+  // An orthographic capture's grid is affine in eye space, so a ray is a line in cell units:
+  // g(t) = g0 + t gd. The walk then looks cells up and leaves boxes with a multiply per axis
+  // (a perspective capture takes the general functions above).
+  struct GridRay {
+    glm::vec3 g0, gd, inv;  // inv: 1 / gd (inf where the ray is parallel to an axis)
+  };
+  bool affine() const { return mWalls.orthographic(); }
+  GridRay gridRay(const Ray& ray) const;
+  glm::ivec3 cellAt(const GridRay& r, float t) const {
+    const glm::vec3 g = r.g0 + t * r.gd;
+    return {std::clamp(int(std::floor(g.x)), 0, mNx - 1),
+            std::clamp(int(std::floor(g.y)), 0, mNy - 1),
+            std::clamp(int(std::floor(g.z)), 0, mNz - 1)};
+  }
+  float leap(const GridRay& r, float t, glm::ivec3 cell, float tMax) const {
+    const int d = distance(cell.x, cell.y, cell.z);
+    if (d == 0) return t;
+    return boxExit(r, t, cell - glm::ivec3(d - 1), cell + glm::ivec3(d - 1), tMax);
+  }
+  float cellExit(const GridRay& r, float t, glm::ivec3 cell, float tMax) const {
+    return boxExit(r, t, cell, cell, tMax);
+  }
+
  private:
   float boxExit(const Ray& ray, float t, glm::ivec3 lo, glm::ivec3 hi, float tMax) const;
+  // Cells lo..hi; a side at the grid's edge is open (nothing lies beyond the grid).
+  float boxExit(const GridRay& r, float t, glm::ivec3 lo, glm::ivec3 hi, float tMax) const {
+    float exit = tMax;
+    const glm::ivec3 last(mNx - 1, mNy - 1, mNz - 1);
+    for (int a = 0; a < 3; ++a) {
+      float c;
+      if (r.gd[a] > 0.0f && hi[a] < last[a])
+        c = (float(hi[a] + 1) - r.g0[a]) * r.inv[a];
+      else if (r.gd[a] < 0.0f && lo[a] > 0)
+        c = (float(lo[a]) - r.g0[a]) * r.inv[a];
+      else
+        continue;
+      if (c > t && c < exit) exit = c;
+    }
+    return exit;
+  }
   size_t index(int x, int y, int z) const {
     return (size_t(z) * size_t(mNy) + size_t(y)) * size_t(mNx) + size_t(x);
   }
