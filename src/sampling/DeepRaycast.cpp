@@ -32,13 +32,18 @@ struct Hit {
   uint64_t id;
 };
 
-// The primitives of every overlapping tile, tile by tile (tile t's are primitives[offsets[t] ..
-// offsets[t + 1]]), with each tile's depth bounds so a ray's step through it is rejected at once
-// when its depths miss them.
+// The primitives of every overlapping tile, laid out flat in tile order, with each tile's and
+// each primitive's depth bounds apart from the primitives: a ray's step through a tile reads
+// 16 bytes for the tile and 8 per primitive to reject what its depths miss, and touches a
+// primitive (136 bytes) only to intersect it.
+struct TileIndex {
+  uint32_t first, last;  // primitives[first .. last]
+  glm::vec2 depthRange;  // (min, max) over its primitives
+};
 struct TilePrimitives {
-  std::vector<uint64_t> offsets{0};
+  std::vector<TileIndex> tiles;
   std::vector<Primitive> primitives;
-  std::vector<glm::vec2> depthRange;  // per tile: (min, max) over its primitives
+  std::vector<glm::vec2> depthRange;  // per primitive
 };
 
 // One tile's primitives (groups of three or four) appended to `out`; its depth bounds back.
@@ -94,22 +99,30 @@ TilePrimitives buildPrimitives(const GeometricDeepImage& deep, const Connectivit
   std::vector<std::vector<Primitive>> rows(size_t(c.tilesY));
   std::vector<std::vector<uint32_t>> rowCounts(size_t(c.tilesY));
   TilePrimitives out;
-  out.depthRange.resize(c.tileCount());
+  out.tiles.resize(c.tileCount());
   tbb::parallel_for(0, c.tilesY, [&](int ty) {
     for (int tx = 0; tx < c.tilesX; ++tx) {
       const size_t t = size_t(ty) * size_t(c.tilesX) + size_t(tx), before = rows[size_t(ty)].size();
-      out.depthRange[t] = tilePrimitives(deep, c, t, rows[size_t(ty)], connected);
+      out.tiles[t].depthRange = tilePrimitives(deep, c, t, rows[size_t(ty)], connected);
       rowCounts[size_t(ty)].push_back(uint32_t(rows[size_t(ty)].size() - before));
     }
   });
-  out.offsets.reserve(c.tileCount() + 1);
   size_t total = 0;
   for (const auto& row : rows) total += row.size();
   out.primitives.reserve(total);
+  out.depthRange.reserve(total);
+  size_t t = 0;
+  uint32_t next = 0;
   for (int ty = 0; ty < c.tilesY; ++ty) {
-    for (uint32_t n : rowCounts[size_t(ty)]) out.offsets.push_back(out.offsets.back() + n);
+    for (uint32_t n : rowCounts[size_t(ty)]) {
+      next += n;
+      out.tiles[t].first = next - n;
+      out.tiles[t].last = next;
+      ++t;
+    }
     out.primitives.insert(out.primitives.end(), rows[size_t(ty)].begin(), rows[size_t(ty)].end());
   }
+  for (const Primitive& p : out.primitives) out.depthRange.push_back({p.depthMin, p.depthMax});
   stats.primitives = out.primitives.size();
   stats.lonelyFragments = uint64_t(std::count(connected.begin(), connected.end(), 0));
   // A covered pixel is lost (in part) when one of its fragments connects to nothing.
@@ -314,8 +327,8 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
         auto visitTile = [&](int ix, int iy, float t0, float t1) {
           ++rowTiles;
           const size_t t = size_t(iy) * size_t(tilesX) + size_t(ix);
-          const uint64_t first = tiles.offsets[t], last = tiles.offsets[t + 1];
-          if (first == last) return true;
+          const TileIndex& tile = tiles.tiles[t];
+          if (tile.first == tile.last) return true;
           const float slack = 1e-5f * std::max(1.0f, t1);
           const float ta = t0 - slack, tb = t1 + slack;
           // The depths the ray spans in this step, widened by far more than any rounding of a
@@ -324,11 +337,11 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
           const float db = -(ray.origin.z + tb * ray.direction.z);
           const float pad = 1e-4f * (1.0f + std::max(std::abs(da), std::abs(db)));
           const float lo = std::min(da, db) - pad, hi = std::max(da, db) + pad;
-          const glm::vec2 range = tiles.depthRange[t];
-          if (range.y < lo || range.x > hi) return true;
-          for (uint64_t i = first; i < last; ++i) {
+          if (tile.depthRange.y < lo || tile.depthRange.x > hi) return true;
+          for (uint32_t i = tile.first; i < tile.last; ++i) {
+            const glm::vec2 range = tiles.depthRange[i];
+            if (range.y < lo || range.x > hi) continue;
             const Primitive& p = tiles.primitives[i];
-            if (p.depthMax < lo || p.depthMin > hi) continue;
             intersect(p, ray, ta, tb, hits);
           }
           return true;
