@@ -21,10 +21,11 @@ struct Primitive {
   // Patch corners: p00 (slot 0), p10 (slot 1), p11 (slot 3), p01 (slot 2); triangle and quad
   // corners in group (ring) order.
   glm::vec3 corner[4];
-  glm::vec4 colour[4];       // straight RGBA
+  uint32_t rgba[4];          // straight RGBA8, the fragments' own: unpacked at a hit
   uint64_t id;               // the smallest member fragment: one primitive, one id
   float depthMin, depthMax;  // over the corners: the primitive lies in their convex hull
 };
+static_assert(sizeof(Primitive) <= 88);
 
 struct Hit {
   float t;
@@ -35,7 +36,7 @@ struct Hit {
 // The primitives of every overlapping tile, laid out flat in tile order, with each tile's and
 // each primitive's depth bounds apart from the primitives: a ray's step through a tile reads
 // 16 bytes for the tile and 8 per primitive to reject what its depths miss, and touches a
-// primitive (136 bytes) only to intersect it.
+// primitive (88 bytes) only to intersect it.
 struct TileIndex {
   uint32_t first, last;  // primitives[first .. last]
   glm::vec2 depthRange;  // (min, max) over its primitives
@@ -66,7 +67,7 @@ glm::vec2 tilePrimitives(const GeometricDeepImage& deep, const Connectivity& c, 
       const uint64_t f = grp.fragment[member];
       const int s = grp.slot[member];
       p.corner[corner] = deep.position(f, x0 + kSlotDx[s], y0 + kSlotDy[s]);
-      p.colour[corner] = unpackRgba8(frags[f].rgba);
+      p.rgba[corner] = frags[f].rgba;
     };
     if (grp.kind == FragmentGroup::Kind::Silhouette) {
       p.kind = Primitive::Kind::Quad;
@@ -147,7 +148,7 @@ void intersect(const Primitive& p, const Ray& ray, float t0, float t1, std::vect
                    : intersectQuad(ray, p.corner[0], p.corner[1], p.corner[2], p.corner[3], t0, t1);
       if (!h) return;
       glm::vec4 c(0.0f);
-      for (int i = 0; i < 4; ++i) c += h->weights[size_t(i)] * p.colour[i];
+      for (int i = 0; i < 4; ++i) c += h->weights[size_t(i)] * unpackRgba8(p.rgba[i]);
       hits.push_back({h->t, c, p.id});
       return;
     }
@@ -157,7 +158,7 @@ void intersect(const Primitive& p, const Ray& ray, float t0, float t1, std::vect
       if (!h) return;
       const auto w = bilinearWeights(h->u, h->v);
       glm::vec4 c(0.0f);
-      for (int i = 0; i < 4; ++i) c += w[size_t(i)] * p.colour[i];
+      for (int i = 0; i < 4; ++i) c += w[size_t(i)] * unpackRgba8(p.rgba[i]);
       hits.push_back({h->t, c, p.id});
       return;
     }
