@@ -1,5 +1,7 @@
 #include "sampling/SpaceLeaping.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -35,12 +37,16 @@ std::vector<uint16_t> chessboardDistance(const std::vector<uint8_t>& occupied, i
   std::vector<uint16_t> a(occupied.size()), b(occupied.size());
   for (size_t i = 0; i < occupied.size(); ++i) a[i] = occupied[i] ? 0 : cap;
   const size_t sx = 1, sy = size_t(nx), sz = size_t(nx) * size_t(ny);
-  for (int z = 0; z < nz; ++z)  // along x
+  // Lines of a pass are independent: slices in parallel.
+  tbb::parallel_for(0, nz, [&](int z) {  // along x
     for (int y = 0; y < ny; ++y) passLine(&a[z * sz + y * sy], &b[z * sz + y * sy], nx, sx, cap);
-  for (int z = 0; z < nz; ++z)  // along y
+  });
+  tbb::parallel_for(0, nz, [&](int z) {  // along y
     for (int x = 0; x < nx; ++x) passLine(&b[z * sz + x], &a[z * sz + x], ny, sy, cap);
-  for (int y = 0; y < ny; ++y)  // along z
+  });
+  tbb::parallel_for(0, ny, [&](int y) {  // along z
     for (int x = 0; x < nx; ++x) passLine(&a[y * sy + x], &b[y * sy + x], nz, sz, cap);
+  });
   return b;
 }
 

@@ -10,6 +10,7 @@ namespace {
 
 struct TileQueues {
   const GeometricDeepImage& deep;
+  const glm::vec3* normals;  // decoded once per image by connectTiles; null: decode here
   int x0, y0;
   std::array<uint64_t, 4> next{};  // A_n: the first fragment not yet in a group
   std::array<uint64_t, 4> end{};   // one past the pixel's last fragment; next == end: empty
@@ -20,7 +21,8 @@ struct TileQueues {
   uint64_t b(int n) const { return next[size_t(n)] + 1; }
 
   ConnectEnd at(uint64_t fragment, int slot) const {
-    return {deep.position(fragment, x0 + kSlotDx[slot], y0 + kSlotDy[slot]), deep.normal(fragment)};
+    return {deep.position(fragment, x0 + kSlotDx[slot], y0 + kSlotDy[slot]),
+            normals ? normals[fragment] : deep.normal(fragment)};
   }
   float connect(uint64_t f, int fs, uint64_t g, int gs, const ConnectParams& p) const {
     const std::vector<Fragment>& frags = deep.image.fragments();
@@ -32,9 +34,9 @@ struct TileQueues {
 
 }  // namespace
 
-void sweepTile(const GeometricDeepImage& deep, int x0, int y0, const ConnectParams& params,
-               std::vector<FragmentGroup>& out) {
-  TileQueues q{deep, x0, y0};
+static void sweep(const GeometricDeepImage& deep, const glm::vec3* normals, int x0, int y0,
+                  const ConnectParams& params, std::vector<FragmentGroup>& out) {
+  TileQueues q{deep, normals, x0, y0};
   const DeepImage& image = deep.image;
   for (int n = 0; n < 4; ++n) {
     const int x = x0 + kSlotDx[n], y = y0 + kSlotDy[n];
@@ -99,6 +101,11 @@ void sweepTile(const GeometricDeepImage& deep, int x0, int y0, const ConnectPara
   }
 }
 
+void sweepTile(const GeometricDeepImage& deep, int x0, int y0, const ConnectParams& params,
+               std::vector<FragmentGroup>& out) {
+  sweep(deep, nullptr, x0, y0, params, out);
+}
+
 Connectivity connectTiles(const GeometricDeepImage& deep, TileMode mode,
                           const ConnectParams& params) {
   Connectivity c;
@@ -115,13 +122,16 @@ Connectivity connectTiles(const GeometricDeepImage& deep, TileMode mode,
     c.tilesX = c.tilesY = 0;
     return c;
   }
+  // Each fragment meets up to four tiles and several connect tests in each: decode it once.
+  std::vector<glm::vec3> normals(deep.geometry.size());
+  tbb::parallel_for(size_t(0), normals.size(), [&](size_t i) { normals[i] = deep.normal(i); });
   std::vector<std::vector<FragmentGroup>> rows(size_t(c.tilesY));
   std::vector<std::vector<uint32_t>> rowCounts(size_t(c.tilesY));
   tbb::parallel_for(0, c.tilesY, [&](int ty) {
     std::vector<FragmentGroup>& row = rows[size_t(ty)];
     for (int tx = 0; tx < c.tilesX; ++tx) {
       const size_t before = row.size();
-      sweepTile(deep, c.tileOriginX(tx), c.tileOriginY(ty), params, row);
+      sweep(deep, normals.data(), c.tileOriginX(tx), c.tileOriginY(ty), params, row);
       rowCounts[size_t(ty)].push_back(uint32_t(row.size() - before));
     }
   });
