@@ -194,5 +194,49 @@ TEST(SpaceLeaping, LeapsStopBeforeMarkedCells) {
   EXPECT_GT(leaps, 100);
 }
 
+// The orthographic walk in cell units (GridRay) finds the cells the eye-space lookups find and
+// never leaps over a marked cell either.
+TEST(SpaceLeaping, OrthographicLeapsInCellUnitsStopBeforeMarkedCells) {
+  CaptureCamera cam;
+  cam.projection = Projection::Orthographic;
+  cam.width = 64;
+  cam.height = 48;
+  cam.orthoHeight = 3.0f;
+  SpaceLeapGrid grid(cam, 8, 1.0f, 9.0f, 8);
+  ASSERT_TRUE(grid.affine());
+  grid.mark({40, 20}, {44, 30}, 5.0f, 5.5f);
+  grid.mark({8, 40}, {9, 42}, 2.0f, 2.1f);
+  grid.finish();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> off(-1.0f, 1.0f);
+  int leaps = 0;
+  for (int r = 0; r < 100; ++r) {
+    const Ray ray{{1.5f * off(rng), off(rng), -1.0f},
+                  glm::normalize(glm::vec3(0.4f * off(rng), 0.4f * off(rng), -1.0f))};
+    const SpaceLeapGrid::GridRay g = grid.gridRay(ray);
+    float t = 0.05f;
+    for (int step = 0; step < 64; ++step) {
+      const glm::vec3 p = ray.origin + t * ray.direction;
+      if (-p.z > 9.0f) break;
+      const glm::ivec3 cell = grid.cellAt(g, t);
+      EXPECT_EQ(cell, grid.cellOf(p)) << "ray " << r;
+      float next = grid.leap(g, t, cell, 100.0f);
+      if (next == t) {
+        next = grid.cellExit(g, t, cell, 100.0f);  // marked: walk it
+      } else {
+        ++leaps;
+        for (int i = 1; i < 100; ++i) {
+          const glm::vec3 q = ray.origin + (t + (next - t) * float(i) / 100.0f) * ray.direction;
+          const glm::ivec3 c = grid.cellOf(q);
+          EXPECT_FALSE(grid.marked(c.x, c.y, c.z)) << "ray " << r;
+        }
+      }
+      ASSERT_GT(next, t);
+      t = next + 1e-4f;
+    }
+  }
+  EXPECT_GT(leaps, 100);
+}
+
 }  // namespace
 }  // namespace deepimage::sampling
