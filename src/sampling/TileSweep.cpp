@@ -10,7 +10,10 @@ namespace {
 
 struct TileQueues {
   const GeometricDeepImage& deep;
-  const glm::vec3* normals;  // decoded once per image by connectTiles; null: decode here
+  // Each fragment's eye-space position and normal, worked out once per image by connectTiles;
+  // null: work them out here.
+  const glm::vec3* positions;
+  const glm::vec3* normals;
   int x0, y0;
   std::array<uint64_t, 4> next{};  // A_n: the first fragment not yet in a group
   std::array<uint64_t, 4> end{};   // one past the pixel's last fragment; next == end: empty
@@ -21,8 +24,8 @@ struct TileQueues {
   uint64_t b(int n) const { return next[size_t(n)] + 1; }
 
   ConnectEnd at(uint64_t fragment, int slot) const {
-    return {deep.position(fragment, x0 + kSlotDx[slot], y0 + kSlotDy[slot]),
-            normals ? normals[fragment] : deep.normal(fragment)};
+    if (positions) return {positions[fragment], normals[fragment]};
+    return {deep.position(fragment, x0 + kSlotDx[slot], y0 + kSlotDy[slot]), deep.normal(fragment)};
   }
   float connect(uint64_t f, int fs, uint64_t g, int gs, const ConnectParams& p) const {
     const std::vector<Fragment>& frags = deep.image.fragments();
@@ -34,9 +37,10 @@ struct TileQueues {
 
 }  // namespace
 
-static void sweep(const GeometricDeepImage& deep, const glm::vec3* normals, int x0, int y0,
-                  const ConnectParams& params, std::vector<FragmentGroup>& out) {
-  TileQueues q{deep, normals, x0, y0};
+static void sweep(const GeometricDeepImage& deep, const glm::vec3* positions,
+                  const glm::vec3* normals, int x0, int y0, const ConnectParams& params,
+                  std::vector<FragmentGroup>& out) {
+  TileQueues q{deep, positions, normals, x0, y0};
   const DeepImage& image = deep.image;
   for (int n = 0; n < 4; ++n) {
     const int x = x0 + kSlotDx[n], y = y0 + kSlotDy[n];
@@ -103,7 +107,7 @@ static void sweep(const GeometricDeepImage& deep, const glm::vec3* normals, int 
 
 void sweepTile(const GeometricDeepImage& deep, int x0, int y0, const ConnectParams& params,
                std::vector<FragmentGroup>& out) {
-  sweep(deep, nullptr, x0, y0, params, out);
+  sweep(deep, nullptr, nullptr, x0, y0, params, out);
 }
 
 Connectivity connectTiles(const GeometricDeepImage& deep, TileMode mode,
@@ -122,16 +126,27 @@ Connectivity connectTiles(const GeometricDeepImage& deep, TileMode mode,
     c.tilesX = c.tilesY = 0;
     return c;
   }
-  // Each fragment meets up to four tiles and several connect tests in each: decode it once.
-  std::vector<glm::vec3> normals(deep.geometry.size());
-  tbb::parallel_for(size_t(0), normals.size(), [&](size_t i) { normals[i] = deep.normal(i); });
+  // Each fragment meets up to four tiles and several connect tests in each: its position and
+  // normal are worked out once, rows of pixels in parallel.
+  const DeepImage& image = deep.image;
+  std::vector<glm::vec3> positions(image.fragments().size()), normals(positions.size());
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t p = size_t(y) * size_t(w) + size_t(x);
+      for (uint64_t f = image.offsets()[p]; f < image.offsets()[p + 1]; ++f) {
+        positions[f] = deep.position(f, x, y);
+        normals[f] = deep.normal(f);
+      }
+    }
+  });
   std::vector<std::vector<FragmentGroup>> rows(size_t(c.tilesY));
   std::vector<std::vector<uint32_t>> rowCounts(size_t(c.tilesY));
   tbb::parallel_for(0, c.tilesY, [&](int ty) {
     std::vector<FragmentGroup>& row = rows[size_t(ty)];
     for (int tx = 0; tx < c.tilesX; ++tx) {
       const size_t before = row.size();
-      sweep(deep, normals.data(), c.tileOriginX(tx), c.tileOriginY(ty), params, row);
+      sweep(deep, positions.data(), normals.data(), c.tileOriginX(tx), c.tileOriginY(ty), params,
+            row);
       rowCounts[size_t(ty)].push_back(uint32_t(row.size() - before));
     }
   });
