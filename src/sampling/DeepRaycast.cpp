@@ -351,7 +351,7 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
         if (clipToPrisms(walls, 0.5f, float(image.width()) - 0.5f, 0.5f,
                          float(image.height()) - 0.5f, dMin, dMax, ray, t0, t1)) {
           if (!grid) {
-            traverseCells(walls, between, ray, t0, t1, dMin, dMax, visitTile);
+            traverseClipped(walls, between, ray, t0, t1, visitTile);
           } else {
             // Leap across empty cubes; walk marked cells tile by tile. A cell is looked up a
             // thousandth of a cell past t, so a point on a wall is read as in the cell it
@@ -375,7 +375,7 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
                   if (end >= t1) break;
                   cell = cellAt(end);
                 } while (grid->marked(cell.x, cell.y, cell.z));
-                traverseCells(walls, between, ray, t, std::min(end, t1), dMin, dMax, visitTile);
+                traverseClipped(walls, between, ray, t, std::min(end, t1), visitTile);
                 t = end;
               }
             };

@@ -104,14 +104,12 @@ inline bool clipToPrisms(const PrismWalls& walls, float x0, float x1, float y0, 
 
 // Calls visit(ix, iy, tEnter, tExit) front to back for each cell the ray crosses within
 // [tMin, tMax] and depth [depthMin, depthMax]; visit returns false to stop early.
+// The walk of traverseCells over [t0, t1] already clipped to the grid's prisms and depths (a
+// caller walking many pieces of one clipped ray clips once).
 template <typename Visit>
-void traverseCells(const PrismWalls& walls, const TraversalGrid& grid, const Ray& ray, float tMin,
-                   float tMax, float depthMin, float depthMax, Visit&& visit) {
-  float t0 = tMin, t1 = tMax;
-  if (!clipToPrisms(walls, grid.offset + float(grid.first), grid.offset + float(grid.lastX + 1),
-                    grid.offset + float(grid.first), grid.offset + float(grid.lastY + 1), depthMin,
-                    depthMax, ray, t0, t1))
-    return;
+void traverseClipped(const PrismWalls& walls, const TraversalGrid& grid, const Ray& ray, float t0,
+                     float t1, Visit&& visit) {
+  if (!(t0 < t1)) return;
   auto pointAt = [&](float t) { return ray.origin + t * ray.direction; };
   const glm::vec2 start = walls.imagePosition(pointAt(t0 + 1e-4f * (t1 - t0))) - grid.offset;
   const glm::vec2 stop = walls.imagePosition(pointAt(t1 - 1e-4f * (t1 - t0))) - grid.offset;
@@ -151,6 +149,17 @@ void traverseCells(const PrismWalls& walls, const TraversalGrid& grid, const Ray
       ty = nextY();
     }
   }
+}
+
+template <typename Visit>
+void traverseCells(const PrismWalls& walls, const TraversalGrid& grid, const Ray& ray, float tMin,
+                   float tMax, float depthMin, float depthMax, Visit&& visit) {
+  float t0 = tMin, t1 = tMax;
+  if (!clipToPrisms(walls, grid.offset + float(grid.first), grid.offset + float(grid.lastX + 1),
+                    grid.offset + float(grid.first), grid.offset + float(grid.lastY + 1), depthMin,
+                    depthMax, ray, t0, t1))
+    return;
+  traverseClipped(walls, grid, ray, t0, t1, visit);
 }
 
 }  // namespace deepimage::sampling
