@@ -14,5 +14,6 @@ CommandRun addBenchCommand(CLI::App& app);
 CommandRun addInfoCommand(CLI::App& app);
 CommandRun addFlattenCommand(CLI::App& app);
 CommandRun addMergeCommand(CLI::App& app);
+CommandRun addCompareCommand(CLI::App& app);
 
 }  // namespace deepimage::cli

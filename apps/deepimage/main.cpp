@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   add(addInfoCommand);
   add(addFlattenCommand);
   add(addMergeCommand);
+  add(addCompareCommand);
 
   // An interrupted write leaves no temporary file behind.
   deepimage::io::removeTempFilesOnSignal();
