@@ -202,9 +202,9 @@ TEST(Cli, DeepOutFlattensToTheRenderedImage) {
   const Result r = run("render --scene tori --size 96x54 -q --technique RBS-G --deep-out " +
                        exr.string() + " -o " + png.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  // The library scenes' background (MeshBuilder.cpp): dark grey, opaque.
-  const Result f =
-      run("flatten " + exr.string() + " " + flat.string() + " --background 0.12,0.12,0.13,1");
+  // The library scenes' background (MeshBuilder.cpp): dark grey, opaque, in linear light.
+  const Result f = run("flatten " + exr.string() + " " + flat.string() +
+                       " --background 0.0134,0.0134,0.0153,1");
   ASSERT_EQ(f.exitCode, 0) << f.output;
   const deepimage::Image a = deepimage::readPng(png), b = deepimage::readPng(flat);
   ASSERT_EQ(a.pixels.size(), b.pixels.size());

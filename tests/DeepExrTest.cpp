@@ -123,7 +123,7 @@ void writeRaw(const fs::path& path, int width, int height, const std::vector<std
 
 // Premultiplied R, G, B, A, Z of a fragment, for writeRaw.
 std::vector<float> premultiplied(const Fragment& f) {
-  const glm::vec4 c = deepimage::unpackRgba8(f.rgba);
+  const glm::vec4 c = deepimage::unpackSrgb8Alpha8(f.rgba);
   return {c.r * c.a, c.g * c.a, c.b * c.a, c.a, f.depth};
 }
 
@@ -265,8 +265,8 @@ TEST(DeepExr, MissingAlphaIsOpaqueAndExtraChannelsAreNoted) {
   deepimage::DeepReadReport report;
   const DeepImage back = deepimage::readDeepExr(path, &report);
   ASSERT_EQ(back.fragmentCount(), 2u);
-  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({1.0f, 0.5f, 0.0f, 1.0f}), 2.0f}));
-  EXPECT_EQ(back.pixel(0)[1], (Fragment{deepimage::packRgba8({0.0f, 0.0f, 1.0f, 1.0f}), 5.0f}));
+  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packSrgb8Alpha8({1.0f, 0.5f, 0.0f, 1.0f}), 2.0f}));
+  EXPECT_EQ(back.pixel(0)[1], (Fragment{deepimage::packSrgb8Alpha8({0.0f, 0.0f, 1.0f, 1.0f}), 5.0f}));
   std::string notes;
   for (const auto& n : report.notes) notes += n + "\n";
   EXPECT_NE(notes.find("ignored channels: id"), std::string::npos) << notes;
@@ -278,7 +278,7 @@ glm::vec4 flattenPixel(std::span<const Fragment> fragments) {
   glm::vec3 colour(0.0f);
   float alpha = 0.0f;
   for (const Fragment& f : fragments) {
-    const glm::vec4 c = deepimage::unpackRgba8(f.rgba);
+    const glm::vec4 c = deepimage::unpackSrgb8Alpha8(f.rgba);
     colour += (1.0f - alpha) * c.a * glm::vec3(c);
     alpha += (1.0f - alpha) * c.a;
   }
@@ -297,7 +297,7 @@ TEST(DeepExr, ALoneVolumeSampleIsOneFragmentAtItsFront) {
   const DeepImage back =
       readRawPixel("volume.exr", {{0.25f, 0.25f, 0.25f, 0.5f, 3.0f, 4.0f}}, &report);
   ASSERT_EQ(back.fragmentCount(), 1u);
-  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({0.5f, 0.5f, 0.5f, 0.5f}), 3.0f}));
+  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packSrgb8Alpha8({0.5f, 0.5f, 0.5f, 0.5f}), 3.0f}));
   ASSERT_EQ(report.notes.size(), 1u);
   EXPECT_NE(report.notes[0].find("1 volume samples"), std::string::npos) << report.notes[0];
 }
@@ -330,7 +330,7 @@ TEST(DeepExr, AnOpaquePointInsideAVolumeHidesItsBackPart) {
 
   const DeepImage front = readRawPixel(
       "front.exr", {{0.0f, 0.0f, 0.5f, 0.5f, 1.0f, 2.0f}, {0.0f, 1.0f, 0.0f, 1.0f, 1.0f, 1.0f}});
-  EXPECT_EQ(front.pixel(0)[0].rgba, deepimage::packRgba8({0.0f, 1.0f, 0.0f, 1.0f}));
+  EXPECT_EQ(front.pixel(0)[0].rgba, deepimage::packSrgb8Alpha8({0.0f, 1.0f, 0.0f, 1.0f}));
 }
 
 TEST(DeepExr, CoincidentVolumeSamplesMergeByOpticalDepth) {
@@ -339,7 +339,7 @@ TEST(DeepExr, CoincidentVolumeSamplesMergeByOpticalDepth) {
   const DeepImage back = readRawPixel(
       "merge.exr", {{0.5f, 0.0f, 0.0f, 0.5f, 1.0f, 2.0f}, {0.0f, 0.0f, 0.5f, 0.5f, 1.0f, 2.0f}});
   ASSERT_EQ(back.fragmentCount(), 1u);
-  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({0.5f, 0.0f, 0.5f, 0.75f}), 1.0f}));
+  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packSrgb8Alpha8({0.5f, 0.0f, 0.5f, 0.75f}), 1.0f}));
 }
 
 TEST(DeepExr, OverlappingVolumesFlattenAsOneMedium) {
@@ -469,9 +469,11 @@ TEST(DeepExr, CliInfoAndFlatten) {
   ASSERT_EQ(flat.pixels.size(), sorted.pixelCount());
   for (size_t p = 0; p < sorted.pixelCount(); ++p) {
     const glm::vec4 want = deepimage::compositeOver(sorted.pixel(p), {0.0f, 0.0f, 0.0f, 1.0f});
-    for (int c = 0; c < 4; ++c)
-      EXPECT_NEAR(flat.pixels[p][c], std::clamp(want[c], 0.0f, 1.0f), 0.5f / 255.0f + 1e-6f)
+    // Opaque: the PNG holds each channel's sRGB code, which readPng decodes exactly.
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(deepimage::encodeSrgb8(flat.pixels[p][c]), deepimage::encodeSrgb8(want[c]))
           << "pixel " << p;
+    EXPECT_NEAR(flat.pixels[p].a, std::clamp(want.a, 0.0f, 1.0f), 0.5f / 255.0f + 1e-6f);
   }
 
   const fs::path bad = dir / "bad.exr";

@@ -22,6 +22,7 @@
 #include "deepimage/Error.h"
 #include "deepimage/SceneLibrary.h"
 #include "deepimage/SceneLoader.h"
+#include "deepimage/Srgb.h"
 
 namespace deepimage {
 namespace {
@@ -497,9 +498,10 @@ void expectQuadGltf(const Scene& scene) {
   EXPECT_NEAR(m.uvs[2].x, 1.0f, 1e-6f);
   const Material& mat = scene.materials[m.material];
   EXPECT_EQ(mat.name, "glass");
-  EXPECT_NEAR(mat.baseColor.r, 0.2f, 1e-6f);
-  EXPECT_NEAR(mat.baseColor.g, 0.4f, 1e-6f);
-  EXPECT_NEAR(mat.baseColor.b, 0.6f, 1e-6f);
+  // glTF's factor is linear; materials hold sRGB, which decodes back to it.
+  EXPECT_NEAR(srgbToLinear(double(mat.baseColor.r)), 0.2, 1e-6);
+  EXPECT_NEAR(srgbToLinear(double(mat.baseColor.g)), 0.4, 1e-6);
+  EXPECT_NEAR(srgbToLinear(double(mat.baseColor.b)), 0.6, 1e-6);
   // The factor's alpha counts once, whichever field carries it.
   EXPECT_NEAR(mat.baseColor.a * mat.opacity, 0.5f, 1e-6f);
 }

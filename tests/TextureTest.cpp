@@ -1,5 +1,6 @@
 // Texture: the mip chain's sizes and box-filtered values, and GL_LINEAR_MIPMAP_LINEAR sampling
-// with GL_REPEAT checked against values worked out by hand.
+// with GL_REPEAT checked against values worked out by hand. Texels are sRGB codes: levels
+// average and samples filter their linear values (d(code) below), as GL's sRGB textures do.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "deepimage/Error.h"
+#include "deepimage/Srgb.h"
 #include "deepimage/Texture.h"
 
 namespace deepimage {
@@ -26,6 +28,18 @@ Texture redTexture(int w, int h, const std::vector<int>& red) {
   }
   EXPECT_EQ(rgba.size(), static_cast<size_t>(w * h * 4));
   return Texture("test", w, h, std::move(rgba));
+}
+
+// A code's linear value.
+float d(int code) {
+  return kSrgbDecode[code];
+}
+
+// The code of a level texel averaged from (weight, code) taps, summed as the box filter sums.
+int mean(const std::vector<std::pair<double, int>>& taps) {
+  float sum = 0.0f;
+  for (auto [w, code] : taps) sum += float(w) * d(code);
+  return int(encodeSrgb8(sum));
 }
 
 int red(const MipLevel& level, int x, int y) {
@@ -62,29 +76,34 @@ TEST(TextureTest, MipChainGoesDownToOneByOne) {
 }
 
 TEST(TextureTest, BoxFilterAveragesTwoByTwoBlocks) {
-  // 4x2: blocks (10, 20, 30, 40) -> 25 and (100, 100, 200, 200) -> 150.
+  // 4x2: blocks (10, 20, 30, 40) and (100, 100, 200, 200), averaged in linear light.
   Texture t = redTexture(4, 2, {10, 20, 100, 100, 30, 40, 200, 200});
   ASSERT_EQ(t.levels().size(), 3u);
   const MipLevel& l1 = t.levels()[1];
-  EXPECT_EQ(red(l1, 0, 0), 25);
-  EXPECT_EQ(red(l1, 1, 0), 150);
-  EXPECT_EQ(l1.rgba[1], 255 - 25);  // green averages the same way
+  const int a = mean({{0.25, 10}, {0.25, 20}, {0.25, 30}, {0.25, 40}});
+  const int b = mean({{0.25, 100}, {0.25, 100}, {0.25, 200}, {0.25, 200}});
+  EXPECT_EQ(red(l1, 0, 0), a);
+  EXPECT_EQ(red(l1, 1, 0), b);
+  EXPECT_GT(b, 150);  // above the codes' mean: linear light weighs the bright texels more
+  EXPECT_EQ(l1.rgba[1], mean({{0.25, 245}, {0.25, 235}, {0.25, 225}, {0.25, 215}}));
   EXPECT_EQ(l1.rgba[2], 7);
   EXPECT_EQ(l1.rgba[3], 255);
   const MipLevel& l2 = t.levels()[2];
-  EXPECT_EQ(red(l2, 0, 0), 88);  // (25 + 150) / 2 = 87.5, rounded
+  EXPECT_EQ(red(l2, 0, 0), mean({{0.5, a}, {0.5, b}}));
 }
 
 TEST(TextureTest, OddSizesWeighEveryTexelByItsCoverage) {
   // 3 -> 1: each texel covers a third of the result.
   Texture three = redTexture(3, 1, {0, 90, 180});
-  EXPECT_EQ(red(three.levels()[1], 0, 0), 90);
+  EXPECT_EQ(red(three.levels()[1], 0, 0), mean({{1.0 / 3, 0}, {1.0 / 3, 90}, {1.0 / 3, 180}}));
   // 5 -> 2: footprints [0, 2.5) and [2.5, 5): weights 0.4, 0.4, 0.2 | 0.2, 0.4, 0.4.
   Texture five = redTexture(5, 1, {10, 20, 30, 40, 50});
   ASSERT_EQ(five.levels()[1].width, 2);
-  EXPECT_EQ(red(five.levels()[1], 0, 0), 18);  // 4 + 8 + 6
-  EXPECT_EQ(red(five.levels()[1], 1, 0), 42);  // 6 + 16 + 20
-  EXPECT_EQ(red(five.levels()[2], 0, 0), 30);  // the mean of the 2-texel level
+  const int a = mean({{0.4, 10}, {0.4, 20}, {0.2, 30}});
+  const int b = mean({{0.2, 30}, {0.4, 40}, {0.4, 50}});
+  EXPECT_EQ(red(five.levels()[1], 0, 0), a);
+  EXPECT_EQ(red(five.levels()[1], 1, 0), b);
+  EXPECT_EQ(red(five.levels()[2], 0, 0), mean({{0.5, a}, {0.5, b}}));
 }
 
 TEST(TextureTest, RecordsWhetherAnyTexelIsTranslucent) {
@@ -105,35 +124,36 @@ TEST(TextureTest, TexelCentresReturnTheTexel) {
   for (int y = 0; y < 2; ++y) {
     for (int x = 0; x < 4; ++x) {
       const glm::vec4 c = t.sample(centreOf(t, x, y), 0.0f);
-      EXPECT_NEAR(c.r * 255.0f, 10.0f * (y * 4 + x + 1), 1e-3f) << x << "," << y;
-      EXPECT_NEAR(c.b * 255.0f, 7.0f, 1e-3f);
+      EXPECT_NEAR(c.r, d(10 * (y * 4 + x + 1)), kEps) << x << "," << y;
+      EXPECT_NEAR(c.b, d(7), kEps);
       EXPECT_NEAR(c.a, 1.0f, kEps);
     }
   }
   // The bottom-left texel is the first of the last stored row.
-  EXPECT_NEAR(t.sample({0.125f, 0.25f}, 0.0f).r * 255.0f, 50.0f, 1e-3f);
-  EXPECT_NEAR(t.sample({0.125f, 0.75f}, 0.0f).r * 255.0f, 10.0f, 1e-3f);
+  EXPECT_NEAR(t.sample({0.125f, 0.25f}, 0.0f).r, d(50), kEps);
+  EXPECT_NEAR(t.sample({0.125f, 0.75f}, 0.0f).r, d(10), kEps);
 }
 
 TEST(TextureTest, BilinearBetweenCentres) {
   Texture t = redTexture(4, 2, {10, 20, 30, 40, 50, 60, 70, 80});
   // Halfway between the centres of (0, 0) and (1, 0): u = 0.25, v = 0.75.
-  EXPECT_NEAR(t.sample({0.25f, 0.75f}, 0.0f).r * 255.0f, 15.0f, 1e-3f);
+  EXPECT_NEAR(t.sample({0.25f, 0.75f}, 0.0f).r, 0.5f * (d(10) + d(20)), kEps);
   // A quarter of the way from (1, 0) to (2, 0).
-  EXPECT_NEAR(t.sample({0.375f + 0.0625f, 0.75f}, 0.0f).r * 255.0f, 22.5f, 1e-3f);
+  EXPECT_NEAR(t.sample({0.375f + 0.0625f, 0.75f}, 0.0f).r, 0.75f * d(20) + 0.25f * d(30), kEps);
   // The middle of the 2x2 block (1..2, 0..1): mean of 20, 30, 60, 70.
-  EXPECT_NEAR(t.sample({0.5f, 0.5f}, 0.0f).r * 255.0f, 45.0f, 1e-3f);
+  EXPECT_NEAR(t.sample({0.5f, 0.5f}, 0.0f).r, 0.25f * (d(20) + d(30) + d(60) + d(70)), kEps);
   // Weights (fx, fy) = (0.25, 0.75) in the block (0..1, 0..1): rows top 10, 20 and bottom 50, 60.
   const glm::vec2 uv(0.125f + 0.25f * 0.25f, 0.75f - 0.75f * 0.5f);
-  const float expected = 0.25f * (0.75f * 10 + 0.25f * 20) + 0.75f * (0.75f * 50 + 0.25f * 60);
-  EXPECT_NEAR(t.sample(uv, 0.0f).r * 255.0f, expected, 1e-3f);
+  const float expected =
+      0.25f * (0.75f * d(10) + 0.25f * d(20)) + 0.75f * (0.75f * d(50) + 0.25f * d(60));
+  EXPECT_NEAR(t.sample(uv, 0.0f).r, expected, kEps);
 }
 
 TEST(TextureTest, RepeatWrapsBothAxes) {
   Texture t = redTexture(4, 2, {10, 20, 30, 40, 50, 60, 70, 80});
   // u = 0 lies halfway between the last and the first texel of a row.
-  EXPECT_NEAR(t.sample({0.0f, 0.75f}, 0.0f).r * 255.0f, 25.0f, 1e-3f);
-  EXPECT_NEAR(t.sample({1.0f, 0.75f}, 0.0f).r * 255.0f, 25.0f, 1e-3f);
+  EXPECT_NEAR(t.sample({0.0f, 0.75f}, 0.0f).r, 0.5f * (d(40) + d(10)), kEps);
+  EXPECT_NEAR(t.sample({1.0f, 0.75f}, 0.0f).r, 0.5f * (d(40) + d(10)), kEps);
   // Whole periods in either direction change nothing.
   for (float shift : {-3.0f, -1.0f, 1.0f, 2.0f, 17.0f}) {
     const glm::vec2 uv(0.3f, 0.6f);
@@ -143,25 +163,26 @@ TEST(TextureTest, RepeatWrapsBothAxes) {
     EXPECT_NEAR(a.g, b.g, 1e-4f) << shift;
   }
   // v = 0 (and v = 1) lies halfway between the bottom row and the top row.
-  EXPECT_NEAR(t.sample({0.125f, 0.0f}, 0.0f).r * 255.0f, 30.0f, 1e-3f);  // (50 + 10) / 2
-  EXPECT_NEAR(t.sample({0.125f, 1.0f}, 0.0f).r * 255.0f, 30.0f, 1e-3f);
-  EXPECT_NEAR(t.sample({-0.875f, 0.75f}, 0.0f).r * 255.0f, 10.0f, 1e-3f);
+  EXPECT_NEAR(t.sample({0.125f, 0.0f}, 0.0f).r, 0.5f * (d(50) + d(10)), kEps);
+  EXPECT_NEAR(t.sample({0.125f, 1.0f}, 0.0f).r, 0.5f * (d(50) + d(10)), kEps);
+  EXPECT_NEAR(t.sample({-0.875f, 0.75f}, 0.0f).r, d(10), kEps);
 }
 
 TEST(TextureTest, LodSelectsAndBlendsLevels) {
-  // 2x2 -> 1x1: level 0 texels 0, 100, 200, 40 (mean 85).
+  // 2x2 -> 1x1: level 0 texels 0, 100, 200, 40.
   Texture t = redTexture(2, 2, {0, 100, 200, 40});
   ASSERT_EQ(t.levels().size(), 2u);
-  ASSERT_EQ(red(t.levels()[1], 0, 0), 85);
+  const int top = mean({{0.25, 0}, {0.25, 100}, {0.25, 200}, {0.25, 40}});
+  ASSERT_EQ(red(t.levels()[1], 0, 0), top);
   const glm::vec2 topLeft = centreOf(t, 0, 0);
-  EXPECT_NEAR(t.sample(topLeft, 0.0f).r * 255.0f, 0.0f, 1e-3f);
-  EXPECT_NEAR(t.sample(topLeft, 1.0f).r * 255.0f, 85.0f, 1e-3f);
-  EXPECT_NEAR(t.sample(topLeft, 0.25f).r * 255.0f, 0.25f * 85.0f, 1e-3f);
-  EXPECT_NEAR(t.sample(topLeft, 0.5f).r * 255.0f, 42.5f, 1e-3f);
+  EXPECT_NEAR(t.sample(topLeft, 0.0f).r, 0.0f, kEps);
+  EXPECT_NEAR(t.sample(topLeft, 1.0f).r, d(top), kEps);
+  EXPECT_NEAR(t.sample(topLeft, 0.25f).r, 0.25f * d(top), kEps);
+  EXPECT_NEAR(t.sample(topLeft, 0.5f).r, 0.5f * d(top), kEps);
   // Clamped to the chain.
-  EXPECT_NEAR(t.sample(topLeft, -4.0f).r * 255.0f, 0.0f, 1e-3f);
-  EXPECT_NEAR(t.sample(topLeft, 9.0f).r * 255.0f, 85.0f, 1e-3f);
-  EXPECT_NEAR(t.sample(topLeft, std::numeric_limits<float>::quiet_NaN()).r * 255.0f, 0.0f, 1e-3f);
+  EXPECT_NEAR(t.sample(topLeft, -4.0f).r, 0.0f, kEps);
+  EXPECT_NEAR(t.sample(topLeft, 9.0f).r, d(top), kEps);
+  EXPECT_NEAR(t.sample(topLeft, std::numeric_limits<float>::quiet_NaN()).r, 0.0f, kEps);
   // A blend of the bilinear results of two levels of a bigger texture.
   Texture big = redTexture(4, 2, {10, 20, 30, 40, 50, 60, 70, 80});
   const glm::vec2 uv(0.3f, 0.4f);

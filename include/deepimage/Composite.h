@@ -1,6 +1,7 @@
 #pragma once
-// Compositing a pixel's fragments (thesis section 2.2). Fragments carry straight (not
-// premultiplied) RGBA8 colour. `over` walks back to front (eq 2.1); `under` walks front to back
+// Compositing a pixel's fragments (thesis section 2.2) in linear light: fragments carry
+// straight sRGB8_ALPHA8 colour (Fragment.h), decoded by table; the result and the background
+// are linear and premultiplied. `over` walks back to front (eq 2.1); `under` walks front to back
 // and keeps the remaining visibility (eq 2.2-2.3), which lets a caller stop early.
 #include <glm/glm.hpp>
 #include <span>
@@ -12,7 +13,7 @@ namespace deepimage {
 // One `over` step: the fragment in front of what is composited so far. Every technique calls
 // this same function in the same order, which is what makes their images bit-identical.
 inline glm::vec4 overStep(glm::vec4 c, uint32_t rgba) {
-  const glm::vec4 f = unpackRgba8(rgba);
+  const glm::vec4 f = unpackSrgb8Alpha8(rgba);
   return glm::vec4(glm::vec3(f) * f.a + glm::vec3(c) * (1.0f - f.a), f.a + c.a * (1.0f - f.a));
 }
 
@@ -30,7 +31,7 @@ struct UnderAccumulator {
 
   void add(const Fragment& fragment) { add(fragment.rgba); }
   void add(uint32_t rgba) {
-    const glm::vec4 f = unpackRgba8(rgba);
+    const glm::vec4 f = unpackSrgb8Alpha8(rgba);
     color += glm::vec3(f) * (f.a * visibility);
     visibility *= 1.0f - f.a;
   }

@@ -12,13 +12,15 @@ enum class ImageFormat { Png, Exr };
 // From the extension (.png, .exr); throws FileError for anything else.
 ImageFormat imageFormatFor(const std::filesystem::path& path);
 
-// 8-bit sRGB-free RGBA PNG (values are written as they are, clamped and rounded).
+// Images hold linear light with premultiplied alpha, as a resolve produces them.
+// 8-bit RGBA PNG as PNG means it: straight alpha (colour divided by alpha where alpha < 1) and
+// sRGB-encoded colour (the nearest code, encodeSrgb8), tagged with an sRGB chunk.
 void writePng(const std::filesystem::path& path, const Image& image);
-// Half-float RGBA OpenEXR, scanline, ZIP compression.
+// Half-float RGBA OpenEXR, scanline, ZIP compression: linear and premultiplied, as stored.
 void writeExr(const std::filesystem::path& path, const Image& image);
 void writeImage(const std::filesystem::path& path, const Image& image);
 
-// Reads an 8-bit PNG back (RGBA, values / 255); for tests and tools.
+// Reads an 8-bit PNG back as writePng's inverse: sRGB decoded, alpha premultiplied.
 Image readPng(const std::filesystem::path& path);
 
 }  // namespace deepimage

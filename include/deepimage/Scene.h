@@ -14,7 +14,7 @@ namespace deepimage {
 
 struct Material {
   std::string name;
-  glm::vec4 baseColor{1.0f};    // linear RGBA in [0, 1]; alpha multiplies opacity
+  glm::vec4 baseColor{1.0f};    // sRGB-encoded RGB (decoded to shade), alpha x opacity
   float opacity = 1.0f;         // the scene's transparency; fragments carry baseColor.a * opacity
   int32_t diffuseTexture = -1;  // index into Scene::textures, or -1
 };
@@ -50,7 +50,7 @@ struct Scene {
   std::vector<Instance> instances;
   std::vector<View> views;  // the first is the default
   Light light;
-  glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};
+  glm::vec4 background{0.0f, 0.0f, 0.0f, 1.0f};  // linear, premultiplied: what resolves go over
   int defaultWidth = 1920;
   int defaultHeight = 1080;
 

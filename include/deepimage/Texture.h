@@ -1,6 +1,7 @@
 #pragma once
-// An RGBA8 texture with a full mip chain, sampled bilinearly within and linearly between
-// levels (GL_LINEAR_MIPMAP_LINEAR) with repeat wrapping.
+// An RGBA8 texture (sRGB-encoded RGB, linear alpha, as SRGB8_ALPHA8) with a full mip chain,
+// sampled in linear light, bilinearly within and linearly between levels
+// (GL_LINEAR_MIPMAP_LINEAR) with repeat wrapping.
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <span>
@@ -37,7 +38,7 @@ class Texture {
   bool hasAlpha() const { return mHasAlpha; }
 
   // uv: texture coordinates, v = 0 at the bottom row of the image (OpenGL and OBJ convention);
-  // lod: log2 of texels per pixel, clamped to the chain.
+  // lod: log2 of texels per pixel, clamped to the chain. Returns straight linear RGBA.
   glm::vec4 sample(glm::vec2 uv, float lod) const;
 
  private:

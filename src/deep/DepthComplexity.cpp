@@ -7,6 +7,7 @@
 #include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
 #include "deepimage/Lfb.h"
+#include "deepimage/Srgb.h"
 
 namespace deepimage {
 
@@ -92,12 +93,14 @@ Image depthComplexityImage(std::span<const uint32_t> counts, int width, int heig
     throw Error("depth complexity image: counts do not match the size");
   if (scale == 0)
     for (uint32_t n : counts) scale = std::max(scale, n);
+  // The ramp is display colour; images hold linear light (a PNG encodes it back).
   Image image(width, height, glm::vec4(0, 0, 0, 1));
   for (size_t p = 0; p < counts.size(); ++p) {
     const uint32_t n = counts[p];
     if (n == 0) continue;
     image.pixels[p] =
-        n > scale ? glm::vec4(1.0f) : glm::vec4(ramp(float(n) / float(std::max(scale, 1u))), 1);
+        n > scale ? glm::vec4(1.0f)
+                  : glm::vec4(srgbToLinear(ramp(float(n) / float(std::max(scale, 1u)))), 1);
   }
   return image;
 }

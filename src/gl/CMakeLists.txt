@@ -4,6 +4,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 set(DEEPIMAGE_GL_SHADERS
     common.glsl
+    srgb.glsl
     dispatch.glsl
     lfb.glsl
     shading.glsl

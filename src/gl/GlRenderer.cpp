@@ -18,6 +18,7 @@
 #include <map>
 
 #include "deepimage/Error.h"
+#include "deepimage/Srgb.h"
 #include "gl/EglContext.h"
 #include "gl/ProgramCache.h"
 #include "gl/RegisterSortGenerator.h"
@@ -291,6 +292,7 @@ struct GlRenderer::Impl {
   GLuint fbo = 0, colour = 0, stencil = 0;
   int fboWidth = 0, fboHeight = 0;
   GLuint emptyVao = 0;
+  GLuint srgbTables = 0;  // Srgb.h's decode and threshold tables, srgb.glsl's uniform block 0
   StageTimer timer;
   uint64_t capacity = 0;  // linked lists: nodes; linked pages: pages; kept across frames
   LfbLayout capacityLayout = LfbLayout::Linearized;
@@ -303,6 +305,14 @@ struct GlRenderer::Impl {
 
   Impl() {
     glCreateVertexArrays(1, &emptyVao);
+    // The CPU's tables as they are, so GL encodes and decodes sRGB to the CPU's bits; bound
+    // once, as nothing else uses a uniform block.
+    std::array<float, 512> tables;
+    std::memcpy(tables.data(), kSrgbDecode, sizeof kSrgbDecode);
+    std::memcpy(tables.data() + 256, kSrgbThreshold, sizeof kSrgbThreshold);
+    glCreateBuffers(1, &srgbTables);
+    glNamedBufferStorage(srgbTables, GLsizeiptr(sizeof tables), tables.data(), 0);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, srgbTables);
     const std::string& r = context.renderer();
     timer.setSynchronous(r.find("llvmpipe") != std::string::npos ||
                          r.find("softpipe") != std::string::npos ||
@@ -314,6 +324,7 @@ struct GlRenderer::Impl {
     if (colour) glDeleteTextures(1, &colour);
     if (stencil) glDeleteRenderbuffers(1, &stencil);
     glDeleteVertexArrays(1, &emptyVao);
+    glDeleteBuffers(1, &srgbTables);
   }
 
   void ensureFramebuffer(int w, int h) {
@@ -576,7 +587,7 @@ struct GlRenderer::Impl {
       int texture = -1;
       if (!s.materials.empty()) {
         const Material& m = s.materials[mi < s.materials.size() ? mi : 0];
-        color = glm::vec4(glm::vec3(m.baseColor), m.baseColor.a * m.opacity);
+        color = glm::vec4(srgbToLinear(glm::vec3(m.baseColor)), m.baseColor.a * m.opacity);
         if (m.diffuseTexture >= 0 && size_t(m.diffuseTexture) < s.textures.size())
           texture = m.diffuseTexture;
       }

@@ -76,14 +76,15 @@ size_t typeSize(Imf::PixelType t) {
   return t == Imf::HALF ? 2 : 4;
 }
 
-// Straight colour to 8 bits; NaN reads as 0 so nothing undefined reaches the conversion.
+// Alpha to 8 bits; NaN reads as 0 so nothing undefined reaches the conversion.
 uint32_t quantize(float v) {
   if (!(v > 0.0f)) return 0;
   if (v >= 1.0f) return 255;
   return uint32_t(v * 255.0f + 0.5f);
 }
 
-// A premultiplied sample as a straight RGBA8 fragment (alpha 0 gives colour 0).
+// A linear premultiplied sample as a straight sRGB8_ALPHA8 fragment: colour divided by alpha,
+// then sRGB-encoded as packSrgb8Alpha8 does (alpha 0 gives colour 0).
 // Fragments hold straight RGBA8: counted here is what that cannot keep, for the report.
 struct StraightLosses {
   uint64_t emissive = 0;  // colour with alpha 0 (additive light) reads as colour 0
@@ -94,7 +95,7 @@ Fragment straightFragment(float r, float g, float b, float alpha, float depth,
                           StraightLosses& losses) {
   uint32_t rgba = quantize(alpha) << 24;
   if (alpha > 0.0f) {
-    rgba |= quantize(r / alpha) | quantize(g / alpha) << 8 | quantize(b / alpha) << 16;
+    rgba |= encodeSrgb8(r / alpha) | encodeSrgb8(g / alpha) << 8 | encodeSrgb8(b / alpha) << 16;
     if (alpha > 1.0f || r > alpha || g > alpha || b > alpha) ++losses.clamped;
   } else if (r > 0.0f || g > 0.0f || b > 0.0f) {
     ++losses.emissive;

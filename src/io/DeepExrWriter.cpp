@@ -74,7 +74,8 @@ void writeFile(const std::filesystem::path& temp, const DeepImage& sorted, DeepE
     }
     const std::span<const Fragment> frags(sorted.fragments().data() + s0, samples);
     for (size_t s = 0; s < samples; ++s) {
-      const glm::vec4 c = unpackRgba8(frags[s].rgba);
+      // Linear premultiplied, as OpenEXR means: the fragment's sRGB codes decoded, times alpha.
+      const glm::vec4 c = unpackSrgb8Alpha8(frags[s].rgba);
       const float premul[4] = {c.r * c.a, c.g * c.a, c.b * c.a, c.a};
       for (size_t k = 0; k < 4; ++k) {
         if (o.halfChannels)

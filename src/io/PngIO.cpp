@@ -1,11 +1,13 @@
 #include <png.h>
 
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <vector>
 
 #include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
+#include "deepimage/Fragment.h"
 #include "deepimage/ImageIO.h"
 
 namespace deepimage {
@@ -21,6 +23,18 @@ struct FileCloser {
 }
 
 void pngWarning(png_structp, png_const_charp) {}
+
+// A linear premultiplied pixel as PNG's straight sRGB RGBA8 (R in the low byte): colour over
+// alpha where 0 < alpha < 1, none where alpha is 0 (or NaN).
+uint32_t straightSrgb8(glm::vec4 c) {
+  const float a = c.a;
+  glm::vec4 straight(0.0f, 0.0f, 0.0f, a);
+  if (a >= 1.0f)
+    straight = c;
+  else if (a > 0.0f)
+    straight = glm::vec4(glm::vec3(c) / a, a);
+  return packSrgb8Alpha8(straight);
+}
 
 }  // namespace
 
@@ -43,16 +57,14 @@ void writePng(const std::filesystem::path& path, const Image& image) {
     png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8,
                  PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     png_write_info(png, info);
     std::vector<uint8_t> row(size_t(image.width) * 4);
-    auto q = [](float v) { return uint8_t(std::min(std::max(v, 0.0f), 1.0f) * 255.0f + 0.5f); };
     for (int y = 0; y < image.height; ++y) {
       for (int x = 0; x < image.width; ++x) {
         const glm::vec4& c = image.at(x, y);
-        row[size_t(x) * 4 + 0] = q(c.r);
-        row[size_t(x) * 4 + 1] = q(c.g);
-        row[size_t(x) * 4 + 2] = q(c.b);
-        row[size_t(x) * 4 + 3] = q(c.a);
+        const uint32_t code = straightSrgb8(c);
+        std::memcpy(&row[size_t(x) * 4], &code, 4);
       }
       png_write_row(png, row.data());
     }
@@ -71,9 +83,12 @@ Image readPng(const std::filesystem::path& path) {
   if (!png_image_finish_read(&img, nullptr, data.data(), 0, nullptr))
     throw FileError(path.string(), std::string("cannot read PNG: ") + img.message);
   Image out(int(img.width), int(img.height));
-  for (size_t i = 0; i < out.pixels.size(); ++i)
-    out.pixels[i] =
-        glm::vec4(data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]) / 255.0f;
+  for (size_t i = 0; i < out.pixels.size(); ++i) {
+    uint32_t code;
+    std::memcpy(&code, &data[4 * i], 4);
+    const glm::vec4 c = unpackSrgb8Alpha8(code);
+    out.pixels[i] = glm::vec4(glm::vec3(c) * c.a, c.a);
+  }
   return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Fragment shading on the CPU: base colour x texture, one directional light plus ambient,
-// alpha = base alpha x opacity x texture alpha. Lighting is two-sided because nothing is
+// Fragment shading on the CPU, in linear light: base colour (sRGB, decoded) x texture (texels
+// decoded before filtering), one directional light plus ambient, alpha = base alpha x opacity x
+// texture alpha; stored sRGB8_ALPHA8 (packSrgb8Alpha8). Lighting is two-sided because nothing is
 // culled by default and every surface of a transparent scene is seen from both sides.
 #include <cmath>
 #include <glm/glm.hpp>
@@ -15,7 +16,7 @@
 namespace deepimage::raster {
 
 struct ShadeMaterial {
-  glm::vec4 color;  // rgb, alpha already multiplied by opacity
+  glm::vec4 color;  // linear rgb, alpha already multiplied by opacity
   const Texture* texture = nullptr;
   glm::vec2 texelsPerUv{0.0f};
   // The texture's levels as tables, for the SIMD span shader's gathers.
@@ -33,7 +34,7 @@ class FragmentShader {
   FragmentShader(const Scene& scene, Shading shading) : mShading(shading) {
     mMaterials.reserve(scene.materials.size());
     for (const Material& m : scene.materials) {
-      ShadeMaterial s{glm::vec4(glm::vec3(m.baseColor), m.baseColor.a * m.opacity)};
+      ShadeMaterial s{glm::vec4(srgbToLinear(glm::vec3(m.baseColor)), m.baseColor.a * m.opacity)};
       if (m.diffuseTexture >= 0 && size_t(m.diffuseTexture) < scene.textures.size()) {
         s.texture = &scene.textures[size_t(m.diffuseTexture)];
         s.texelsPerUv = glm::vec2(float(s.texture->width()), float(s.texture->height()));
@@ -65,6 +66,7 @@ class FragmentShader {
   uint32_t shade(const ShadeMaterial& m, glm::vec2 uv, glm::vec2 dUvDx, glm::vec2 dUvDy,
                  glm::vec3 normal) const {
     switch (mShading) {
+      // The visualisations' values are the codes a PNG shows (value x 255), not light.
       case Shading::Uv: return packRgba8(glm::vec4(uv - glm::floor(uv), 0.0f, 1.0f));
       case Shading::Normal: {
         const glm::vec3 n = safeNormalize(normal);
@@ -78,7 +80,7 @@ class FragmentShader {
       const float diffuse = std::abs(glm::dot(safeNormalize(normal), mToLight));
       c = glm::vec4(glm::vec3(c) * (mAmbient + mLight * diffuse), c.a);
     }
-    return packRgba8(c);
+    return packSrgb8Alpha8(c);
   }
 
   static float lod(const ShadeMaterial& m, glm::vec2 dUvDx, glm::vec2 dUvDy) {

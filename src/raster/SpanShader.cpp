@@ -7,6 +7,7 @@
 #include <hwy/foreach_target.h>  // before highway.h
 #include <hwy/highway.h>
 
+#include "deepimage/Srgb.h"
 #include "raster/MipLog2.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -36,11 +37,39 @@ HWY_INLINE hn::Vec<DI> quantize(VF x) {
   return hn::ConvertTo(DI(), hn::IfThenElseZero(hn::Eq(x, x), x));
 }
 
+// packRgba8: four codes as they are.
 HWY_INLINE void pack(VF r, VF g, VF b, VF a, uint32_t* out) {
   const DI di;
   const auto packed =
       hn::Or(hn::Or(quantize(r), hn::ShiftLeft<8>(quantize(g))),
              hn::Or(hn::ShiftLeft<16>(quantize(b)), hn::ShiftLeft<24>(quantize(a))));
+  hn::StoreU(packed, di, reinterpret_cast<int32_t*>(out));
+}
+
+// encodeSrgb8: the same binary search over kSrgbThreshold, a step per level; the first two
+// levels' thresholds are three constants, the rest are gathered.
+HWY_INLINE hn::Vec<DI> encodeSrgb(VF x) {
+  const DF df;
+  const DI di;
+  const auto top = hn::RebindMask(di, hn::Ge(x, hn::Set(df, kSrgbThreshold[128])));
+  auto code = hn::IfThenElseZero(top, hn::Set(di, 128));
+  const VF second = hn::IfThenElse(hn::RebindMask(df, top), hn::Set(df, kSrgbThreshold[192]),
+                                   hn::Set(df, kSrgbThreshold[64]));
+  code = hn::Add(code, hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(x, second)), hn::Set(di, 64)));
+  for (int32_t step = 32; step > 0; step >>= 1) {
+    const auto probe = hn::Add(code, hn::Set(di, step));
+    const VF threshold = hn::GatherIndex(df, kSrgbThreshold, probe);
+    code = hn::IfThenElse(hn::RebindMask(di, hn::Ge(x, threshold)), probe, code);
+  }
+  return code;
+}
+
+// packSrgb8Alpha8: RGB encoded, alpha as a code.
+HWY_INLINE void packSrgb(VF r, VF g, VF b, VF a, uint32_t* out) {
+  const DI di;
+  const auto packed =
+      hn::Or(hn::Or(encodeSrgb(r), hn::ShiftLeft<8>(encodeSrgb(g))),
+             hn::Or(hn::ShiftLeft<16>(encodeSrgb(b)), hn::ShiftLeft<24>(quantize(a))));
   hn::StoreU(packed, di, reinterpret_cast<int32_t*>(out));
 }
 
@@ -93,7 +122,8 @@ HWY_INLINE VF mipLog2(VF x) {
   return hn::Add(hn::ConvertTo(df, e), hn::Mul(hn::Mul(s, p), hn::Set(df, k::kInvLn2)));
 }
 
-// Texture::sampleLevel for each lane's level: bilinear with GL_REPEAT, channels in 0..1.
+// Texture::sampleLevel for each lane's level: texels decoded to linear (kSrgbDecode gathers
+// and alpha / 255), then bilinear with GL_REPEAT.
 HWY_INLINE void sampleLevel(const SpanTexture& tex, hn::Vec<DI> level, VF u, VF v, VF out[4]) {
   const DF df;
   const DI di;
@@ -130,14 +160,15 @@ HWY_INLINE void sampleLevel(const SpanTexture& tex, hn::Vec<DI> level, VF u, VF 
   const auto t11 = hn::GatherIndex(di, texels, hn::Add(row1, x1));
   const auto byte = hn::Set(di, 0xff);
   auto channel = [&](hn::Vec<DI> texel, int c) {
-    return hn::ConvertTo(df, hn::And(hn::ShiftRightSame(texel, 8 * c), byte));
+    const auto code = hn::And(hn::ShiftRightSame(texel, 8 * c), byte);
+    if (c < 3) return hn::GatherIndex(df, kSrgbDecode, code);
+    return hn::Mul(hn::ConvertTo(df, code), hn::Set(df, 1.0f / 255.0f));
   };
   for (int c = 0; c < 4; ++c) {
     VF acc = hn::Mul(channel(t00, c), w00);
     acc = hn::Add(acc, hn::Mul(channel(t10, c), w10));
     acc = hn::Add(acc, hn::Mul(channel(t01, c), w01));
-    acc = hn::Add(acc, hn::Mul(channel(t11, c), w11));
-    out[c] = hn::Mul(acc, hn::Set(df, 1.0f / 255.0f));
+    out[c] = hn::Add(acc, hn::Mul(channel(t11, c), w11));
   }
 }
 
@@ -268,7 +299,7 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
       if (s.textured) rgba[c] = hn::Mul(rgba[c], texel[c]);
       if (c < 3 && s.mode == SpanMode::Lit) rgba[c] = hn::Mul(rgba[c], factor[c]);
     }
-    pack(rgba[0], rgba[1], rgba[2], rgba[3], out.rgba + k);
+    packSrgb(rgba[0], rgba[1], rgba[2], rgba[3], out.rgba + k);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <limits>
 
+#include "deepimage/Srgb.h"
 #include "resolve/PixelKernels.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -56,10 +57,11 @@ bool compositeLanes(const uint64_t* const* keys, const uint32_t* counts, glm::ve
     const auto index =
         hn::IfThenElseZero(hn::RebindMask(di, active), hn::Sub(last, hn::Set(di, 2 * s)));
     const auto rgba = hn::GatherIndex(di, words, index);
-    // unpackRgba8, then overStep: rgb * a + c * (1 - a), and a + c.a * (1 - a).
-    const auto r = hn::Mul(hn::ConvertTo(df, hn::And(rgba, byte)), k);
-    const auto g = hn::Mul(hn::ConvertTo(df, hn::And(hn::ShiftRight<8>(rgba), byte)), k);
-    const auto b = hn::Mul(hn::ConvertTo(df, hn::And(hn::ShiftRight<16>(rgba), byte)), k);
+    // unpackSrgb8Alpha8 (the decode table, gathered), then overStep: rgb * a + c * (1 - a),
+    // and a + c.a * (1 - a).
+    const auto r = hn::GatherIndex(df, kSrgbDecode, hn::And(rgba, byte));
+    const auto g = hn::GatherIndex(df, kSrgbDecode, hn::And(hn::ShiftRight<8>(rgba), byte));
+    const auto b = hn::GatherIndex(df, kSrgbDecode, hn::And(hn::ShiftRight<16>(rgba), byte));
     const auto a = hn::Mul(hn::ConvertTo(df, hn::And(hn::ShiftRight<24>(rgba), byte)), k);
     const auto rest = hn::Sub(one, a);
     c0 = hn::IfThenElse(active, hn::Add(hn::Mul(r, a), hn::Mul(c0, rest)), c0);

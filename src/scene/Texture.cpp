@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "deepimage/Error.h"
+#include "deepimage/Srgb.h"
 
 namespace deepimage {
 
@@ -39,7 +40,8 @@ std::vector<std::vector<Tap>> footprintTaps(int src, int dst) {
   return taps;
 }
 
-// The next level down of a level of `width` x `height` RGBA8 texels.
+// The next level down of a level of `width` x `height` RGBA8 texels, averaged in linear light
+// (as GL's sRGB textures filter): sRGB codes decoded, summed, encoded to the nearest code.
 std::vector<uint8_t> downsample(std::span<const uint8_t> src, int width, int height, int dstWidth,
                                 int dstHeight) {
   std::vector<uint8_t> dst(static_cast<size_t>(dstWidth) * dstHeight * 4);
@@ -52,12 +54,13 @@ std::vector<uint8_t> downsample(std::span<const uint8_t> src, int width, int hei
         for (const Tap& tx : xTaps[x]) {
           const float w = tx.weight * ty.weight;
           const uint8_t* p = &src[(static_cast<size_t>(ty.index) * width + tx.index) * 4];
-          for (int c = 0; c < 4; ++c) sum[c] += w * p[c];
+          for (int c = 0; c < 3; ++c) sum[c] += w * decodeSrgb8(p[c]);
+          sum[3] += w * p[3];
         }
       }
       uint8_t* q = &dst[(static_cast<size_t>(y) * dstWidth + x) * 4];
-      for (int c = 0; c < 4; ++c)
-        q[c] = static_cast<uint8_t>(std::clamp(std::lround(sum[c]), 0l, 255l));
+      for (int c = 0; c < 3; ++c) q[c] = static_cast<uint8_t>(encodeSrgb8(sum[c]));
+      q[3] = static_cast<uint8_t>(std::clamp(std::lround(sum[3]), 0l, 255l));
     }
   }
   return dst;
@@ -87,11 +90,6 @@ inline void wrapPair(float t, int size, int& i0, int& i1, float& frac) {
   if (i >= size) i -= size;
   i0 = i;
   i1 = (i + 1 == size) ? 0 : i + 1;
-}
-
-inline glm::vec4 texel(const uint8_t* p) {
-  return glm::vec4(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]),
-                   static_cast<float>(p[3]));
 }
 
 }  // namespace
@@ -176,30 +174,33 @@ glm::vec4 Texture::sampleLevel(const MipLevel& level, glm::vec2 uv) const {
   const float w10 = fx * (1.0f - fy);
   const float w01 = (1.0f - fx) * fy;
   const float w11 = fx * fy;
+  // Texels decoded to linear light before filtering (unpackSrgb8Alpha8's table and scale), as
+  // GL filters sRGB textures; then the four taps' weighted sum, in this order on every path.
+  auto load = [](const uint8_t* p) {
+    return glm::vec4(decodeSrgb8(p[0]), decodeSrgb8(p[1]), decodeSrgb8(p[2]),
+                     static_cast<float>(p[3]) * (1.0f / 255.0f));
+  };
 #if defined(__SSE2__)
   // All four channels of a texel at once: this runs for every textured fragment.
-  const __m128i zero = _mm_setzero_si128();
-  auto load = [&](const uint8_t* p) {
-    uint32_t bits;
-    std::memcpy(&bits, p, 4);
-    const __m128i b = _mm_cvtsi32_si128(int(bits));
-    return _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_unpacklo_epi8(b, zero), zero));
+  auto vec = [&](const uint8_t* p) {
+    const glm::vec4 t = load(p);
+    return _mm_setr_ps(t.r, t.g, t.b, t.a);
   };
-  __m128 acc = _mm_mul_ps(load(row0 + size_t(x0) * 4), _mm_set1_ps(w00));
-  acc = _mm_add_ps(acc, _mm_mul_ps(load(row0 + size_t(x1) * 4), _mm_set1_ps(w10)));
-  acc = _mm_add_ps(acc, _mm_mul_ps(load(row1 + size_t(x0) * 4), _mm_set1_ps(w01)));
-  acc = _mm_add_ps(acc, _mm_mul_ps(load(row1 + size_t(x1) * 4), _mm_set1_ps(w11)));
+  __m128 acc = _mm_mul_ps(vec(row0 + size_t(x0) * 4), _mm_set1_ps(w00));
+  acc = _mm_add_ps(acc, _mm_mul_ps(vec(row0 + size_t(x1) * 4), _mm_set1_ps(w10)));
+  acc = _mm_add_ps(acc, _mm_mul_ps(vec(row1 + size_t(x0) * 4), _mm_set1_ps(w01)));
+  acc = _mm_add_ps(acc, _mm_mul_ps(vec(row1 + size_t(x1) * 4), _mm_set1_ps(w11)));
   alignas(16) float out[4];
-  _mm_store_ps(out, _mm_mul_ps(acc, _mm_set1_ps(1.0f / 255.0f)));
+  _mm_store_ps(out, acc);
   return glm::vec4(out[0], out[1], out[2], out[3]);
 #else
-  const uint8_t* p00 = row0 + static_cast<size_t>(x0) * 4;
-  const uint8_t* p10 = row0 + static_cast<size_t>(x1) * 4;
-  const uint8_t* p01 = row1 + static_cast<size_t>(x0) * 4;
-  const uint8_t* p11 = row1 + static_cast<size_t>(x1) * 4;
+  const glm::vec4 p00 = load(row0 + static_cast<size_t>(x0) * 4);
+  const glm::vec4 p10 = load(row0 + static_cast<size_t>(x1) * 4);
+  const glm::vec4 p01 = load(row1 + static_cast<size_t>(x0) * 4);
+  const glm::vec4 p11 = load(row1 + static_cast<size_t>(x1) * 4);
   glm::vec4 out;
   for (int c = 0; c < 4; ++c)
-    out[c] = (w00 * p00[c] + w10 * p10[c] + w01 * p01[c] + w11 * p11[c]) * (1.0f / 255.0f);
+    out[c] = ((p00[c] * w00 + p10[c] * w10) + p01[c] * w01) + p11[c] * w11;
   return out;
 #endif
 }

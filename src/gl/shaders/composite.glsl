@@ -1,16 +1,12 @@
-// Compositing as in Composite.h: straight RGBA8 fragments, `over` back to front (overStep) or
-// `under` front to back (UnderAccumulator), in float.
+// Compositing as in Composite.h, in linear light: straight sRGB8_ALPHA8 fragments decoded by
+// Srgb.h's table, `over` back to front (overStep) or `under` front to back (UnderAccumulator),
+// in float.
+#include "srgb.glsl"
 #define COMPOSITE_OVER 0
 #define COMPOSITE_UNDER 1
 
 uniform vec4 uBackground;
 uniform float uEarlyExit;  // under only: stop below this visibility (0: exact)
-
-vec4 unpackRgba8(uint p) {
-  const float k = 1.0 / 255.0;
-  return vec4(float(p & 0xffu) * k, float((p >> 8) & 0xffu) * k, float((p >> 16) & 0xffu) * k,
-              float(p >> 24) * k);
-}
 
 struct Compositor {
   vec4 c;            // over: colour so far
@@ -31,7 +27,7 @@ Compositor compositorBegin() {
 // that fused them into FMAs would round differently from the CPU, and perhaps differently in
 // the fragment and compute resolves.
 void compositorAdd(inout Compositor s, uint rgba) {
-  vec4 f = unpackRgba8(rgba);
+  vec4 f = unpackSrgb8Alpha8(rgba);
 #if COMPOSITE == COMPOSITE_OVER
   precise vec3 rgb = f.rgb * f.a + s.c.rgb * (1.0 - f.a);
   precise float a = f.a + s.c.a * (1.0 - f.a);

@@ -1,12 +1,15 @@
-// The CPU's FragmentShader (src/raster/FragmentShader.h) and Texture::sample in GLSL: base
-// colour x texture (bilinear, linear between mip levels, repeat, LOD from the uv derivatives)
-// x two-sided directional light + ambient; packed to RGBA8 like packRgba8.
+// The CPU's FragmentShader (src/raster/FragmentShader.h) and Texture::sample in GLSL, in linear
+// light: base colour x texture (texels decoded, then bilinear, linear between mip levels,
+// repeat, LOD from the uv derivatives) x two-sided directional light + ambient; stored like
+// packSrgb8Alpha8 (the uv and normal visualisations like packRgba8).
+#include "srgb.glsl"
+
 #define SHADING_LIT 0
 #define SHADING_UNLIT 1
 #define SHADING_UV 2
 #define SHADING_NORMAL 3
 
-uniform vec4 uColor;  // rgb, alpha already multiplied by opacity
+uniform vec4 uColor;  // linear rgb, alpha already multiplied by opacity
 uniform bool uTextured;
 uniform vec2 uTexelsPerUv;
 uniform int uMipLevels;
@@ -22,9 +25,7 @@ layout(std430, binding = 7) readonly buffer TexelData { uint texels[]; };
 layout(std430, binding = 8) readonly buffer TexLevels { uvec4 texLevels[]; };
 
 vec4 texel(uvec4 level, int x, int y) {
-  uint t = texels[level.x + uint(y) * level.y + uint(x)];
-  return vec4(float(t & 0xffu), float((t >> 8) & 0xffu), float((t >> 16) & 0xffu),
-              float(t >> 24));
+  return unpackSrgb8Alpha8(texels[level.x + uint(y) * level.y + uint(x)]);
 }
 
 uint packRgba8(vec4 c) {
@@ -102,8 +103,7 @@ vec4 sampleLevel(int l, vec2 uv) {
   acc += texel(level, x1, y0) * (fx * (1.0 - fy));
   acc += texel(level, x0, y1) * ((1.0 - fx) * fy);
   acc += texel(level, x1, y1) * (fx * fy);
-  precise vec4 r = acc * (1.0 / 255.0);
-  return r;
+  return acc;
 }
 
 vec4 sampleTexture(vec2 uv, float lod) {
@@ -135,6 +135,6 @@ uint shadeFragment(vec2 uv, vec2 dUvDx, vec2 dUvDy, vec3 normal) {
   precise float diffuse = abs(dot(safeNormalize(normal), uToLight));
   c = vec4(c.rgb * (uAmbient + uLight * diffuse), c.a);
 #endif
-  return packRgba8(c);
+  return packSrgb8Alpha8(c);
 #endif
 }

@@ -18,6 +18,7 @@
 
 #include "deepimage/Error.h"
 #include "deepimage/SceneLoader.h"
+#include "deepimage/Srgb.h"
 #include "scene/loaders/LoaderDetail.h"
 
 namespace deepimage {
@@ -47,7 +48,10 @@ void warn(const fs::path& file, const std::string& message) {
 
 class MeshFileLoader {
  public:
-  explicit MeshFileLoader(const fs::path& path) : mPath(path), mFolder(path.parent_path()) {}
+  explicit MeshFileLoader(const fs::path& path)
+      : mPath(path),
+        mFolder(path.parent_path()),
+        mGltf(lowerExtension(path) == ".gltf" || lowerExtension(path) == ".glb") {}
 
   Scene load() {
     checkStructure();
@@ -112,6 +116,11 @@ class MeshFileLoader {
       if (m.Get(AI_MATKEY_BASE_COLOR, diffuse) != AI_SUCCESS)
         m.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
       mat.baseColor = glm::clamp(glm::vec4(diffuse.r, diffuse.g, diffuse.b, 1.0f), 0.0f, 1.0f);
+      // Material colours are sRGB here as everywhere (shading decodes them); glTF's factor is
+      // linear by its specification, so it is encoded to come back as given.
+      if (mGltf)
+        for (int c = 0; c < 3; ++c)
+          mat.baseColor[c] = float(linearToSrgb(double(mat.baseColor[c])));
       float opacity = diffuse.a;
       m.Get(AI_MATKEY_OPACITY, opacity);
       aiString alphaMode;
@@ -276,6 +285,7 @@ class MeshFileLoader {
 
   fs::path mPath;
   fs::path mFolder;
+  bool mGltf;
   Scene mScene;
   std::map<std::string, int32_t> mTextureByPath;
 };

@@ -493,7 +493,7 @@ void setStandardLook(Scene& scene) {
   scene.light.direction = glm::normalize(glm::vec3(-0.4f, -1.0f, -0.6f));
   scene.light.color = glm::vec3(0.75f);
   scene.light.ambient = glm::vec3(0.35f);
-  scene.background = glm::vec4(0.12f, 0.12f, 0.13f, 1.0f);
+  scene.background = glm::vec4(0.0134f, 0.0134f, 0.0153f, 1.0f);  // linear: sRGB 0.12, 0.13
   scene.defaultWidth = 1920;
   scene.defaultHeight = 1080;
 }
