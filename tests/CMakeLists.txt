@@ -19,6 +19,7 @@ add_executable(deepimage_tests
   ProceduralScenesTest.cpp
   LoaderTest.cpp
   TextureTest.cpp
+  NormalsTest.cpp
   ColourTest.cpp
   CliTest.cpp
   DeepExrTest.cpp

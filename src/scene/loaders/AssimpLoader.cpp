@@ -20,6 +20,7 @@
 #include "deepimage/SceneLoader.h"
 #include "deepimage/Srgb.h"
 #include "scene/loaders/LoaderDetail.h"
+#include "scene/loaders/MeshNormals.h"
 
 namespace deepimage {
 
@@ -57,8 +58,9 @@ class MeshFileLoader {
     checkStructure();
     Assimp::Importer importer;
     // Point and line primitives are kept (no SortByPType) so that they can be reported.
-    unsigned flags =
-        aiProcess_Triangulate | aiProcess_ValidateDataStructure | aiProcess_GenSmoothNormals;
+    // Missing normals are made here (MeshNormals.h), not by assimp's GenSmoothNormals, whose
+    // sums follow the order of the faces.
+    unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
     // Assimp's OBJ reader gives every face corner its own vertex; PLY and glTF are indexed
     // already, and joining costs seconds on the 871k-triangle dragon for nothing.
     if (lowerExtension(mPath) == ".obj") flags |= aiProcess_JoinIdenticalVertices;
@@ -268,6 +270,7 @@ class MeshFileLoader {
       if (notTriangles)
         fail(where + ": " + std::to_string(notTriangles) +
              " faces with fewer than 3 vertices (points or lines); only triangles render");
+      if (!src.mNormals) detail::generateNormals(mesh);
       mScene.meshes.push_back(std::move(mesh));
     }
   }
