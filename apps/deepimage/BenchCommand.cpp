@@ -17,10 +17,12 @@
 #include "PlotScript.h"
 #include "Progress.h"
 #include "Report.h"
+#include "SceneOverrides.h"
 #include "SortSweep.h"
 #include "deepimage/DepthComplexity.h"
 #include "deepimage/EmbreeRenderer.h"
 #include "deepimage/Error.h"
+#include "deepimage/SceneLibrary.h"
 #include "deepimage/Technique.h"
 
 namespace deepimage::cli {
@@ -45,6 +47,7 @@ struct BenchOptions {
   bool quiet = false;
   std::string backend = "cpu";
   std::vector<std::string> glResolve{"fragment"};
+  SceneOverrides overrides;
 };
 
 // Table 3.1: per-stage capture times and memory of each LFB layout, one column a layout.
@@ -351,6 +354,7 @@ LfbColumn measureLfbColumn(Lfb& lfb, const Scene& scene, const View& view,
 
 int runBench(const BenchOptions& o) {
   const Size size = parseSize(o.size);
+  o.overrides.check();
   if (o.repeat < 1 || o.warmup < 0) throw Error("--repeat must be >= 1 and --warmup >= 0");
   std::vector<std::pair<std::string, std::string>> views;
   if (!o.suite.empty()) {
@@ -417,10 +421,18 @@ int runBench(const BenchOptions& o) {
   std::map<std::string, Scene> scenes;
   // The rasterizer keeps its buffers across every frame of the run, as a renderer would.
   const std::shared_ptr<RasterWorkspace> workspace = makeRasterWorkspace();
-  for (const auto& [sceneName, viewName] : views) {
-    progress.stage("loading " + sceneName);
-    if (!scenes.count(sceneName)) scenes.emplace(sceneName, loadScene(sceneName, data));
-    const Scene& scene = scenes.at(sceneName);
+  for (const auto& [scenePath, viewName] : views) {
+    progress.stage("loading " + scenePath);
+    if (!scenes.count(scenePath)) {
+      Scene loaded = loadScene(scenePath, data);
+      o.overrides.apply(loaded);
+      scenes.emplace(scenePath, std::move(loaded));
+    }
+    const Scene& scene = scenes.at(scenePath);
+    // Tables name a scene file by its stem, as they name a library scene.
+    const std::string sceneName = isLibraryScene(scenePath)
+                                      ? scenePath
+                                      : std::filesystem::path(scenePath).stem().string();
     const View& view = findView(scene, viewName);
     RasterOptions raster;
     raster.width = size.width;
@@ -721,6 +733,7 @@ CommandRun addBenchCommand(CLI::App& app) {
       ->delimiter(',')
       ->check(CLI::IsMember({"fragment", "compute"}));
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
+  o->overrides.add(*cmd);
   return [o, cmd] {
     if (o->backend != "gl" && cmd->get_option("--gl-resolve")->count() > 0)
       throw Error("--gl-resolve applies to --backend gl only");

@@ -12,6 +12,7 @@
 #include "RenderEmbree.h"
 #include "RenderGl.h"
 #include "Report.h"
+#include "SceneOverrides.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
@@ -45,6 +46,7 @@ struct RenderOptions {
   bool quiet = false;
   std::string glInterpolation = "exact";
   std::string glResolve = "fragment";
+  SceneOverrides overrides;
 };
 
 void checkOutputPath(const std::string& path, bool image) {
@@ -68,6 +70,7 @@ int runRender(const RenderOptions& o) {
     throw FileError(o.deepOut, "a deep image is written as OpenEXR: use the .exr extension");
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
+  o.overrides.check();
   const LfbLayout layout = o.lfb.parsedLayout();
   const LfbOptions lfbOptions = o.lfb.options();
   ResolveOptions resolve;
@@ -89,7 +92,7 @@ int runRender(const RenderOptions& o) {
   if (o.backend == "embree") {
     return runRenderEmbree({o.scene, o.view, size, o.output, o.statsJson, o.deepOut, o.deepHalf,
                             o.threads, shading, cull, resolve.op, o.earlyExit, o.quiet,
-                            o.bvhQuality});
+                            o.bvhQuality, o.overrides});
   }
   if (o.backend == "gl") checkGlRenderOptions(layout, resolve, o.threads);
 
@@ -98,7 +101,8 @@ int runRender(const RenderOptions& o) {
   const auto total = Clock::now();
   auto t = Clock::now();
   progress.stage("loading " + o.scene);
-  const Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
+  Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
+  o.overrides.apply(scene);
   const View& view = findView(scene, o.view);
   stages.add("load scene", ms(t));
 
@@ -226,6 +230,7 @@ CommandRun addRenderCommand(CLI::App& app) {
                   "Also write every fragment as a deep OpenEXR file (premultiplied RGBA, Z)");
   cmd->add_flag("--deep-half", o->deepHalf, "Half-float colour channels in --deep-out");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
+  o->overrides.add(*cmd);
   return [o, cmd] {
     if (o->backend == "embree") refuseLfbOnlyOptions(*cmd);
     if (o->backend != "embree" && cmd->get_option("--bvh-quality")->count() > 0)

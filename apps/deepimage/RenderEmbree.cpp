@@ -59,7 +59,8 @@ int runRenderEmbree(const EmbreeRenderRequest& r) {
   const auto total = Clock::now();
   auto t = Clock::now();
   progress.stage("loading " + r.scene);
-  const Scene scene = loadScene(r.scene, DataPaths::fromEnvironment());
+  Scene scene = loadScene(r.scene, DataPaths::fromEnvironment());
+  r.overrides.apply(scene);
   const View& view = findView(scene, r.view);
   stages.add("load scene", ms(t));
 

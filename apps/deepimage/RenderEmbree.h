@@ -6,6 +6,7 @@
 #include <string>
 
 #include "CommandSupport.h"
+#include "SceneOverrides.h"
 #include "deepimage/Rasterizer.h"
 #include "deepimage/Technique.h"
 
@@ -26,6 +27,7 @@ struct EmbreeRenderRequest {
   float earlyExit = 0.0f;
   bool quiet = false;
   std::string bvhQuality = "medium";  // low, medium or high
+  SceneOverrides overrides;
 };
 
 // Throws Error naming the first option given on the command line that only the rasterizer's

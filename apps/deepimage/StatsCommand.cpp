@@ -14,6 +14,7 @@
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
 #include "deepimage/Rasterizer.h"
+#include "SceneOverrides.h"
 
 namespace deepimage::cli {
 namespace {
@@ -27,6 +28,7 @@ struct StatsOptions {
   uint32_t scale = 0;
   int threads = 0;
   bool quiet = false;
+  SceneOverrides overrides;
 };
 
 // Pixels per power-of-two interval of depth complexity, with a bar on a log scale.
@@ -54,6 +56,7 @@ int runStats(const StatsOptions& o) {
   if (!o.dcImage.empty()) imageFormatFor(o.dcImage);
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
+  o.overrides.check();
   Progress progress(!o.quiet);
   std::vector<uint32_t> counts;
   int width = 0, height = 0;
@@ -70,7 +73,8 @@ int runStats(const StatsOptions& o) {
     std::printf("deep file %s, %dx%d\n", o.scene.c_str(), width, height);
   } else {
     progress.stage("loading " + o.scene);
-    const Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
+    Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
+    o.overrides.apply(scene);
     const View& view = findView(scene, o.view);
     RasterOptions raster;
     raster.width = width = size ? size->width : scene.defaultWidth;
@@ -120,6 +124,7 @@ CommandRun addStatsCommand(CLI::App& app) {
   cmd->add_option("--scale", o->scale,
                   "Fragments at the top of the colour ramp (default: the peak), e.g. MAX_FRAGS");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
+  o->overrides.add(*cmd);
   return [o] { return runStats(*o); };
 }
 
