@@ -52,7 +52,8 @@ class MeshFileLoader {
   explicit MeshFileLoader(const fs::path& path)
       : mPath(path),
         mFolder(path.parent_path()),
-        mGltf(lowerExtension(path) == ".gltf" || lowerExtension(path) == ".glb") {}
+        mGltf(lowerExtension(path) == ".gltf" || lowerExtension(path) == ".glb"),
+        mObj(lowerExtension(path) == ".obj") {}
 
   Scene load() {
     checkStructure();
@@ -61,9 +62,6 @@ class MeshFileLoader {
     // Missing normals are made here (MeshNormals.h), not by assimp's GenSmoothNormals, whose
     // sums follow the order of the faces.
     unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
-    // Assimp's OBJ reader gives every face corner its own vertex; PLY and glTF are indexed
-    // already, and joining costs seconds on the 871k-triangle dragon for nothing.
-    if (lowerExtension(mPath) == ".obj") flags |= aiProcess_JoinIdenticalVertices;
     const aiScene* ai = importer.ReadFile(mPath.string(), flags);
     if (!ai) fail(std::string("assimp: ") + importer.GetErrorString());
     if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail("assimp: the file is incomplete");
@@ -270,6 +268,9 @@ class MeshFileLoader {
       if (notTriangles)
         fail(where + ": " + std::to_string(notTriangles) +
              " faces with fewer than 3 vertices (points or lines); only triangles render");
+      // Assimp's OBJ reader gives every face corner its own vertex; PLY and glTF are indexed
+      // already (joining cost seconds on the 871k-triangle dragon for nothing).
+      if (mObj) detail::weldIdenticalVertices(mesh);
       if (!src.mNormals) detail::generateNormals(mesh);
       mScene.meshes.push_back(std::move(mesh));
     }
@@ -289,6 +290,7 @@ class MeshFileLoader {
   fs::path mPath;
   fs::path mFolder;
   bool mGltf;
+  bool mObj;
   Scene mScene;
   std::map<std::string, int32_t> mTextureByPath;
 };

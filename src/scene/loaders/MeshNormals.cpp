@@ -44,6 +44,19 @@ struct SplitHash {
   }
 };
 
+// A vertex's attributes as bits: position, normal, uv (8 words; absent ones stay 0).
+struct VertexKey {
+  std::array<uint32_t, 8> bits{};
+  bool operator==(const VertexKey&) const = default;
+};
+struct VertexHash {
+  size_t operator()(const VertexKey& k) const {
+    uint64_t h = 1469598103934665603ull;
+    for (uint32_t b : k.bits) h = (h ^ b) * 1099511628211ull;
+    return size_t(h);
+  }
+};
+
 bool lexLess(const glm::dvec3& a, const glm::dvec3& b) {
   if (a.x != b.x) return a.x < b.x;
   if (a.y != b.y) return a.y < b.y;
@@ -59,6 +72,33 @@ glm::dvec3 orderedSum(std::vector<glm::dvec3>& terms) {
 }
 
 }  // namespace
+
+void weldIdenticalVertices(Mesh& mesh) {
+  const bool normals = mesh.normals.size() == mesh.positions.size();
+  const bool uvs = mesh.uvs.size() == mesh.positions.size();
+  std::unordered_map<VertexKey, uint32_t, VertexHash> index;
+  index.reserve(mesh.positions.size());
+  Mesh out;
+  for (uint32_t& i : mesh.indices) {
+    VertexKey key;
+    for (int c = 0; c < 3; ++c) key.bits[size_t(c)] = std::bit_cast<uint32_t>(mesh.positions[i][c]);
+    if (normals)
+      for (int c = 0; c < 3; ++c)
+        key.bits[size_t(3 + c)] = std::bit_cast<uint32_t>(mesh.normals[i][c]);
+    if (uvs)
+      for (int c = 0; c < 2; ++c) key.bits[size_t(6 + c)] = std::bit_cast<uint32_t>(mesh.uvs[i][c]);
+    auto [it, added] = index.emplace(key, uint32_t(out.positions.size()));
+    if (added) {
+      out.positions.push_back(mesh.positions[i]);
+      if (normals) out.normals.push_back(mesh.normals[i]);
+      if (uvs) out.uvs.push_back(mesh.uvs[i]);
+    }
+    i = it->second;
+  }
+  mesh.positions = std::move(out.positions);
+  mesh.normals = std::move(out.normals);
+  mesh.uvs = std::move(out.uvs);
+}
 
 void generateNormals(Mesh& mesh, double creaseDegrees) {
   const size_t vertices = mesh.positions.size();

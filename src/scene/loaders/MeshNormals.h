@@ -14,4 +14,9 @@ inline constexpr double kCreaseDegrees = 60.0;
 // duplicated for a uv seam still shades smoothly).
 void generateNormals(Mesh& mesh, double creaseDegrees = kCreaseDegrees);
 
+// Merges vertices whose position, normal and uv are equal to the bit. For OBJ, whose corners
+// assimp reads as separate vertices: its JoinIdenticalVertices merges within an epsilon and
+// keeps whichever vertex came first, so the mesh itself would follow the order of the faces.
+void weldIdenticalVertices(Mesh& mesh);
+
 }  // namespace deepimage::detail
