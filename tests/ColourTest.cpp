@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "deepimage/DeepExr.h"
 #include "deepimage/ImageIO.h"
 #include "deepimage/Srgb.h"
+#include "io/SrgbEncodeFast.h"
 
 namespace deepimage {
 namespace {
@@ -80,7 +82,9 @@ Image alphaRamp(glm::vec3 straight) {
 TEST(ColourTest, TablesFollowTheSrgbCurve) {
   for (uint32_t k = 0; k < 256; ++k) {
     EXPECT_EQ(kSrgbDecode[k], float(srgbToLinear(k / 255.0))) << k;
-    if (k > 0) EXPECT_EQ(kSrgbThreshold[k], float(srgbToLinear((k - 0.5) / 255.0))) << k;
+    if (k > 0) {
+      EXPECT_EQ(kSrgbThreshold[k], float(srgbToLinear((k - 0.5) / 255.0))) << k;
+    }
     EXPECT_EQ(encodeSrgb8(kSrgbDecode[k]), k) << "code " << k << " does not round-trip";
   }
 }
@@ -104,6 +108,21 @@ TEST(ColourTest, EncodeRoundsToTheNearestSrgbCode) {
             188u | (0u << 8) | (255u << 16) | (128u << 24));
 }
 
+// The bulk encoder (PNG rows, mip levels) is encodeSrgb8 for every float: all of [0, 1) in
+// strides, every threshold and its neighbours, and the specials.
+TEST(ColourTest, BulkEncoderEqualsTheSearch) {
+  for (uint32_t bits = 0; bits < 0x3f800000u; bits += 127)
+    ASSERT_EQ(encodeSrgb8Fast(std::bit_cast<float>(bits)), encodeSrgb8(std::bit_cast<float>(bits)))
+        << bits;
+  for (uint32_t k = 1; k < 256; ++k)
+    for (float x : {std::nextafter(kSrgbThreshold[k], 0.0f), kSrgbThreshold[k],
+                    std::nextafter(kSrgbThreshold[k], 2.0f)})
+      ASSERT_EQ(encodeSrgb8Fast(x), encodeSrgb8(x)) << k;
+  for (float x : {-1.0f, -0.0f, 1.0f, 2.0f, std::numeric_limits<float>::infinity(),
+                  -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()})
+    EXPECT_EQ(encodeSrgb8Fast(x), encodeSrgb8(x)) << x;
+}
+
 // 50% white over black is half the light: linear 128/255, shown as sRGB code 188, where
 // compositing the codes themselves (display space) gives 128; 50% of a mid grey (linear 0.5,
 // code 188) over black is linear 0.25: code 137.
@@ -114,9 +133,10 @@ TEST(ColourTest, HalfCoverageOverBlackCompositesInLinearLight) {
   EXPECT_EQ(grey.rgba & 0xff, 188u);
   const glm::vec4 w = compositeOver(std::span(&white, 1), black);
   const glm::vec4 g = compositeOver(std::span(&grey, 1), black);
-  EXPECT_EQ(w.r, 128.0f / 255.0f);
+  const float half = 128.0f * (1.0f / 255.0f);  // alpha code 128, as unpackSrgb8Alpha8 reads it
+  EXPECT_EQ(w.r, half);
   EXPECT_EQ(compositeUnder(std::span(&white, 1), black), w);
-  EXPECT_NEAR(g.r, 0.25f * (128.0f / 255.0f) / 0.5f, 1e-3f);
+  EXPECT_EQ(g.r, kSrgbDecode[188] * half);
   EXPECT_EQ(encodeSrgb8(w.r), 188u);
   EXPECT_EQ(int(encodeSrgb8(g.r)), srgbCode(double(kSrgbDecode[188]) * (128.0 / 255.0)));
 
@@ -157,9 +177,11 @@ TEST(ColourTest, PngIsStraightSrgbAndExrIsLinearPremultiplied) {
     EXPECT_NEAR(float(exr[i].r), straight.r * a, 1e-3f);
     EXPECT_NEAR(float(exr[i].g), straight.g * a, 1e-3f);
     EXPECT_NEAR(float(exr[i].a), a, 1e-3f);
-    // And readPng inverts writePng to within the codes' steps.
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(back.pixels[i][c], straight[c] * a, 0.01f * a) << c;
-    EXPECT_NEAR(back.pixels[i].a, a, 0.5f / 255.0f);
+    // And readPng inverts writePng: its pixel encodes back to the same codes.
+    const glm::vec4 p = back.pixels[i];
+    EXPECT_EQ(std::lround(p.a * 255.0f), std::lround(a * 255.0f));
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(int(encodeSrgb8(p.a > 0.0f ? p[c] / p.a : 0.0f)), int(bytes[4 * i + c])) << c;
   }
   fs::remove_all(dir);
 }
@@ -191,14 +213,16 @@ TEST(ColourTest, OiiotoolReadsWhatWeWrite) {
     ASSERT_EQ(back.size(), std::size(kAlphas));
     for (size_t i = 0; i < std::size(kAlphas); ++i) {
       SCOPED_TRACE("alpha " + std::to_string(kAlphas[i]));
-      if (kAlphas[i] > 0.0f)
+      if (kAlphas[i] > 0.0f) {
         for (int c = 0; c < 4; ++c) EXPECT_NEAR(ours[4 * i + c], theirs[4 * i + c], 1) << c;
+      }
       const Imf::Rgba& b = back[i];
       const glm::vec4& want = image.pixels[i];
-      EXPECT_NEAR(float(b.r), want.r, 0.01f * want.a + 1e-3f);
-      EXPECT_NEAR(float(b.g), want.g, 0.01f * want.a + 1e-3f);
-      EXPECT_NEAR(float(b.b), want.b, 0.01f * want.a + 1e-3f);
-      EXPECT_NEAR(float(b.a), want.a, 1e-3f);
+      // Within the 8-bit codes' steps (and half rounding).
+      EXPECT_NEAR(float(b.r), want.r, 0.01f * want.a + 2e-3f);
+      EXPECT_NEAR(float(b.g), want.g, 0.01f * want.a + 2e-3f);
+      EXPECT_NEAR(float(b.b), want.b, 0.01f * want.a + 2e-3f);
+      EXPECT_NEAR(float(b.a), want.a, 0.6f / 255.0f);
     }
   }
   fs::remove_all(dir);
@@ -224,9 +248,11 @@ TEST(ColourTest, WeReadWhatOiiotoolWrites) {
               0);
     const Image image = readPng(png);
     ASSERT_EQ(image.pixels.size(), 4u);
+    // Premultiplied linear: the straight colour's codes (within oiiotool's rounding) and alpha.
     const glm::vec4 p = image.pixels[0];
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(p[c], straight[c] * a, 0.01f * a) << c;
-    EXPECT_NEAR(p.a, a, 0.5f / 255.0f);
+    EXPECT_EQ(std::lround(p.a * 255.0f), std::lround(a * 255.0f));
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(int(encodeSrgb8(p[c] / p.a)), srgbCode(straight[c]), 1) << c;
   }
   fs::remove_all(dir);
 }

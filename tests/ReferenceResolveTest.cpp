@@ -7,6 +7,7 @@
 #include "TestScenes.h"
 #include "deepimage/Composite.h"
 #include "deepimage/ReferenceResolve.h"
+#include "deepimage/Srgb.h"
 
 namespace deepimage::test {
 namespace {
@@ -50,7 +51,8 @@ TEST(ReferenceResolve, PlanesCompositeToTheClosedForm) {
     glm::dvec3 expected(0.0);
     double visibility = 1.0;
     for (const Layer& l : sorted) {
-      expected += glm::dvec3(l.color) * double(l.color.a) * visibility;
+      // Material colours are sRGB: they shade (and composite) as their linear values.
+      expected += glm::dvec3(srgbToLinear(glm::vec3(l.color))) * double(l.color.a) * visibility;
       visibility *= 1.0 - double(l.color.a);
     }
     expected += glm::dvec3(background) * visibility;

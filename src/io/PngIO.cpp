@@ -9,6 +9,7 @@
 #include "deepimage/Error.h"
 #include "deepimage/Fragment.h"
 #include "deepimage/ImageIO.h"
+#include "io/SrgbEncodeFast.h"
 
 namespace deepimage {
 namespace {
@@ -33,7 +34,10 @@ uint32_t straightSrgb8(glm::vec4 c) {
     straight = c;
   else if (a > 0.0f)
     straight = glm::vec4(glm::vec3(c) / a, a);
-  return packSrgb8Alpha8(straight);
+  // packSrgb8Alpha8, with the bulk encoder.
+  const uint32_t alpha = uint32_t(glm::clamp(a, 0.0f, 1.0f) * 255.0f + 0.5f);
+  return encodeSrgb8Fast(straight.r) | (encodeSrgb8Fast(straight.g) << 8) |
+         (encodeSrgb8Fast(straight.b) << 16) | (alpha << 24);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "deepimage/Error.h"
 #include "deepimage/Srgb.h"
+#include "io/SrgbEncodeFast.h"
 
 namespace deepimage {
 
@@ -59,7 +60,7 @@ std::vector<uint8_t> downsample(std::span<const uint8_t> src, int width, int hei
         }
       }
       uint8_t* q = &dst[(static_cast<size_t>(y) * dstWidth + x) * 4];
-      for (int c = 0; c < 3; ++c) q[c] = static_cast<uint8_t>(encodeSrgb8(sum[c]));
+      for (int c = 0; c < 3; ++c) q[c] = static_cast<uint8_t>(encodeSrgb8Fast(sum[c]));
       q[3] = static_cast<uint8_t>(std::clamp(std::lround(sum[3]), 0l, 255l));
     }
   }
