@@ -5,11 +5,13 @@
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
+#include <exception>
 #include <iostream>
 #include <map>
 #include <set>
@@ -103,6 +105,7 @@ class MeshFileLoader {
   // ---- materials and textures ----
 
   void convertMaterials(const aiScene& ai) {
+    std::vector<unsigned> textureAlone;  // materials with colour 0 beside a texture
     for (unsigned i = 0; i < ai.mNumMaterials; ++i) {
       const aiMaterial& m = *ai.mMaterials[i];
       Material mat;
@@ -133,15 +136,53 @@ class MeshFileLoader {
       if (m.GetTexture(aiTextureType_DIFFUSE, 0, &texPath) == AI_SUCCESS ||
           m.GetTexture(aiTextureType_BASE_COLOR, 0, &texPath) == AI_SUCCESS) {
         mat.diffuseTexture = textureFor(ai, texPath.C_Str(), mat.name);
-        // The texture is multiplied by the base colour. Some exporters (Crytek Sponza's Maya
-        // export) write Kd 0 0 0 beside map_Kd meaning "the texture alone": read that as white,
-        // or as light grey when the texture is missing so that the geometry stays visible.
-        if (glm::vec3(mat.baseColor) == glm::vec3(0.0f))
-          mat.baseColor = glm::vec4(glm::vec3(mat.diffuseTexture >= 0 ? 1.0f : kMissingGrey), 1);
+        if (glm::vec3(mat.baseColor) == glm::vec3(0.0f)) textureAlone.push_back(i);
       }
       mScene.materials.push_back(std::move(mat));
     }
+    decodePendingTextures();
+    // The texture is multiplied by the base colour. Some exporters (Crytek Sponza's Maya
+    // export) write Kd 0 0 0 beside map_Kd meaning "the texture alone": read that as white,
+    // or as light grey when the texture is missing so that the geometry stays visible.
+    for (unsigned i : textureAlone) {
+      Material& mat = mScene.materials[i];
+      mat.baseColor = glm::vec4(glm::vec3(mat.diffuseTexture >= 0 ? 1.0f : kMissingGrey), 1);
+    }
     if (mScene.materials.empty()) mScene.materials.push_back(Material{"default"});
+  }
+
+  // The texture files found by textureFor, decoded (and their mip chains built) in parallel
+  // into the slots reserved for them; those that fail are dropped with a warning, in order.
+  void decodePendingTextures() {
+    std::vector<std::exception_ptr> failures(mPending.size());
+    std::vector<std::string> problems(mPending.size());
+    tbb::parallel_for(size_t(0), mPending.size(), [&](size_t i) {
+      try {
+        mScene.textures[mPending[i].slot] = loadTexture(mPending[i].path);
+      } catch (const FileError& e) {
+        problems[i] = e.what();
+      } catch (...) {
+        failures[i] = std::current_exception();
+      }
+    });
+    for (const std::exception_ptr& f : failures)
+      if (f) std::rethrow_exception(f);
+    std::vector<int32_t> remap(mScene.textures.size());
+    std::vector<bool> failed(mScene.textures.size(), false);
+    for (size_t i = 0; i < mPending.size(); ++i) {
+      if (problems[i].empty()) continue;
+      failed[mPending[i].slot] = true;
+      warn(mPath, "texture of material '" + mPending[i].material + "' unusable: " + problems[i]);
+    }
+    std::vector<Texture> kept;
+    for (size_t t = 0; t < mScene.textures.size(); ++t) {
+      remap[t] = failed[t] ? -1 : int32_t(kept.size());
+      if (!failed[t]) kept.push_back(std::move(mScene.textures[t]));
+    }
+    mScene.textures = std::move(kept);
+    for (Material& m : mScene.materials)
+      if (m.diffuseTexture >= 0) m.diffuseTexture = remap[size_t(m.diffuseTexture)];
+    mPending.clear();
   }
 
   // Each texture is decoded once per file however many materials use it.
@@ -158,12 +199,10 @@ class MeshFileLoader {
       warn(mPath, "texture '" + reference + "' of material '" + material +
                       "' not found; the material renders untextured");
     } else {
-      try {
-        mScene.textures.push_back(loadTexture(resolved));
-        index = static_cast<int32_t>(mScene.textures.size() - 1);
-      } catch (const FileError& e) {
-        warn(mPath, std::string("texture of material '") + material + "' unusable: " + e.what());
-      }
+      // A slot now, the pixels by decodePendingTextures.
+      index = static_cast<int32_t>(mScene.textures.size());
+      mScene.textures.emplace_back();
+      mPending.push_back({size_t(index), resolved, material});
     }
     mTextureByPath[key] = index;
     return index;
@@ -293,6 +332,12 @@ class MeshFileLoader {
   bool mObj;
   Scene mScene;
   std::map<std::string, int32_t> mTextureByPath;
+  struct PendingTexture {
+    size_t slot;  // in mScene.textures
+    fs::path path;
+    std::string material;  // the first to use it, for a warning
+  };
+  std::vector<PendingTexture> mPending;
 };
 
 }  // namespace
