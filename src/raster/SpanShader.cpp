@@ -8,6 +8,7 @@
 #include <hwy/highway.h>
 
 #include "deepimage/Srgb.h"
+#include "io/SrgbEncodeFast.h"
 #include "raster/MipLog2.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -46,30 +47,32 @@ HWY_INLINE void pack(VF r, VF g, VF b, VF a, uint32_t* out) {
   hn::StoreU(packed, di, reinterpret_cast<int32_t*>(out));
 }
 
-// encodeSrgb8: the same binary search over kSrgbThreshold, a step per level; the first two
-// levels' thresholds are three constants, the rest are gathered.
-HWY_INLINE hn::Vec<DI> encodeSrgb(VF x) {
+// encodeSrgb8Fast a vector at a time (SrgbEncodeFast.h): the code of x's 16-bit bucket (a byte,
+// gathered as a word at its offset), plus one where x reaches the next threshold; 255 from 1.0
+// up, 0 for zero, negatives and NaN. The same count of thresholds as encodeSrgb8.
+HWY_INLINE hn::Vec<DI> encodeSrgb(VF x, const detail::SrgbBuckets& buckets) {
   const DF df;
   const DI di;
-  const auto top = hn::RebindMask(di, hn::Ge(x, hn::Set(df, kSrgbThreshold[128])));
-  auto code = hn::IfThenElseZero(top, hn::Set(di, 128));
-  const VF second = hn::IfThenElse(hn::RebindMask(df, top), hn::Set(df, kSrgbThreshold[192]),
-                                   hn::Set(df, kSrgbThreshold[64]));
-  code = hn::Add(code, hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(x, second)), hn::Set(di, 64)));
-  for (int32_t step = 32; step > 0; step >>= 1) {
-    const auto probe = hn::Add(code, hn::Set(di, step));
-    const VF threshold = hn::GatherIndex(df, kSrgbThreshold, probe);
-    code = hn::IfThenElse(hn::RebindMask(di, hn::Ge(x, threshold)), probe, code);
-  }
-  return code;
+  const auto inside =
+      hn::RebindMask(di, hn::And(hn::Lt(hn::Zero(df), x), hn::Lt(x, hn::Set(df, 1.0f))));
+  const auto bucket = hn::IfThenElseZero(inside, hn::ShiftRight<16>(hn::BitCast(di, x)));
+  const auto lowest =
+      hn::And(hn::GatherOffset(di, reinterpret_cast<const int32_t*>(buckets.lowest), bucket),
+              hn::Set(di, 0xff));
+  const VF above = hn::GatherIndex(df, buckets.threshold, hn::Add(lowest, hn::Set(di, 1)));
+  const auto code =
+      hn::Add(lowest, hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(x, above)), hn::Set(di, 1)));
+  const auto top = hn::RebindMask(di, hn::Ge(x, hn::Set(df, 1.0f)));
+  return hn::IfThenElse(top, hn::Set(di, 255), hn::IfThenElseZero(inside, code));
 }
 
 // packSrgb8Alpha8: RGB encoded, alpha as a code.
-HWY_INLINE void packSrgb(VF r, VF g, VF b, VF a, uint32_t* out) {
+HWY_INLINE void packSrgb(VF r, VF g, VF b, VF a, const detail::SrgbBuckets& buckets,
+                         uint32_t* out) {
   const DI di;
   const auto packed =
-      hn::Or(hn::Or(encodeSrgb(r), hn::ShiftLeft<8>(encodeSrgb(g))),
-             hn::Or(hn::ShiftLeft<16>(encodeSrgb(b)), hn::ShiftLeft<24>(quantize(a))));
+      hn::Or(hn::Or(encodeSrgb(r, buckets), hn::ShiftLeft<8>(encodeSrgb(g, buckets))),
+             hn::Or(hn::ShiftLeft<16>(encodeSrgb(b, buckets)), hn::ShiftLeft<24>(quantize(a))));
   hn::StoreU(packed, di, reinterpret_cast<int32_t*>(out));
 }
 
@@ -243,6 +246,7 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
   const DF df;
   const int lanes = int(hn::Lanes(df));
   const int n = in.n;
+  const detail::SrgbBuckets& buckets = detail::srgbBuckets();
   // 1 / perspective and the interpolation of per-vertex a0..a2 (a / w already) at b.
   auto at = [&](VF b0, VF b1, VF b2, const float* aW, VF invPerspective) {
     return hn::Mul(dot3(b0, b1, b2, aW), invPerspective);
@@ -299,7 +303,7 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
       if (s.textured) rgba[c] = hn::Mul(rgba[c], texel[c]);
       if (c < 3 && s.mode == SpanMode::Lit) rgba[c] = hn::Mul(rgba[c], factor[c]);
     }
-    packSrgb(rgba[0], rgba[1], rgba[2], rgba[3], out.rgba + k);
+    packSrgb(rgba[0], rgba[1], rgba[2], rgba[3], buckets, out.rgba + k);
   }
 }
 
