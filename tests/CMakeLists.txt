@@ -19,6 +19,8 @@ add_executable(deepimage_tests
   ProceduralScenesTest.cpp
   LoaderTest.cpp
   TextureTest.cpp
+  NormalsTest.cpp
+  ColourTest.cpp
   CliTest.cpp
   WritePathTest.cpp
   HostileInputTest.cpp

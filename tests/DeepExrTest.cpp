@@ -127,7 +127,7 @@ void writeRaw(const fs::path& path, int width, int height, const std::vector<std
 
 // Premultiplied R, G, B, A, Z of a fragment, for writeRaw.
 std::vector<float> premultiplied(const Fragment& f) {
-  const glm::vec4 c = deepimage::unpackRgba8(f.rgba);
+  const glm::vec4 c = deepimage::unpackSrgb8Alpha8(f.rgba);
   return {c.r * c.a, c.g * c.a, c.b * c.a, c.a, f.depth};
 }
 
@@ -269,8 +269,8 @@ TEST(DeepExr, MissingAlphaIsOpaqueAndExtraChannelsAreNoted) {
   deepimage::DeepReadReport report;
   const DeepImage back = deepimage::readDeepExr(path, &report);
   ASSERT_EQ(back.fragmentCount(), 2u);
-  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({1.0f, 0.5f, 0.0f, 1.0f}), 2.0f}));
-  EXPECT_EQ(back.pixel(0)[1], (Fragment{deepimage::packRgba8({0.0f, 0.0f, 1.0f, 1.0f}), 5.0f}));
+  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packSrgb8Alpha8({1.0f, 0.5f, 0.0f, 1.0f}), 2.0f}));
+  EXPECT_EQ(back.pixel(0)[1], (Fragment{deepimage::packSrgb8Alpha8({0.0f, 0.0f, 1.0f, 1.0f}), 5.0f}));
   std::string notes;
   for (const auto& n : report.notes) notes += n + "\n";
   EXPECT_NE(notes.find("ignored channels: id"), std::string::npos) << notes;
@@ -282,7 +282,7 @@ glm::vec4 flattenPixel(std::span<const Fragment> fragments) {
   glm::vec3 colour(0.0f);
   float alpha = 0.0f;
   for (const Fragment& f : fragments) {
-    const glm::vec4 c = deepimage::unpackRgba8(f.rgba);
+    const glm::vec4 c = deepimage::unpackSrgb8Alpha8(f.rgba);
     colour += (1.0f - alpha) * c.a * glm::vec3(c);
     alpha += (1.0f - alpha) * c.a;
   }
@@ -301,7 +301,7 @@ TEST(DeepExr, ALoneVolumeSampleIsOneFragmentAtItsFront) {
   const DeepImage back =
       readRawPixel("volume.exr", {{0.25f, 0.25f, 0.25f, 0.5f, 3.0f, 4.0f}}, &report);
   ASSERT_EQ(back.fragmentCount(), 1u);
-  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({0.5f, 0.5f, 0.5f, 0.5f}), 3.0f}));
+  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packSrgb8Alpha8({0.5f, 0.5f, 0.5f, 0.5f}), 3.0f}));
   ASSERT_EQ(report.notes.size(), 1u);
   EXPECT_NE(report.notes[0].find("1 volume samples"), std::string::npos) << report.notes[0];
 }
@@ -334,7 +334,7 @@ TEST(DeepExr, AnOpaquePointInsideAVolumeHidesItsBackPart) {
 
   const DeepImage front = readRawPixel(
       "front.exr", {{0.0f, 0.0f, 0.5f, 0.5f, 1.0f, 2.0f}, {0.0f, 1.0f, 0.0f, 1.0f, 1.0f, 1.0f}});
-  EXPECT_EQ(front.pixel(0)[0].rgba, deepimage::packRgba8({0.0f, 1.0f, 0.0f, 1.0f}));
+  EXPECT_EQ(front.pixel(0)[0].rgba, deepimage::packSrgb8Alpha8({0.0f, 1.0f, 0.0f, 1.0f}));
 }
 
 TEST(DeepExr, CoincidentVolumeSamplesMergeByOpticalDepth) {
@@ -343,7 +343,7 @@ TEST(DeepExr, CoincidentVolumeSamplesMergeByOpticalDepth) {
   const DeepImage back = readRawPixel(
       "merge.exr", {{0.5f, 0.0f, 0.0f, 0.5f, 1.0f, 2.0f}, {0.0f, 0.0f, 0.5f, 0.5f, 1.0f, 2.0f}});
   ASSERT_EQ(back.fragmentCount(), 1u);
-  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packRgba8({0.5f, 0.0f, 0.5f, 0.75f}), 1.0f}));
+  EXPECT_EQ(back.pixel(0)[0], (Fragment{deepimage::packSrgb8Alpha8({0.5f, 0.0f, 0.5f, 0.75f}), 1.0f}));
 }
 
 TEST(DeepExr, OverlappingVolumesFlattenAsOneMedium) {
@@ -474,9 +474,14 @@ TEST(DeepExr, CliInfoAndFlatten) {
   ASSERT_EQ(flat.pixels.size(), sorted.pixelCount());
   for (size_t p = 0; p < sorted.pixelCount(); ++p) {
     const glm::vec4 want = deepimage::compositeOver(sorted.pixel(p), {0.0f, 0.0f, 0.0f, 1.0f});
-    for (int c = 0; c < 4; ++c)
-      EXPECT_NEAR(flat.pixels[p][c], std::clamp(want[c], 0.0f, 1.0f), 1.0f / 255.0f + 1e-6f)
+    // Opaque: the PNG holds each channel's sRGB code, which readPng decodes exactly; flatten
+    // composites the file's float samples (rounding apart from the fragments'), so one code.
+    for (int c = 0; c < 3; ++c)
+      EXPECT_LE(std::abs(int(deepimage::encodeSrgb8(flat.pixels[p][c])) -
+                         int(deepimage::encodeSrgb8(want[c]))),
+                1)
           << "pixel " << p;
+    EXPECT_NEAR(flat.pixels[p].a, std::clamp(want.a, 0.0f, 1.0f), 0.5f / 255.0f + 1e-6f);
   }
 
   const fs::path bad = dir / "bad.exr";

@@ -13,6 +13,7 @@
 #include "RenderEmbree.h"
 #include "RenderGl.h"
 #include "Report.h"
+#include "SceneOverrides.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
@@ -46,6 +47,7 @@ struct RenderOptions {
   bool quiet = false;
   std::string glInterpolation = "exact";
   std::string glResolve = "fragment";
+  SceneOverrides overrides;
 };
 
 int runRender(const RenderOptions& o) {
@@ -62,6 +64,7 @@ int runRender(const RenderOptions& o) {
   if (!std::isfinite(o.earlyExit)) throw Error("--early-exit: expected a number in [0, 0.99]");
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
+  o.overrides.check();
   const LfbLayout layout = o.lfb.parsedLayout();
   const LfbOptions lfbOptions = o.lfb.options();
   ResolveOptions resolve;
@@ -83,7 +86,7 @@ int runRender(const RenderOptions& o) {
   if (o.backend == "embree") {
     return runRenderEmbree({o.scene, o.view, size, o.output, o.statsJson, o.deepOut, o.deepHalf,
                             o.threads, shading, cull, resolve.op, o.earlyExit, o.quiet,
-                            o.bvhQuality});
+                            o.bvhQuality, o.overrides});
   }
   if (o.backend == "gl") checkGlRenderOptions(layout, resolve, o.threads);
 
@@ -92,7 +95,8 @@ int runRender(const RenderOptions& o) {
   const auto total = Clock::now();
   auto t = Clock::now();
   progress.stage("loading " + o.scene);
-  const Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
+  Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
+  o.overrides.apply(scene);
   const View& view = findView(scene, o.view);
   stages.add("load scene", ms(t));
 
@@ -220,6 +224,7 @@ CommandRun addRenderCommand(CLI::App& app) {
                   "Also write every fragment as a deep OpenEXR file (premultiplied RGBA, Z)");
   cmd->add_flag("--deep-half", o->deepHalf, "Half-float colour channels in --deep-out");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
+  o->overrides.add(*cmd);
   return [o, cmd] {
     if (o->backend == "embree") refuseLfbOnlyOptions(*cmd);
     if (o->backend != "embree" && cmd->get_option("--bvh-quality")->count() > 0)

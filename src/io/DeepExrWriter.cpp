@@ -35,9 +35,10 @@ Imf::DeepImageState stateOf(const DeepImage& sorted) {
   return Imf::DIS_TIDY;
 }
 
-// Premultiplied R, G, B, A of a fragment, as the file holds colour.
+// Linear premultiplied R, G, B, A of a fragment, as OpenEXR means: the fragment's sRGB codes
+// decoded, times alpha.
 std::array<float, 4> premultiplied(const Fragment& f) {
-  const glm::vec4 c = unpackRgba8(f.rgba);
+  const glm::vec4 c = unpackSrgb8Alpha8(f.rgba);
   return {c.r * c.a, c.g * c.a, c.b * c.a, c.a};
 }
 

@@ -7,6 +7,8 @@
 #include <hwy/foreach_target.h>  // before highway.h
 #include <hwy/highway.h>
 
+#include "deepimage/Srgb.h"
+#include "io/SrgbEncodeFast.h"
 #include "raster/MipLog2.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -36,11 +38,41 @@ HWY_INLINE hn::Vec<DI> quantize(VF x) {
   return hn::ConvertTo(DI(), hn::IfThenElseZero(hn::Eq(x, x), x));
 }
 
+// packRgba8: four codes as they are.
 HWY_INLINE void pack(VF r, VF g, VF b, VF a, uint32_t* out) {
   const DI di;
   const auto packed =
       hn::Or(hn::Or(quantize(r), hn::ShiftLeft<8>(quantize(g))),
              hn::Or(hn::ShiftLeft<16>(quantize(b)), hn::ShiftLeft<24>(quantize(a))));
+  hn::StoreU(packed, di, reinterpret_cast<int32_t*>(out));
+}
+
+// encodeSrgb8Fast a vector at a time (SrgbEncodeFast.h): the code of x's 16-bit bucket (a byte,
+// gathered as a word at its offset), plus one where x reaches the next threshold; 255 from 1.0
+// up, 0 for zero, negatives and NaN. The same count of thresholds as encodeSrgb8.
+HWY_INLINE hn::Vec<DI> encodeSrgb(VF x, const detail::SrgbBuckets& buckets) {
+  const DF df;
+  const DI di;
+  const auto inside =
+      hn::RebindMask(di, hn::And(hn::Lt(hn::Zero(df), x), hn::Lt(x, hn::Set(df, 1.0f))));
+  const auto bucket = hn::IfThenElseZero(inside, hn::ShiftRight<16>(hn::BitCast(di, x)));
+  const auto lowest =
+      hn::And(hn::GatherOffset(di, reinterpret_cast<const int32_t*>(buckets.lowest), bucket),
+              hn::Set(di, 0xff));
+  const VF above = hn::GatherIndex(df, buckets.threshold, hn::Add(lowest, hn::Set(di, 1)));
+  const auto code =
+      hn::Add(lowest, hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(x, above)), hn::Set(di, 1)));
+  const auto top = hn::RebindMask(di, hn::Ge(x, hn::Set(df, 1.0f)));
+  return hn::IfThenElse(top, hn::Set(di, 255), hn::IfThenElseZero(inside, code));
+}
+
+// packSrgb8Alpha8: RGB encoded, alpha as a code.
+HWY_INLINE void packSrgb(VF r, VF g, VF b, VF a, const detail::SrgbBuckets& buckets,
+                         uint32_t* out) {
+  const DI di;
+  const auto packed =
+      hn::Or(hn::Or(encodeSrgb(r, buckets), hn::ShiftLeft<8>(encodeSrgb(g, buckets))),
+             hn::Or(hn::ShiftLeft<16>(encodeSrgb(b, buckets)), hn::ShiftLeft<24>(quantize(a))));
   hn::StoreU(packed, di, reinterpret_cast<int32_t*>(out));
 }
 
@@ -93,7 +125,8 @@ HWY_INLINE VF mipLog2(VF x) {
   return hn::Add(hn::ConvertTo(df, e), hn::Mul(hn::Mul(s, p), hn::Set(df, k::kInvLn2)));
 }
 
-// Texture::sampleLevel for each lane's level: bilinear with GL_REPEAT, channels in 0..1.
+// Texture::sampleLevel for each lane's level: texels decoded to linear (kSrgbDecode gathers
+// and alpha / 255), then bilinear with GL_REPEAT.
 HWY_INLINE void sampleLevel(const SpanTexture& tex, hn::Vec<DI> level, VF u, VF v, VF out[4]) {
   const DF df;
   const DI di;
@@ -130,14 +163,15 @@ HWY_INLINE void sampleLevel(const SpanTexture& tex, hn::Vec<DI> level, VF u, VF 
   const auto t11 = hn::GatherIndex(di, texels, hn::Add(row1, x1));
   const auto byte = hn::Set(di, 0xff);
   auto channel = [&](hn::Vec<DI> texel, int c) {
-    return hn::ConvertTo(df, hn::And(hn::ShiftRightSame(texel, 8 * c), byte));
+    const auto code = hn::And(hn::ShiftRightSame(texel, 8 * c), byte);
+    if (c < 3) return hn::GatherIndex(df, kSrgbDecode, code);
+    return hn::Mul(hn::ConvertTo(df, code), hn::Set(df, 1.0f / 255.0f));
   };
   for (int c = 0; c < 4; ++c) {
     VF acc = hn::Mul(channel(t00, c), w00);
     acc = hn::Add(acc, hn::Mul(channel(t10, c), w10));
     acc = hn::Add(acc, hn::Mul(channel(t01, c), w01));
-    acc = hn::Add(acc, hn::Mul(channel(t11, c), w11));
-    out[c] = hn::Mul(acc, hn::Set(df, 1.0f / 255.0f));
+    out[c] = hn::Add(acc, hn::Mul(channel(t11, c), w11));
   }
 }
 
@@ -212,6 +246,7 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
   const DF df;
   const int lanes = int(hn::Lanes(df));
   const int n = in.n;
+  const detail::SrgbBuckets& buckets = detail::srgbBuckets();
   // 1 / perspective and the interpolation of per-vertex a0..a2 (a / w already) at b.
   auto at = [&](VF b0, VF b1, VF b2, const float* aW, VF invPerspective) {
     return hn::Mul(dot3(b0, b1, b2, aW), invPerspective);
@@ -268,7 +303,7 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
       if (s.textured) rgba[c] = hn::Mul(rgba[c], texel[c]);
       if (c < 3 && s.mode == SpanMode::Lit) rgba[c] = hn::Mul(rgba[c], factor[c]);
     }
-    pack(rgba[0], rgba[1], rgba[2], rgba[3], out.rgba + k);
+    packSrgb(rgba[0], rgba[1], rgba[2], rgba[3], buckets, out.rgba + k);
   }
 }
 

@@ -148,7 +148,7 @@ void intersect(const Primitive& p, const Ray& ray, float t0, float t1, std::vect
                    : intersectQuad(ray, p.corner[0], p.corner[1], p.corner[2], p.corner[3], t0, t1);
       if (!h) return;
       glm::vec4 c(0.0f);
-      for (int i = 0; i < 4; ++i) c += h->weights[size_t(i)] * unpackRgba8(p.rgba[i]);
+      for (int i = 0; i < 4; ++i) c += h->weights[size_t(i)] * unpackSrgb8Alpha8(p.rgba[i]);
       hits.push_back({h->t, c, p.id});
       return;
     }
@@ -158,7 +158,7 @@ void intersect(const Primitive& p, const Ray& ray, float t0, float t1, std::vect
       if (!h) return;
       const auto w = bilinearWeights(h->u, h->v);
       glm::vec4 c(0.0f);
-      for (int i = 0; i < 4; ++i) c += w[size_t(i)] * unpackRgba8(p.rgba[i]);
+      for (int i = 0; i < 4; ++i) c += w[size_t(i)] * unpackSrgb8Alpha8(p.rgba[i]);
       hits.push_back({h->t, c, p.id});
       return;
     }
@@ -319,7 +319,7 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
                         const size_t p = size_t(iy) * size_t(image.width()) + size_t(ix);
                         for (uint64_t f = image.offsets()[p]; f < image.offsets()[p + 1]; ++f) {
                           const float t = PrismWalls::depth(frags[f].depth).at(ray);
-                          if (t >= t0 && t < t1) hits.push_back({t, unpackRgba8(frags[f].rgba), f});
+                          if (t >= t0 && t < t1) hits.push_back({t, unpackSrgb8Alpha8(frags[f].rgba), f});
                         }
                         return true;
                       });

@@ -5,11 +5,13 @@
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
+#include <exception>
 #include <iostream>
 #include <map>
 #include <set>
@@ -18,7 +20,9 @@
 
 #include "deepimage/Error.h"
 #include "deepimage/SceneLoader.h"
+#include "deepimage/Srgb.h"
 #include "scene/loaders/LoaderDetail.h"
+#include "scene/loaders/MeshNormals.h"
 
 namespace deepimage {
 
@@ -47,17 +51,19 @@ void warn(const fs::path& file, const std::string& message) {
 
 class MeshFileLoader {
  public:
-  explicit MeshFileLoader(const fs::path& path) : mPath(path), mFolder(path.parent_path()) {}
+  explicit MeshFileLoader(const fs::path& path)
+      : mPath(path),
+        mFolder(path.parent_path()),
+        mGltf(lowerExtension(path) == ".gltf" || lowerExtension(path) == ".glb"),
+        mObj(lowerExtension(path) == ".obj") {}
 
   Scene load() {
     checkStructure();
     Assimp::Importer importer;
     // Point and line primitives are kept (no SortByPType) so that they can be reported.
-    unsigned flags =
-        aiProcess_Triangulate | aiProcess_ValidateDataStructure | aiProcess_GenSmoothNormals;
-    // Assimp's OBJ reader gives every face corner its own vertex; PLY and glTF are indexed
-    // already, and joining costs seconds on the 871k-triangle dragon for nothing.
-    if (lowerExtension(mPath) == ".obj") flags |= aiProcess_JoinIdenticalVertices;
+    // Missing normals are made here (MeshNormals.h), not by assimp's GenSmoothNormals, whose
+    // sums follow the order of the faces.
+    unsigned flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
     const aiScene* ai = importer.ReadFile(mPath.string(), flags);
     if (!ai) fail(std::string("assimp: ") + importer.GetErrorString());
     if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail("assimp: the file is incomplete");
@@ -99,6 +105,7 @@ class MeshFileLoader {
   // ---- materials and textures ----
 
   void convertMaterials(const aiScene& ai) {
+    std::vector<unsigned> textureAlone;  // materials with colour 0 beside a texture
     for (unsigned i = 0; i < ai.mNumMaterials; ++i) {
       const aiMaterial& m = *ai.mMaterials[i];
       Material mat;
@@ -112,6 +119,11 @@ class MeshFileLoader {
       if (m.Get(AI_MATKEY_BASE_COLOR, diffuse) != AI_SUCCESS)
         m.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
       mat.baseColor = glm::clamp(glm::vec4(diffuse.r, diffuse.g, diffuse.b, 1.0f), 0.0f, 1.0f);
+      // Material colours are sRGB here as everywhere (shading decodes them); glTF's factor is
+      // linear by its specification, so it is encoded to come back as given.
+      if (mGltf)
+        for (int c = 0; c < 3; ++c)
+          mat.baseColor[c] = float(linearToSrgb(double(mat.baseColor[c])));
       float opacity = diffuse.a;
       m.Get(AI_MATKEY_OPACITY, opacity);
       aiString alphaMode;
@@ -124,15 +136,54 @@ class MeshFileLoader {
       if (m.GetTexture(aiTextureType_DIFFUSE, 0, &texPath) == AI_SUCCESS ||
           m.GetTexture(aiTextureType_BASE_COLOR, 0, &texPath) == AI_SUCCESS) {
         mat.diffuseTexture = textureFor(ai, texPath.C_Str(), mat.name);
-        // The texture is multiplied by the base colour. Some exporters (Crytek Sponza's Maya
-        // export) write Kd 0 0 0 beside map_Kd meaning "the texture alone": read that as white,
-        // or as light grey when the texture is missing so that the geometry stays visible.
-        if (glm::vec3(mat.baseColor) == glm::vec3(0.0f))
-          mat.baseColor = glm::vec4(glm::vec3(mat.diffuseTexture >= 0 ? 1.0f : kMissingGrey), 1);
+        if (glm::vec3(mat.baseColor) == glm::vec3(0.0f)) textureAlone.push_back(i);
       }
       mScene.materials.push_back(std::move(mat));
     }
+    decodePendingTextures();
+    // The texture is multiplied by the base colour. Some exporters (Crytek Sponza's Maya
+    // export) write Kd 0 0 0 beside map_Kd meaning "the texture alone": read that as white,
+    // or as light grey when the texture is missing so that the geometry stays visible.
+    for (unsigned i : textureAlone) {
+      Material& mat = mScene.materials[i];
+      mat.baseColor = glm::vec4(glm::vec3(mat.diffuseTexture >= 0 ? 1.0f : kMissingGrey), 1);
+    }
     if (mScene.materials.empty()) mScene.materials.push_back(Material{"default"});
+  }
+
+  // The texture files found by textureFor, decoded (and their mip chains built) in parallel
+  // into the slots reserved for them; those that fail are dropped with a warning, in order.
+  void decodePendingTextures() {
+    std::vector<std::exception_ptr> failures(mPending.size());
+    std::vector<std::string> problems(mPending.size());
+    tbb::parallel_for(size_t(0), mPending.size(), [&](size_t i) {
+      try {
+        mScene.textures[mPending[i].slot] = loadTexture(mPending[i].path);
+      } catch (const FileError& e) {
+        problems[i] = e.what();
+      } catch (...) {
+        failures[i] = std::current_exception();
+      }
+    });
+    for (const std::exception_ptr& f : failures)
+      if (f) std::rethrow_exception(f);
+    std::vector<int32_t> remap(mScene.textures.size());
+    std::vector<bool> failed(mScene.textures.size(), false);
+    for (size_t i = 0; i < mPending.size(); ++i) {
+      if (problems[i].empty()) continue;
+      failed[mPending[i].slot] = true;
+      warn(mPath, "texture of material '" + printable(mPending[i].material) +
+                      "' unusable: " + problems[i]);
+    }
+    std::vector<Texture> kept;
+    for (size_t t = 0; t < mScene.textures.size(); ++t) {
+      remap[t] = failed[t] ? -1 : int32_t(kept.size());
+      if (!failed[t]) kept.push_back(std::move(mScene.textures[t]));
+    }
+    mScene.textures = std::move(kept);
+    for (Material& m : mScene.materials)
+      if (m.diffuseTexture >= 0) m.diffuseTexture = remap[size_t(m.diffuseTexture)];
+    mPending.clear();
   }
 
   // Each texture is decoded once per file however many materials use it.
@@ -151,12 +202,10 @@ class MeshFileLoader {
       warn(mPath, "texture '" + printable(reference) + "' of material '" + printable(material) +
                       "' not found; the material renders untextured");
     } else {
-      try {
-        mScene.textures.push_back(loadTexture(resolved));
-        index = static_cast<int32_t>(mScene.textures.size() - 1);
-      } catch (const FileError& e) {
-        warn(mPath, "texture of material '" + printable(material) + "' unusable: " + e.what());
-      }
+      // A slot now, the pixels by decodePendingTextures.
+      index = static_cast<int32_t>(mScene.textures.size());
+      mScene.textures.emplace_back();
+      mPending.push_back({size_t(index), resolved, material});
     }
     mTextureByPath[key] = index;
     return index;
@@ -261,6 +310,10 @@ class MeshFileLoader {
       if (notTriangles)
         fail(where + ": " + std::to_string(notTriangles) +
              " faces with fewer than 3 vertices (points or lines); only triangles render");
+      // Assimp's OBJ reader gives every face corner its own vertex; PLY and glTF are indexed
+      // already (joining cost seconds on the 871k-triangle dragon for nothing).
+      if (mObj) detail::weldIdenticalVertices(mesh);
+      if (!src.mNormals) detail::generateNormals(mesh);
       mScene.meshes.push_back(std::move(mesh));
     }
   }
@@ -281,8 +334,16 @@ class MeshFileLoader {
 
   fs::path mPath;
   fs::path mFolder;
+  bool mGltf;
+  bool mObj;
   Scene mScene;
   std::map<std::string, int32_t> mTextureByPath;
+  struct PendingTexture {
+    size_t slot;  // in mScene.textures
+    fs::path path;
+    std::string material;  // the first to use it, for a warning
+  };
+  std::vector<PendingTexture> mPending;
 };
 
 }  // namespace
