@@ -67,11 +67,11 @@ struct Scene {
           for (float s : {-1.0f, 1.0f}) {  // front (nearer the eye), then back
             const float depth = -centre.z + s * h;
             const glm::vec3 n = glm::normalize(glm::vec3(d, -s * h));
-            frags.push_back({packRgba8({0.9f * u, 0.3f, 0.9f * v, 0.4f}), depth});
+            frags.push_back({packSrgb8Alpha8({0.9f * u, 0.3f, 0.9f * v, 0.4f}), depth});
             geometry.push_back({encodeOctahedral(s < 0 ? n : -n)});
           }
         }
-        frags.push_back({packRgba8({0.2f + 0.6f * v, 0.2f + 0.6f * u, 0.4f, 1.0f}), planeDepth});
+        frags.push_back({packSrgb8Alpha8({0.2f + 0.6f * v, 0.2f + 0.6f * u, 0.4f, 1.0f}), planeDepth});
         geometry.push_back({encodeOctahedral({0, 0, 1})});
         offsets.push_back(frags.size());
       }

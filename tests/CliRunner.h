@@ -36,4 +36,13 @@ inline std::filesystem::path cliTempDir(const std::string& suite) {
   return dir;
 }
 
+// An empty folder `name` in the suite's scratch folder, for one test.
+inline std::filesystem::path freshCliDir(const std::string& suite, const std::string& name) {
+  const auto dir = cliTempDir(suite) / name;
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 }  // namespace deepimage::test

@@ -49,7 +49,7 @@ struct PlaneDeep {
       for (int x = 0; x < kSize; ++x) {
         const float xWorld = camera.pixelCentre(x, y, 1.0f).x;
         for (size_t i = 0; i < zWorld.size(); ++i) {
-          frags.push_back({packRgba8(colourOf(x, y, int(i))), 10.0f - zWorld[i] - slope * xWorld});
+          frags.push_back({packSrgb8Alpha8(colourOf(x, y, int(i))), 10.0f - zWorld[i] - slope * xWorld});
           geometry.push_back({encodeOctahedral(glm::normalize(glm::vec3(-slope, 0, 1)))});
         }
         offsets.push_back(frags.size());
@@ -104,7 +104,7 @@ TEST(DeepRaycast, ReportsTheShareOfCoveredPixelsLostToLonelyFragments) {
   std::vector<FragmentGeometry> geometry;
   for (size_t p = 0; p < plane.image.pixelCount(); ++p) {
     if (p == 10 * kSize + 10 || p == 30 * kSize + 5) {
-      frags.push_back({packRgba8({1, 0, 0, 1}), 3.0f});
+      frags.push_back({packSrgb8Alpha8({1, 0, 0, 1}), 3.0f});
       geometry.push_back({encodeOctahedral({0, 0, 1})});
     }
     frags.push_back(plane.image.fragments()[p]);

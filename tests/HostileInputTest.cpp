@@ -20,11 +20,7 @@ using deepimage::test::CliResult;
 using deepimage::test::runCli;
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = deepimage::test::cliTempDir("hostile") / name;
-  std::error_code ec;
-  fs::remove_all(dir, ec);
-  fs::create_directories(dir);
-  return dir;
+  return deepimage::test::freshCliDir("hostile", name);
 }
 
 fs::path spit(const fs::path& p, const std::string& text) {

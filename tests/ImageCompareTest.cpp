@@ -10,6 +10,7 @@
 
 #include "CliRunner.h"
 #include "deepimage/ImageIO.h"
+#include "deepimage/Srgb.h"
 #include "util/ImageCompare.h"
 
 namespace deepimage {
@@ -177,9 +178,10 @@ TEST(CompareCli, PrintsOneMetricWritesJsonAndDiff) {
   EXPECT_LT(j["ssim"].get<double>(), 1.0);
   const Image d = readPng(diff);
   EXPECT_EQ(d.width, 24);
-  EXPECT_NEAR(d.pixels[7].r,
-              std::abs(readPng(dir / "a.png").pixels[7].r - readPng(dir / "b.png").pixels[7].r),
-              0.5f / 255.0f);
+  // The difference of the values as stored, written as a PNG (sRGB-encoded) and read back.
+  const float want = std::abs(util::readPremultiplied(dir / "a.png").pixels[7].r -
+                              util::readPremultiplied(dir / "b.png").pixels[7].r);
+  EXPECT_LE(std::abs(int(encodeSrgb8(d.pixels[7].r)) - int(encodeSrgb8(want))), 1);
 }
 
 TEST(CompareCli, RefusesMismatchedSizesAndUnknownMetrics) {

@@ -29,13 +29,8 @@ namespace fs = std::filesystem;
 using deepimage::test::CliResult;
 using deepimage::test::runCli;
 
-// A fresh folder per test.
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = deepimage::test::cliTempDir("writepath") / name;
-  std::error_code ec;
-  fs::remove_all(dir, ec);
-  fs::create_directories(dir);
-  return dir;
+  return deepimage::test::freshCliDir("writepath", name);
 }
 
 std::vector<std::string> entries(const fs::path& dir) {

@@ -26,6 +26,9 @@ void writeImage(const std::filesystem::path& path, const Image& image);
 
 // Reads an 8-bit PNG back as writePng's inverse: sRGB decoded, alpha premultiplied.
 Image readPng(const std::filesystem::path& path);
+// The PNG's stored values as they are (codes / 255, straight alpha, nothing decoded): what
+// tools that measure files, such as ImageMagick's compare, see.
+Image readPngCodes(const std::filesystem::path& path);
 // Reads a flat RGBA OpenEXR as stored (premultiplied); a missing channel reads as 0 (A as 1),
 // pixels outside the data window as 0. A deep file is refused (flatten it first).
 Image readExr(const std::filesystem::path& path);

@@ -83,22 +83,41 @@ void writePng(const std::filesystem::path& path, const Image& image) {
   });
 }
 
-Image readPng(const std::filesystem::path& path) {
+namespace {
+
+// The file's RGBA8 codes, R in the low byte of each word.
+std::vector<uint32_t> readPngWords(const std::filesystem::path& path, int& width, int& height) {
   png_image img{};
   img.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_file(&img, path.c_str()))
     throw FileError(path.string(), std::string("cannot read PNG: ") + img.message);
   img.format = PNG_FORMAT_RGBA;
-  std::vector<uint8_t> data(PNG_IMAGE_SIZE(img));
-  if (!png_image_finish_read(&img, nullptr, data.data(), 0, nullptr))
+  std::vector<uint32_t> words(size_t(img.width) * size_t(img.height));
+  if (!png_image_finish_read(&img, nullptr, words.data(), 0, nullptr))
     throw FileError(path.string(), std::string("cannot read PNG: ") + img.message);
-  Image out(int(img.width), int(img.height));
+  width = int(img.width);
+  height = int(img.height);
+  return words;
+}
+
+}  // namespace
+
+Image readPng(const std::filesystem::path& path) {
+  int w = 0, h = 0;
+  const std::vector<uint32_t> words = readPngWords(path, w, h);
+  Image out(w, h);
   for (size_t i = 0; i < out.pixels.size(); ++i) {
-    uint32_t code;
-    std::memcpy(&code, &data[4 * i], 4);
-    const glm::vec4 c = unpackSrgb8Alpha8(code);
+    const glm::vec4 c = unpackSrgb8Alpha8(words[i]);
     out.pixels[i] = glm::vec4(glm::vec3(c) * c.a, c.a);
   }
+  return out;
+}
+
+Image readPngCodes(const std::filesystem::path& path) {
+  int w = 0, h = 0;
+  const std::vector<uint32_t> words = readPngWords(path, w, h);
+  Image out(w, h);
+  for (size_t i = 0; i < out.pixels.size(); ++i) out.pixels[i] = unpackRgba8(words[i]);
   return out;
 }
 

@@ -140,7 +140,7 @@ Image differenceImage(const Image& a, const Image& b, float scale) {
 
 Image readPremultiplied(const std::filesystem::path& path) {
   if (imageFormatFor(path) == ImageFormat::Exr) return readExr(path);
-  Image image = readPng(path);
+  Image image = readPngCodes(path);
   for (glm::vec4& c : image.pixels) c = glm::vec4(glm::vec3(c) * c.a, c.a);
   return image;
 }

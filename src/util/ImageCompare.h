@@ -56,8 +56,9 @@ double ssimChannel(const Image& a, const Image& b, int channel, const SsimOption
 // |a - b| per premultiplied colour channel times scale, opaque: what `--diff` writes.
 Image differenceImage(const Image& a, const Image& b, float scale = 1.0f);
 
-// An image file as the metrics read it: PNG (straight alpha) multiplied out, flat EXR
-// (premultiplied) as stored. Throws FileError naming the file.
+// An image file as the metrics read it, its values as stored: a PNG's sRGB codes / 255 with
+// their straight alpha multiplied out (as ImageMagick measures a PNG), a flat EXR's linear
+// premultiplied values. Throws FileError naming the file.
 Image readPremultiplied(const std::filesystem::path& path);
 
 }  // namespace deepimage::util
