@@ -22,6 +22,9 @@ class Texture {
   Texture() = default;
   // Takes one level of RGBA8 pixels and builds the mip chain with a box filter.
   Texture(std::string name, int width, int height, std::vector<uint8_t> rgba);
+  // A chain built before (the mesh cache): `texels` holds every level as texels() lays them
+  // out, for the sizes the constructor above makes; throws Error when the count disagrees.
+  static Texture fromChain(std::string name, int width, int height, std::vector<uint32_t> texels);
   // Copies point their levels at their own texels.
   Texture(const Texture& other);
   Texture& operator=(const Texture& other);

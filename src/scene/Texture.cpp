@@ -134,6 +134,30 @@ Texture::Texture(std::string name, int width, int height, std::vector<uint8_t> r
   pointLevelsAtTexels();
 }
 
+Texture Texture::fromChain(std::string name, int width, int height, std::vector<uint32_t> texels) {
+  Texture t;
+  t.mName = std::move(name);
+  if (width <= 0 || height <= 0)
+    throw Error("texture '" + t.mName + "': invalid size " + std::to_string(width) + "x" +
+                std::to_string(height));
+  uint64_t offset = 0;
+  for (int w = width, h = height;; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+    t.mLevels.push_back({w, h, uint32_t(offset), {}});
+    offset += uint64_t(w) * uint64_t(h);
+    if (offset > texels.size()) break;
+    if (w == 1 && h == 1) break;
+  }
+  if (offset != texels.size())
+    throw Error("texture '" + t.mName + "': " + std::to_string(texels.size()) +
+                " texels for the mip chain of a " + std::to_string(width) + "x" +
+                std::to_string(height) + " image");
+  const size_t base = size_t(width) * size_t(height);
+  for (size_t i = 0; i < base && !t.mHasAlpha; ++i) t.mHasAlpha = (texels[i] >> 24) != 255;
+  t.mTexels = std::move(texels);
+  t.pointLevelsAtTexels();
+  return t;
+}
+
 Texture::Texture(const Texture& other)
     : mName(other.mName),
       mTexels(other.mTexels),

@@ -14,6 +14,7 @@
 #include <exception>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <system_error>
@@ -22,6 +23,7 @@
 #include "deepimage/SceneLoader.h"
 #include "deepimage/Srgb.h"
 #include "scene/loaders/LoaderDetail.h"
+#include "scene/loaders/MeshCache.h"
 #include "scene/loaders/MeshNormals.h"
 
 namespace deepimage {
@@ -45,14 +47,42 @@ glm::mat4 toGlm(const aiMatrix4x4& m) {
                    m.b4, m.c4, m.d4);
 }
 
-void warn(const fs::path& file, const std::string& message) {
-  std::cerr << "deepimage: warning: " << file.string() << ": " << message << "\n";
+// Printed now and kept in the record, so that a cached load prints it again.
+void warn(detail::MeshLoadRecord& record, const fs::path& file, const std::string& message) {
+  std::string line = "deepimage: warning: " + file.string() + ": " + message;
+  std::cerr << line << "\n";
+  record.warnings.push_back(std::move(line));
+}
+
+// The tokens after `keyword` on each line that starts with it (OBJ's mtllib).
+std::vector<std::string> statementArguments(std::string_view bytes, std::string_view keyword) {
+  std::vector<std::string> out;
+  size_t at = 0;
+  while (at < bytes.size()) {
+    size_t end = bytes.find('\n', at);
+    if (end == std::string_view::npos) end = bytes.size();
+    std::string_view line = bytes.substr(at, end - at);
+    at = end + 1;
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front())))
+      line.remove_prefix(1);
+    if (line.substr(0, keyword.size()) != keyword || line.size() == keyword.size() ||
+        !std::isspace(static_cast<unsigned char>(line[keyword.size()])))
+      continue;
+    line.remove_prefix(keyword.size());
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back())))
+      line.remove_suffix(1);
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.front())))
+      line.remove_prefix(1);
+    out.emplace_back(line);
+  }
+  return out;
 }
 
 class MeshFileLoader {
  public:
-  explicit MeshFileLoader(const fs::path& path)
-      : mPath(path),
+  MeshFileLoader(const fs::path& path, detail::MeshLoadRecord& record)
+      : mRecord(record),
+        mPath(path),
         mFolder(path.parent_path()),
         mGltf(lowerExtension(path) == ".gltf" || lowerExtension(path) == ".glb"),
         mObj(lowerExtension(path) == ".obj") {}
@@ -100,6 +130,41 @@ class MeshFileLoader {
     if (ext == ".obj") detail::checkObjFile(mPath, bytes);
     if (ext == ".ply") detail::checkPlyFile(mPath, bytes);
     if (ext == ".gltf" || ext == ".glb") detail::checkGltfFile(mPath, bytes, ext == ".glb");
+    recordReferences(bytes, ext);
+  }
+
+  // The files besides textures that assimp reads for this one (the cache's inputs). A missing
+  // material library is warned about by the OBJ check, which the cache cannot replay: such a
+  // file is not cached.
+  void recordReferences(const std::string& bytes, const std::string& ext) {
+    std::error_code ec;
+    if (ext == ".obj") {
+      for (const std::string& name : statementArguments(bytes, "mtllib")) {
+        const fs::path file = mFolder / name;
+        if (fs::is_regular_file(file, ec))
+          mRecord.inputs.push_back(file);
+        else
+          mRecord.cacheable = false;
+      }
+    }
+    if (ext == ".gltf") {
+      const nlohmann::json doc = nlohmann::json::parse(bytes, nullptr, false);
+      for (const char* list : {"buffers", "images"}) {
+        if (!doc.is_object() || !doc.contains(list) || !doc[list].is_array()) continue;
+        for (const nlohmann::json& item : doc[list]) {
+          if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+          const std::string uri = item["uri"].get<std::string>();
+          if (uri.rfind("data:", 0) == 0) continue;
+          // Percent-escaped names are left to assimp; without knowing its file, do not cache.
+          if (uri.find('%') != std::string::npos) mRecord.cacheable = false;
+          const fs::path file = mFolder / uri;
+          if (fs::is_regular_file(file, ec))
+            mRecord.inputs.push_back(file);
+          else
+            mRecord.missing.push_back(file);
+        }
+      }
+    }
   }
 
   // ---- materials and textures ----
@@ -172,7 +237,8 @@ class MeshFileLoader {
     for (size_t i = 0; i < mPending.size(); ++i) {
       if (problems[i].empty()) continue;
       failed[mPending[i].slot] = true;
-      warn(mPath, "texture of material '" + mPending[i].material + "' unusable: " + problems[i]);
+      warn(mRecord, mPath,
+           "texture of material '" + mPending[i].material + "' unusable: " + problems[i]);
     }
     std::vector<Texture> kept;
     for (size_t t = 0; t < mScene.textures.size(); ++t) {
@@ -192,12 +258,14 @@ class MeshFileLoader {
       return embeddedTexture(*embedded, reference);
 
     fs::path resolved = resolveTexture(reference);
+    recordTexture(reference, resolved);
     const std::string key = resolved.empty() ? "?" + reference : resolved.string();
     if (auto it = mTextureByPath.find(key); it != mTextureByPath.end()) return it->second;
     int32_t index = -1;
     if (resolved.empty()) {
-      warn(mPath, "texture '" + reference + "' of material '" + material +
-                      "' not found; the material renders untextured");
+      warn(mRecord, mPath,
+           "texture '" + reference + "' of material '" + material +
+               "' not found; the material renders untextured");
     } else {
       // A slot now, the pixels by decodePendingTextures.
       index = static_cast<int32_t>(mScene.textures.size());
@@ -219,6 +287,22 @@ class MeshFileLoader {
     for (const fs::path& c : candidates)
       if (fs::is_regular_file(c, ec)) return c.lexically_normal();
     return {};
+  }
+
+  // The cache's view of a texture lookup: the file used, and every candidate before it that
+  // was absent (so that a texture appearing later invalidates the entry).
+  void recordTexture(std::string reference, const fs::path& resolved) {
+    std::replace(reference.begin(), reference.end(), '\\', '/');
+    const fs::path given(reference);
+    const fs::path candidates[] = {given.is_absolute() ? given : mFolder / given,
+                                   mFolder / given.filename()};
+    for (const fs::path& c : candidates) {
+      if (!resolved.empty() && c.lexically_normal() == resolved) {
+        mRecord.inputs.push_back(resolved);
+        return;
+      }
+      mRecord.missing.push_back(c);
+    }
   }
 
   int32_t embeddedTexture(const aiTexture& tex, const std::string& reference) {
@@ -245,7 +329,7 @@ class MeshFileLoader {
       }
       index = static_cast<int32_t>(mScene.textures.size() - 1);
     } catch (const Error& e) {
-      warn(mPath, std::string("embedded texture unusable: ") + e.what());
+      warn(mRecord, mPath, std::string("embedded texture unusable: ") + e.what());
     }
     mTextureByPath[key] = index;
     return index;
@@ -326,6 +410,7 @@ class MeshFileLoader {
     for (unsigned c = 0; c < node.mNumChildren; ++c) walkNodes(ai, *node.mChildren[c], world);
   }
 
+  detail::MeshLoadRecord& mRecord;
   fs::path mPath;
   fs::path mFolder;
   bool mGltf;
@@ -343,7 +428,8 @@ class MeshFileLoader {
 }  // namespace
 
 Scene loadMeshFile(const fs::path& path) {
-  return MeshFileLoader(path).load();
+  return detail::loadMeshFileCached(
+      path, [&](detail::MeshLoadRecord& record) { return MeshFileLoader(path, record).load(); });
 }
 
 }  // namespace deepimage

@@ -2,6 +2,7 @@ target_sources(deepimage_lib PRIVATE
   AssimpLoader.cpp
   GltfCheck.cpp
   JsonSceneLoader.cpp
+  MeshCache.cpp
   MeshNormals.cpp
   ObjCheck.cpp
   PlyCheck.cpp
