@@ -13,5 +13,6 @@ CommandRun addStatsCommand(CLI::App& app);
 CommandRun addBenchCommand(CLI::App& app);
 CommandRun addInfoCommand(CLI::App& app);
 CommandRun addFlattenCommand(CLI::App& app);
+CommandRun addCacheCommand(CLI::App& app);
 
 }  // namespace deepimage::cli

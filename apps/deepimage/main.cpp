@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   add(addBenchCommand);
   add(addInfoCommand);
   add(addFlattenCommand);
+  add(addCacheCommand);
 
   try {
     app.parse(argc, argv);
