@@ -20,6 +20,7 @@ add_executable(deepimage_tests
   LoaderTest.cpp
   TextureTest.cpp
   NormalsTest.cpp
+  MeshCacheTest.cpp
   ColourTest.cpp
   CliTest.cpp
   DeepExrTest.cpp
@@ -37,7 +38,9 @@ target_link_libraries(deepimage_tests PRIVATE deepimage::deepimage deepimage::gl
                                               GTest::gtest_main nlohmann_json::nlohmann_json
                                               OpenEXR::OpenEXR)
 add_dependencies(deepimage_tests deepimage)
-gtest_discover_tests(deepimage_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The suite leaves the user's mesh cache alone (MeshCacheTest turns it on in a folder of its own).
+gtest_discover_tests(deepimage_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT DEEPIMAGE_NO_CACHE=1)
 
 # The CMake package: install, then build examples/consumer against it. (A sanitized build's
 # libraries need the sanitizer runtimes at link time, which the package does not carry.)
