@@ -1,5 +1,10 @@
 #include "scene/loaders/MeshCache.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -21,7 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kMagic[8] = {'D', 'I', 'M', 'E', 'S', 'H', 'C', '\n'};
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;  // 2: arrays 16-byte aligned
 constexpr size_t kHeaderSize = 8 + 4 + 4 + 8 + 8 + 8;
 
 inline uint64_t rotl(uint64_t x, int r) {
@@ -52,9 +57,12 @@ class Writer {
     put(uint64_t(s.size()));
     bytes.append(s);
   }
+  // Array data starts 16-byte aligned (from the entry's start), so that the reader can copy it
+  // out of the mapped file as T.
   template <class T>
   void putArray(const std::vector<T>& v) {
     put(uint64_t(v.size()));
+    bytes.append((16 - (kHeaderSize + bytes.size()) % 16) % 16, '\0');
     bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   std::string bytes;
@@ -77,10 +85,10 @@ class Reader {
   template <class T>
   std::vector<T> getArray() {
     const uint64_t n = get<uint64_t>();
+    take((16 - (kHeaderSize + mAt) % 16) % 16);
     if (n > mBytes.size() / sizeof(T)) throw Corrupt("array larger than the entry");
-    std::vector<T> v(n);
-    std::memcpy(v.data(), take(n * sizeof(T)), n * sizeof(T));
-    return v;
+    const T* p = reinterpret_cast<const T*>(take(n * sizeof(T)));
+    return std::vector<T>(p, p + n);  // no zero-filling first: these are the big arrays
   }
   uint32_t getCount(size_t minBytesEach) {
     const uint32_t n = get<uint32_t>();
@@ -217,14 +225,26 @@ std::optional<Scene> readEntry(const fs::path& entry, uint64_t key, const std::s
                                const Input& sourceInput, std::vector<std::string>& warnings) {
   std::error_code ec;
   if (!fs::is_regular_file(entry, ec)) return std::nullopt;
-  std::string bytes;
-  try {
-    bytes = readFileBytes(entry);
-  } catch (const Error&) {
+  // Mapped rather than read: no zero-filled buffer and no copy through the kernel.
+  const int fd = ::open(entry.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || st.st_size <= 0) {
+    ::close(fd);
     return std::nullopt;
   }
+  const size_t length = size_t(st.st_size);
+  void* map = ::mmap(nullptr, length, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  ::close(fd);
+  if (map == MAP_FAILED) return std::nullopt;
+  struct Unmap {
+    void* p;
+    size_t n;
+    ~Unmap() { ::munmap(p, n); }
+  } unmap{map, length};
+  const std::string_view bytes(static_cast<const char*>(map), length);
   try {
-    Reader header(std::string_view(bytes).substr(0, std::min(bytes.size(), kHeaderSize)));
+    Reader header(bytes.substr(0, std::min(bytes.size(), kHeaderSize)));
     char magic[8];
     for (char& c : magic) c = header.get<char>();
     if (std::memcmp(magic, kMagic, 8) != 0) throw Corrupt("not a mesh cache entry");
@@ -234,7 +254,7 @@ std::optional<Scene> readEntry(const fs::path& entry, uint64_t key, const std::s
     const uint64_t size = header.get<uint64_t>();
     const uint64_t checksum = header.get<uint64_t>();
     if (size != bytes.size() - kHeaderSize) throw Corrupt("size");
-    const std::string_view payload = std::string_view(bytes).substr(kHeaderSize);
+    const std::string_view payload = bytes.substr(kHeaderSize);
     if (hashBytes(payload.data(), payload.size(), key) != checksum) throw Corrupt("checksum");
 
     Reader r(payload);
