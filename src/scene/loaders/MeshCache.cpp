@@ -290,6 +290,13 @@ std::optional<Scene> readEntry(const fs::path& entry, uint64_t key, const std::s
 void writeEntry(const fs::path& entry, uint64_t key, const std::string& source,
                 const Input& sourceInput, const MeshLoadRecord& record, const Scene& scene) {
   Writer w;
+  // Reserved at once: growing a string of a hundred megabytes by doubling copies it twice over.
+  size_t estimate = 1 << 20;
+  for (const Mesh& m : scene.meshes)
+    estimate += m.positions.size() * 12 + m.normals.size() * 12 + m.uvs.size() * 8 +
+                m.indices.size() * 4 + 128;
+  for (const Texture& t : scene.textures) estimate += t.texels().size() * 4 + 128;
+  w.bytes.reserve(estimate);
   w.putString(source);
   w.put(sourceInput.size);
   w.put(sourceInput.hash);
