@@ -197,6 +197,7 @@ TEST_F(MeshCacheTest, ChangedOrAppearingInputIsNoticed) {
   // And the mesh file itself.
   write("quad.obj", read(obj) + "f 1/1 3/3 5/4\n");
   EXPECT_EQ(loadMeshFile(obj).triangleCount(), before.triangleCount() + 1);
+  EXPECT_EQ(entries().size(), 1u);  // replaced, not added to
 }
 
 TEST_F(MeshCacheTest, NoCacheWritesNothing) {

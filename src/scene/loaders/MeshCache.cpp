@@ -375,7 +375,8 @@ Scene loadMeshFileCached(const fs::path& path, const std::function<Scene(MeshLoa
   const fs::path absolute = fs::absolute(path, ec).lexically_normal();
   uint64_t key = hashBytes(source.data(), source.size(), kMeshLoaderVersion);
   key = hashBytes(absolute.native().data(), absolute.native().size(), key);
-  key ^= sourceInput.hash * 0x9e3779b97f4a7c15ULL;
+  // Named by the path, not the bytes: an edited file replaces its entry instead of leaving the
+  // old one behind. The bytes (and the loader version) decide whether the entry is used.
   const fs::path entry = meshCacheFolder() / (hex(key) + ".bin");
 
   std::vector<std::string> warnings;

@@ -1,10 +1,11 @@
 #pragma once
 // The binary mesh cache (issue 16 item 4): what loadMeshFile made of a file, stored under
 // DataPaths::cache / "meshes" so that a second load skips assimp and image decoding. An entry
-// is named by a hash of the file's path and bytes and the loader version; it lists the files the
-// load read besides (MTL, buffers, textures) with a hash of their bytes, and files it looked
-// for and did not find, and is used only while all of those still hold. Entries are written
-// atomically and carry a magic, versions, sizes and a checksum: a damaged one is ignored.
+// is named by a hash of the file's path and the loader version and holds a hash of the file's
+// bytes; it lists the files the load read besides (MTL, buffers, textures) with a hash of their
+// bytes, and files it looked for and did not find, and is used only while all of those hold.
+// Entries are written atomically and carry a magic, versions, sizes and a checksum: a damaged one
+// is ignored.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
