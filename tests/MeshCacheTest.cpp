@@ -5,6 +5,7 @@
 #include <stb/stb_image_write.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +16,7 @@
 
 #include "TestScenes.h"
 #include "deepimage/DataPaths.h"
+#include "deepimage/Error.h"
 #include "deepimage/SceneLoader.h"
 
 namespace deepimage {
@@ -214,6 +216,32 @@ TEST_F(MeshCacheTest, BunnyWarmLoadIsIdentical) {
   const Scene cold = loadMeshFile(bunny);
   ASSERT_EQ(entries().size(), 1u);
   expectIdentical(cold, loadMeshFile(bunny));
+}
+
+// The cache stores whole mip chains; fromChain must give back the texture they came from.
+TEST(TextureFromChain, MatchesTheBuiltChainAndRejectsWrongCounts) {
+  std::vector<uint8_t> rgba(5 * 3 * 4);
+  for (size_t i = 0; i < rgba.size(); ++i) rgba[i] = uint8_t(i * 29 + 3);
+  const Texture built("t", 5, 3, rgba);
+  const Texture again = Texture::fromChain("t", 5, 3, built.texels());
+  EXPECT_EQ(again.texels(), built.texels());
+  EXPECT_EQ(again.hasAlpha(), built.hasAlpha());
+  ASSERT_EQ(again.levels().size(), built.levels().size());
+  for (size_t l = 0; l < built.levels().size(); ++l) {
+    EXPECT_EQ(again.levels()[l].width, built.levels()[l].width);
+    EXPECT_EQ(again.levels()[l].height, built.levels()[l].height);
+    EXPECT_EQ(again.levels()[l].offset, built.levels()[l].offset);
+    EXPECT_TRUE(std::equal(again.levels()[l].rgba.begin(), again.levels()[l].rgba.end(),
+                           built.levels()[l].rgba.begin(), built.levels()[l].rgba.end()));
+  }
+  EXPECT_EQ(again.sample({0.3f, 0.7f}, 0.6f), built.sample({0.3f, 0.7f}, 0.6f));
+  std::vector<uint32_t> shorter = built.texels();
+  shorter.pop_back();
+  EXPECT_THROW(Texture::fromChain("t", 5, 3, shorter), Error);
+  std::vector<uint32_t> longer = built.texels();
+  longer.push_back(0);
+  EXPECT_THROW(Texture::fromChain("t", 5, 3, longer), Error);
+  EXPECT_THROW(Texture::fromChain("t", 0, 3, {}), Error);
 }
 
 TEST_F(MeshCacheTest, CliClearsTheCache) {
