@@ -202,6 +202,32 @@ TEST_F(MeshCacheTest, ChangedOrAppearingInputIsNoticed) {
   EXPECT_EQ(entries().size(), 1u);  // replaced, not added to
 }
 
+// A .gltf's external buffer is an input too: new bytes there mean a new load.
+TEST_F(MeshCacheTest, GltfExternalBufferChangeIsNoticed) {
+  const auto writeBin = [&](float x) {
+    const float p[9] = {0, 0, 0, x, 0, 0, 0, 1, 0};
+    write("tri.bin", std::string(reinterpret_cast<const char*>(p), sizeof p));
+  };
+  writeBin(1.0f);
+  const fs::path gltf =
+      write("tri.gltf",
+            R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+            R"("buffers":[{"uri":"tri.bin","byteLength":36}],)"
+            R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36}],)"
+            R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3",)"
+            R"("min":[0,0,0],"max":[2,1,0]}]})");
+  const Scene first = loadMeshFile(gltf);
+  ASSERT_EQ(entries().size(), 1u);
+  expectIdentical(first, loadMeshFile(gltf));
+  writeBin(2.0f);
+  const Scene second = loadMeshFile(gltf);
+  ASSERT_EQ(second.meshes.size(), 1u);
+  ASSERT_EQ(second.meshes[0].positions.size(), 3u);
+  EXPECT_EQ(first.meshes[0].positions[1].x, 1.0f);
+  EXPECT_EQ(second.meshes[0].positions[1].x, 2.0f);
+}
+
 TEST_F(MeshCacheTest, NoCacheWritesNothing) {
   const fs::path obj = writeQuad();
   ScopedEnv off("DEEPIMAGE_NO_CACHE", "1");
