@@ -15,5 +15,6 @@ CommandRun addInfoCommand(CLI::App& app);
 CommandRun addFlattenCommand(CLI::App& app);
 CommandRun addMergeCommand(CLI::App& app);
 CommandRun addCompareCommand(CLI::App& app);
+CommandRun addCacheCommand(CLI::App& app);
 
 }  // namespace deepimage::cli

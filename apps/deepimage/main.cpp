@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   add(addFlattenCommand);
   add(addMergeCommand);
   add(addCompareCommand);
+  add(addCacheCommand);
 
   // An interrupted write leaves no temporary file behind.
   deepimage::io::removeTempFilesOnSignal();
