@@ -17,6 +17,7 @@
 #include "deepimage/AtomicFile.h"
 #include "deepimage/DataPaths.h"
 #include "deepimage/Error.h"
+#include "deepimage/SceneLoader.h"
 #include "scene/loaders/LoaderDetail.h"
 
 namespace deepimage::detail {
@@ -375,6 +376,10 @@ Scene loadMeshFileCached(const fs::path& path, const std::function<Scene(MeshLoa
   const fs::path absolute = fs::absolute(path, ec).lexically_normal();
   uint64_t key = hashBytes(source.data(), source.size(), kMeshLoaderVersion);
   key = hashBytes(absolute.native().data(), absolute.native().size(), key);
+  // A load that may read outside the file's folder is another load: its entry must never serve
+  // one that may not (which would refuse those files).
+  const char outside = allowOutsidePaths() ? 1 : 0;
+  key = hashBytes(&outside, 1, key);
   // Named by the path, not the bytes: an edited file replaces its entry instead of leaving the
   // old one behind. The bytes (and the loader version) decide whether the entry is used.
   const fs::path entry = meshCacheFolder() / (hex(key) + ".bin");
