@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "ScopedEnv.h"
 #include "deepimage/DataPaths.h"
 #include "deepimage/Error.h"
 #include "deepimage/SceneLibrary.h"
@@ -65,29 +66,7 @@ void expectVec(const glm::vec3& a, const glm::vec3& b) {
   EXPECT_NEAR(a.z, b.z, 1e-5f);
 }
 
-// Sets an environment variable for one scope and restores it afterwards.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : mName(name) {
-    if (const char* old = std::getenv(name)) mOld = old;
-    if (value)
-      setenv(name, value, 1);
-    else
-      unsetenv(name);
-  }
-  ~ScopedEnv() {
-    if (mOld)
-      setenv(mName.c_str(), mOld->c_str(), 1);
-    else
-      unsetenv(mName.c_str());
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  std::string mName;
-  std::optional<std::string> mOld;
-};
+using test::ScopedEnv;
 
 class LoaderTest : public ::testing::Test {
  protected:

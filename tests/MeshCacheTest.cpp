@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "ScopedEnv.h"
 #include "TestScenes.h"
 #include "deepimage/DataPaths.h"
 #include "deepimage/Error.h"
@@ -24,27 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Sets an environment variable for the test's lifetime and restores it after.
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const char* value) : mName(name) {
-    if (const char* old = std::getenv(name)) mOld = old;
-    if (value)
-      setenv(name, value, 1);
-    else
-      unsetenv(name);
-  }
-  ~ScopedEnv() {
-    if (mOld)
-      setenv(mName.c_str(), mOld->c_str(), 1);
-    else
-      unsetenv(mName.c_str());
-  }
-
- private:
-  std::string mName;
-  std::optional<std::string> mOld;
-};
+using test::ScopedEnv;
 
 class MeshCacheTest : public ::testing::Test {
  protected:
