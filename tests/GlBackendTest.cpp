@@ -161,8 +161,10 @@ struct SceneView {
   std::string scene, view;
   Coverage coverage;
   // A known defect, measured at 64x48: a few GL fragments differ from the CPU's, depth by up
-  // to 2 float steps and a channel by one 8-bit step (atrium: 83-127 of 20-24 thousand;
-  // hairball: 2 of 221,827; counts equal), which can reorder near-equal depths. There the GL
+  // to 2 float steps and a channel by one 8-bit step (atrium: 87-133 of 20-24 thousand;
+  // counts equal), which can reorder near-equal
+  // depths. (The hairball's 2 of 221,827 were GLSL's float sqrt and division in the shading's
+  // normalisation: they now go through double, as the CPU's round.) There the GL
   // images are held, to the bit, to the reference resolve of the GL's own fragments instead
   // of to the CPU's image.
   bool knownDefect = false;
@@ -273,16 +275,17 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
   std::printf("  %s: %d combinations in %.1f s (CPU and GL, llvmpipe)\n", name.c_str(), combos, s);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ThesisScenes, GlBackend,
-    ::testing::Values(SceneView{"tori", "default", Coverage::Every},
-                      SceneView{"grids", "oblique", Coverage::Every},
-                      SceneView{"fence", "default", Coverage::Every},
-                      SceneView{"atrium", "v1", Coverage::Every, true},
-                      SceneView{"planes", "rev", Coverage::Cross},
-                      SceneView{"powerplant", "v1", Coverage::Cross},
-                      SceneView{"hairball", "fwd", Coverage::Linearized, true}),
-    [](const auto& param) { return param.param.scene + "_" + param.param.view; });
+INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
+                         ::testing::Values(SceneView{"tori", "default", Coverage::Every},
+                                           SceneView{"grids", "oblique", Coverage::Every},
+                                           SceneView{"fence", "default", Coverage::Every},
+                                           SceneView{"atrium", "v1", Coverage::Every, true},
+                                           SceneView{"planes", "rev", Coverage::Cross},
+                                           SceneView{"powerplant", "v1", Coverage::Cross},
+                                           SceneView{"hairball", "fwd", Coverage::Linearized}),
+                         [](const auto& param) {
+                           return param.param.scene + "_" + param.param.view;
+                         });
 
 // MAX_FRAGS keeps the nearest fragments on both backends, and early exit stops at the same
 // fragment, so even these inexact resolves agree.

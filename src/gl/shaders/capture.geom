@@ -88,7 +88,8 @@ void emitTriangle(ClipVertex v[3]) {
   vec3 invW;
   for (int i = 0; i < 3; ++i) {
     vec4 c = v[i].clip;
-    precise float iw = 1.0 / c.w;
+    // GLSL's float division need not round correctly (llvmpipe's does not): through double.
+    precise float iw = float(1.0lf / double(c.w));
     precise float ndcX = c.x * iw;
     precise float ndcY = c.y * iw;
     precise float wx = (ndcX * 0.5 + 0.5) * uViewport.x;

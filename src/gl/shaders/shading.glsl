@@ -36,7 +36,11 @@ uint packRgba8(vec4 c) {
 
 vec3 safeNormalize(vec3 n) {
   precise float len2 = dot(n, n);
-  precise vec3 r = len2 > 0.0 ? n * (1.0 / sqrt(len2)) : vec3(0.0, 0.0, 1.0);
+  // std::sqrt and the division round correctly; GLSL's float sqrt and division need not
+  // (llvmpipe's do not). Both through double, whose results round to the same floats.
+  precise float len = float(sqrt(double(len2)));
+  precise float inv = float(1.0lf / double(len));
+  precise vec3 r = len2 > 0.0 ? n * inv : vec3(0.0, 0.0, 1.0);
   return r;
 }
 
