@@ -2,8 +2,7 @@
 // technique the GL backend runs: the images are bit-identical, the per-pixel fragment counts
 // equal, and the fragments read back from the GPU are the CPU's, fragment by fragment; the
 // compute resolve equals the fragment resolve to the bit. (GL's native rasterization, the one
-// option that is not exact, is held to a tolerance; two views carry a measured known defect,
-// SceneView::knownDefect.) Figures are printed.
+// option that is not exact, is held to a tolerance.) Figures are printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -74,68 +73,27 @@ Agreement compare(const Image& cpu, const std::vector<uint32_t>& cpuCounts, cons
 
 // Every fragment of the GL capture, read back, against the CPU's LFB: the same lists once each
 // is put in the total order (the layouts store them in different orders).
-// Every fragment of the GL capture, read back, against the CPU's LFB: the same lists once each
-// is put in the total order (the layouts store them in different orders). Returns the GL's
-// fragments, each pixel's in that order.
-DeepImage expectSameFragments(GlRenderer& gl, const GlRenderOptions& go, const GlFrame& frame,
-                              const Lfb& cpu, bool knownDefect = false) {
+void expectSameFragments(GlRenderer& gl, const GlRenderOptions& go, const GlFrame& frame,
+                         const Lfb& cpu) {
   DeepImage fromGpu = gl.readDeepImage(go, frame);
   DeepImage fromCpu = cpu.toDeepImage();
   fromGpu.sortPixels();
   fromCpu.sortPixels();
   EXPECT_EQ(fromGpu.offsets(), fromCpu.offsets()) << "per-pixel counts differ";
-  if (fromGpu.offsets() != fromCpu.offsets()) return fromGpu;
-  size_t differing = 0, inexact = 0;
+  if (fromGpu.offsets() != fromCpu.offsets()) return;
+  size_t differing = 0;
   std::string first;  // the first few, to say what differs
-  auto close = [](const Fragment& a, const Fragment& b) {
-    if (std::abs(int64_t(std::bit_cast<uint32_t>(a.depth)) -
-                 int64_t(std::bit_cast<uint32_t>(b.depth))) > 2)
-      return false;
-    for (int shift = 0; shift < 32; shift += 8)
-      if (std::abs(int((a.rgba >> shift) & 0xffu) - int((b.rgba >> shift) & 0xffu)) > 1)
-        return false;
-    return true;
-  };
   for (size_t p = 0; p < fromCpu.pixelCount(); ++p) {
     const auto g = fromGpu.pixel(p), c = fromCpu.pixel(p);
-    std::vector<bool> used(g.size(), false);
     for (size_t i = 0; i < c.size(); ++i) {
-      if (g[i] == c[i] && !used[i]) {
-        used[i] = true;
-        continue;
-      }
-      // The known defect: a GL fragment within 2 float steps of depth and one 8-bit step of
-      // each channel (near-equal depths may then swap places in the order).
-      size_t match = g.size();
-      if (knownDefect)
-        for (size_t j = 0; j < g.size() && match == g.size(); ++j)
-          if (!used[j] && (g[j] == c[i] || close(g[j], c[i]))) match = j;
-      if (match < g.size()) {
-        used[match] = true;
-        ++inexact;
-        continue;
-      }
-      if (++differing > 3) continue;
+      if (g[i] == c[i] || ++differing > 3) continue;
       char buf[160];
       std::snprintf(buf, sizeof buf, "\n  pixel %zu #%zu: GL depth %.9g rgba %08x, CPU %.9g %08x",
                     p, i, double(g[i].depth), g[i].rgba, double(c[i].depth), c[i].rgba);
       first += buf;
     }
   }
-  if (knownDefect)
-    std::printf("  GL fragments not bit-identical to the CPU's (the known defect): %zu of %zu\n",
-                inexact, fromCpu.fragments().size());
   EXPECT_EQ(differing, 0u) << "of " << fromCpu.fragments().size() << " fragments" << first;
-  return fromGpu;
-}
-
-// The reference resolve of a deep image's sorted lists.
-Image compositeSorted(const DeepImage& sorted, glm::vec4 background, CompositeOperator op) {
-  Image out(sorted.width(), sorted.height());
-  for (size_t p = 0; p < sorted.pixelCount(); ++p)
-    out.pixels[p] = op == CompositeOperator::Over ? compositeOver(sorted.pixel(p), background)
-                                                  : compositeUnder(sorted.pixel(p), background);
-  return out;
 }
 
 bool glRuns(LfbLayout layout, const Technique& t) {
@@ -160,14 +118,6 @@ enum class Coverage {
 struct SceneView {
   std::string scene, view;
   Coverage coverage;
-  // A known defect, measured at 64x48: a few GL fragments differ from the CPU's, depth by up
-  // to 2 float steps and a channel by one 8-bit step (atrium: 87-133 of 20-24 thousand;
-  // counts equal), which can reorder near-equal
-  // depths. (The hairball's 2 of 221,827 were GLSL's float sqrt and division in the shading's
-  // normalisation: they now go through double, as the CPU's round.) There the GL
-  // images are held, to the bit, to the reference resolve of the GL's own fragments instead
-  // of to the CPU's image.
-  bool knownDefect = false;
 };
 // Names the parameter in test listings (ctest's names), not as "72-byte object <...>".
 void PrintTo(const SceneView& v, std::ostream* os) {
@@ -209,10 +159,9 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
     go.lfb = lo;
     GlFrame frame = gl.capture(scene, view, go);
     EXPECT_GT(frame.lfb.fragments, 0u);
-    DeepImage glDeep;
     {
       SCOPED_TRACE(std::string(toString(layout)) + " deep read-back");
-      glDeep = expectSameFragments(gl, go, frame, *cpu, GetParam().knownDefect);
+      expectSameFragments(gl, go, frame, *cpu);
     }
     bool sortedInPlace = false;
     for (const Technique& t : allTechniques(true)) {
@@ -231,9 +180,7 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
         ResolveOptions ro;
         ro.technique = t;
         ro.op = op;
-        const Image cpuImage = GetParam().knownDefect
-                                   ? compositeSorted(glDeep, scene.background, op)
-                                   : resolveLfb(*cpu, scene.background, ro);
+        const Image cpuImage = resolveLfb(*cpu, scene.background, ro);
         go.resolve = ro;
         go.resolveStage = GlResolveStage::Fragment;
         gl.resolve(scene.background, go, frame);
@@ -279,7 +226,7 @@ INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
                          ::testing::Values(SceneView{"tori", "default", Coverage::Every},
                                            SceneView{"grids", "oblique", Coverage::Every},
                                            SceneView{"fence", "default", Coverage::Every},
-                                           SceneView{"atrium", "v1", Coverage::Every, true},
+                                           SceneView{"atrium", "v1", Coverage::Every},
                                            SceneView{"planes", "rev", Coverage::Cross},
                                            SceneView{"powerplant", "v1", Coverage::Cross},
                                            SceneView{"hairball", "fwd", Coverage::Linearized}),

@@ -71,8 +71,15 @@ ClipVertex lerpVertex(ClipVertex a, ClipVertex b, float t) {
   return r;
 }
 
+// std::lround: halves away from zero. Not floor(abs(v) + 0.5): that sum rounds, up to the
+// next even integer past 2^23 (sub-pixel positions beyond 512 pixels, in the guard band) and
+// to 1 for 0.49999997.
 float lroundCpu(float v) {
-  return sign(v) * floor(abs(v) + 0.5);
+  float a = abs(v);
+  precise float whole = floor(a);
+  precise float frac = a - whole;  // exact
+  precise float up = whole + 1.0;  // exact: a < 2^24 whenever frac > 0
+  return sign(v) * (frac >= 0.5 ? up : whole);
 }
 
 // The clip position GL rasterizes for CPU window position (in pixels, y down) at this w; y is
