@@ -1,0 +1,232 @@
+#include "mipmap/DeepMipmap.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "deepimage/Error.h"
+#include "sampling/TileSweep.h"
+
+namespace deepimage::mipmap {
+namespace {
+
+using sampling::CaptureCamera;
+using sampling::FragmentGeometry;
+using sampling::FragmentGroup;
+using sampling::GeometricDeepImage;
+
+struct Source {
+  const GeometricDeepImage& deep;
+  const glm::vec4* colour;
+  const uint32_t* weight;
+
+  glm::vec4 colourOf(uint64_t f) const {
+    return colour ? colour[f] : unpackSrgb8Alpha8(deep.image.fragments()[f].rgba);
+  }
+  uint32_t weightOf(uint64_t f) const { return weight ? weight[f] : 1u; }
+};
+
+// A connected group summed and averaged into one fragment, as if traced down the tile's
+// centre: depth and normal the members' mean. 2D: premultiplied colour, the mean over the
+// group's mask. 3D: RGB weighted by alpha x surface area (eq 7.11, 7.13; one slot each), alpha
+// the members' mean (they are samples of one surface, not layers).
+MergeFragment averageGroup(const Source& s, const FragmentGroup& g, SamplingMode mode,
+                           float minNz) {
+  MergeFragment c;
+  glm::vec3 normalSum(0.0f), weightedRgb(0.0f);
+  glm::vec4 sum(0.0f);
+  float depthSum = 0.0f, areaWeight = 0.0f;
+  for (int m = 0; m < g.size; ++m) {
+    const uint64_t f = g.fragment[m];
+    const glm::vec4 col = s.colourOf(f);
+    const glm::vec3 n = s.deep.normal(f);
+    c.mask = uint8_t(c.mask | (1u << g.slot[m]));
+    c.weight += s.weightOf(f);
+    depthSum += s.deep.image.fragments()[f].depth;
+    normalSum += n;
+    if (mode == SamplingMode::TwoD) {
+      sum += glm::vec4(glm::vec3(col) * col.a, col.a);
+    } else {
+      const float w = col.a / std::max(std::abs(n.z), minNz);
+      weightedRgb += w * glm::vec3(col);
+      areaWeight += w;
+      sum += col;
+    }
+  }
+  const float k = float(g.size);
+  c.depth = depthSum / k;
+  const float len = glm::length(normalSum);
+  c.normal = len > 1e-6f ? normalSum / len : s.deep.normal(g.fragment[0]);
+  if (mode == SamplingMode::TwoD)
+    c.colour = sum / k;
+  else
+    c.colour = glm::vec4(areaWeight > 0.0f ? weightedRgb / areaWeight : glm::vec3(sum) / k,
+                         sum.a / k);
+  return c;
+}
+
+// The colour a level stores: straight linear RGBA; in 2D the coverage scales alpha (thesis 7.6:
+// "scaling all fragments' alpha values by |m| / 4").
+glm::vec4 writtenColour(const MergeFragment& f, SamplingMode mode) {
+  if (mode == SamplingMode::ThreeD) return glm::clamp(f.colour, 0.0f, 1.0f);
+  const float a = f.colour.a;
+  const glm::vec3 rgb = a > 0.0f ? glm::vec3(f.colour) / a : glm::vec3(0.0f);
+  return glm::clamp(glm::vec4(rgb, a * float(f.coverage()) * 0.25f), 0.0f, 1.0f);
+}
+
+struct RowOutput {
+  std::vector<Fragment> fragments;
+  std::vector<FragmentGeometry> geometry;
+  std::vector<glm::vec4> colour;
+  std::vector<uint32_t> weight;
+  std::vector<uint32_t> counts;  // per pixel of the row
+};
+
+}  // namespace
+
+std::string_view samplingModeName(SamplingMode mode) {
+  return mode == SamplingMode::TwoD ? "2d" : "3d";
+}
+
+SamplingMode parseSamplingMode(std::string_view name) {
+  if (name == "2d") return SamplingMode::TwoD;
+  if (name == "3d") return SamplingMode::ThreeD;
+  throw Error("unknown sampling mode '" + std::string(name) + "' (known: 2d, 3d)");
+}
+
+CaptureCamera halfCamera(const CaptureCamera& camera) {
+  CaptureCamera c = camera;
+  c.width = (camera.width + 1) / 2;
+  c.height = (camera.height + 1) / 2;
+  const float grow = float(2 * c.height) / float(camera.height);  // 1 for an even height
+  if (camera.projection == Projection::Orthographic) {
+    c.orthoHeight = camera.orthoHeight * grow;
+  } else {
+    const float t = std::tan(glm::radians(camera.fovYDegrees) * 0.5f) * grow;
+    c.fovYDegrees = glm::degrees(2.0f * std::atan(t));
+  }
+  return c;
+}
+
+MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour,
+                       const uint32_t* weight, int level, const MipmapOptions& options) {
+  const Source src{source, colour, weight};
+  MipmapLevel out;
+  out.level = level;
+  out.camera = halfCamera(source.camera);
+  const int w = (source.image.width() + 1) / 2, h = (source.image.height() + 1) / 2;
+
+  PixelMergeRules rules;
+  rules.mode = options.mode;
+  rules.capacity = options.maxFragments;
+  if (out.camera.projection == Projection::Orthographic)
+    rules.pixelSize = out.camera.pixelSize(0.0f);
+  else
+    rules.pixelSize = 0.0f, rules.pixelSizePerDepth = out.camera.pixelSize(1.0f);
+  rules.closeFactor = options.closeFactor;
+  rules.fullWeight = std::ldexp(1.0f, 2 * level);
+  rules.minNz = options.minNz;
+
+  const sampling::Connectivity groups =
+      sampling::connectTiles(source, sampling::TileMode::Separate, options.connect);
+  std::vector<RowOutput> rows(static_cast<size_t>(h));
+  tbb::parallel_for(0, h, [&](int ty) {
+    RowOutput& row = rows[size_t(ty)];
+    row.counts.reserve(size_t(w));
+    for (int tx = 0; tx < w; ++tx) {
+      const size_t t = size_t(ty) * size_t(w) + size_t(tx);
+      PixelFragments pixel(rules);
+      for (uint64_t i = groups.tileOffsets[t]; i < groups.tileOffsets[t + 1]; ++i) {
+        const FragmentGroup& g = groups.groups[i];
+        // Silhouettes are kept by their front and back surfaces; in 3D a lone fragment would
+        // widen silhouettes and is dropped.
+        if (g.kind == FragmentGroup::Kind::Silhouette) continue;
+        if (options.mode == SamplingMode::ThreeD && g.size == 1) continue;
+        pixel.add(averageGroup(src, g, options.mode, options.minNz));
+      }
+      pixel.mergeClose();
+      // Written in the total order of Fragment::key (depth, then the RGBA8 word).
+      const size_t first = row.fragments.size();
+      for (int i = 0; i < pixel.size(); ++i) {
+        const glm::vec4 c = writtenColour(pixel[i], options.mode);
+        row.fragments.push_back({packSrgb8Alpha8(c), pixel[i].depth});
+        row.geometry.push_back({sampling::encodeOctahedral(pixel[i].normal)});
+        row.colour.push_back(c);
+        row.weight.push_back(pixel[i].weight);
+      }
+      const size_t n = row.fragments.size() - first;
+      if (n > 1) {
+        uint32_t order[PixelFragments::kMaxCapacity];
+        std::iota(order, order + n, 0u);
+        const Fragment* f = row.fragments.data() + first;
+        std::stable_sort(order, order + n,
+                         [&](uint32_t a, uint32_t b) { return f[a].key() < f[b].key(); });
+        auto permute = [&](auto& v) {
+          using T = typename std::decay_t<decltype(v)>::value_type;
+          T tmp[PixelFragments::kMaxCapacity];
+          for (size_t i = 0; i < n; ++i) tmp[i] = v[first + order[i]];
+          std::copy(tmp, tmp + n, v.begin() + std::ptrdiff_t(first));
+        };
+        permute(row.fragments);
+        permute(row.geometry);
+        permute(row.colour);
+        permute(row.weight);
+      }
+      row.counts.push_back(uint32_t(n));
+    }
+  });
+
+  std::vector<uint64_t> offsets{0};
+  offsets.reserve(size_t(w) * size_t(h) + 1);
+  size_t total = 0;
+  for (const RowOutput& row : rows) total += row.fragments.size();
+  std::vector<Fragment> fragments;
+  fragments.reserve(total);
+  out.geometry.reserve(total);
+  out.colour.reserve(total);
+  out.weight.reserve(total);
+  for (const RowOutput& row : rows) {
+    for (uint32_t n : row.counts) offsets.push_back(offsets.back() + n);
+    fragments.insert(fragments.end(), row.fragments.begin(), row.fragments.end());
+    out.geometry.insert(out.geometry.end(), row.geometry.begin(), row.geometry.end());
+    out.colour.insert(out.colour.end(), row.colour.begin(), row.colour.end());
+    out.weight.insert(out.weight.end(), row.weight.begin(), row.weight.end());
+  }
+  out.image = DeepImage(w, h, std::move(offsets), std::move(fragments));
+  return out;
+}
+
+DeepMipmap buildDeepMipmap(const GeometricDeepImage& input, const MipmapOptions& options) {
+  if (options.maxFragments < 1 || options.maxFragments > PixelFragments::kMaxCapacity)
+    throw Error("deep mipmap: fragments per pixel must be 1 to " +
+                std::to_string(PixelFragments::kMaxCapacity) + ", not " +
+                std::to_string(options.maxFragments));
+  if (input.image.width() < 1 || input.image.height() < 1)
+    throw Error("deep mipmap: the input image is empty");
+  if (input.geometry.size() != input.image.fragmentCount())
+    throw Error("deep mipmap: the geometry does not match the fragments");
+  DeepMipmap mip;
+  mip.mode = options.mode;
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    int w = input.image.width(), h = input.image.height();
+    for (int level = 1; w > 1 || h > 1; ++level) {
+      if (mip.levels.empty())
+        mip.levels.push_back(buildLevel(input, nullptr, nullptr, level, options));
+      else {
+        MipmapLevel next = buildLevel(mip.levels.back().view(), mip.levels.back().colour.data(),
+                                      mip.levels.back().weight.data(), level, options);
+        mip.levels.push_back(std::move(next));
+      }
+      w = (w + 1) / 2;
+      h = (h + 1) / 2;
+    }
+  });
+  return mip;
+}
+
+}  // namespace deepimage::mipmap
