@@ -12,3 +12,7 @@ target_link_libraries(deepimage_sort_bench PRIVATE deepimage_sort deepimage_warn
 add_executable(deepimage_raycast_bench DeepRaycastBench.cpp)
 target_link_libraries(deepimage_raycast_bench PRIVATE deepimage_sampling deepimage_warnings TBB::tbb
                                                       benchmark::benchmark)
+
+add_executable(deepimage_mipmap_bench DeepMipmapBench.cpp)
+target_link_libraries(deepimage_mipmap_bench PRIVATE deepimage_mipmap deepimage_warnings TBB::tbb
+                                                     benchmark::benchmark)

@@ -137,9 +137,17 @@ MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour
   tbb::parallel_for(0, h, [&](int ty) {
     RowOutput& row = rows[size_t(ty)];
     row.counts.reserve(size_t(w));
+    // A row of tiles rarely keeps more fragments than a quarter of its groups, plus room.
+    const size_t expected = size_t(groups.tileOffsets[size_t(ty + 1) * size_t(w)] -
+                                   groups.tileOffsets[size_t(ty) * size_t(w)]) / 2 + 16;
+    row.fragments.reserve(expected);
+    row.geometry.reserve(expected);
+    row.colour.reserve(expected);
+    row.weight.reserve(expected);
+    PixelFragments pixel(rules);
     for (int tx = 0; tx < w; ++tx) {
       const size_t t = size_t(ty) * size_t(w) + size_t(tx);
-      PixelFragments pixel(rules);
+      pixel.clear();
       for (uint64_t i = groups.tileOffsets[t]; i < groups.tileOffsets[t + 1]; ++i) {
         const FragmentGroup& g = groups.groups[i];
         // Silhouettes are kept by their front and back surfaces; in 3D a lone fragment would

@@ -64,6 +64,7 @@ class PixelFragments {
   // adaptive transparency: the depth gap and colour difference, weighted by how visible the
   // pair is in 2D, plus the pair's weight, so light fragments merge before heavy ones).
   void add(const MergeFragment& f);
+  void clear() { mSize = 0; }
   // Eq 7.7, front to back: a fragment closer than closeFactor output pixels (at the pair's
   // mean depth) to the one before merges into it.
   void mergeClose();
@@ -78,6 +79,7 @@ class PixelFragments {
   void mergeAt(int i);  // i and i + 1 become one at i
 
   PixelMergeRules mRules;
+  // One array serves a row of tiles (clear() between them), not set up again for each tile.
   MergeFragment mFragments[kMaxCapacity + 1];
   int mSize = 0;
 };

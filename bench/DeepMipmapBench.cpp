@@ -1,0 +1,235 @@
+// Deep image mipmapping (thesis 7.6-7.7) on the thesis's models: a 512x512 orthographic
+// capture of tori, dragon and ship (the library scenes; the dragon's mesh from DEEPIMAGE_DATA),
+// each fragment's normal from a second render with normal shading (the same fragments in the
+// same order per pixel). Two things are measured:
+// - construction time of all levels (2D and 3D) on 1 and 2 threads, as Google benchmarks;
+// - with --curve, thesis Fig 7.20: the mean colour distance (ImageMagick's fuzz, on the 8-bit
+//   sRGB values a PNG over black shows) between each composited 2D level and the same level of
+//   the regular mipmap of the composited capture, and the same distance for discarding pixels.
+// Scenes whose data is missing are left out with a line saying so.
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "deepimage/Error.h"
+#include "deepimage/Rasterizer.h"
+#include "deepimage/ReferenceResolve.h"
+#include "deepimage/SceneLibrary.h"
+#include "mipmap/DeepMipmap.h"
+#include "mipmap/RegularMipmap.h"
+#include "util/ImageCompare.h"
+
+namespace {
+
+using namespace deepimage;
+using namespace deepimage::mipmap;
+using namespace deepimage::sampling;
+
+constexpr int kSize = 512;
+
+// The scene's default view direction, orthographic, framing its bounding sphere.
+Camera orthographicFraming(const Scene& scene) {
+  const auto [lo, hi] = scene.bounds();
+  const glm::vec3 centre = 0.5f * (lo + hi);
+  const float radius = 0.5f * glm::length(hi - lo);
+  const Camera& view = scene.views.front().camera;
+  Camera c;
+  c.projection = Projection::Orthographic;
+  c.target = centre;
+  c.eye = centre + 3.0f * radius * glm::normalize(view.eye - view.target);
+  c.up = view.up;
+  c.orthoHeight = 2.05f * radius;
+  c.nearPlane = radius;
+  c.farPlane = 5.0f * radius;
+  return c;
+}
+
+struct Capture {
+  std::string name;
+  DeepImage image;
+  std::vector<FragmentGeometry> geometry;
+  CaptureCamera camera;
+  GeometricDeepImage view() const { return {image, geometry, camera}; }
+};
+
+DeepImage render(const Scene& scene, const View& view, Shading shading) {
+  RasterOptions o;
+  o.width = o.height = kSize;
+  o.shading = shading;
+  DeepImageCapture sink;
+  rasterize(scene, view, o, sink);
+  return sink.finish();
+}
+
+// Lit colour from one render, the eye-space normal from a second with normal shading (the
+// same fragments, pixel by pixel in primitive order), then every pixel sorted.
+Capture capture(const std::string& name, const Scene& scene) {
+  View view{"capture", orthographicFraming(scene)};
+  const DeepImage lit = render(scene, view, Shading::Lit);
+  const DeepImage normals = render(scene, view, Shading::Normal);
+  if (lit.offsets() != normals.offsets()) throw Error(name + ": the two renders differ");
+  const glm::mat3 toEye(view.camera.viewMatrix());
+  Capture c;
+  c.name = name;
+  c.camera = CaptureCamera::from(view.camera, kSize, kSize);
+  std::vector<Fragment> frags(lit.fragmentCount());
+  c.geometry.resize(frags.size());
+  std::vector<uint32_t> order;
+  for (size_t p = 0; p < lit.pixelCount(); ++p) {
+    const uint64_t first = lit.offsets()[p], n = lit.count(p);
+    order.resize(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+      return lit.fragments()[first + a].key() < lit.fragments()[first + b].key();
+    });
+    for (uint64_t i = 0; i < n; ++i) {
+      frags[first + i] = lit.fragments()[first + order[i]];
+      const glm::vec3 world =
+          glm::vec3(unpackRgba8(normals.fragments()[first + order[i]].rgba)) * 2.0f - 1.0f;
+      c.geometry[first + i] = {encodeOctahedral(glm::normalize(toEye * world))};
+    }
+  }
+  c.image = DeepImage(kSize, kSize, lit.offsets(), std::move(frags));
+  return c;
+}
+
+const std::vector<std::string>& sceneNames() {
+  static const std::vector<std::string> names{"tori", "dragon", "ship"};
+  return names;
+}
+
+// Built once; a scene whose data is missing maps to null.
+const Capture* captureOf(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<Capture>> cache;
+  auto found = cache.find(name);
+  if (found != cache.end()) return found->second.get();
+  std::unique_ptr<Capture> c;
+  try {
+    c = std::make_unique<Capture>(
+        capture(name, makeLibraryScene(name, DataPaths::fromEnvironment())));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s left out: %s\n", name.c_str(), e.what());
+  }
+  return (cache[name] = std::move(c)).get();
+}
+
+double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void build(benchmark::State& state, const std::string& name, SamplingMode mode) {
+  const Capture* c = captureOf(name);
+  if (!c) {
+    state.SkipWithError("scene data missing");
+    return;
+  }
+  MipmapOptions o;
+  o.mode = mode;
+  o.threads = int(state.range(0));
+  const double cpu0 = processCpuSeconds();
+  uint64_t fragments = 0;
+  for (auto _ : state) {
+    const DeepMipmap mip = buildDeepMipmap(c->view(), o);
+    fragments = 0;
+    for (const MipmapLevel& l : mip.levels) fragments += l.image.fragmentCount();
+    benchmark::DoNotOptimize(mip.levels.data());
+  }
+  state.counters["cpu_ms"] =
+      benchmark::Counter(1e3 * (processCpuSeconds() - cpu0) / double(state.iterations()));
+  state.counters["threads"] = double(o.threads);
+  state.counters["input_frags"] = double(c->image.fragmentCount());
+  state.counters["level_frags"] = double(fragments);
+}
+
+// Discarding pixels: every other row and column, the top-left pixel of each tile kept.
+DeepImage discardHalf(const DeepImage& image) {
+  const int w = (image.width() + 1) / 2, h = (image.height() + 1) / 2;
+  std::vector<uint64_t> offsets{0};
+  std::vector<Fragment> frags;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const auto px = image.pixel(size_t(2 * y) * size_t(image.width()) + size_t(2 * x));
+      frags.insert(frags.end(), px.begin(), px.end());
+      offsets.push_back(frags.size());
+    }
+  return DeepImage(w, h, std::move(offsets), std::move(frags));
+}
+
+double fuzz(const Image& a, const Image& b) {
+  return util::compareImages(encodeSrgbForCompare(a), encodeSrgbForCompare(b)).fuzz;
+}
+
+// Fig 7.20 as a table: one row per scene, one column per level size.
+void printCurve() {
+  std::printf("# Fig 7.20: fuzz of each composited level against the regular mipmap\n");
+  std::printf("%-8s %-10s %10s", "scene", "method", "fragments");
+  for (int s = kSize / 2; s >= 16; s /= 2) std::printf(" %8d", s);
+  std::printf("\n");
+  for (const std::string& name : sceneNames()) {
+    const Capture* c = captureOf(name);
+    if (!c) continue;
+    const std::vector<Image> regular = regularMipmap(compositeSorted(c->image));
+    MipmapOptions o;
+    o.mode = SamplingMode::TwoD;
+    const DeepMipmap mip = buildDeepMipmap(c->view(), o);
+    std::printf("%-8s %-10s %10llu", name.c_str(), "deep-2d",
+                (unsigned long long)c->image.fragmentCount());
+    for (int level = 1; (kSize >> level) >= 16; ++level)
+      std::printf(" %8.4f",
+                  fuzz(compositeSorted(mip.level(level).image), regular[size_t(level - 1)]));
+    std::printf("\n%-8s %-10s %10s", name.c_str(), "discard", "");
+    DeepImage discarded = c->image;
+    for (int level = 1; (kSize >> level) >= 16; ++level) {
+      discarded = discardHalf(discarded);
+      std::printf(" %8.4f", fuzz(compositeSorted(discarded), regular[size_t(level - 1)]));
+    }
+    std::printf("\n");
+  }
+}
+
+void registerBenchmarks() {
+  for (const std::string& name : sceneNames())
+    for (SamplingMode mode : {SamplingMode::TwoD, SamplingMode::ThreeD})
+      benchmark::RegisterBenchmark(
+          ("BM_DeepMipmap/" + name + "/" + std::string(samplingModeName(mode))).c_str(),
+          [name, mode](benchmark::State& s) { build(s, name, mode); })
+          ->ArgName("threads")
+          ->Arg(1)
+          ->Arg(2)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool curve = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--curve") == 0)
+      curve = true;
+    else
+      args.push_back(argv[i]);
+  }
+  if (curve) {
+    printCurve();
+    return 0;
+  }
+  int n = int(args.size());
+  benchmark::Initialize(&n, args.data());
+  registerBenchmarks();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
