@@ -15,16 +15,13 @@
 #include <cstring>
 #include <map>
 #include <memory>
-#include <numeric>
 #include <string>
 #include <vector>
 
-#include "deepimage/Error.h"
-#include "deepimage/Rasterizer.h"
-#include "deepimage/ReferenceResolve.h"
 #include "deepimage/SceneLibrary.h"
 #include "mipmap/DeepMipmap.h"
 #include "mipmap/RegularMipmap.h"
+#include "mipmap/TwoPassCapture.h"
 #include "util/ImageCompare.h"
 
 namespace {
@@ -35,71 +32,9 @@ using namespace deepimage::sampling;
 
 constexpr int kSize = 512;
 
-// The scene's default view direction, orthographic, framing its bounding sphere.
-Camera orthographicFraming(const Scene& scene) {
-  const auto [lo, hi] = scene.bounds();
-  const glm::vec3 centre = 0.5f * (lo + hi);
-  const float radius = 0.5f * glm::length(hi - lo);
-  const Camera& view = scene.views.front().camera;
-  Camera c;
-  c.projection = Projection::Orthographic;
-  c.target = centre;
-  c.eye = centre + 3.0f * radius * glm::normalize(view.eye - view.target);
-  c.up = view.up;
-  c.orthoHeight = 2.05f * radius;
-  c.nearPlane = radius;
-  c.farPlane = 5.0f * radius;
-  return c;
-}
-
-struct Capture {
+struct Capture : CaptureWithNormals {
   std::string name;
-  DeepImage image;
-  std::vector<FragmentGeometry> geometry;
-  CaptureCamera camera;
-  GeometricDeepImage view() const { return {image, geometry, camera}; }
 };
-
-DeepImage render(const Scene& scene, const View& view, Shading shading) {
-  RasterOptions o;
-  o.width = o.height = kSize;
-  o.shading = shading;
-  DeepImageCapture sink;
-  rasterize(scene, view, o, sink);
-  return sink.finish();
-}
-
-// Lit colour from one render, the eye-space normal from a second with normal shading (the
-// same fragments, pixel by pixel in primitive order), then every pixel sorted.
-Capture capture(const std::string& name, const Scene& scene) {
-  View view{"capture", orthographicFraming(scene)};
-  const DeepImage lit = render(scene, view, Shading::Lit);
-  const DeepImage normals = render(scene, view, Shading::Normal);
-  if (lit.offsets() != normals.offsets()) throw Error(name + ": the two renders differ");
-  const glm::mat3 toEye(view.camera.viewMatrix());
-  Capture c;
-  c.name = name;
-  c.camera = CaptureCamera::from(view.camera, kSize, kSize);
-  std::vector<Fragment> frags(lit.fragmentCount());
-  c.geometry.resize(frags.size());
-  std::vector<uint32_t> order;
-  for (size_t p = 0; p < lit.pixelCount(); ++p) {
-    const uint64_t first = lit.offsets()[p], n = lit.count(p);
-    order.resize(n);
-    std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-      return lit.fragments()[first + a].key() < lit.fragments()[first + b].key();
-    });
-    for (uint64_t i = 0; i < n; ++i) {
-      frags[first + i] = lit.fragments()[first + order[i]];
-      const glm::vec3 world =
-          glm::vec3(unpackRgba8(normals.fragments()[first + order[i]].rgba)) * 2.0f - 1.0f;
-      c.geometry[first + i] = {encodeOctahedral(glm::normalize(toEye * world))};
-    }
-  }
-  c.image = DeepImage(kSize, kSize, lit.offsets(), std::move(frags));
-  return c;
-}
 
 const std::vector<std::string>& sceneNames() {
   static const std::vector<std::string> names{"tori", "dragon", "ship"};
@@ -113,8 +48,11 @@ const Capture* captureOf(const std::string& name) {
   if (found != cache.end()) return found->second.get();
   std::unique_ptr<Capture> c;
   try {
-    c = std::make_unique<Capture>(
-        capture(name, makeLibraryScene(name, DataPaths::fromEnvironment())));
+    const Scene scene = makeLibraryScene(name, DataPaths::fromEnvironment());
+    c = std::make_unique<Capture>();
+    static_cast<CaptureWithNormals&>(*c) =
+        captureWithNormals(scene, orthographicFraming(scene), kSize, kSize);
+    c->name = name;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s left out: %s\n", name.c_str(), e.what());
   }

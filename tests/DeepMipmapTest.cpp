@@ -8,6 +8,8 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "TestScenes.h"
@@ -15,6 +17,8 @@
 #include "deepimage/Error.h"
 #include "mipmap/DeepMipmap.h"
 #include "mipmap/RegularMipmap.h"
+#include "mipmap/TwoPassCapture.h"
+#include "util/ImageCompare.h"
 
 namespace {
 
@@ -77,7 +81,8 @@ TestDeep flatOpaqueScene(int size) {
   return TestDeep(size, [&, size](int x, int y) -> std::vector<DeepFragment> {
     const float dx = float(x) - 0.37f * float(size), dy = float(y) - 0.61f * float(size);
     if (dx * dx + dy * dy < 0.04f * float(size * size) || (x * 7 + y * 3) % 13 == 0) return {};
-    const glm::vec3 n = (x / 3) % 2 ? glm::vec3(0.9f, 0.0f, 0.436f) : glm::vec3(-0.9f, 0.0f, 0.436f);
+    const glm::vec3 n =
+        (x / 3) % 2 ? glm::vec3(0.9f, 0.0f, 0.436f) : glm::vec3(-0.9f, 0.0f, 0.436f);
     return {{{packSrgb8Alpha8(colours[size_t(y) * size_t(size) + size_t(x)]), 5.0f},
              glm::normalize(n)}};
   });
@@ -103,7 +108,8 @@ float maxSrgbDifference(const Image& a, const Image& b) {
   const Image sa = encodeSrgbForCompare(a), sb = encodeSrgbForCompare(b);
   float worst = 0.0f;
   for (size_t i = 0; i < sa.pixels.size(); ++i)
-    for (int k = 0; k < 4; ++k) worst = std::max(worst, std::abs(sa.pixels[i][k] - sb.pixels[i][k]));
+    for (int k = 0; k < 4; ++k)
+      worst = std::max(worst, std::abs(sa.pixels[i][k] - sb.pixels[i][k]));
   return worst;
 }
 
@@ -364,6 +370,69 @@ TEST(DeepMipmapMerge, OverflowMergesTheClosestLightPair) {
   EXPECT_FLOAT_EQ(px[1].depth, 5.05f);
   EXPECT_EQ(px[1].weight, 2u);
   EXPECT_FLOAT_EQ(px[2].depth, 9.0f);
+}
+
+TEST(DeepMipmap, HalfCameraPlacesEachPixelAtItsTilesCentre) {
+  for (Projection projection : {Projection::Orthographic, Projection::Perspective}) {
+    CaptureCamera c;
+    c.projection = projection;
+    c.width = 64;
+    c.height = 32;
+    c.fovYDegrees = 50.0f;
+    c.orthoHeight = 3.0f;
+    const CaptureCamera h = halfCamera(c);
+    ASSERT_EQ(h.width, 32);
+    ASSERT_EQ(h.height, 16);
+    for (int y = 0; y < h.height; y += 5)
+      for (int x = 0; x < h.width; x += 7) {
+        glm::vec3 mean(0.0f);
+        for (int k = 0; k < 4; ++k)
+          mean += 0.25f * c.pixelCentre(2 * x + k % 2, 2 * y + k / 2, 7.0f);
+        const glm::vec3 p = h.pixelCentre(x, y, 7.0f);
+        for (int a = 0; a < 3; ++a) ASSERT_NEAR(p[a], mean[a], 1e-5f);
+      }
+    EXPECT_NEAR(h.pixelSize(7.0f), 2.0f * c.pixelSize(7.0f), 1e-6f);
+  }
+}
+
+TEST(DeepMipmap, OddSizesReachOneByOne) {
+  const TestDeep square = randomDeepScene(5, 3, 2);  // 5 -> 3 -> 2 -> 1
+  const DeepMipmap mip = buildDeepMipmap(square.view(), optionsFor(SamplingMode::TwoD));
+  ASSERT_EQ(mip.topLevel(), 3);
+  EXPECT_EQ(mip.level(1).image.width(), 3);
+  EXPECT_EQ(mip.level(2).image.width(), 2);
+  EXPECT_EQ(mip.level(3).image.width(), 1);
+  const auto& w = mip.level(3).weight;
+  EXPECT_EQ(std::accumulate(w.begin(), w.end(), uint64_t(0)), square.image.fragmentCount());
+}
+
+// The thesis's tori, rasterised at 128x128 with normals from a second render: the composited
+// 2D levels stay close to the regular mipmap (thesis Fig 7.20 stays under 0.06), much closer
+// than discarding pixels gets (a quarter of its distance at most).
+TEST(DeepMipmap, RasterisedToriStayCloseToTheRegularMipmap) {
+  std::string missing;
+  const std::optional<Scene> scene = test::sceneIfDataPresent("tori", missing);
+  ASSERT_TRUE(scene) << missing;
+  const CaptureWithNormals c = captureWithNormals(*scene, orthographicFraming(*scene), 128, 128);
+  ASSERT_GT(c.image.fragmentCount(), 10000u);
+  const DeepMipmap mip = buildDeepMipmap(c.view(), optionsFor(SamplingMode::TwoD));
+  const std::vector<Image> regular = regularMipmap(compositeSorted(c.image));
+  for (int level = 1; level <= 3; ++level) {
+    const Image deep = compositeSorted(mip.level(level).image);
+    const double fuzz = util::compareImages(encodeSrgbForCompare(deep),
+                                            encodeSrgbForCompare(regular[size_t(level - 1)]))
+                            .fuzz;
+    EXPECT_LT(fuzz, 0.02) << "level " << level;  // measured 0.005, 0.007, 0.012
+    // Every other pixel: what discarding gives at this level.
+    Image discard(deep.width, deep.height);
+    const Image full = compositeSorted(c.image);
+    for (int y = 0; y < deep.height; ++y)
+      for (int x = 0; x < deep.width; ++x) discard.at(x, y) = full.at(x << level, y << level);
+    const double discardFuzz = util::compareImages(encodeSrgbForCompare(discard),
+                                                   encodeSrgbForCompare(regular[size_t(level - 1)]))
+                                   .fuzz;
+    EXPECT_LT(4.0 * fuzz, discardFuzz) << "level " << level;  // measured 0.032, 0.057, 0.093
+  }
 }
 
 TEST(DeepMipmap, RejectsABadFragmentBudget) {

@@ -64,8 +64,8 @@ MergeFragment averageGroup(const Source& s, const FragmentGroup& g, SamplingMode
   if (mode == SamplingMode::TwoD)
     c.colour = sum / k;
   else
-    c.colour = glm::vec4(areaWeight > 0.0f ? weightedRgb / areaWeight : glm::vec3(sum) / k,
-                         sum.a / k);
+    c.colour =
+        glm::vec4(areaWeight > 0.0f ? weightedRgb / areaWeight : glm::vec3(sum) / k, sum.a / k);
   return c;
 }
 
@@ -139,7 +139,9 @@ MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour
     row.counts.reserve(size_t(w));
     // A row of tiles rarely keeps more fragments than a quarter of its groups, plus room.
     const size_t expected = size_t(groups.tileOffsets[size_t(ty + 1) * size_t(w)] -
-                                   groups.tileOffsets[size_t(ty) * size_t(w)]) / 2 + 16;
+                                   groups.tileOffsets[size_t(ty) * size_t(w)]) /
+                                2 +
+                            16;
     row.fragments.reserve(expected);
     row.geometry.reserve(expected);
     row.colour.reserve(expected);
@@ -171,8 +173,11 @@ MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour
         uint32_t order[PixelFragments::kMaxCapacity];
         std::iota(order, order + n, 0u);
         const Fragment* f = row.fragments.data() + first;
-        std::stable_sort(order, order + n,
-                         [&](uint32_t a, uint32_t b) { return f[a].key() < f[b].key(); });
+        // Already in depth order but for ties: an insertion sort (no allocation, as
+        // std::stable_sort's buffer would be, in every pixel).
+        for (size_t i = 1; i < n; ++i)
+          for (size_t j = i; j > 0 && f[order[j]].key() < f[order[j - 1]].key(); --j)
+            std::swap(order[j], order[j - 1]);
         auto permute = [&](auto& v) {
           using T = typename std::decay_t<decltype(v)>::value_type;
           T tmp[PixelFragments::kMaxCapacity];

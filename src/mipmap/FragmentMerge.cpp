@@ -18,15 +18,14 @@ MergeFragment mergePair(SamplingMode mode, const MergeFragment& front, const Mer
     const float onlyBack = float(std::popcount(unsigned(back.mask & ~front.mask)));
     const float both = float(std::popcount(unsigned(front.mask & back.mask)));
     const glm::vec4 over = front.colour + (1.0f - front.colour.a) * back.colour;
-    c.colour = (front.colour * onlyFront + back.colour * onlyBack + over * both) /
-               float(c.coverage());
+    c.colour =
+        (front.colour * onlyFront + back.colour * onlyBack + over * both) / float(c.coverage());
   } else {
     const float wf = front.colour.a * surfaceArea(front, minNz);
     const float wb = back.colour.a * surfaceArea(back, minNz);
-    const glm::vec3 rgb = wf + wb > 0.0f
-                              ? (wf * glm::vec3(front.colour) + wb * glm::vec3(back.colour)) /
-                                    (wf + wb)
-                              : 0.5f * (glm::vec3(front.colour) + glm::vec3(back.colour));
+    const glm::vec3 rgb =
+        wf + wb > 0.0f ? (wf * glm::vec3(front.colour) + wb * glm::vec3(back.colour)) / (wf + wb)
+                       : 0.5f * (glm::vec3(front.colour) + glm::vec3(back.colour));
     c.colour = glm::vec4(rgb, 1.0f - (1.0f - front.colour.a) * (1.0f - back.colour.a));
   }
   const float wf = float(std::max(front.weight, 1u)), wb = float(std::max(back.weight, 1u));
