@@ -5,7 +5,9 @@
 // - construction time of all levels (2D and 3D) on 1 and 2 threads, as Google benchmarks;
 // - with --curve, thesis Fig 7.20: the mean colour distance (ImageMagick's fuzz, on the 8-bit
 //   sRGB values a PNG over black shows) between each composited 2D level and the same level of
-//   the regular mipmap of the composited capture, and the same distance for discarding pixels.
+//   the regular mipmap of the composited capture, and the same distance for discarding pixels;
+//   then Fig 7.21 as numbers: the 3D level 2 (128x128) reprojected to an orbited view against
+//   the reprojection of the 512x512 capture, beside a 128x128 capture reprojected alike.
 // Scenes whose data is missing are left out with a line saying so.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -18,10 +20,12 @@
 #include <string>
 #include <vector>
 
+#include "deepimage/ImageIO.h"
 #include "deepimage/SceneLibrary.h"
 #include "mipmap/DeepMipmap.h"
 #include "mipmap/RegularMipmap.h"
 #include "mipmap/TwoPassCapture.h"
+#include "sampling/DeepRaycast.h"
 #include "util/ImageCompare.h"
 
 namespace {
@@ -31,9 +35,12 @@ using namespace deepimage::mipmap;
 using namespace deepimage::sampling;
 
 constexpr int kSize = 512;
+std::string gPictures;  // --pictures DIR: the images behind the numbers, as PNGs
 
 struct Capture : CaptureWithNormals {
   std::string name;
+  Camera camera3d;             // the capture's camera in the world
+  CaptureWithNormals quarter;  // the same view captured at a quarter of the size
 };
 
 const std::vector<std::string>& sceneNames() {
@@ -50,8 +57,9 @@ const Capture* captureOf(const std::string& name) {
   try {
     const Scene scene = makeLibraryScene(name, DataPaths::fromEnvironment());
     c = std::make_unique<Capture>();
-    static_cast<CaptureWithNormals&>(*c) =
-        captureWithNormals(scene, orthographicFraming(scene), kSize, kSize);
+    c->camera3d = orthographicFraming(scene);
+    static_cast<CaptureWithNormals&>(*c) = captureWithNormals(scene, c->camera3d, kSize, kSize);
+    c->quarter = captureWithNormals(scene, c->camera3d, kSize / 4, kSize / 4);
     c->name = name;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s left out: %s\n", name.c_str(), e.what());
@@ -123,9 +131,14 @@ void printCurve() {
     const DeepMipmap mip = buildDeepMipmap(c->view(), o);
     std::printf("%-8s %-10s %10llu", name.c_str(), "deep-2d",
                 (unsigned long long)c->image.fragmentCount());
-    for (int level = 1; (kSize >> level) >= 16; ++level)
-      std::printf(" %8.4f",
-                  fuzz(compositeSorted(mip.level(level).image), regular[size_t(level - 1)]));
+    for (int level = 1; (kSize >> level) >= 16; ++level) {
+      const Image deep = compositeSorted(mip.level(level).image);
+      std::printf(" %8.4f", fuzz(deep, regular[size_t(level - 1)]));
+      if (!gPictures.empty() && level == 2) {
+        writePng(gPictures + "/" + name + "-mip2d-128.png", deep);
+        writePng(gPictures + "/" + name + "-regular-128.png", regular[1]);
+      }
+    }
     std::printf("\n%-8s %-10s %10s", name.c_str(), "discard", "");
     DeepImage discarded = c->image;
     for (int level = 1; (kSize >> level) >= 16; ++level) {
@@ -133,6 +146,70 @@ void printCurve() {
       std::printf(" %8.4f", fuzz(compositeSorted(discarded), regular[size_t(level - 1)]));
     }
     std::printf("\n");
+  }
+}
+
+// A perspective view orbited 30 degrees (yaw) and 15 (pitch) about the capture's target.
+Camera orbitedView(const Camera& capture) {
+  const glm::vec3 back = capture.eye - capture.target;
+  const float distance = glm::length(back);
+  const glm::vec3 w = back / distance;
+  const glm::vec3 u = glm::normalize(glm::cross(capture.up, w)), v = glm::cross(w, u);
+  const float yaw = glm::radians(30.0f), pitch = glm::radians(15.0f);
+  Camera c;
+  c.projection = Projection::Perspective;
+  c.target = capture.target;
+  c.up = v;
+  c.eye = capture.target + distance * (std::cos(pitch) * (std::cos(yaw) * w + std::sin(yaw) * u) +
+                                       std::sin(pitch) * v);
+  c.fovYDegrees = 2.0f * glm::degrees(std::atan(0.5f * capture.orthoHeight / distance));
+  c.nearPlane = 0.2f * distance;
+  c.farPlane = 3.0f * distance;
+  return c;
+}
+
+// Pixels the reference covers (alpha over 1/2) that the render leaves (nearly) empty.
+double holeShare(const Image& render, const Image& reference) {
+  uint64_t covered = 0, holes = 0;
+  for (size_t i = 0; i < reference.pixels.size(); ++i) {
+    if (reference.pixels[i].a < 0.5f) continue;
+    ++covered;
+    holes += render.pixels[i].a < 0.1f ? 1 : 0;
+  }
+  return covered ? double(holes) / double(covered) : 0.0;
+}
+
+// Fig 7.21 as numbers: a 128x128 3D deep mipmap level reprojected to an orbited view, against
+// the 512x512 capture reprojected at 4x the size and box-filtered down; beside it a direct
+// 128x128 capture (what discarding pixels gives) reprojected the same way.
+void printReprojection() {
+  constexpr int kW = 200, kH = 150;
+  std::printf("\n# Fig 7.21 as numbers: %dx%d reprojection to a view orbited 30/15 degrees\n", kW,
+              kH);
+  std::printf("%-8s %-22s %8s %8s\n", "scene", "deep image (128x128)", "fuzz", "holes");
+  for (const std::string& name : sceneNames()) {
+    const Capture* c = captureOf(name);
+    if (!c) continue;
+    const Camera view = orbitedView(c->camera3d);
+    const glm::mat4 toCapture = c->camera3d.viewMatrix();
+    const RaycastOptions ro;
+    Image reference = raycastDeepImage(c->view(), toCapture, view, 4 * kW, 4 * kH, ro);
+    reference = boxFilterHalf(boxFilterHalf(reference));
+    MipmapOptions o;
+    o.mode = SamplingMode::ThreeD;
+    const DeepMipmap mip = buildDeepMipmap(c->view(), o);
+    const Image deep = raycastDeepImage(mip.level(2).view(), toCapture, view, kW, kH, ro);
+    const Image discard = raycastDeepImage(c->quarter.view(), toCapture, view, kW, kH, ro);
+    if (!gPictures.empty()) {
+      writePng(gPictures + "/" + name + "-reproject-512.png", reference);
+      writePng(gPictures + "/" + name + "-reproject-mip3d.png", deep);
+      writePng(gPictures + "/" + name + "-reproject-discard.png", discard);
+    }
+    for (const auto& [label, image] :
+         {std::pair<const char*, const Image*>{"deep mipmap 3D, level 2", &deep},
+          {"captured at 128 (discard)", &discard}})
+      std::printf("%-8s %-22s %8.4f %8.4f\n", name.c_str(), label, fuzz(*image, reference),
+                  holeShare(*image, reference));
   }
 }
 
@@ -157,11 +234,14 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     if (std::strcmp(argv[i], "--curve") == 0)
       curve = true;
+    else if (std::strcmp(argv[i], "--pictures") == 0 && i + 1 < argc)
+      gPictures = argv[++i];
     else
       args.push_back(argv[i]);
   }
   if (curve) {
     printCurve();
+    printReprojection();
     return 0;
   }
   int n = int(args.size());

@@ -352,6 +352,24 @@ TEST(DeepMipmapMerge, ThreeDimensionalMergeWeightsByAreaAndKeepsTransmittance) {
   EXPECT_FLOAT_EQ(c.colour.a, 0.75f);  // eq 7.12: 1 - 0.5 x 0.5
 }
 
+TEST(DeepMipmapMerge, TheTwoSidesOfAThinWallMergeIntoOneSheet) {
+  // A bottle's outer glass faces the camera, its inner glass (a hair behind) faces away: the
+  // sum of their normals points nowhere in particular (here sideways), which would then
+  // connect the wall to surfaces far behind it.
+  MergeFragment outer, inner;
+  outer.normal = glm::normalize(glm::vec3(0.3f, 0.0f, 0.95f));
+  inner.normal = -glm::normalize(glm::vec3(0.2f, 0.0f, 0.98f));
+  outer.mask = inner.mask = 0b1111;
+  outer.weight = inner.weight = 1;
+  outer.colour = inner.colour = {0.5f, 0.5f, 0.5f, 0.3f};
+  inner.depth = 0.01f;
+  for (SamplingMode mode : {SamplingMode::TwoD, SamplingMode::ThreeD}) {
+    const MergeFragment c = mergePair(mode, outer, inner, 0.125f);
+    EXPECT_NEAR(glm::length(c.normal), 1.0f, 1e-5f);
+    EXPECT_GT(glm::dot(c.normal, outer.normal), 0.99f);
+  }
+}
+
 TEST(DeepMipmapMerge, OverflowMergesTheClosestLightPair) {
   PixelMergeRules rules;
   rules.capacity = 3;

@@ -26,11 +26,24 @@ MergeFragment mergePair(SamplingMode mode, const MergeFragment& front, const Mer
     const glm::vec3 rgb =
         wf + wb > 0.0f ? (wf * glm::vec3(front.colour) + wb * glm::vec3(back.colour)) / (wf + wb)
                        : 0.5f * (glm::vec3(front.colour) + glm::vec3(back.colour));
-    c.colour = glm::vec4(rgb, 1.0f - (1.0f - front.colour.a) * (1.0f - back.colour.a));
+    // Eq 7.12 where both cover the tile; where one does alone, its own alpha (else two halves
+    // of one surface, split by the sweep, would merge into a more opaque one).
+    const float onlyFront = float(std::popcount(unsigned(front.mask & ~back.mask)));
+    const float onlyBack = float(std::popcount(unsigned(back.mask & ~front.mask)));
+    const float both = float(std::popcount(unsigned(front.mask & back.mask)));
+    const float through = 1.0f - (1.0f - front.colour.a) * (1.0f - back.colour.a);
+    c.colour =
+        glm::vec4(rgb, (front.colour.a * onlyFront + back.colour.a * onlyBack + through * both) /
+                           float(c.coverage()));
   }
   const float wf = float(std::max(front.weight, 1u)), wb = float(std::max(back.weight, 1u));
   c.depth = (wf * front.depth + wb * back.depth) / (wf + wb);
-  const glm::vec3 n = wf * front.normal + wb * back.normal;
+  // The two sides of a thin wall (a bottle's outer and inner glass) face opposite ways: their
+  // sum would cancel to a normal in no direction, which then connects to anything. Their
+  // merge is one sheet, its normal the front's side of the sheet.
+  const glm::vec3 backNormal =
+      glm::dot(front.normal, back.normal) < 0.0f ? -back.normal : back.normal;
+  const glm::vec3 n = wf * front.normal + wb * backNormal;
   const float len = glm::length(n);
   c.normal = len > 1e-6f ? n / len : front.normal;
   c.weight = front.weight + back.weight;
