@@ -350,6 +350,11 @@ TEST(DeepMipmapMerge, ThreeDimensionalMergeWeightsByAreaAndKeepsTransmittance) {
   EXPECT_NEAR(c.colour.r, 1.0f / (1.0f + sb), 1e-5f);
   EXPECT_NEAR(c.colour.g, sb / (1.0f + sb), 1e-5f);
   EXPECT_FLOAT_EQ(c.colour.a, 0.75f);  // eq 7.12: 1 - 0.5 x 0.5
+  // Side by side (two halves of one surface that the sweep split), nothing is seen through
+  // both: the alpha stays.
+  a.mask = 0b0011;
+  b.mask = 0b1100;
+  EXPECT_FLOAT_EQ(mergePair(SamplingMode::ThreeD, a, b, 0.125f).colour.a, 0.5f);
 }
 
 TEST(DeepMipmapMerge, TheTwoSidesOfAThinWallMergeIntoOneSheet) {
