@@ -7,7 +7,9 @@
 //   sRGB values a PNG over black shows) between each composited 2D level and the same level of
 //   the regular mipmap of the composited capture, and the same distance for discarding pixels;
 //   then Fig 7.21 as numbers: the 3D level 2 (128x128) reprojected to an orbited view against
-//   the reprojection of the 512x512 capture, beside a 128x128 capture reprojected alike.
+//   the reprojection of the 512x512 capture and against the mesh rendered from that view,
+//   beside a 128x128 capture reprojected alike; and Fig 7.22 as numbers: the same with level 2
+//   built and raycast with each connect function.
 // Scenes whose data is missing are left out with a line saying so.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -21,6 +23,8 @@
 #include <vector>
 
 #include "deepimage/ImageIO.h"
+#include "deepimage/Rasterizer.h"
+#include "deepimage/ReferenceResolve.h"
 #include "deepimage/SceneLibrary.h"
 #include "mipmap/DeepMipmap.h"
 #include "mipmap/RegularMipmap.h"
@@ -41,6 +45,7 @@ struct Capture : CaptureWithNormals {
   std::string name;
   Camera camera3d;             // the capture's camera in the world
   CaptureWithNormals quarter;  // the same view captured at a quarter of the size
+  Scene scene;
 };
 
 const std::vector<std::string>& sceneNames() {
@@ -61,6 +66,7 @@ const Capture* captureOf(const std::string& name) {
     static_cast<CaptureWithNormals&>(*c) = captureWithNormals(scene, c->camera3d, kSize, kSize);
     c->quarter = captureWithNormals(scene, c->camera3d, kSize / 4, kSize / 4);
     c->name = name;
+    c->scene = scene;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s left out: %s\n", name.c_str(), e.what());
   }
@@ -168,6 +174,15 @@ Camera orbitedView(const Camera& capture) {
   return c;
 }
 
+Image directRender(const Scene& scene, const Camera& view, int width, int height) {
+  RasterOptions o;
+  o.width = width;
+  o.height = height;
+  DeepImageCapture sink;
+  rasterize(scene, View{"orbited", view}, o, sink);
+  return referenceResolve(sink.finish(), glm::vec4(0.0f));
+}
+
 // Pixels the reference covers (alpha over 1/2) that the render leaves (nearly) empty.
 double holeShare(const Image& render, const Image& reference) {
   uint64_t covered = 0, holes = 0;
@@ -186,7 +201,8 @@ void printReprojection() {
   constexpr int kW = 200, kH = 150;
   std::printf("\n# Fig 7.21 as numbers: %dx%d reprojection to a view orbited 30/15 degrees\n", kW,
               kH);
-  std::printf("%-8s %-22s %8s %8s\n", "scene", "deep image (128x128)", "fuzz", "holes");
+  std::printf("%-8s %-26s %8s %8s %8s %8s\n", "scene", "deep image (128x128)", "fuzz", "holes",
+              "mesh:fuzz", "holes");
   for (const std::string& name : sceneNames()) {
     const Capture* c = captureOf(name);
     if (!c) continue;
@@ -205,11 +221,27 @@ void printReprojection() {
       writePng(gPictures + "/" + name + "-reproject-mip3d.png", deep);
       writePng(gPictures + "/" + name + "-reproject-discard.png", discard);
     }
+    // The mesh itself rendered from the orbited view at the reprojection's size.
+    const Image mesh = directRender(c->scene, view, kW, kH);
+    if (!gPictures.empty()) writePng(gPictures + "/" + name + "-direct.png", mesh);
     for (const auto& [label, image] :
          {std::pair<const char*, const Image*>{"deep mipmap 3D, level 2", &deep},
           {"captured at 128 (discard)", &discard}})
-      std::printf("%-8s %-22s %8.4f %8.4f\n", name.c_str(), label, fuzz(*image, reference),
-                  holeShare(*image, reference));
+      std::printf("%-8s %-26s %8.4f %8.4f %8.4f %8.4f\n", name.c_str(), label,
+                  fuzz(*image, reference), holeShare(*image, reference), fuzz(*image, mesh),
+                  holeShare(*image, mesh));
+    // Fig 7.22 as numbers: level 2 built and raycast with each connect function.
+    for (ConnectMethod m : allConnectMethods()) {
+      MipmapOptions om = o;
+      om.connect = connectParamsFor(m);
+      RaycastOptions rm = ro;
+      rm.connect = om.connect;
+      const DeepMipmap mm = buildDeepMipmap(c->view(), om);
+      const Image im = raycastDeepImage(mm.level(2).view(), toCapture, view, kW, kH, rm);
+      std::printf("%-8s %-26s %8.4f %8.4f %8.4f %8.4f\n", name.c_str(),
+                  ("  connect " + std::string(connectMethodName(m))).c_str(), fuzz(im, reference),
+                  holeShare(im, reference), fuzz(im, mesh), holeShare(im, mesh));
+    }
   }
 }
 
