@@ -458,12 +458,16 @@ TEST(DeepMipmap, RasterisedToriStayCloseToTheRegularMipmap) {
   }
 }
 
-TEST(DeepMipmap, RejectsABadFragmentBudget) {
+TEST(DeepMipmap, RejectsBadOptionsAndMismatchedInput) {
   const TestDeep d = randomDeepScene(4, 2, 1);
   MipmapOptions o;
   o.maxFragments = 17;
   EXPECT_THROW(buildDeepMipmap(d.view(), o), Error);
   EXPECT_THROW(parseSamplingMode("4d"), Error);
+  CaptureCamera wrong = d.camera;
+  wrong.width = 8;
+  EXPECT_THROW(buildDeepMipmap(GeometricDeepImage{d.image, d.geometry, wrong}, {}), Error);
+  EXPECT_THROW(buildDeepMipmap(GeometricDeepImage{d.image, {}, d.camera}, {}), Error);
 }
 
 }  // namespace

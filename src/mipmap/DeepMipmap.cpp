@@ -137,7 +137,7 @@ MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour
   tbb::parallel_for(0, h, [&](int ty) {
     RowOutput& row = rows[size_t(ty)];
     row.counts.reserve(size_t(w));
-    // A row of tiles rarely keeps more fragments than a quarter of its groups, plus room.
+    // A row of tiles rarely keeps more fragments than half its groups, plus room.
     const size_t expected = size_t(groups.tileOffsets[size_t(ty + 1) * size_t(w)] -
                                    groups.tileOffsets[size_t(ty) * size_t(w)]) /
                                 2 +
@@ -169,12 +169,14 @@ MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour
         row.weight.push_back(pixel[i].weight);
       }
       const size_t n = row.fragments.size() - first;
-      if (n > 1) {
+      bool sorted = true;
+      for (size_t i = first + 1; i < first + n && sorted; ++i)
+        sorted = row.fragments[i - 1].key() < row.fragments[i].key();
+      if (!sorted) {
         uint32_t order[PixelFragments::kMaxCapacity];
         std::iota(order, order + n, 0u);
         const Fragment* f = row.fragments.data() + first;
-        // Already in depth order but for ties: an insertion sort (no allocation, as
-        // std::stable_sort's buffer would be, in every pixel).
+        // In depth order but for ties: an insertion sort (std::stable_sort would allocate).
         for (size_t i = 1; i < n; ++i)
           for (size_t j = i; j > 0 && f[order[j]].key() < f[order[j - 1]].key(); --j)
             std::swap(order[j], order[j - 1]);
@@ -222,6 +224,8 @@ DeepMipmap buildDeepMipmap(const GeometricDeepImage& input, const MipmapOptions&
     throw Error("deep mipmap: the input image is empty");
   if (input.geometry.size() != input.image.fragmentCount())
     throw Error("deep mipmap: the geometry does not match the fragments");
+  if (input.camera.width != input.image.width() || input.camera.height != input.image.height())
+    throw Error("deep mipmap: the capture camera is not the image's size");
   DeepMipmap mip;
   mip.mode = options.mode;
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
