@@ -132,6 +132,8 @@ void printCurve() {
     const Capture* c = captureOf(name);
     if (!c) continue;
     const std::vector<Image> regular = regularMipmap(compositeSorted(c->image));
+    if (!gPictures.empty())
+      writePng(gPictures + "/" + name + "-original-512.png", compositeSorted(c->image));
     MipmapOptions o;
     o.mode = SamplingMode::TwoD;
     const DeepMipmap mip = buildDeepMipmap(c->view(), o);
@@ -150,6 +152,8 @@ void printCurve() {
     for (int level = 1; (kSize >> level) >= 16; ++level) {
       discarded = discardHalf(discarded);
       std::printf(" %8.4f", fuzz(compositeSorted(discarded), regular[size_t(level - 1)]));
+      if (!gPictures.empty() && level == 2)
+        writePng(gPictures + "/" + name + "-discard-128.png", compositeSorted(discarded));
     }
     std::printf("\n");
   }
