@@ -124,9 +124,10 @@ TEST(DeepMipmap, OpaqueFlatSceneComposites2DLevelsToTheRegularMipmap) {
     ASSERT_EQ(image.width(), 64 >> level);
     // One depth: every pixel ends with one fragment at most (eq 7.7 merges the facets).
     for (size_t p = 0; p < image.pixelCount(); ++p) ASSERT_LE(image.count(p), 1u) << level;
-    // Within the rounding of RGBA8 fragments: a code in sRGB, an eighth of one more for the
-    // alpha's own rounding.
-    EXPECT_LE(maxSrgbDifference(compositeSorted(image), regular[size_t(level - 1)]), 1.2f / 255)
+    // Within rounding: the same 8-bit sRGB codes as PNGs (measured: every code equal), one
+    // code allowed for a float rounding that lands the other side of a code's boundary.
+    EXPECT_LE(maxSrgbDifference(compositeSorted(image), regular[size_t(level - 1)]),
+              1.0f / 255 + 1e-6f)
         << "level " << level;
   }
 }
