@@ -22,7 +22,12 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 # The Embree peer backend (issue 7): exact transparency by ray tracing, an oracle and a baseline.
-find_package(embree 3 REQUIRED)
+# Optional: without Embree the target deepimage::embree is not built and the registry lists the
+# backend as unavailable. The tests need it.
+option(DEEPIMAGE_EMBREE "Build the Embree peer backend (deepimage::embree)" ON)
+if(DEEPIMAGE_EMBREE)
+  find_package(embree 3 REQUIRED)
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
@@ -45,6 +50,7 @@ endif()
 
 include(GNUInstallDirs)
 add_subdirectory(src)
+add_subdirectory(src/backend)
 add_subdirectory(apps/deepimage)
 add_subdirectory(bench)
 # cmake --install: the library as a CMake package (find_package(deepimage)) and the CLI.

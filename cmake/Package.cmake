@@ -1,15 +1,27 @@
 # The installed package: headers, the static libraries, the deepimage CLI, and a CMake config
 # so that a consumer writes find_package(deepimage 0.1 REQUIRED) and links deepimage::deepimage
-# (the CPU backend, scenes, deep images, EXR) or deepimage::gl (the OpenGL backend).
+# (the CPU backend, scenes, deep images, EXR), deepimage::gl (the OpenGL backend),
+# deepimage::embree (the Embree peer; only it needs Embree) or deepimage::backend (all of them
+# behind include/deepimage/Backend.h).
 # examples/consumer is such a project; tests/PackageTest.cmake builds it against an install.
 include(CMakePackageConfigHelpers)
 
 set(DEEPIMAGE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/deepimage)
-install(TARGETS deepimage_lib deepimage_sort deepimage_gl EXPORT deepimageTargets
+set(deepimage_installed_libraries deepimage_lib deepimage_sort deepimage_gl deepimage_backend)
+if(TARGET deepimage_embree)
+  list(APPEND deepimage_installed_libraries deepimage_embree)
+endif()
+install(TARGETS ${deepimage_installed_libraries} EXPORT deepimageTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS deepimage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/deepimage DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT deepimageTargets NAMESPACE deepimage:: DESTINATION ${DEEPIMAGE_CMAKE_DIR})
+# The config finds Embree only when the package has deepimage::embree.
+if(TARGET deepimage_embree)
+  set(DEEPIMAGE_PACKAGE_HAS_EMBREE ON)
+else()
+  set(DEEPIMAGE_PACKAGE_HAS_EMBREE OFF)
+endif()
 configure_package_config_file(cmake/deepimageConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/deepimageConfig.cmake
                               INSTALL_DESTINATION ${DEEPIMAGE_CMAKE_DIR})

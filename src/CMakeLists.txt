@@ -12,7 +12,7 @@ target_compile_definitions(deepimage_lib PRIVATE
 target_link_libraries(deepimage_lib
   PUBLIC glm::glm TBB::tbb
   PRIVATE $<BUILD_INTERFACE:deepimage_warnings> assimp::assimp OpenEXR::OpenEXR nlohmann_json::nlohmann_json
-          PNG::PNG PkgConfig::STB embree)
+          PNG::PNG PkgConfig::STB)
 
 add_subdirectory(scene)
 add_subdirectory(raster)
@@ -21,7 +21,9 @@ add_subdirectory(sort)
 add_subdirectory(resolve)
 add_subdirectory(deep)
 add_subdirectory(io)
-add_subdirectory(embree)
+if(DEEPIMAGE_EMBREE)
+  add_subdirectory(embree)
+endif()
 add_subdirectory(gl)
 add_subdirectory(util)
 add_subdirectory(sampling)

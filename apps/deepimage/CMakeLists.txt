@@ -5,11 +5,11 @@ configure_file(PlotScript.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp @ONL
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS plot_bench.py)
 
 add_executable(deepimage main.cpp Progress.cpp CommandSupport.cpp Report.cpp LfbOptionsCli.cpp
-                         RenderCommand.cpp RenderEmbree.cpp RenderGl.cpp ScenesCommand.cpp
+                         RenderCommand.cpp ScenesCommand.cpp
                          SceneOverrides.cpp StatsCommand.cpp
                          BenchCommand.cpp BenchGl.cpp SortSweep.cpp
                          ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp InfoCommand.cpp FlattenCommand.cpp
                          MergeCommand.cpp CompareCommand.cpp CacheCommand.cpp)
 target_include_directories(deepimage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(deepimage PRIVATE deepimage::deepimage deepimage::gl deepimage_sort
+target_link_libraries(deepimage PRIVATE deepimage::backend deepimage_sort
                                         deepimage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,6 +1,5 @@
 // deepimage render: capture every fragment of a scene view into an LFB, resolve it exactly,
 // write the image, and say what it cost.
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,19 +9,31 @@
 #include "Commands.h"
 #include "LfbOptionsCli.h"
 #include "Progress.h"
-#include "RenderEmbree.h"
-#include "RenderGl.h"
 #include "Report.h"
 #include "SceneOverrides.h"
+#include "deepimage/Backend.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/Rasterizer.h"
 #include "deepimage/Technique.h"
+#include "util/Timing.h"
 
 namespace deepimage::cli {
 namespace {
+
+// Throws Error naming the first option given on the command line that only an LFB backend
+// understands (layouts, techniques, MAX_FRAGS): the Embree peer keeps every hit anyway.
+void refuseLfbOnlyOptions(const CLI::App& render, const BackendInfo& info) {
+  for (const char* name : {"--lfb", "--technique", "--presort", "--max-memory", "--layers",
+                           "--page-size", "--predict", "--max-frags", "--stats"}) {
+    if (render.get_option(name)->count() > 0)
+      throw Error(std::string(name) + " does not apply to --backend " + info.name +
+                  ": the Embree peer collects every hit of each ray and sorts it itself (no "
+                  "LFB, no technique, no MAX_FRAGS)");
+  }
+}
 
 struct RenderOptions {
   std::string backend = "cpu";
@@ -50,117 +61,104 @@ struct RenderOptions {
   SceneOverrides overrides;
 };
 
-int runRender(const RenderOptions& o) {
-  using Clock = std::chrono::steady_clock;
-  const auto ms = [](Clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-  };
-  // Check everything that can be checked before any work: a typo costs nothing, writes nothing.
+// Everything the command line says about the frame, checked before any work: a typo costs
+// nothing, writes nothing.
+FrameOptions frameOptions(const RenderOptions& o, const std::optional<Size>& size) {
+  FrameOptions f;
+  f.width = size ? size->width : 0;
+  f.height = size ? size->height : 0;
+  f.threads = o.threads;
+  f.shading = o.shading == "unlit"    ? Shading::Unlit
+              : o.shading == "uv"     ? Shading::Uv
+              : o.shading == "normal" ? Shading::Normal
+                                      : Shading::Lit;
+  f.cull = o.cull == "back"    ? CullMode::Back
+           : o.cull == "front" ? CullMode::Front
+                               : CullMode::None;
+  f.layout = o.lfb.parsedLayout();
+  f.lfb = o.lfb.options();
+  f.resolve.technique = parseTechnique(o.technique);
+  f.resolve.technique.presort = f.resolve.technique.presort || o.presort;
+  f.resolve.op = o.composite == "under" ? CompositeOperator::Under : CompositeOperator::Over;
+  f.resolve.earlyExitVisibility = o.earlyExit;
+  f.resolve.maxFrags = o.maxFrags;
+  f.resolve.threads = o.threads;
+  f.keepDeepImage = !o.deepOut.empty();
+  f.glExactInterpolation = o.glInterpolation == "exact";
+  f.glResolve = parseGlResolveStage(o.glResolve);
+  f.bvhQuality = o.bvhQuality == "low"    ? EmbreeBuildQuality::Low
+                 : o.bvhQuality == "high" ? EmbreeBuildQuality::High
+                                          : EmbreeBuildQuality::Medium;
+  return f;
+}
+
+int runRender(const BackendInfo& info, const RenderOptions& o) {
   if (!o.output.empty()) imageFormatFor(o.output);
   checkOutputs({{"-o", o.output, ""},
                 {"--deep-out", o.deepOut, ".exr"},
                 {"--stats-json", o.statsJson, ".json"}},
                {o.scene});
   if (!std::isfinite(o.earlyExit)) throw Error("--early-exit: expected a number in [0, 0.99]");
+  if (o.earlyExit > 0.0f && o.composite != "under")
+    throw Error("--early-exit needs --composite under (front to back)");
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
   o.overrides.check();
-  const LfbLayout layout = o.lfb.parsedLayout();
-  const LfbOptions lfbOptions = o.lfb.options();
-  ResolveOptions resolve;
-  resolve.technique = parseTechnique(o.technique);
-  resolve.technique.presort = resolve.technique.presort || o.presort;
-  resolve.op = o.composite == "under" ? CompositeOperator::Under : CompositeOperator::Over;
-  resolve.earlyExitVisibility = o.earlyExit;
-  resolve.maxFrags = o.maxFrags;
-  resolve.threads = o.threads;
-  if (o.earlyExit > 0.0f && resolve.op == CompositeOperator::Over)
-    throw Error("--early-exit needs --composite under (front to back)");
-  const Shading shading = o.shading == "unlit"    ? Shading::Unlit
-                          : o.shading == "uv"     ? Shading::Uv
-                          : o.shading == "normal" ? Shading::Normal
-                                                  : Shading::Lit;
-  const CullMode cull = o.cull == "back"    ? CullMode::Back
-                        : o.cull == "front" ? CullMode::Front
-                                            : CullMode::None;
-  if (o.backend == "embree") {
-    return runRenderEmbree({o.scene, o.view, size, o.output, o.statsJson, o.deepOut, o.deepHalf,
-                            o.threads, shading, cull, resolve.op, o.earlyExit, o.quiet,
-                            o.bvhQuality, o.overrides});
-  }
-  if (o.backend == "gl") checkGlRenderOptions(layout, resolve, o.threads);
+  FrameOptions options = frameOptions(o, size);
+  // The size is the scene's unless given: check the rest with a stand-in size now.
+  FrameOptions early = options;
+  early.width = early.width ? early.width : 1;
+  early.height = early.height ? early.height : 1;
+  checkBackendOptions(info.kind, early);
 
   Progress progress(!o.quiet);
   StageTable stages;
-  const auto total = Clock::now();
-  auto t = Clock::now();
+  const auto total = util::Clock::now();
+  auto t = util::Clock::now();
   progress.stage("loading " + o.scene);
   Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
   o.overrides.apply(scene);
   const View& view = findView(scene, o.view);
-  stages.add("load scene", ms(t));
+  stages.add(std::string(stage::kLoadScene), util::msSince(t));
+  options.width = size ? size->width : scene.defaultWidth;
+  options.height = size ? size->height : scene.defaultHeight;
+  options.progress = [&progress](double f) { progress.fraction(f); };
 
-  RasterOptions raster;
-  raster.width = size ? size->width : scene.defaultWidth;
-  raster.height = size ? size->height : scene.defaultHeight;
-  raster.threads = o.threads;
-  raster.shading = shading;
-  raster.cull = cull;
-  raster.progress = [&progress](double f) { progress.fraction(f); };
-  if (o.backend == "gl") {
-    progress.done();
-    GlRenderOptions gl{raster.width,
-                       raster.height,
-                       raster.cull,
-                       raster.shading,
-                       layout,
-                       lfbOptions,
-                       resolve,
-                       o.glInterpolation == "exact",
-                       parseGlResolveStage(o.glResolve)};
-    return renderGl(scene, view, gl,
-                    {o.output, o.statsJson, o.deepOut, o.deepHalf, o.stats, o.quiet}, stages);
-  }
-
-  progress.stage(std::string("capturing into the ") + toString(layout) + " LFB");
-  const auto lfb = makeLfb(layout, lfbOptions);
-  const LfbStats lfbStats = captureLfb(*lfb, scene, view, raster);
-  for (const StageTime& s : lfbStats.stages) stages.add("capture: " + s.stage, s.ms);
-
+  progress.stage(std::string("starting the ") + info.name + " backend");
+  const std::unique_ptr<Backend> backend = makeBackend(info.kind);
+  backend->check(options);
+  for (const FrameStage& s : backend->setupStages()) stages.add(*backend, s);
+  progress.stage("capturing " + view.name + " with the " + info.name + " backend");
+  Frame frame;
+  backend->capture(scene, view, options, frame);
+  for (const FrameStage& s : frame.stages) stages.add(*backend, s);
   if (!o.deepOut.empty()) {
     // Before the resolve: RBS-G sorts the LFB in place, and the file is sorted anyway.
     progress.stage("writing " + o.deepOut);
-    stages.timed("write deep image",
-                 [&] { writeDeepExr(o.deepOut, lfb->toDeepImage(), DeepExrOptions{o.deepHalf}); });
+    stages.timed(std::string(info.kind == BackendKind::Gl ? stage::kWriteDeepImageFromGpu
+                                                          : stage::kWriteDeepImage),
+                 [&] {
+                   writeDeepExr(o.deepOut, backend->readDeepImage(options),
+                                DeepExrOptions{o.deepHalf});
+                 });
   }
-
-  t = Clock::now();
-  progress.stage("resolving with " + resolve.technique.name());
-  ResolveStats rstats;
-  const Image image = resolveLfb(*lfb, scene.background, resolve, &rstats);
-  for (const StageTime& st : rstats.stages) stages.add("resolve: " + st.stage, st.ms);
-
+  progress.stage("resolving with " + options.resolve.technique.name());
+  const size_t captured = frame.stages.size();
+  backend->resolve(scene.background, options, frame);
+  for (size_t i = captured; i < frame.stages.size(); ++i) stages.add(*backend, frame.stages[i]);
   if (!o.output.empty()) {
     progress.stage("writing " + o.output);
-    stages.timed("write", [&] { writeImage(o.output, image); });
+    stages.timed(std::string(stage::kWriteImage), [&] { writeImage(o.output, frame.image); });
   }
-  stages.add("total", ms(total));
+  stages.add(std::string(info.kind == BackendKind::Gl ? stage::kTotalWall : stage::kTotal),
+             util::msSince(total));
   progress.done();
 
-  const DepthComplexity dc = lfbDepthComplexity(*lfb);
-  std::printf("scene %s, view %s, %dx%d, %d thread%s, %s LFB, %s\n", scene.name.c_str(),
-              view.name.c_str(), raster.width, raster.height, threadCount(o.threads),
-              threadCount(o.threads) == 1 ? "" : "s", toString(layout),
-              resolve.technique.name().c_str());
-  printTriangles(lfbStats.raster);
-  printDepthComplexity(dc);
-  printLfbNotes(lfbStats);
-  printResolveNotes(rstats, resolve.technique);
-  stages.print();
-  if (o.stats) printMemory(lfbStats.memory);
+  std::printf("scene %s, view %s, %dx%d, %s\n", scene.name.c_str(), view.name.c_str(),
+              options.width, options.height, backend->describe(options).c_str());
+  printFrameReport(info, options, frame, stages, *backend, o.stats);
   if (!o.statsJson.empty()) {
-    writeStatsJson(o.statsJson, scene.name, view.name, raster, lfbStats, dc, stages,
-                   {"cpu", resolve.technique.name(), "", ""});
+    writeFrameJson(o.statsJson, info, *backend, scene.name, view.name, options, frame, stages);
     std::printf("wrote %s\n", o.statsJson.c_str());
   }
   if (!o.deepOut.empty()) std::printf("wrote %s\n", o.deepOut.c_str());
@@ -226,13 +224,14 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   o->overrides.add(*cmd);
   return [o, cmd] {
-    if (o->backend == "embree") refuseLfbOnlyOptions(*cmd);
-    if (o->backend != "embree" && cmd->get_option("--bvh-quality")->count() > 0)
+    const BackendInfo& info = findBackend(o->backend);
+    if (!info.usesLfb) refuseLfbOnlyOptions(*cmd, info);
+    if (info.kind != BackendKind::Embree && cmd->get_option("--bvh-quality")->count() > 0)
       throw Error("--bvh-quality applies to --backend embree only");
     for (const char* option : {"--gl-interpolation", "--gl-resolve"})
-      if (o->backend != "gl" && cmd->get_option(option)->count() > 0)
+      if (info.kind != BackendKind::Gl && cmd->get_option(option)->count() > 0)
         throw Error(std::string(option) + " applies to --backend gl only");
-    return runRender(*o);
+    return runRender(info, *o);
   };
 }
 

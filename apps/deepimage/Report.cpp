@@ -1,7 +1,5 @@
 #include "Report.h"
 
-#include <tbb/info.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <fstream>
@@ -80,37 +78,72 @@ void printMemory(const std::vector<MemoryPart>& memory) {
   std::printf("%-36s %12.2f\n", "total", double(total) / double(1 << 20));
 }
 
-void writeStatsJson(const std::string& path, const std::string& scene, const std::string& view,
-                    const RasterOptions& raster, const LfbStats& lfb, const DepthComplexity& dc,
-                    const StageTable& stages, const RunLabels& labels) {
+void printFrameReport(const BackendInfo& info, const FrameOptions& options, const Frame& frame,
+                      const StageTable& stages, const Backend& backend, bool memory) {
+  if (frame.embree)
+    std::printf("triangles: %s in the BVH\n", withCommas(frame.embree->triangles).c_str());
+  else
+    printTriangles(frame.lfb.raster);
+  printDepthComplexity(summarizeDepthComplexity(frame.counts));
+  if (info.usesLfb) {
+    printLfbNotes(frame.lfb);
+    printResolveNotes(frame.resolve, options.resolve.technique);
+  }
+  stages.print();
+  const std::string note = backend.timingNote(frame);
+  if (!note.empty()) std::printf("%s\n", note.c_str());
+  if (memory) printMemory(frame.lfb.memory);
+}
+
+void writeFrameJson(const std::string& path, const BackendInfo& info, const Backend& backend,
+                    const std::string& scene, const std::string& view, const FrameOptions& options,
+                    const Frame& frame, const StageTable& stages) {
+  const DepthComplexity dc = summarizeDepthComplexity(frame.counts);
   nlohmann::json j;
   j["scene"] = scene;
   j["view"] = view;
-  j["width"] = raster.width;
-  j["height"] = raster.height;
-  j["backend"] = labels.backend;
-  j["technique"] = labels.technique;
-  if (labels.backend == "gl") {
-    j["device"] = labels.device;
-    j["gl_resolve"] = labels.glResolve;
+  if (frame.embree) {
+    // The peer has no LFB and no technique: its own fields.
+    j["backend"] = info.name;
+    j["width"] = options.width;
+    j["height"] = options.height;
+    j["threads"] = threadCount(options.threads);
+    j["build_quality"] = toString(options.bvhQuality);
   } else {
-    j["threads"] = threadCount(raster.threads);
+    j["width"] = options.width;
+    j["height"] = options.height;
+    j["backend"] = info.name;
+    j["technique"] = options.resolve.technique.name();
+    if (info.kind == BackendKind::Gl) {
+      j["device"] = backend.device();
+      j["gl_resolve"] = toString(options.glResolve);
+    } else {
+      j["threads"] = threadCount(options.threads);
+    }
+    j["lfb"] = toString(frame.lfb.layout);
   }
-  j["lfb"] = toString(lfb.layout);
   j["fragments"] = dc.totalFragments;
   j["peak_depth_complexity"] = dc.peak;
   j["mean_depth_complexity"] = dc.meanOverCovered;
   j["covered_pixels"] = dc.coveredPixels;
-  j["triangles"] = lfb.raster.trianglesSubmitted;
-  j["rerenders"] = lfb.rerenders;
-  j["dropped_fragments"] = lfb.droppedFragments;
-  j["dropped_pixels"] = lfb.droppedPixels;
-  j["allocated_fragments"] = lfb.allocatedFragments;
-  for (const StageTime& s : lfb.stages) j["lfb_stages_ms"][s.stage] = s.ms;
+  if (frame.embree) {
+    j["triangles"] = frame.embree->triangles;
+    j["render_wall_ms"] = frame.embree->renderMs;
+  } else {
+    const LfbStats& lfb = frame.lfb;
+    j["triangles"] = lfb.raster.trianglesSubmitted;
+    j["rerenders"] = lfb.rerenders;
+    j["dropped_fragments"] = lfb.droppedFragments;
+    j["dropped_pixels"] = lfb.droppedPixels;
+    j["allocated_fragments"] = lfb.allocatedFragments;
+    for (const StageTime& s : lfb.stages) j["lfb_stages_ms"][s.stage] = s.ms;
+  }
   for (const StageTime& s : stages.rows())
     j["stages_ms"].push_back({{"stage", s.stage}, {"ms", s.ms}});
-  for (const MemoryPart& m : lfb.memory) j["memory_bytes"][m.part] = m.bytes;
-  j["memory_total_bytes"] = lfb.memoryBytes();
+  if (!frame.embree) {
+    for (const MemoryPart& m : frame.lfb.memory) j["memory_bytes"][m.part] = m.bytes;
+    j["memory_total_bytes"] = frame.lfb.memoryBytes();
+  }
   writeTextFile(path, j.dump(2) + "\n");
 }
 
@@ -125,7 +158,7 @@ void writeTextFile(const std::string& path, const std::string& text) {
 }
 
 int threadCount(int requested) {
-  return requested > 0 ? requested : tbb::info::default_concurrency();
+  return workerThreadCount(requested);
 }
 
 }  // namespace deepimage::cli

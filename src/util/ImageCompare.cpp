@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include "deepimage/Error.h"
@@ -143,6 +144,44 @@ Image readPremultiplied(const std::filesystem::path& path) {
   Image image = readPngCodes(path);
   for (glm::vec4& c : image.pixels) c = glm::vec4(glm::vec3(c) * c.a, c.a);
   return image;
+}
+
+PixelAgreement pixelAgreement(const Image& expected, const Image& actual, float tolerance) {
+  PixelAgreement a;
+  if (expected.pixels.size() != actual.pixels.size()) return a;
+  a.pixels = expected.pixels.size();
+  for (size_t p = 0; p < expected.pixels.size(); ++p) {
+    const glm::vec4 d = glm::abs(expected.pixels[p] - actual.pixels[p]);
+    const float m = std::max(std::max(d.r, d.g), std::max(d.b, d.a));
+    a.maxDifference = std::max(a.maxDifference, m);
+    a.within += m <= tolerance + kFloatSlack;
+    a.identical += expected.pixels[p] == actual.pixels[p];
+  }
+  return a;
+}
+
+std::filesystem::path failureImageFolder() {
+  const char* folder = std::getenv("DEEPIMAGE_TEST_IMAGES");
+  return folder && *folder ? std::filesystem::path(folder) : std::filesystem::path();
+}
+
+std::vector<std::filesystem::path> writeComparisonImages(const std::filesystem::path& folder,
+                                                         const std::string& name,
+                                                         const Image& expected, const Image& actual) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw FileError(folder.string(), "cannot create the folder: " + ec.message());
+  std::vector<std::filesystem::path> written{folder / (name + ".expected.exr"),
+                                             folder / (name + ".actual.exr")};
+  writeImage(written[0].string(), expected);
+  writeImage(written[1].string(), actual);
+  if (expected.width == actual.width && expected.height == actual.height) {
+    const float largest = pixelAgreement(expected, actual, 0.0f).maxDifference;
+    written.push_back(folder / (name + ".diff.png"));
+    writeImage(written.back().string(),
+               differenceImage(expected, actual, largest > 0.0f ? 1.0f / largest : 1.0f));
+  }
+  return written;
 }
 
 }  // namespace deepimage::util

@@ -56,6 +56,30 @@ double ssimChannel(const Image& a, const Image& b, int channel, const SsimOption
 // |a - b| per premultiplied colour channel times scale, opaque: what `--diff` writes.
 Image differenceImage(const Image& a, const Image& b, float scale = 1.0f);
 
+// Pixel by pixel agreement of an image with its reference: the one comparison the benchmarks
+// and the tests use for "how many pixels agree" (a pixel agrees when every channel, alpha
+// included, differs by at most the tolerance plus kFloatSlack; identical means bit-equal).
+inline constexpr float kFloatSlack = 1e-5f;  // float rounding on top of a tolerance of k/255
+struct PixelAgreement {
+  uint64_t pixels = 0;     // 0 when the sizes differ (then nothing agrees)
+  uint64_t within = 0;     // pixels within the tolerance
+  uint64_t identical = 0;  // pixels bit-identical
+  float maxDifference = 0.0f;
+  double withinShare() const { return pixels ? double(within) / double(pixels) : 0.0; }
+  double identicalShare() const { return pixels ? double(identical) / double(pixels) : 0.0; }
+};
+PixelAgreement pixelAgreement(const Image& expected, const Image& actual, float tolerance);
+
+// Where a failed comparison leaves its images: the folder DEEPIMAGE_TEST_IMAGES names, or
+// empty (write nothing) when it is unset or empty.
+std::filesystem::path failureImageFolder();
+// Writes name.expected.exr, name.actual.exr and name.diff.png (|expected - actual| scaled so
+// the largest difference is white) into folder, creating it; returns the paths written.
+// Throws FileError naming what could not be written.
+std::vector<std::filesystem::path> writeComparisonImages(const std::filesystem::path& folder,
+                                                         const std::string& name,
+                                                         const Image& expected, const Image& actual);
+
 // An image file as the metrics read it, its values as stored: a PNG's sRGB codes / 255 with
 // their straight alpha multiplied out (as ImageMagick measures a PNG), a flat EXR's linear
 // premultiplied values. Throws FileError naming the file.

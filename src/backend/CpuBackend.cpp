@@ -1,0 +1,83 @@
+// The CPU backend: the rasterizer captures into one of the five LFB layouts and resolveLfb
+// resolves it. The LFB and the rasterizer's buffers stay from frame to frame, as a renderer
+// keeps them (linked lists also keep their last fragment count as the next prediction).
+#include "backend/Backends.h"
+#include "deepimage/DepthComplexity.h"
+#include "deepimage/Error.h"
+#include "util/Timing.h"
+
+namespace deepimage::backend {
+namespace {
+
+bool sameLfbOptions(const LfbOptions& a, const LfbOptions& b) {
+  return a.bruteForceLayers == b.bruteForceLayers && a.pageSize == b.pageSize &&
+         a.predictedFragments == b.predictedFragments && a.maxMemoryBytes == b.maxMemoryBytes;
+}
+
+class CpuBackend final : public Backend {
+ public:
+  BackendKind kind() const override { return BackendKind::Cpu; }
+
+  std::string describe(const FrameOptions& o) const override {
+    const int threads = workerThreadCount(o.threads);
+    return std::to_string(threads) + (threads == 1 ? " thread, " : " threads, ") +
+           toString(o.layout) + " LFB, " + o.resolve.technique.name();
+  }
+
+  void capture(const Scene& scene, const View& view, const FrameOptions& o,
+               Frame& frame) override {
+    check(o);
+    if (!mLfb || mLfb->layout() != o.layout || !sameLfbOptions(mLfbOptions, o.lfb)) {
+      mLfb = makeLfb(o.layout, o.lfb);
+      mLfbOptions = o.lfb;
+    }
+    RasterOptions raster;
+    raster.width = o.width;
+    raster.height = o.height;
+    raster.threads = o.threads;
+    raster.shading = o.shading;
+    raster.cull = o.cull;
+    raster.progress = o.progress;
+    raster.workspace = mWorkspace;
+    frame.stages.clear();
+    frame.resolve = {};
+    const auto start = util::Clock::now();
+    frame.lfb = captureLfb(*mLfb, scene, view, raster);
+    frame.captureMs = util::msSince(start);
+    appendStages(frame.stages, StagePhase::Capture, frame.lfb.stages);
+    frame.counts = o.readCounts ? pixelCounts(*mLfb) : std::vector<uint32_t>{};
+  }
+
+  void resolve(glm::vec4 background, const FrameOptions& o, Frame& frame) override {
+    if (!mLfb) throw Error("resolve before any capture");
+    ResolveOptions ro = o.resolve;
+    ro.threads = o.threads;
+    frame.resolve = {};
+    resolveLfb(*mLfb, background, ro, frame.image, &frame.resolve);
+    frame.resolveMs = frame.resolve.totalMs();
+    appendStages(frame.stages, StagePhase::Resolve, frame.resolve.stages);
+  }
+
+  DeepImage readDeepImage(const FrameOptions&) override {
+    if (!mLfb) throw Error("no capture to read a deep image from");
+    return mLfb->toDeepImage();
+  }
+
+ private:
+  std::unique_ptr<Lfb> mLfb;
+  LfbOptions mLfbOptions;
+  std::shared_ptr<RasterWorkspace> mWorkspace = makeRasterWorkspace();
+};
+
+}  // namespace
+
+void checkCpuOptions(const FrameOptions& o) {
+  checkImageSize(o.width, o.height);
+  checkEarlyExit(o.resolve);
+}
+
+std::unique_ptr<Backend> makeCpuBackend() {
+  return std::make_unique<CpuBackend>();
+}
+
+}  // namespace deepimage::backend

@@ -1,0 +1,103 @@
+// The Embree peer behind the seam: include/deepimage/EmbreeRenderer.h's public API. Its render
+// traces, shades, sorts and composites in one pass over tiles, so capture() does the whole
+// frame and resolve() hands over the image; the sort and composite are the resolve's stages.
+// The BVH is built afresh for every capture, as a renderer of a changing scene builds one every
+// frame.
+#include "backend/Backends.h"
+#include "deepimage/Error.h"
+
+#include <cstdio>
+
+namespace deepimage::backend {
+namespace {
+
+class EmbreeBackend final : public Backend {
+ public:
+  BackendKind kind() const override { return BackendKind::Embree; }
+
+  std::string describe(const FrameOptions& o) const override {
+    const int threads = workerThreadCount(o.threads);
+    return std::to_string(threads) + (threads == 1 ? " thread, " : " threads, ") +
+           "Embree peer (BVH build quality " + toString(o.bvhQuality) + ")";
+  }
+
+  std::string timingNote(const Frame& frame) const override {
+    if (!frame.embree) return "";
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "embree frame: %.1f ms wall for trace, shade, sort and composite over %d "
+                  "worker%s (stage times are worker time / workers); the BVH build is apart",
+                  frame.embree->renderMs, frame.embree->workers,
+                  frame.embree->workers == 1 ? "" : "s");
+    return line;
+  }
+
+  void capture(const Scene& scene, const View& view, const FrameOptions& o,
+               Frame& frame) override {
+    check(o);
+    EmbreeOptions eo;
+    eo.width = o.width;
+    eo.height = o.height;
+    eo.threads = o.threads;
+    eo.shading = o.shading;
+    eo.cull = o.cull;
+    eo.op = o.resolve.op;
+    eo.earlyExitVisibility = o.resolve.earlyExitVisibility;
+    eo.buildQuality = o.bvhQuality;
+    eo.keepDeepImage = o.keepDeepImage;
+    eo.progress = o.progress;
+    const EmbreeScene embree(scene, o.bvhQuality, o.threads);
+    mResult = embree.render(view, eo);
+    const EmbreeStats& s = mResult.stats;
+    frame.stages = {{StagePhase::Build, std::string(stage::kBuildBvh), embree.buildMs()},
+                    {StagePhase::Capture, std::string(stage::kTrace), s.traceMs},
+                    {StagePhase::Capture, std::string(stage::kShade), s.shadeMs},
+                    {StagePhase::Resolve, std::string(stage::kSort), s.sortMs},
+                    {StagePhase::Resolve, std::string(stage::kComposite), s.compositeMs}};
+    frame.lfb = {};
+    frame.lfb.fragments = s.totalHits;
+    frame.resolve = {};
+    frame.resolve.peak = s.maxHitsPerPixel;
+    frame.embree = s;
+    frame.resolveMs = s.sortMs + s.compositeMs;
+    frame.captureMs = s.buildMs + s.renderMs - frame.resolveMs;
+    frame.counts = o.readCounts ? mResult.hitCounts : std::vector<uint32_t>{};
+  }
+
+  void resolve(glm::vec4, const FrameOptions&, Frame& frame) override {
+    frame.image = mResult.image;
+  }
+
+  DeepImage readDeepImage(const FrameOptions&) override {
+    if (!mResult.deep)
+      throw Error("the Embree peer keeps its hits only when asked (FrameOptions::keepDeepImage)");
+    return *mResult.deep;
+  }
+
+  std::string stageLabel(const FrameStage& s) const override {
+    switch (s.phase) {
+      case StagePhase::Build:
+      case StagePhase::Capture:
+      case StagePhase::Resolve:
+        return "embree: " + s.name;
+      default:
+        return s.name;
+    }
+  }
+
+ private:
+  EmbreeResult mResult;
+};
+
+}  // namespace
+
+void checkEmbreeOptions(const FrameOptions& o) {
+  checkImageSize(o.width, o.height);
+  checkEarlyExit(o.resolve);
+}
+
+std::unique_ptr<Backend> makeEmbreeBackend() {
+  return std::make_unique<EmbreeBackend>();
+}
+
+}  // namespace deepimage::backend
