@@ -1,11 +1,13 @@
 #include "CommandSupport.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 
 #include "deepimage/AtomicFile.h"
+#include "deepimage/Backend.h"
 #include "deepimage/Error.h"
 #include "deepimage/SceneLibrary.h"
 #include "deepimage/SceneLoader.h"
@@ -25,8 +27,9 @@ Size parseSize(const std::string& text) {
       !parse(std::string_view(text).substr(x + 1), s.height))
     throw Error("--size '" + printable(text, 64) +
                 "': expected WIDTHxHEIGHT, for example 1920x1080");
-  if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
-    throw Error("--size '" + printable(text, 64) + "': each side must be between 1 and 16384");
+  if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide)
+    throw Error("--size '" + printable(text, 64) + "': each side must be between 1 and " +
+                std::to_string(kMaxImageSide));
   return s;
 }
 
@@ -125,6 +128,19 @@ const View& findView(const Scene& scene, const std::string& name) {
   for (const View& v : scene.views) names += (names.empty() ? "" : ", ") + v.name;
   throw Error("--view '" + printable(name) + "': scene '" + printable(scene.name) +
               "' has the views " + printable(names, 1024));
+}
+
+void addBackendOption(CLI::App& cmd, std::string& backend, std::vector<std::string> only) {
+  std::vector<std::string> names;
+  std::string help;
+  for (const BackendInfo& b : backends()) {
+    if (!only.empty() && std::find(only.begin(), only.end(), b.name) == only.end()) continue;
+    names.push_back(b.name);
+    help += (help.empty() ? "" : "; ") + std::string(b.name) +
+            (names.size() == 1 ? " (default): " : ": ") + b.summary +
+            (b.available ? "" : " (not in this build)");
+  }
+  cmd.add_option("--backend", backend, help)->check(CLI::IsMember(names));
 }
 
 }  // namespace deepimage::cli

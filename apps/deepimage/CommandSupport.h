@@ -44,4 +44,8 @@ Scene loadScene(const std::string& nameOrPath, const DataPaths& data);
 // The named view, the scene's first view when name is empty; throws Error listing the views.
 const View& findView(const Scene& scene, const std::string& name);
 
+// --backend NAME, its help and its choices from the backend registry (include/deepimage/
+// Backend.h); `only` limits the choices (empty: every backend).
+void addBackendOption(CLI::App& cmd, std::string& backend, std::vector<std::string> only = {});
+
 }  // namespace deepimage::cli

@@ -176,11 +176,7 @@ CommandRun addRenderCommand(CLI::App& app) {
                   "A built-in scene (see `deepimage scenes`) or a file: "
                   "OBJ, PLY, glTF/GLB or a JSON scene")
       ->required();
-  cmd->add_option("--backend", o->backend,
-                  "cpu (default): rasterize into an LFB and resolve it; gl: the same on OpenGL "
-                  "4.5 through headless EGL; embree: the Embree peer, every hit of one ray per "
-                  "pixel")
-      ->check(CLI::IsMember({"cpu", "gl", "embree"}));
+  addBackendOption(*cmd, o->backend);
   cmd->add_option("--bvh-quality", o->bvhQuality,
                   "--backend embree: Embree's BVH build quality, low, medium (default) or high "
                   "(spatial splits)")

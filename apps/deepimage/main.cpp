@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "CommandSupport.h"
 #include "Commands.h"
@@ -30,20 +31,13 @@ int main(int argc, char** argv) {
   // commands take this setting when they are added, so it comes first.
   app.fallthrough();
   std::map<CLI::App*, CommandRun> commands;
-  auto add = [&](CommandRun (*addCommand)(CLI::App&)) {
+  for (const AddCommand addCommand : kCommands) {
     const size_t before = app.get_subcommands({}).size();
     CommandRun run = addCommand(app);
+    if (app.get_subcommands({}).size() != before + 1)
+      throw std::logic_error("a command must add exactly one subcommand");
     commands[app.get_subcommands({})[before]] = std::move(run);
-  };
-  add(addRenderCommand);
-  add(addScenesCommand);
-  add(addStatsCommand);
-  add(addBenchCommand);
-  add(addInfoCommand);
-  add(addFlattenCommand);
-  add(addMergeCommand);
-  add(addCompareCommand);
-  add(addCacheCommand);
+  }
 
   // An interrupted write leaves no temporary file behind.
   deepimage::io::removeTempFilesOnSignal();

@@ -9,7 +9,7 @@ namespace {
 
 constexpr std::array kBackends{
     BackendInfo{BackendKind::Cpu, "cpu",
-                "rasterize into an LFB and resolve it on the CPU (default)", true, true,
+                "rasterize into an LFB and resolve it", true, true,
                 backend::checkCpuOptions, backend::makeCpuBackend},
     BackendInfo{BackendKind::Gl, "gl", "the same on OpenGL 4.5 through headless EGL", true, true,
                 backend::checkGlOptions, backend::makeGlBackend},
