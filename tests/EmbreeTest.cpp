@@ -19,6 +19,7 @@
 #include "deepimage/ImageIO.h"
 #include "deepimage/ReferenceResolve.h"
 #include "deepimage/SceneLibrary.h"
+#include "util/ImageCompare.h"
 
 namespace deepimage {
 namespace {
@@ -37,17 +38,12 @@ struct Agreement {
 Agreement compare(const Image& a, const Image& b, const std::vector<uint32_t>& countsA,
                   const std::vector<uint32_t>& countsB) {
   Agreement r;
-  size_t good = 0, sameCount = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i) {
-    const glm::vec4 d = glm::abs(a.pixels[i] - b.pixels[i]);
-    const float m = std::max({d.r, d.g, d.b, d.a});
-    r.maxDiff = std::max(r.maxDiff, m);
-    good += m <= kTolerance;
-    sameCount += countsA[i] == countsB[i];
-  }
-  const double n = double(a.pixels.size());
-  r.fraction = double(good) / n;
-  r.countFraction = double(sameCount) / n;
+  const util::PixelAgreement pa = util::pixelAgreement(a, b, kTolerance);
+  size_t sameCount = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) sameCount += countsA[i] == countsB[i];
+  r.fraction = pa.withinShare();
+  r.maxDiff = pa.maxDifference;
+  r.countFraction = double(sameCount) / double(a.pixels.size());
   return r;
 }
 

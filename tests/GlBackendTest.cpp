@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "GlTestSupport.h"
+#include "ImageExpect.h"
 #include "TestScenes.h"
 #include "deepimage/Composite.h"
 #include "deepimage/DataPaths.h"
@@ -24,6 +25,7 @@
 #include "deepimage/Lfb.h"
 #include "deepimage/SceneLibrary.h"
 #include "deepimage/Technique.h"
+#include "util/ImageCompare.h"
 
 namespace deepimage {
 namespace {
@@ -60,15 +62,12 @@ Agreement compare(const Image& cpu, const std::vector<uint32_t>& cpuCounts, cons
   EXPECT_EQ(gl.image.pixels.size(), a.pixels);
   EXPECT_EQ(gl.counts.size(), cpuCounts.size());
   if (gl.image.pixels.size() != a.pixels || gl.counts.size() != cpuCounts.size()) return a;
-  for (size_t p = 0; p < a.pixels; ++p) {
-    float e = 0.0f;
-    for (int c = 0; c < 4; ++c) e = std::max(e, std::abs(cpu.pixels[p][c] - gl.image.pixels[p][c]));
-    a.maxError = std::max(a.maxError, e);
-    // 1/255 plus float slack: both sides quantise the same fragments to 8 bits.
-    if (e <= 1.0f / 255.0f + 1e-5f) ++a.within;
-    if (cpu.pixels[p] == gl.image.pixels[p]) ++a.equal;
-    if (cpuCounts[p] != gl.counts[p]) ++a.countMismatches;
-  }
+  // 1/255 plus float slack: both sides quantise the same fragments to 8 bits.
+  const util::PixelAgreement pa = util::pixelAgreement(cpu, gl.image, 1.0f / 255.0f);
+  a.within = pa.within;
+  a.equal = pa.identical;
+  a.maxError = pa.maxDifference;
+  for (size_t p = 0; p < a.pixels; ++p) a.countMismatches += cpuCounts[p] != gl.counts[p];
   return a;
 }
 
@@ -241,7 +240,7 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
         GlFrame computed = frame;
         go.resolveStage = GlResolveStage::Compute;
         gl.resolve(scene.background, go, computed);
-        EXPECT_TRUE(computed.image.pixels == frame.image.pixels) << "the compute resolve differs";
+        EXPECT_TRUE(test::sameImage(frame.image, computed.image, "compute")) << "the compute resolve differs";
         EXPECT_EQ(computed.resolve.intervalPixels, frame.resolve.intervalPixels);
         EXPECT_EQ(computed.resolve.sortedPixels, frame.resolve.sortedPixels);
         std::printf(
@@ -328,7 +327,7 @@ TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
       go.resolveStage = GlResolveStage::Compute;
       gl.resolve(scene.background, go, computed);
       go.resolveStage = GlResolveStage::Fragment;
-      EXPECT_TRUE(computed.image.pixels == frame.image.pixels) << "the compute resolve differs";
+      EXPECT_TRUE(test::sameImage(frame.image, computed.image, "compute")) << "the compute resolve differs";
       EXPECT_EQ(computed.resolve.droppedFragments, frame.resolve.droppedFragments);
     }
   }
@@ -387,7 +386,7 @@ TEST(GlBackendOptions, CullingMatchesCpu) {
     EXPECT_EQ(frame.lfb.fragments, stats.fragments);
     EXPECT_EQ(stats.fragments == 0, cull == CullMode::Front);
     const Image cpuImage = resolveLfb(*cpu, scene.background, {});
-    EXPECT_TRUE(cpuImage.pixels == frame.image.pixels);
+    EXPECT_TRUE(test::sameImage(cpuImage, frame.image));
   }
 }
 
@@ -459,7 +458,7 @@ TEST(GlBackendOptions, CountSummaryMatchesTheCounts) {
     EXPECT_GT(cpuCapped.droppedFragments, 0u);
     EXPECT_EQ(without.resolve.droppedFragments, cpuCapped.droppedFragments);
     EXPECT_EQ(without.resolve.droppedPixels, cpuCapped.droppedPixels);
-    EXPECT_TRUE(without.image.pixels == cpuImage.pixels);
+    EXPECT_TRUE(test::sameImage(cpuImage, without.image));
   }
 }
 
@@ -499,7 +498,7 @@ TEST(GlBackendOptions, ComputeResolveCoversPartialTiles) {
     SCOPED_TRACE(name);
     go.resolve.technique = parseTechnique(name);
     gl.resolve(scene.background, go, frame);
-    EXPECT_TRUE(frame.image.pixels == cpuImage.pixels);
+    EXPECT_TRUE(test::sameImage(cpuImage, frame.image));
   }
 }
 
@@ -540,7 +539,7 @@ TEST(GlBackendOptions, DispatchesBeyondOneAxisOfWorkGroups) {
   gl.resolve(scene.background, go, frame);
   ASSERT_EQ(frame.resolve.intervalPixels.size(), 1u);
   EXPECT_GT(frame.resolve.intervalPixels[0], 65535u * 64u);
-  EXPECT_TRUE(frame.image.pixels == cpuImage.pixels);
+  EXPECT_TRUE(test::sameImage(cpuImage, frame.image));
 }
 
 }  // namespace

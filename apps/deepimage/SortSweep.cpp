@@ -8,6 +8,7 @@
 #include <random>
 
 #include "sort/SortKernels.h"
+#include "util/Statistics.h"
 
 namespace deepimage::cli {
 namespace {
@@ -20,11 +21,6 @@ constexpr size_t kKeysPerMeasure = size_t(1) << 19;
 using Kernel = std::function<void(uint64_t*, int, uint64_t*)>;
 
 volatile uint64_t gSink = 0;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 // Nanoseconds to copy and sort kKeysPerMeasure keys as lists of n, from successive slices.
 double timeLists(const std::vector<uint64_t>& pool, int n, const Kernel& kernel,
@@ -70,12 +66,12 @@ std::vector<SortSweepPoint> measureSortKernels(int repeat) {
   for (int n : {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024}) {
     std::vector<double> copies;
     for (int r = 0; r < repeat; ++r) copies.push_back(timeLists(pool, n, copyOnly, work, scratch));
-    const double copy = median(copies);
+    const double copy = util::upperMedian(copies);
     for (const auto& [name, kernel] : kernels) {
       std::vector<double> times;
       timeLists(pool, n, kernel, work, scratch);  // warm-up
       for (int r = 0; r < repeat; ++r) times.push_back(timeLists(pool, n, kernel, work, scratch));
-      points.push_back({name, n, std::max(0.0, median(times) - copy)});
+      points.push_back({name, n, std::max(0.0, util::upperMedian(times) - copy)});
     }
   }
   return points;

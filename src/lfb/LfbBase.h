@@ -1,19 +1,16 @@
 #pragma once
 // What the five layouts share: their options, the memory budget, and stage timing. Pass
 // times are recorded here from beginPass/endPass so each layout names its own passes.
-#include <chrono>
 #include <string>
 #include <vector>
 
 #include "deepimage/Lfb.h"
+#include "util/Timing.h"
 
 namespace deepimage::lfb {
 
-using Clock = std::chrono::steady_clock;
-
-inline double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
+using util::Clock;
+using util::msSince;
 
 std::string formatBytes(uint64_t bytes);
 

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <chrono>
 #include <memory>
 #include <type_traits>
 
@@ -16,6 +15,7 @@
 #include "raster/RowSpans.h"
 #include "raster/SpanShader.h"
 #include "raster/TriangleSetup.h"
+#include "util/Timing.h"
 
 namespace deepimage {
 namespace {
@@ -27,10 +27,7 @@ using raster::SetupTriangle;
 
 constexpr size_t kBatchSize = 1024;
 
-double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
+using util::msSince;
 
 // Collects a tile's fragments, or its runs of covered pixels in a counting pass, and hands
 // them to the sink in batches.
@@ -413,7 +410,7 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
   tbb::task_arena arena(threads);
   RasterStats stats;
   arena.execute([&] {
-    auto start = std::chrono::steady_clock::now();
+    auto start = util::Clock::now();
     RasterWorkspace local;
     RasterWorkspace& work = options.workspace ? *options.workspace : local;
     Geometry& g = work.geometry;
@@ -432,7 +429,7 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
     for (int pass = 0; pass < passes; ++pass) {
       // The sink's own work between passes (a prefix sum, an allocation) is the sink's to time.
       sink.beginPass(pass, options.width, options.height);
-      start = std::chrono::steady_clock::now();
+      start = util::Clock::now();
       stats.fragmentsPerPass.push_back(runPass(g, shader, sink, pass, options,
                                                passes > 1 && pass == 0 ? &coverage : nullptr,
                                                pass > 0 ? &coverage : nullptr));

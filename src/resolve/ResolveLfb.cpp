@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <chrono>
 #include <memory>
 #include <optional>
 
@@ -19,16 +18,14 @@
 #include "resolve/InPlaceRbs.h"
 #include "resolve/PixelKernels.h"
 #include "resolve/Presort.h"
+#include "util/Timing.h"
 
 namespace deepimage {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using resolve::CompositeSpec;
-
-double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
+using util::Clock;
+using util::msSince;
 
 // Per-thread buffers: the "local memory" of a CPU thread.
 struct ThreadBuffers {
