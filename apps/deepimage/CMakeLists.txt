@@ -7,7 +7,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS plot_bench.py)
 add_executable(deepimage main.cpp Progress.cpp CommandSupport.cpp Report.cpp LfbOptionsCli.cpp
                          RenderCommand.cpp ScenesCommand.cpp
                          SceneOverrides.cpp StatsCommand.cpp
-                         BenchCommand.cpp BenchGl.cpp SortSweep.cpp
+                         BenchCommand.cpp BenchMeasure.cpp BenchFormat.cpp SortSweep.cpp
                          ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp InfoCommand.cpp FlattenCommand.cpp
                          MergeCommand.cpp CompareCommand.cpp CacheCommand.cpp)
 target_include_directories(deepimage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
