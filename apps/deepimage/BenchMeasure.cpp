@@ -30,6 +30,19 @@ void recordCapture(LfbColumn& column, const Frame& frame) {
       column.record(StagePhase::Capture, s.name, s.ms);
 }
 
+// A technique row's medians from its timed runs, and the view's depth complexity.
+void finishRow(BenchRow& row, const std::vector<double>& captures,
+               const std::vector<double>& resolves,
+               const std::map<std::string, std::vector<double>>& stageTimes,
+               const DepthComplexity& dc) {
+  row.captureMs = util::median(captures);
+  row.resolveMs = util::median(resolves);
+  row.totalMs = row.captureMs + row.resolveMs;
+  for (const auto& [stage, v] : stageTimes) row.resolveStages[stage] = util::median(v);
+  row.fragments = dc.totalFragments;
+  row.peak = dc.peak;
+}
+
 }  // namespace
 
 void LfbColumn::record(StagePhase phase, const std::string& name, double ms) {
@@ -115,12 +128,7 @@ std::vector<BenchRow> measureSharedCapture(Backend& backend, const Scene& scene,
     }
     // RBS-G left the lists sorted: the next technique must see them as captured.
     if (inPlace) backend.capture(scene, view, o, frame);
-    row.captureMs = util::median(captures);
-    row.resolveMs = util::median(resolves);
-    row.totalMs = row.captureMs + row.resolveMs;
-    for (auto& [stage, v] : stageTimes) row.resolveStages[stage] = util::median(v);
-    row.fragments = dc.totalFragments;
-    row.peak = dc.peak;
+    finishRow(row, captures, resolves, stageTimes, dc);
     rows.push_back(row);
   }
   return rows;
@@ -166,12 +174,7 @@ std::vector<BenchRow> measureFrames(Backend& backend, const Scene& scene, const 
         for (const FrameStage& s : frame.stages)
           if (s.phase == StagePhase::Resolve && !s.transfer) stageTimes[s.name].push_back(s.ms);
       }
-      row.captureMs = util::median(captures);
-      row.resolveMs = util::median(resolves);
-      row.totalMs = row.captureMs + row.resolveMs;
-      for (auto& [stage, v] : stageTimes) row.resolveStages[stage] = util::median(v);
-      row.fragments = dc.totalFragments;
-      row.peak = dc.peak;
+      finishRow(row, captures, resolves, stageTimes, dc);
       row.exact = row.identical == 1.0;
       rows.push_back(row);
     }

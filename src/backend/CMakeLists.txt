@@ -3,10 +3,8 @@
 add_library(deepimage_backend STATIC Backend.cpp BackendRegistry.cpp CpuBackend.cpp GlBackend.cpp)
 add_library(deepimage::backend ALIAS deepimage_backend)
 set_target_properties(deepimage_backend PROPERTIES EXPORT_NAME backend)
-target_include_directories(deepimage_backend
-                           PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The public include folder comes with deepimage_lib.
+target_include_directories(deepimage_backend PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(deepimage_backend PUBLIC deepimage_lib deepimage_gl
                                         PRIVATE $<BUILD_INTERFACE:deepimage_warnings>)
 if(TARGET deepimage_embree)

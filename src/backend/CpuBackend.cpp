@@ -31,14 +31,13 @@ class CpuBackend final : public Backend {
       mLfb = makeLfb(o.layout, o.lfb);
       mLfbOptions = o.lfb;
     }
-    RasterOptions raster;
-    raster.width = o.width;
-    raster.height = o.height;
-    raster.threads = o.threads;
-    raster.shading = o.shading;
-    raster.cull = o.cull;
-    raster.progress = o.progress;
-    raster.workspace = mWorkspace;
+    const RasterOptions raster{.width = o.width,
+                               .height = o.height,
+                               .threads = o.threads,
+                               .cull = o.cull,
+                               .shading = o.shading,
+                               .progress = o.progress,
+                               .workspace = mWorkspace};
     frame.stages.clear();
     frame.resolve = {};
     const auto start = util::Clock::now();

@@ -35,17 +35,16 @@ class EmbreeBackend final : public Backend {
   void capture(const Scene& scene, const View& view, const FrameOptions& o,
                Frame& frame) override {
     check(o);
-    EmbreeOptions eo;
-    eo.width = o.width;
-    eo.height = o.height;
-    eo.threads = o.threads;
-    eo.shading = o.shading;
-    eo.cull = o.cull;
-    eo.op = o.resolve.op;
-    eo.earlyExitVisibility = o.resolve.earlyExitVisibility;
-    eo.buildQuality = o.bvhQuality;
-    eo.keepDeepImage = o.keepDeepImage;
-    eo.progress = o.progress;
+    const EmbreeOptions eo{.width = o.width,
+                           .height = o.height,
+                           .threads = o.threads,
+                           .shading = o.shading,
+                           .cull = o.cull,
+                           .op = o.resolve.op,
+                           .earlyExitVisibility = o.resolve.earlyExitVisibility,
+                           .buildQuality = o.bvhQuality,
+                           .keepDeepImage = o.keepDeepImage,
+                           .progress = o.progress};
     const EmbreeScene embree(scene, o.bvhQuality, o.threads);
     mResult = embree.render(view, eo);
     const EmbreeStats& s = mResult.stats;

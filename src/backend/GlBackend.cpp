@@ -72,18 +72,16 @@ class GlBackend final : public Backend {
 
  private:
   static GlRenderOptions glOptions(const FrameOptions& o) {
-    GlRenderOptions g;
-    g.width = o.width;
-    g.height = o.height;
-    g.cull = o.cull;
-    g.shading = o.shading;
-    g.layout = o.layout;
-    g.lfb = o.lfb;
-    g.resolve = o.resolve;
-    g.exactInterpolation = o.glExactInterpolation;
-    g.resolveStage = o.glResolve;
-    g.readCounts = o.readCounts;
-    return g;
+    return GlRenderOptions{.width = o.width,
+                           .height = o.height,
+                           .cull = o.cull,
+                           .shading = o.shading,
+                           .layout = o.layout,
+                           .lfb = o.lfb,
+                           .resolve = o.resolve,
+                           .exactInterpolation = o.glExactInterpolation,
+                           .resolveStage = o.glResolve,
+                           .readCounts = o.readCounts};
   }
 
   std::unique_ptr<GlRenderer> mRenderer;

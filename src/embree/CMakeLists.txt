@@ -1,10 +1,9 @@
 # The Embree peer (issue 7), a library of its own so that a consumer of the core library
-# (deepimage::deepimage) does not need Embree: deepimage::embree links it.
+# (deepimage::deepimage) does not need Embree: deepimage::embree links it. The public include
+# folder comes with deepimage_lib.
 add_library(deepimage_embree STATIC EmbreeRenderer.cpp)
 add_library(deepimage::embree ALIAS deepimage_embree)
 set_target_properties(deepimage_embree PROPERTIES EXPORT_NAME embree)
-target_include_directories(deepimage_embree PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-                           PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(deepimage_embree PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(deepimage_embree PUBLIC deepimage_lib
                                        PRIVATE $<BUILD_INTERFACE:deepimage_warnings> embree)

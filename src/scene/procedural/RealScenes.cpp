@@ -74,34 +74,34 @@ Scene makeAtrium(const DataPaths& data) {
   return scene;
 }
 
-Scene makeDragon(const DataPaths& data) {
-  Scene scene = loadStandingMesh(data.require("stanford-dragon/dragon_vrip.ply"), 2.0f,
-                                 {0.35f, 0.75f, 0.45f}, 0.5f);
-  scene.name = "dragon";
+namespace {
+
+// A scanned mesh stood on the ground in the standard look, one view from `eye` (relative to the
+// mesh's centre) looking at that centre.
+Scene standingMeshScene(const std::filesystem::path& path, const char* name, glm::vec3 colour,
+                        glm::vec3 eye) {
+  Scene scene = loadStandingMesh(path, 2.0f, colour, 0.5f);
+  scene.name = name;
   setStandardLook(scene);
   scene.views.clear();
   const auto bounds = scene.bounds();
   const glm::vec3 centre = 0.5f * (bounds.first + bounds.second);
-  View view =
-      perspectiveView("default", centre + glm::vec3(0.7f, 0.6f, 2.05f), centre, 45.0f, 0.1f, 10.0f);
+  View view = perspectiveView("default", centre + eye, centre, 45.0f, 0.1f, 10.0f);
   fitDepthRange(view.camera, bounds, 0.05f);
   scene.views.push_back(view);
   return scene;
 }
 
+}  // namespace
+
+Scene makeDragon(const DataPaths& data) {
+  return standingMeshScene(data.require("stanford-dragon/dragon_vrip.ply"), "dragon",
+                           {0.35f, 0.75f, 0.45f}, {0.7f, 0.6f, 2.05f});
+}
+
 Scene makeBunny(const DataPaths& data) {
-  Scene scene =
-      loadStandingMesh(data.require("stanford-bunny/bunny.obj"), 2.0f, {0.85f, 0.7f, 0.5f}, 0.5f);
-  scene.name = "bunny";
-  setStandardLook(scene);
-  scene.views.clear();
-  const auto bounds = scene.bounds();
-  const glm::vec3 centre = 0.5f * (bounds.first + bounds.second);
-  View view =
-      perspectiveView("default", centre + glm::vec3(0.6f, 0.7f, 3.0f), centre, 45.0f, 0.1f, 10.0f);
-  fitDepthRange(view.camera, bounds, 0.05f);
-  scene.views.push_back(view);
-  return scene;
+  return standingMeshScene(data.require("stanford-bunny/bunny.obj"), "bunny",
+                           {0.85f, 0.7f, 0.5f}, {0.6f, 0.7f, 3.0f});
 }
 
 }  // namespace deepimage::procedural
