@@ -106,7 +106,8 @@ TEST(CpuBackend, GivesTheFrameOfCaptureLfbAndResolveLfb) {
       EXPECT_EQ(frame.stages[i].phase,
                 i < stats.stages.size() ? StagePhase::Capture : StagePhase::Resolve);
     EXPECT_EQ(cpu->stageLabel(frame.stages.front()), "capture: " + stats.stages.front().stage);
-    EXPECT_EQ(cpu->stageLabel(frame.stages.back()), "resolve: " + frame.resolve.stages.back().stage);
+    EXPECT_EQ(cpu->stageLabel(frame.stages.back()),
+              "resolve: " + frame.resolve.stages.back().stage);
     EXPECT_GT(frame.captureMs, 0.0);
     EXPECT_DOUBLE_EQ(frame.resolveMs, frame.resolve.totalMs());
   }
@@ -133,9 +134,8 @@ TEST(EmbreeBackend, GivesTheFrameOfRenderEmbree) {
   ASSERT_TRUE(frame.embree.has_value());
   std::vector<std::string> labels;
   for (const FrameStage& s : frame.stages) labels.push_back(embree->stageLabel(s));
-  EXPECT_EQ(labels, (std::vector<std::string>{"embree: build BVH", "embree: trace",
-                                              "embree: shade", "embree: sort",
-                                              "embree: composite"}));
+  EXPECT_EQ(labels, (std::vector<std::string>{"embree: build BVH", "embree: trace", "embree: shade",
+                                              "embree: sort", "embree: composite"}));
   EXPECT_DOUBLE_EQ(frame.resolveMs, frame.embree->sortMs + frame.embree->compositeMs);
   EXPECT_NEAR(frame.captureMs + frame.resolveMs, frame.embree->buildMs + frame.embree->renderMs,
               1e-9);

@@ -240,7 +240,8 @@ TEST_P(GlBackend, MatchesCpuOnEveryLayoutAndTechnique) {
         GlFrame computed = frame;
         go.resolveStage = GlResolveStage::Compute;
         gl.resolve(scene.background, go, computed);
-        EXPECT_TRUE(test::sameImage(frame.image, computed.image, "compute")) << "the compute resolve differs";
+        EXPECT_TRUE(test::sameImage(frame.image, computed.image, "compute"))
+            << "the compute resolve differs";
         EXPECT_EQ(computed.resolve.intervalPixels, frame.resolve.intervalPixels);
         EXPECT_EQ(computed.resolve.sortedPixels, frame.resolve.sortedPixels);
         std::printf(
@@ -327,7 +328,8 @@ TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {
       go.resolveStage = GlResolveStage::Compute;
       gl.resolve(scene.background, go, computed);
       go.resolveStage = GlResolveStage::Fragment;
-      EXPECT_TRUE(test::sameImage(frame.image, computed.image, "compute")) << "the compute resolve differs";
+      EXPECT_TRUE(test::sameImage(frame.image, computed.image, "compute"))
+          << "the compute resolve differs";
       EXPECT_EQ(computed.resolve.droppedFragments, frame.resolve.droppedFragments);
     }
   }

@@ -33,7 +33,8 @@ inline ::testing::AssertionResult sameImage(const Image& expected, const Image& 
     name += "." + what;
     for (char& c : name)
       if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') c = '_';
-    for (const std::filesystem::path& p : util::writeComparisonImages(folder, name, expected, actual))
+    for (const std::filesystem::path& p :
+         util::writeComparisonImages(folder, name, expected, actual))
       failure << "\n  wrote " << p.string();
   }
   return failure;

@@ -138,9 +138,8 @@ int runBench(const BenchOptions& o) {
     }
     const Scene& scene = scenes.at(scenePath);
     // Tables name a scene file by its stem, as they name a library scene.
-    const std::string sceneName = isLibraryScene(scenePath)
-                                      ? scenePath
-                                      : std::filesystem::path(scenePath).stem().string();
+    const std::string sceneName =
+        isLibraryScene(scenePath) ? scenePath : std::filesystem::path(scenePath).stem().string();
     const View& view = findView(scene, viewName);
     FrameOptions frame;
     frame.width = size.width;
@@ -178,8 +177,8 @@ int runBench(const BenchOptions& o) {
         continue;
       }
       Reference reference;
-      for (BenchRow& row : measureSharedCapture(backend, scene, view, frame, techniques, repeats,
-                                                names, reference))
+      for (BenchRow& row :
+           measureSharedCapture(backend, scene, view, frame, techniques, repeats, names, reference))
         results.rows.push_back(std::move(row));
       if (report && layout == layouts.front())
         results.histograms.push_back({sceneName, view.name, depthHistogram(reference.counts)});
@@ -200,9 +199,9 @@ int runBench(const BenchOptions& o) {
         const RowNames names{sceneName, view.name, toString(layout)};
         progress.stage("capturing " + sceneName + " " + view.name + " " + toString(layout));
         frame.layout = layout;
-        results.lfbColumns.push_back(measureLfbColumn(
-            backend, scene, view, frame, repeats,
-            sceneName + " " + view.name + " " + toString(layout), names));
+        results.lfbColumns.push_back(
+            measureLfbColumn(backend, scene, view, frame, repeats,
+                             sceneName + " " + view.name + " " + toString(layout), names));
       }
     }
   }
@@ -212,10 +211,10 @@ int runBench(const BenchOptions& o) {
   }
   progress.done();
 
-  const BenchSetup setup{size.width,       size.height, info.name, backend.device(),
-                         threadCount(o.threads), o.warmup,    o.repeat};
-  std::string md =
-      o.table == "lfb" ? lfbTable(results.lfbColumns) : markdownTables(results.rows);
+  const BenchSetup setup{
+      size.width, size.height, info.name, backend.device(), threadCount(o.threads),
+      o.warmup,   o.repeat};
+  std::string md = o.table == "lfb" ? lfbTable(results.lfbColumns) : markdownTables(results.rows);
   if (report) md += "\n" + lfbTable(results.lfbColumns) + "\n" + sortSweepTable(results.sortSweep);
   if (info.kind == BackendKind::Gl)
     std::printf("deepimage bench: %dx%d, GL backend (%s), %d warm-up + %d timed runs each\n\n%s",
@@ -239,11 +238,10 @@ int runBench(const BenchOptions& o) {
   }
   for (const BenchRow& r : results.rows)
     if (!r.exact) {
-      std::fprintf(stderr, "deepimage: error: %s on %s %s is not exact%s\n", rowLabel(r).c_str(),
-                   r.scene.c_str(), r.view.c_str(),
-                   info.kind == BackendKind::Gl
-                       ? " (the GL image disagrees with the CPU reference)"
-                       : "");
+      std::fprintf(
+          stderr, "deepimage: error: %s on %s %s is not exact%s\n", rowLabel(r).c_str(),
+          r.scene.c_str(), r.view.c_str(),
+          info.kind == BackendKind::Gl ? " (the GL image disagrees with the CPU reference)" : "");
       return 1;
     }
   return 0;

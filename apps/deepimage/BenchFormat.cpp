@@ -112,7 +112,8 @@ std::string markdownTables(const std::vector<BenchRow>& rows) {
     md << "\n";
   }
   md << peersTable(rows, columns, find);
-  if (std::none_of(rows.begin(), rows.end(), [](const BenchRow& r) { return r.technique == "BASE-IS"; }))
+  if (std::none_of(rows.begin(), rows.end(),
+                   [](const BenchRow& r) { return r.technique == "BASE-IS"; }))
     return md.str();
   md << "\nSpeedup over BASE-IS (Table 5.3 style), T / R\n\n| technique |";
   for (const auto& c : columns) md << " " << c << " |";
@@ -254,8 +255,8 @@ std::string sortSweepTable(const std::vector<SortSweepPoint>& points) {
 std::string reportHeader(const BenchSetup& s) {
   std::ostringstream md;
   md << "# deepimage bench report\n\n"
-     << s.width << "x" << s.height << ", " << s.threads << " threads, " << s.warmup
-     << " warm-up + " << s.repeat << " timed runs per measurement; medians.\n\n";
+     << s.width << "x" << s.height << ", " << s.threads << " threads, " << s.warmup << " warm-up + "
+     << s.repeat << " timed runs per measurement; medians.\n\n";
   return md.str();
 }
 
@@ -303,8 +304,7 @@ nlohmann::json benchJson(const BenchSetup& s, const BenchResults& results) {
                       {"view", c.view},
                       {"lfb", c.layout},
                       {"fragments", c.fragments}};
-    for (const ColumnStage& stage : c.stages)
-      jc["stages_ms"][stage.label] = util::median(stage.ms);
+    for (const ColumnStage& stage : c.stages) jc["stages_ms"][stage.label] = util::median(stage.ms);
     for (const MemoryPart& m : c.memory) jc["memory_bytes"][m.part] = m.bytes;
     j["lfb_columns"].push_back(jc);
   }

@@ -14,7 +14,7 @@ namespace deepimage::cli {
 // checked against the CPU reference to within 2/255. A new peer mode is a line of peerModes()
 // (and, where it needs one, a FrameOptions setting it changes in configure).
 struct PeerMode {
-  const char* label;        // the row's name: "EMBREE"
+  const char* label;  // the row's name: "EMBREE"
   BackendKind backend;
   const char* description;  // the note under the times table: what T and R hold
   const char* against;      // "the Embree peer", in "Peers: ... against the Embree peer"

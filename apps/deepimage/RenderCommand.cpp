@@ -72,9 +72,7 @@ FrameOptions frameOptions(const RenderOptions& o, const std::optional<Size>& siz
               : o.shading == "uv"     ? Shading::Uv
               : o.shading == "normal" ? Shading::Normal
                                       : Shading::Lit;
-  f.cull = o.cull == "back"    ? CullMode::Back
-           : o.cull == "front" ? CullMode::Front
-                               : CullMode::None;
+  f.cull = o.cull == "back" ? CullMode::Back : o.cull == "front" ? CullMode::Front : CullMode::None;
   f.layout = o.lfb.parsedLayout();
   f.lfb = o.lfb.options();
   f.resolve.technique = parseTechnique(o.technique);

@@ -33,12 +33,9 @@ void Backend::check(const FrameOptions& options) const {
 
 std::string Backend::stageLabel(const FrameStage& s) const {
   switch (s.phase) {
-    case StagePhase::Capture:
-      return "capture: " + s.name;
-    case StagePhase::Resolve:
-      return "resolve: " + s.name;
-    default:
-      return s.name;
+    case StagePhase::Capture: return "capture: " + s.name;
+    case StagePhase::Resolve: return "resolve: " + s.name;
+    default: return s.name;
   }
 }
 

@@ -8,14 +8,12 @@ namespace deepimage {
 namespace {
 
 constexpr std::array kBackends{
-    BackendInfo{BackendKind::Cpu, "cpu",
-                "rasterize into an LFB and resolve it", true, true,
+    BackendInfo{BackendKind::Cpu, "cpu", "rasterize into an LFB and resolve it", true, true,
                 backend::checkCpuOptions, backend::makeCpuBackend},
     BackendInfo{BackendKind::Gl, "gl", "the same on OpenGL 4.5 through headless EGL", true, true,
                 backend::checkGlOptions, backend::makeGlBackend},
-    BackendInfo{BackendKind::Embree, "embree",
-                "the Embree peer, every hit of one ray per pixel", false,
-                DEEPIMAGE_HAVE_EMBREE != 0,
+    BackendInfo{BackendKind::Embree, "embree", "the Embree peer, every hit of one ray per pixel",
+                false, DEEPIMAGE_HAVE_EMBREE != 0,
 #if DEEPIMAGE_HAVE_EMBREE
                 backend::checkEmbreeOptions, backend::makeEmbreeBackend
 #else

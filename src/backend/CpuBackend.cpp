@@ -24,8 +24,7 @@ class CpuBackend final : public Backend {
            toString(o.layout) + " LFB, " + o.resolve.technique.name();
   }
 
-  void capture(const Scene& scene, const View& view, const FrameOptions& o,
-               Frame& frame) override {
+  void capture(const Scene& scene, const View& view, const FrameOptions& o, Frame& frame) override {
     check(o);
     if (!mLfb || mLfb->layout() != o.layout || !sameLfbOptions(mLfbOptions, o.lfb)) {
       mLfb = makeLfb(o.layout, o.lfb);

@@ -3,10 +3,10 @@
 // frame and resolve() hands over the image; the sort and composite are the resolve's stages.
 // The BVH is built afresh for every capture, as a renderer of a changing scene builds one every
 // frame.
+#include <cstdio>
+
 #include "backend/Backends.h"
 #include "deepimage/Error.h"
-
-#include <cstdio>
 
 namespace deepimage::backend {
 namespace {
@@ -32,8 +32,7 @@ class EmbreeBackend final : public Backend {
     return line;
   }
 
-  void capture(const Scene& scene, const View& view, const FrameOptions& o,
-               Frame& frame) override {
+  void capture(const Scene& scene, const View& view, const FrameOptions& o, Frame& frame) override {
     check(o);
     const EmbreeOptions eo{.width = o.width,
                            .height = o.height,
@@ -77,10 +76,8 @@ class EmbreeBackend final : public Backend {
     switch (s.phase) {
       case StagePhase::Build:
       case StagePhase::Capture:
-      case StagePhase::Resolve:
-        return "embree: " + s.name;
-      default:
-        return s.name;
+      case StagePhase::Resolve: return "embree: " + s.name;
+      default: return s.name;
     }
   }
 

@@ -29,8 +29,8 @@ class GlBackend final : public Backend {
   GlBackend() {
     const auto start = util::Clock::now();
     mRenderer = std::make_unique<GlRenderer>();
-    mSetup.push_back({StagePhase::Setup, std::string(stage::kCreateGlContext),
-                      util::msSince(start)});
+    mSetup.push_back(
+        {StagePhase::Setup, std::string(stage::kCreateGlContext), util::msSince(start)});
   }
 
   BackendKind kind() const override { return BackendKind::Gl; }
@@ -46,8 +46,7 @@ class GlBackend final : public Backend {
     return "(GPU stages timed with GL timer queries; read-backs and allocation on the CPU)";
   }
 
-  void capture(const Scene& scene, const View& view, const FrameOptions& o,
-               Frame& frame) override {
+  void capture(const Scene& scene, const View& view, const FrameOptions& o, Frame& frame) override {
     check(o);
     mFrame = mRenderer->capture(scene, view, glOptions(o));
     frame.stages.clear();

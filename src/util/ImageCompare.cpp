@@ -167,7 +167,8 @@ std::filesystem::path failureImageFolder() {
 
 std::vector<std::filesystem::path> writeComparisonImages(const std::filesystem::path& folder,
                                                          const std::string& name,
-                                                         const Image& expected, const Image& actual) {
+                                                         const Image& expected,
+                                                         const Image& actual) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) throw FileError(folder.string(), "cannot create the folder: " + ec.message());

@@ -78,7 +78,8 @@ std::filesystem::path failureImageFolder();
 // Throws FileError naming what could not be written.
 std::vector<std::filesystem::path> writeComparisonImages(const std::filesystem::path& folder,
                                                          const std::string& name,
-                                                         const Image& expected, const Image& actual);
+                                                         const Image& expected,
+                                                         const Image& actual);
 
 // An image file as the metrics read it, its values as stored: a PNG's sRGB codes / 255 with
 // their straight alpha multiplied out (as ImageMagick measures a PNG), a flat EXR's linear

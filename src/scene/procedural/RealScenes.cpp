@@ -100,8 +100,8 @@ Scene makeDragon(const DataPaths& data) {
 }
 
 Scene makeBunny(const DataPaths& data) {
-  return standingMeshScene(data.require("stanford-bunny/bunny.obj"), "bunny",
-                           {0.85f, 0.7f, 0.5f}, {0.6f, 0.7f, 3.0f});
+  return standingMeshScene(data.require("stanford-bunny/bunny.obj"), "bunny", {0.85f, 0.7f, 0.5f},
+                           {0.6f, 0.7f, 3.0f});
 }
 
 }  // namespace deepimage::procedural
