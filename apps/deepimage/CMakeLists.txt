@@ -4,12 +4,13 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/plot_bench.py PLOT_SCRIPT)
 configure_file(PlotScript.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS plot_bench.py)
 
+# Every command is a NameCommand.cpp listed in Commands.h's table: the glob picks the files up
+# (CONFIGURE_DEPENDS: a new one re-runs the configure), so a new command is its file and its
+# table line.
+file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Command.cpp)
 add_executable(deepimage main.cpp Progress.cpp CommandSupport.cpp Report.cpp LfbOptionsCli.cpp
-                         RenderCommand.cpp ScenesCommand.cpp
-                         SceneOverrides.cpp StatsCommand.cpp
-                         BenchCommand.cpp BenchMeasure.cpp BenchFormat.cpp SortSweep.cpp
-                         ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp InfoCommand.cpp FlattenCommand.cpp
-                         MergeCommand.cpp CompareCommand.cpp CacheCommand.cpp)
+                         SceneOverrides.cpp BenchMeasure.cpp BenchFormat.cpp SortSweep.cpp
+                         ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp ${command_sources})
 target_include_directories(deepimage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deepimage PRIVATE deepimage::backend deepimage_sort
                                         deepimage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
