@@ -78,6 +78,17 @@ void printMemory(const std::vector<MemoryPart>& memory) {
   std::printf("%-36s %12.2f\n", "total", double(total) / double(1 << 20));
 }
 
+namespace {
+
+// EmbreeRenderer.h's toString is in deepimage::embree, which a build without Embree lacks.
+const char* bvhQualityName(EmbreeBuildQuality quality) {
+  return quality == EmbreeBuildQuality::Low    ? "low"
+         : quality == EmbreeBuildQuality::High ? "high"
+                                               : "medium";
+}
+
+}  // namespace
+
 void printFrameReport(const BackendInfo& info, const FrameOptions& options, const Frame& frame,
                       const StageTable& stages, const Backend& backend, bool memory) {
   if (frame.embree)
@@ -108,7 +119,7 @@ void writeFrameJson(const std::string& path, const BackendInfo& info, const Back
     j["width"] = options.width;
     j["height"] = options.height;
     j["threads"] = threadCount(options.threads);
-    j["build_quality"] = toString(options.bvhQuality);
+    j["build_quality"] = bvhQualityName(options.bvhQuality);
   } else {
     j["width"] = options.width;
     j["height"] = options.height;
