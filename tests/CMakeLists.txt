@@ -28,6 +28,7 @@ add_executable(deepimage_tests
   DeepExrTest.cpp
   OiioInteropTest.cpp
   EmbreeTest.cpp
+  EmbreeShadingTest.cpp
   GlTestSupport.cpp
   GlBackendTest.cpp
   GlShaderTest.cpp

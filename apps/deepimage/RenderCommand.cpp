@@ -76,17 +76,18 @@ int runRender(const RenderOptions& o) {
   resolve.threads = o.threads;
   if (o.earlyExit > 0.0f && resolve.op == CompositeOperator::Over)
     throw Error("--early-exit needs --composite under (front to back)");
-  const Shading shading = o.shading == "unlit"    ? Shading::Unlit
-                          : o.shading == "uv"     ? Shading::Uv
-                          : o.shading == "normal" ? Shading::Normal
-                                                  : Shading::Lit;
+  const Shading shading = o.shading == "unlit"      ? Shading::Unlit
+                          : o.shading == "uv"       ? Shading::Uv
+                          : o.shading == "normal"   ? Shading::Normal
+                          : o.shading == "constant" ? Shading::Constant
+                                                    : Shading::Lit;
   const CullMode cull = o.cull == "back"    ? CullMode::Back
                         : o.cull == "front" ? CullMode::Front
                                             : CullMode::None;
   if (o.backend == "embree") {
     return runRenderEmbree({o.scene, o.view, size, o.output, o.statsJson, o.deepOut, o.deepHalf,
                             o.threads, shading, cull, resolve.op, o.earlyExit, o.quiet,
-                            o.bvhQuality, o.overrides});
+                            o.bvhQuality, o.overrides, o.stats});
   }
   if (o.backend == "gl") checkGlRenderOptions(layout, resolve, o.threads);
 
@@ -106,6 +107,7 @@ int runRender(const RenderOptions& o) {
   raster.threads = o.threads;
   raster.shading = shading;
   raster.cull = cull;
+  raster.timeShading = o.stats;
   raster.progress = [&progress](double f) { progress.fraction(f); };
   if (o.backend == "gl") {
     progress.done();
@@ -157,7 +159,15 @@ int runRender(const RenderOptions& o) {
   printLfbNotes(lfbStats);
   printResolveNotes(rstats, resolve.technique);
   stages.print();
-  if (o.stats) printMemory(lfbStats.memory);
+  if (o.stats) {
+    printMemory(lfbStats.memory);
+    // The rasterizer's last render; thread time per fragment, as `--backend embree --stats`.
+    const RasterStats& rs = lfbStats.raster;
+    if (rs.shadedFragments)
+      std::printf("shading: %s fragments, %.2f ns per fragment (thread time; SIMD span shader)\n",
+                  withCommas(rs.shadedFragments).c_str(),
+                  rs.shadeThreadMs * 1e6 / double(rs.shadedFragments));
+  }
   if (!o.statsJson.empty()) {
     writeStatsJson(o.statsJson, scene.name, view.name, raster, lfbStats, dc, stages,
                    {"cpu", resolve.technique.name(), "", ""});
@@ -201,8 +211,10 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("-o,--output", o->output, "Output image, .png or .exr (default: none)");
-  cmd->add_option("--shading", o->shading, "Fragment colour: lit (default), unlit, uv, normal")
-      ->check(CLI::IsMember({"lit", "unlit", "uv", "normal"}));
+  cmd->add_option("--shading", o->shading,
+                  "Fragment colour: lit (default), unlit, uv, normal, or constant (the "
+                  "material's colour and alpha: visibility only)")
+      ->check(CLI::IsMember({"lit", "unlit", "uv", "normal", "constant"}));
   cmd->add_option("--cull", o->cull, "Face culling: none (default), back or front")
       ->check(CLI::IsMember({"none", "back", "front"}));
   o->lfb.add(*cmd);
@@ -218,7 +230,9 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_option("--max-frags", o->maxFrags,
                   "MAX_FRAGS: keep only the nearest N fragments per pixel and report the rest")
       ->check(CLI::Range(1u, 1u << 24));
-  cmd->add_flag("--stats", o->stats, "Also print the LFB's memory by part");
+  cmd->add_flag("--stats", o->stats,
+                "Also print the LFB's memory by part and the shading's ns per fragment (with "
+                "--backend embree: per hit, and the static and dynamic frame times)");
   cmd->add_option("--stats-json", o->statsJson, "Write stages, memory and counts as JSON");
   cmd->add_option("--deep-out", o->deepOut,
                   "Also write every fragment as a deep OpenEXR file (premultiplied RGBA, Z)");

@@ -32,6 +32,9 @@ void writeEmbreeStatsJson(const std::string& path, const Scene& scene, const Vie
   j["covered_pixels"] = dc.coveredPixels;
   j["triangles"] = stats.triangles;
   j["render_wall_ms"] = stats.renderMs;
+  j["build_ms"] = stats.buildMs;
+  j["shaded_hits"] = stats.shadedHits;
+  j["shade_thread_ms"] = stats.shadeMs * stats.workers;
   for (const StageTime& s : stages.rows())
     j["stages_ms"].push_back({{"stage", s.stage}, {"ms", s.ms}});
   writeTextFile(path, j.dump(2) + "\n");
@@ -41,7 +44,7 @@ void writeEmbreeStatsJson(const std::string& path, const Scene& scene, const Vie
 
 void refuseLfbOnlyOptions(const CLI::App& render) {
   for (const char* name : {"--lfb", "--technique", "--presort", "--max-memory", "--layers",
-                           "--page-size", "--predict", "--max-frags", "--stats"}) {
+                           "--page-size", "--predict", "--max-frags"}) {
     if (render.get_option(name)->count() > 0)
       throw Error(std::string(name) +
                   " does not apply to --backend embree: the Embree peer collects every hit of "
@@ -113,6 +116,16 @@ int runRenderEmbree(const EmbreeRenderRequest& r) {
       "embree frame: %.1f ms wall for trace, shade, sort and composite over %d worker%s (stage "
       "times are worker time / workers); the BVH build is apart\n",
       s.renderMs, s.workers, s.workers == 1 ? "" : "s");
+  if (r.stats) {
+    // Thread time per hit shaded, comparable with `render --stats`'s figure for the rasterizer.
+    const double shadeNs = s.shadedHits ? s.shadeMs * s.workers * 1e6 / double(s.shadedHits) : 0.0;
+    std::printf("shading: %s hits, %.2f ns per hit (thread time; %s shading)\n",
+                withCommas(s.shadedHits).c_str(), shadeNs, options.simdShading ? "SIMD" : "scalar");
+    std::printf(
+        "static scene (BVH built once, apart): %.1f ms a frame; dynamic (BVH built every "
+        "frame): %.1f ms\n",
+        s.renderMs, s.renderMs + embree.buildMs());
+  }
   if (!r.statsJson.empty()) {
     writeEmbreeStatsJson(r.statsJson, scene, view, options, s, dc, stages);
     std::printf("wrote %s\n", r.statsJson.c_str());

@@ -28,6 +28,7 @@ struct EmbreeRenderRequest {
   bool quiet = false;
   std::string bvhQuality = "medium";  // low, medium or high
   SceneOverrides overrides;
+  bool stats = false;  // also the shading's ns per fragment and the static / dynamic frame
 };
 
 // Throws Error naming the first option given on the command line that only the rasterizer's

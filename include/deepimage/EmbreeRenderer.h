@@ -1,10 +1,10 @@
 #pragma once
 // The Embree peer (issue 7): what a user who wants exact transparency on a CPU would write
 // today. One primary ray through each pixel centre collects every hit with an intersection
-// filter that records and rejects it, then each pixel's hits are shaded with the rasterizer's
-// FragmentShader, sorted by Fragment::key and composited with the same operator. Same scene,
-// view, shading and resolution as the rasterizer, so its image is an independent oracle for
-// ours and its cost is the baseline our techniques are measured against.
+// filter that records and rejects it, then each tile's hits are shaded with the rasterizer's
+// shading (SIMD, in batches of one material), sorted by Fragment::key and composited with the
+// same operator. Same scene, view, shading and resolution as the rasterizer, so its image is an
+// independent oracle for ours and its cost is the baseline our techniques are measured against.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -34,6 +34,10 @@ struct EmbreeOptions {
   EmbreeBuildQuality buildQuality = EmbreeBuildQuality::Medium;
   bool packets = true;         // rtcIntersect16 over 4x4 pixels; false: rtcIntersect1 per pixel
   bool keepDeepImage = false;  // also return every shaded hit as a DeepImage
+  // Shade a tile's hits in batches of one material, several at a time (the rasterizer's SIMD
+  // shading, raster::shadeHits). Off, each hit is shaded alone with FragmentShader: the path
+  // the SIMD one matches bit for bit, kept for tests.
+  bool simdShading = true;
   // Where in its pixel each ray goes: (0.5, 0.5) is the centre, the rasterizer's sample point.
   // Tests move it by a fraction of the rasterizer's sub-pixel snapping to find pixels whose
   // coverage depends on that snapping.
@@ -54,6 +58,8 @@ struct EmbreeStats {
   double renderMs = 0.0;
   uint64_t triangles = 0;
   uint64_t totalHits = 0;
+  // Hits shaded: every hit the filter kept, before duplicates and shared edges are removed.
+  uint64_t shadedHits = 0;
   uint32_t maxHitsPerPixel = 0;
   int workers = 0;  // threads that took part in the render
 };
@@ -65,8 +71,10 @@ struct EmbreeResult {
   std::optional<DeepImage> deep;    // every shaded hit, when EmbreeOptions::keepDeepImage
 };
 
-// A scene's Embree BVH, built once and traced for any number of views: a benchmark times the
-// build apart from the frames. Not copyable; thread-safe to render from one thread at a time.
+// A scene's Embree BVH. Static scene (a moving camera, the thesis's benchmark): built once and
+// traced for any number of views, the build timed apart from the frames. Dynamic scene: call
+// rebuild() before each frame, a BVH built every frame (as renderEmbree does). Not copyable;
+// thread-safe to render from one thread at a time.
 class EmbreeScene {
  public:
   // Builds the BVH over every instance in world space. Throws Error when Embree fails.
@@ -76,8 +84,12 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  double buildMs() const;
+  double buildMs() const;  // of the last build
   uint64_t triangleCount() const;
+  // A dynamic scene's next frame: the instances' transforms and the meshes' positions as they
+  // are now, into a fresh BVH over the same meshes. Returns (and buildMs() is then) its time.
+  // Throws Error when a mesh's vertex count changed or Embree fails.
+  double rebuild();
   // The scene must be the one given to the constructor, alive and unchanged. stats.buildMs is
   // this object's build time. Throws Error for a bad size or thread count.
   EmbreeResult render(const View& view, const EmbreeOptions& options) const;

@@ -17,9 +17,10 @@
 namespace deepimage {
 
 enum class CullMode { None, Back, Front };
-// What a fragment's colour shows: the lit material (default), the material alone, or a
-// debugging view of the interpolated texture coordinates or normals.
-enum class Shading { Lit, Unlit, Uv, Normal };
+// What a fragment's colour shows: the lit material (default), the material alone, a
+// debugging view of the interpolated texture coordinates or normals, or the material's colour
+// and alpha with no texture or light (constant: visibility only, shading out of the picture).
+enum class Shading { Lit, Unlit, Uv, Normal, Constant };
 
 // What the rasterizer writes every frame besides the fragments (set-up triangles, tile bins, the
 // coverage its first pass keeps for the others), kept from one frame to the next the way a
@@ -39,6 +40,9 @@ struct RasterOptions {
   // Shade row spans several fragments at a time (SIMD). Off, every fragment is shaded alone:
   // the path the SIMD one must match bit for bit, kept for tests.
   bool simdShading = true;
+  // Also time the SIMD shading of fragments (RasterStats::shadeThreadMs): a cycle-counter read
+  // either side of each call, so off unless asked, for a per-fragment figure beside the peers'.
+  bool timeShading = false;
   // Called with a fraction in [0, 1] as tiles complete; may be called from any thread.
   std::function<void(double)> progress;
   // Null: buffers for this render only.
@@ -57,6 +61,10 @@ struct RasterStats {
   uint64_t trianglesRasterized = 0;
   std::vector<uint64_t> fragmentsPerPass;
   std::vector<StageTime> stages;  // geometry, then one entry per pass
+  // With RasterOptions::timeShading: thread time spent in SIMD shading (interpolation, texture
+  // LOD and shading; not the capture) summed over threads, and the fragments it shaded.
+  double shadeThreadMs = 0.0;
+  uint64_t shadedFragments = 0;
 };
 
 // Renders the view of the scene into the sink, running every pass the sink asks for over one

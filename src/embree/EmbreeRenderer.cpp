@@ -29,13 +29,17 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include "deepimage/Composite.h"
 #include "deepimage/Error.h"
+#include "embree/HitAttributes.h"
 #include "raster/FragmentShader.h"
+#include "raster/SpanShader.h"
 #include "raster/TriangleSetup.h"
 #include "resolve/CompositeBatch.h"
 
@@ -295,8 +299,21 @@ size_t removeDuplicateHits(HitRecord* hits, size_t n) {
   return size_t(std::unique(hits, hits + n, same) - hits);
 }
 
+// A batch of one material's hits on their way through the SIMD shading.
+struct HitBatch {
+  embree::HitLanes lanes;
+  raster::HitShadeInput attributes;
+  alignas(64) uint32_t rgba[raster::HitShadeInput::kCapacity];
+};
+
 struct Worker {
   std::vector<uint32_t> edgeScratch;
+  // Shading: each staged hit's material, the hits grouped by material (indices into staged),
+  // per material a count then an end (zero between tiles), the materials of this tile.
+  std::vector<uint32_t> hitMaterial, byMaterial, materialEnd, tileMaterials;
+  std::vector<float> rayGrid;  // the tile's rays, for the texture LOD (TileRays)
+  std::unique_ptr<HitBatch> batch = std::make_unique<HitBatch>();
+  uint64_t shadedHits = 0;
   std::vector<HitRecord> staged;  // in the order Embree reported them
   std::vector<HitRecord> hits;    // grouped by pixel
   std::vector<uint32_t> ends;     // per pixel of the tile: one past its last hit
@@ -305,6 +322,186 @@ struct Worker {
   uint64_t totalHits = 0;
   uint32_t maxHits = 0;
 };
+
+// What shading a tile's hits needs of the render.
+struct TileShading {
+  const raster::FragmentShader& shader;
+  const InstanceData* instances;
+  const uint32_t* materialSlot;  // per instance: its material as the shader resolves it
+  uint32_t materials;            // the shader's
+  const RayGenerator& rays;
+  double offX, offY;
+  bool simd;
+};
+
+// One hit shaded alone with FragmentShader: the reference the SIMD path matches bit for bit.
+// The LOD is the rasterizer's: uv one pixel right and one down, on the triangle's plane.
+void shadeHitScalar(const TileShading& c, HitRecord& hit, int x0, int y0, int tw) {
+  const int x = x0 + int(hit.pixel % uint32_t(tw));
+  const int y = y0 + int(hit.pixel / uint32_t(tw));
+  const InstanceData& in = c.instances[hit.geomID];
+  const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
+  const glm::vec3 l(1.0f - hit.u - hit.v, hit.u, hit.v);
+  const raster::ShadeMaterial& m = c.shader.material(in.material);
+  glm::vec2 uv(0.0f), dx(0.0f), dy(0.0f);
+  if (in.uvs) {
+    const glm::vec2 a = in.uvs[idx[0]], b = in.uvs[idx[1]], cc = in.uvs[idx[2]];
+    uv = l.x * a + l.y * b + l.z * cc;
+    if (m.texture) {
+      const glm::vec3 p0 = in.world[idx[0]], p1 = in.world[idx[1]], p2 = in.world[idx[2]];
+      glm::vec3 o, d;
+      glm::vec2 bc;
+      c.rays.ray(x + 1.0 + c.offX, y + c.offY, o, d);
+      if (planeBarycentrics(o, d, p0, p1, p2, bc))
+        dx = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * cc - uv;
+      c.rays.ray(x + c.offX, y + 1.0 + c.offY, o, d);
+      if (planeBarycentrics(o, d, p0, p1, p2, bc))
+        dy = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * cc - uv;
+    }
+  }
+  glm::vec3 n;
+  if (in.normals) {
+    n = in.normalMatrix *
+        (l.x * in.normals[idx[0]] + l.y * in.normals[idx[1]] + l.z * in.normals[idx[2]]);
+  } else {
+    const glm::vec3 p0 = in.world[idx[0]];
+    n = glm::cross(in.world[idx[1]] - p0, in.world[idx[2]] - p0);
+  }
+  hit.key = Fragment{c.shader.shade(m, uv, dx, dy, n), hit.t}.key();
+}
+
+// The rays through the pixel centres of a tile and of the column right of it and the row
+// below, as the tracer makes them: the LOD's neighbouring rays, made once per tile rather than
+// twice per textured hit. Six floats a ray (origin, direction), each in its own array.
+class TileRays {
+ public:
+  TileRays(std::vector<float>& store, const TileShading& c, int x0, int y0, int tw, int th)
+      : mWidth(tw + 1), mCount(size_t(tw + 1) * size_t(th + 1)) {
+    store.resize(6 * mCount);
+    mData = store.data();
+    for (int gy = 0; gy <= th; ++gy)
+      for (int gx = 0; gx <= tw; ++gx) {
+        glm::vec3 o, d;
+        c.rays.ray(double(x0 + gx) + c.offX, double(y0 + gy) + c.offY, o, d);
+        const size_t i = size_t(gy) * size_t(mWidth) + size_t(gx);
+        for (int k = 0; k < 3; ++k)
+          mData[k * mCount + i] = o[k], mData[(3 + k) * mCount + i] = d[k];
+      }
+  }
+  // The ray at tile-local (gx, gy) into lane j of out (six arrays of a HitLanes).
+  void copy(int gx, int gy, float (*out)[embree::HitLanes::kCapacity], int j) const {
+    const size_t i = size_t(gy) * size_t(mWidth) + size_t(gx);
+    for (int k = 0; k < 6; ++k) out[k][j] = mData[k * mCount + i];
+  }
+
+ private:
+  int mWidth;
+  size_t mCount;
+  float* mData;
+};
+
+// One material's hits, kCapacity at a time: gathered into lanes, interpolated and shaded a
+// vector at a time (the rasterizer's SIMD shading, raster::shadeHits).
+void shadeMaterialHits(const TileShading& c, Worker& w, const raster::ShadeMaterial& m,
+                       const uint32_t* hits, size_t count, const TileRays* tileRays, int tw) {
+  const raster::SpanShading& span = m.span;
+  if (span.mode == raster::SpanMode::Constant) {
+    for (size_t i = 0; i < count; ++i) {
+      HitRecord& hit = w.staged[hits[i]];
+      hit.key = Fragment{span.constantRgba, hit.t}.key();
+    }
+    return;
+  }
+  embree::HitNeeds needs;
+  needs.derivatives = span.textured;
+  needs.uv = span.textured || span.mode == raster::SpanMode::Uv;
+  needs.normals = span.mode == raster::SpanMode::Lit || span.mode == raster::SpanMode::Normal;
+  HitBatch& b = *w.batch;
+  embree::HitLanes& L = b.lanes;
+  constexpr int kCap = embree::HitLanes::kCapacity;
+  for (size_t first = 0; first < count; first += kCap) {
+    const int n = int(std::min<size_t>(kCap, count - first));
+    for (int j = 0; j < n; ++j) {
+      const HitRecord& hit = w.staged[hits[first + size_t(j)]];
+      const InstanceData& in = c.instances[hit.geomID];
+      const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
+      L.bu[j] = hit.u;
+      L.bv[j] = hit.v;
+      const bool uvs = needs.uv && in.uvs;
+      const bool smooth = needs.normals && in.normals;
+      if (needs.uv) L.hasUv[j] = uvs ? -1 : 0;
+      if (needs.normals) L.hasNormals[j] = smooth ? -1 : 0;
+      if (uvs)
+        for (int k = 0; k < 3; ++k)
+          L.uv[2 * k][j] = in.uvs[idx[k]].x, L.uv[2 * k + 1][j] = in.uvs[idx[k]].y;
+      if ((needs.derivatives && uvs) || (needs.normals && !smooth))
+        for (int k = 0; k < 3; ++k) {
+          const glm::vec3 p = in.world[idx[k]];
+          L.p[3 * k][j] = p.x, L.p[3 * k + 1][j] = p.y, L.p[3 * k + 2][j] = p.z;
+        }
+      if (needs.derivatives && uvs) {
+        const int px = int(hit.pixel % uint32_t(tw)), py = int(hit.pixel / uint32_t(tw));
+        tileRays->copy(px + 1, py, L.right, j);
+        tileRays->copy(px, py + 1, L.down, j);
+      }
+      if (smooth) {
+        for (int k = 0; k < 3; ++k) {
+          const glm::vec3 v = in.normals[idx[k]];
+          L.normal[3 * k][j] = v.x, L.normal[3 * k + 1][j] = v.y, L.normal[3 * k + 2][j] = v.z;
+        }
+        for (int col = 0; col < 3; ++col)
+          for (int row = 0; row < 3; ++row) L.m[3 * col + row][j] = in.normalMatrix[col][row];
+      }
+    }
+    L.n = n;
+    embree::interpolateHits(L, needs, b.attributes);
+    raster::shadeHits(span, b.attributes, b.rgba);
+    for (int j = 0; j < n; ++j) {
+      HitRecord& hit = w.staged[hits[first + size_t(j)]];
+      hit.key = Fragment{b.rgba[j], hit.t}.key();
+    }
+  }
+}
+
+// Fills in the key of each of the tile's staged hits. SIMD: the hits grouped by material
+// (kept in the order Embree reported them within each), then shaded in batches.
+void shadeTileHits(const TileShading& c, Worker& w, int x0, int y0, int tw, int th) {
+  const size_t n = w.staged.size();
+  w.shadedHits += n;
+  if (!c.simd) {
+    for (HitRecord& hit : w.staged) shadeHitScalar(c, hit, x0, y0, tw);
+    return;
+  }
+  // A counting sort by material over the materials this tile has, in first-seen order.
+  w.hitMaterial.resize(n);
+  w.tileMaterials.clear();
+  if (w.materialEnd.size() < c.materials) w.materialEnd.assign(c.materials, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t m = c.materialSlot[w.staged[i].geomID];
+    w.hitMaterial[i] = m;
+    if (w.materialEnd[m]++ == 0) w.tileMaterials.push_back(m);
+  }
+  uint32_t sum = 0;
+  for (uint32_t m : w.tileMaterials) sum += std::exchange(w.materialEnd[m], sum);  // now: first
+  w.byMaterial.resize(n);
+  for (size_t i = 0; i < n; ++i) w.byMaterial[w.materialEnd[w.hitMaterial[i]]++] = uint32_t(i);
+  std::optional<TileRays> tileRays;
+  uint32_t begin = 0;
+  for (uint32_t slot : w.tileMaterials) {
+    const uint32_t end = std::exchange(w.materialEnd[slot], 0);  // zero for the next tile
+    const raster::ShadeMaterial& m = c.shader.material(slot);
+    const uint32_t* hits = w.byMaterial.data() + begin;
+    if (!m.spanReady) {
+      // A texture without levels samples as white in the scalar shader only.
+      for (uint32_t i = begin; i < end; ++i)
+        shadeHitScalar(c, w.staged[w.byMaterial[i]], x0, y0, tw);
+    } else {
+      if (m.span.textured && !tileRays) tileRays.emplace(w.rayGrid, c, x0, y0, tw, th);
+      shadeMaterialHits(c, w, m, hits, end - begin, tileRays ? &*tileRays : nullptr, tw);
+    }
+    begin = end;
+  }
+}
 
 RTCBuildQuality toRtc(EmbreeBuildQuality q) {
   switch (q) {
@@ -327,6 +524,9 @@ struct EmbreeScene::Impl {
   RTCDevice device = nullptr;
   RTCScene rtcScene = nullptr;
   std::vector<InstanceData> instances;
+  std::vector<glm::vec3*> vertexBuffers;  // per instance: Embree's, or null (no geometry)
+  std::vector<size_t> vertexCounts;
+  int buildThreads = 1;
   double buildMs = 0.0;
   uint64_t triangles = 0;
   std::mutex errorMutex;
@@ -348,11 +548,25 @@ struct EmbreeScene::Impl {
     if (!error.empty()) throw Error(std::string(what) + ": " + error);
   }
 
-  void build(int threads);
+  void build();
+  void rebuild();
+  // The instances' world-space vertices into Embree's buffers, and their normal matrices.
+  void transformVertices();
   EmbreeResult render(const View& view, const EmbreeOptions& options) const;
 };
 
-void EmbreeScene::Impl::build(int threads) {
+void EmbreeScene::Impl::transformVertices() {
+  tbb::parallel_for(size_t(0), vertexBuffers.size(), [&](size_t i) {
+    if (!vertexBuffers[i]) return;
+    const Instance& inst = scene->instances[i];
+    const Mesh& mesh = scene->meshes[inst.mesh];
+    for (size_t v = 0; v < mesh.positions.size(); ++v)
+      vertexBuffers[i][v] = glm::vec3(inst.transform * glm::vec4(mesh.positions[v], 1.0f));
+    instances[i].normalMatrix = glm::transpose(glm::inverse(glm::mat3(inst.transform)));
+  });
+}
+
+void EmbreeScene::Impl::build() {
   // The device (ISA detection, thread set-up) is made once per program in practice: untimed.
   device = rtcNewDevice(nullptr);
   if (!device)
@@ -371,7 +585,8 @@ void EmbreeScene::Impl::build(int threads) {
   // faster than instancing, and the scenes' instanced meshes are small.
   instances.assign(scene->instances.size(), InstanceData{});
   std::vector<RTCGeometry> geometries(scene->instances.size(), nullptr);
-  std::vector<glm::vec3*> vertexBuffers(scene->instances.size(), nullptr);
+  vertexBuffers.assign(scene->instances.size(), nullptr);
+  vertexCounts.assign(scene->instances.size(), 0);
   for (size_t i = 0; i < scene->instances.size(); ++i) {
     const Instance& inst = scene->instances[i];
     const Mesh& mesh = scene->meshes[inst.mesh];
@@ -381,6 +596,7 @@ void EmbreeScene::Impl::build(int threads) {
     rtcSetGeometryBuildQuality(g, toRtc(quality));
     vertexBuffers[i] = static_cast<glm::vec3*>(rtcSetNewGeometryBuffer(
         g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, sizeof(glm::vec3), mesh.positions.size()));
+    vertexCounts[i] = mesh.positions.size();
     // The scene outlives this object (documented), so Embree may read its indices in place.
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.indices.data(),
                                0, 3 * sizeof(uint32_t), tris);
@@ -390,21 +606,14 @@ void EmbreeScene::Impl::build(int threads) {
     d.indices = mesh.indices.data();
     d.normals = mesh.normals.empty() ? nullptr : mesh.normals.data();
     d.uvs = mesh.uvs.empty() ? nullptr : mesh.uvs.data();
-    d.normalMatrix = glm::transpose(glm::inverse(glm::mat3(inst.transform)));
     d.material = inst.material.value_or(mesh.material);
     triangles += tris;
   }
   check("setting up the Embree geometry");
 
-  tbb::task_arena arena(threads);
+  tbb::task_arena arena(buildThreads);
   arena.execute([&] {
-    tbb::parallel_for(size_t(0), geometries.size(), [&](size_t i) {
-      if (!geometries[i]) return;
-      const Instance& inst = scene->instances[i];
-      const Mesh& mesh = scene->meshes[inst.mesh];
-      for (size_t v = 0; v < mesh.positions.size(); ++v)
-        vertexBuffers[i][v] = glm::vec3(inst.transform * glm::vec4(mesh.positions[v], 1.0f));
-    });
+    transformVertices();
     for (size_t i = 0; i < geometries.size(); ++i) {
       if (!geometries[i]) continue;
       rtcCommitGeometry(geometries[i]);
@@ -414,6 +623,34 @@ void EmbreeScene::Impl::build(int threads) {
     rtcCommitScene(rtcScene);
   });
   check("building the Embree BVH");
+  buildMs = msSince(start);
+}
+
+void EmbreeScene::Impl::rebuild() {
+  if (scene->instances.size() != vertexBuffers.size())
+    throw Error(
+        "rebuilding the Embree BVH: the scene's instance count changed (a dynamic scene "
+        "moves vertices; build a new EmbreeScene for new geometry)");
+  for (size_t i = 0; i < vertexBuffers.size(); ++i) {
+    if (vertexBuffers[i] &&
+        scene->meshes[scene->instances[i].mesh].positions.size() != vertexCounts[i])
+      throw Error("rebuilding the Embree BVH: instance " + std::to_string(i) +
+                  "'s mesh changed its vertex count (a dynamic scene moves vertices; build a new "
+                  "EmbreeScene for new geometry)");
+  }
+  const auto start = Clock::now();
+  tbb::task_arena arena(buildThreads);
+  arena.execute([&] {
+    transformVertices();
+    for (size_t i = 0; i < vertexBuffers.size(); ++i) {
+      if (!vertexBuffers[i]) continue;
+      RTCGeometry g = rtcGetGeometry(rtcScene, unsigned(i));
+      rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+      rtcCommitGeometry(g);
+    }
+    rtcCommitScene(rtcScene);
+  });
+  check("rebuilding the Embree BVH");
   buildMs = msSince(start);
 }
 
@@ -439,9 +676,16 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
       view.camera.projectionMatrix(float(width) / float(height)) * view.camera.viewMatrix(), width,
       height);
   const raster::FragmentShader shader(*scene, options.shading);
+  // Each instance's material as the shader resolves it (out of range: the first).
+  const uint32_t materials = uint32_t(std::max<size_t>(1, scene->materials.size()));
+  std::vector<uint32_t> materialSlot(instances.size());
+  for (size_t i = 0; i < instances.size(); ++i)
+    materialSlot[i] = instances[i].material < materials ? instances[i].material : 0;
   const glm::vec4 background = scene->background;
   const bool high = quality == EmbreeBuildQuality::High;
   const double offX = options.sampleOffset.x, offY = options.sampleOffset.y;
+  const TileShading shading{shader, instances.data(),   materialSlot.data(), materials, rays, offX,
+                            offY,   options.simdShading};
   const int tilesX = (width + kTile - 1) / kTile;
   const int tilesY = (height + kTile - 1) / kTile;
   const size_t tiles = size_t(tilesX) * size_t(tilesY);
@@ -520,44 +764,8 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
             }
             w.traceMs += msSince(t);
 
-            // Shading in the order Embree reported the hits: a packet reports a triangle for
-            // all the rays that hit it together, so its vertex data is fetched once for them.
             t = Clock::now();
-            for (HitRecord& hit : w.staged) {
-              const int x = x0 + int(hit.pixel % uint32_t(tw));
-              const int y = y0 + int(hit.pixel / uint32_t(tw));
-              const InstanceData& in = instances[hit.geomID];
-              const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
-              const glm::vec3 l(1.0f - hit.u - hit.v, hit.u, hit.v);
-              const raster::ShadeMaterial& m = shader.material(in.material);
-              glm::vec2 uv(0.0f), dx(0.0f), dy(0.0f);
-              if (in.uvs) {
-                const glm::vec2 a = in.uvs[idx[0]], b = in.uvs[idx[1]], c = in.uvs[idx[2]];
-                uv = l.x * a + l.y * b + l.z * c;
-                if (m.texture) {
-                  // The rasterizer's LOD: uv one pixel right and one down, on this plane.
-                  const glm::vec3 p0 = in.world[idx[0]], p1 = in.world[idx[1]],
-                                  p2 = in.world[idx[2]];
-                  glm::vec3 o, d;
-                  glm::vec2 bc;
-                  rays.ray(x + 1.0 + offX, y + offY, o, d);
-                  if (planeBarycentrics(o, d, p0, p1, p2, bc))
-                    dx = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
-                  rays.ray(x + offX, y + 1.0 + offY, o, d);
-                  if (planeBarycentrics(o, d, p0, p1, p2, bc))
-                    dy = (1.0f - bc.x - bc.y) * a + bc.x * b + bc.y * c - uv;
-                }
-              }
-              glm::vec3 n;
-              if (in.normals) {
-                n = in.normalMatrix * (l.x * in.normals[idx[0]] + l.y * in.normals[idx[1]] +
-                                       l.z * in.normals[idx[2]]);
-              } else {
-                const glm::vec3 p0 = in.world[idx[0]];
-                n = glm::cross(in.world[idx[1]] - p0, in.world[idx[2]] - p0);
-              }
-              hit.key = Fragment{shader.shade(m, uv, dx, dy, n), hit.t}.key();
-            }
+            shadeTileHits(shading, w, x0, y0, tw, y1 - y0);
             w.shadeMs += msSince(t);
 
             // Each pixel's hits together (a counting sort by pixel), the clean-ups that need a
@@ -634,6 +842,7 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
     s.sortMs += w.sortMs;
     s.compositeMs += w.compositeMs;
     s.totalHits += w.totalHits;
+    s.shadedHits += w.shadedHits;
     s.maxHitsPerPixel = std::max(s.maxHitsPerPixel, w.maxHits);
     ++s.workers;
   }
@@ -668,12 +877,18 @@ EmbreeScene::EmbreeScene(const Scene& scene, EmbreeBuildQuality quality, int thr
     : mImpl(std::make_unique<Impl>()) {
   mImpl->scene = &scene;
   mImpl->quality = quality;
-  mImpl->build(workerThreads(threads));
+  mImpl->buildThreads = workerThreads(threads);
+  mImpl->build();
 }
 
 EmbreeScene::~EmbreeScene() = default;
 
 double EmbreeScene::buildMs() const {
+  return mImpl->buildMs;
+}
+
+double EmbreeScene::rebuild() {
+  mImpl->rebuild();
   return mImpl->buildMs;
 }
 

@@ -202,6 +202,7 @@ int shadingDefine(Shading s) {
     case Shading::Unlit: return 1;
     case Shading::Uv: return 2;
     case Shading::Normal: return 3;
+    case Shading::Constant: return 4;
   }
   return 0;
 }

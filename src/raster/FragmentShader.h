@@ -72,6 +72,7 @@ class FragmentShader {
         const glm::vec3 n = safeNormalize(normal);
         return packRgba8(glm::vec4(n * 0.5f + 0.5f, 1.0f));
       }
+      case Shading::Constant: return m.span.constantRgba;
       default: break;
     }
     glm::vec4 c = m.color;
@@ -98,6 +99,7 @@ class FragmentShader {
       case Shading::Unlit: ss.mode = SpanMode::Unlit; break;
       case Shading::Uv: ss.mode = SpanMode::Uv; break;
       case Shading::Normal: ss.mode = SpanMode::Normal; break;
+      case Shading::Constant: ss.mode = SpanMode::Constant; break;
     }
     ss.textured = m.texture != nullptr && (ss.mode == SpanMode::Lit || ss.mode == SpanMode::Unlit);
     if (ss.textured) {
@@ -112,6 +114,7 @@ class FragmentShader {
       m.spanReady = tex.levels > 0;
     }
     for (int c = 0; c < 4; ++c) ss.color[c] = m.color[c];
+    ss.constantRgba = packSrgb8Alpha8(m.color);
     for (int c = 0; c < 3; ++c) {
       ss.toLight[c] = mToLight[c];
       ss.light[c] = mLight[c];

@@ -9,6 +9,9 @@
 #include <chrono>
 #include <memory>
 #include <type_traits>
+#if defined(__x86_64__)
+#include <x86intrin.h>
+#endif
 
 #include "deepimage/Error.h"
 #include "raster/CoveredRows.h"
@@ -80,7 +83,21 @@ struct ShadeScratch {
   raster::SpanInput in;
   raster::SpanResult out;
   uint32_t pixels[raster::SpanInput::kCapacity];
+  bool timed = false;  // RasterOptions::timeShading: ticks (shadeTicks) and fragments shaded
+  uint64_t ticks = 0, fragments = 0;
 };
+
+// A cheap clock for timing each span shader call: the cycle counter where there is one
+// (converted to time against steady_clock over the whole render), else nanoseconds.
+uint64_t shadeTicks() {
+#if defined(__x86_64__)
+  return __rdtsc();
+#else
+  return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::steady_clock::now().time_since_epoch())
+                      .count());
+#endif
+}
 
 // The triangle's three edge functions at the centre of pixel (x, y), exact.
 void edgeValues(const SetupTriangle& t, int x, int y, int64_t e[3]) {
@@ -172,7 +189,9 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
   // Shades the fragments gathered so far and hands them on.
   auto flushSpan = [&] {
     if (!spanIn.n) return;
+    const uint64_t t0 = scratch.timed ? shadeTicks() : 0;
     raster::shadeSpan(spanTriangle, spanShading, spanIn, spanOut);
+    if (scratch.timed) scratch.ticks += shadeTicks() - t0, scratch.fragments += uint64_t(spanIn.n);
     for (int k = 0; k < spanIn.n; ++k)
       out.push(PixelFragment{spanPixels[k], Fragment{spanOut.rgba[k], spanOut.depth[k]}});
     spanIn.n = 0;
@@ -250,7 +269,12 @@ class TilePass {
         mBin(g.bins[tile]),
         mKept(kept) {
     if (mKept) mKept->clear();  // last frame's, if the workspace is kept
+    if (mScratch) mScratch->timed = options.timeShading;
   }
+
+  // The span shader's time and fragments in this pass (RasterOptions::timeShading).
+  uint64_t timedTicks() const { return mScratch ? mScratch->ticks : 0; }
+  uint64_t timedFragments() const { return mScratch ? mScratch->fragments : 0; }
 
   // Finds the tile's coverage, triangle by triangle of its bin, and keeps it if asked.
   // (This and replay() are out of line: sharing one function, either one's changes moved the
@@ -371,7 +395,8 @@ class TilePass {
 // finds; replay, when given, is the coverage to shade instead of finding it.
 uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, CaptureSink& sink,
                  int pass, const RasterOptions& options, std::vector<TileCoverage>* keep,
-                 const std::vector<TileCoverage>* replay) {
+                 const std::vector<TileCoverage>* replay, std::atomic<uint64_t>& ticksTotal,
+                 std::atomic<uint64_t>& fragmentsTotal) {
   const size_t tiles = g.bins.size();
   std::atomic<uint64_t> fragments{0};
   std::atomic<size_t> done{0};
@@ -382,6 +407,10 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
           TilePass tilePass(g, shader, sink, pass, options, tile,
                             keep ? &(*keep)[tile].words : nullptr);
           fragments += replay ? tilePass.replay((*replay)[tile].words) : tilePass.find();
+          if (options.timeShading) {
+            ticksTotal += tilePass.timedTicks();
+            fragmentsTotal += tilePass.timedFragments();
+          }
           const size_t finished = ++done;
           if (options.progress) options.progress(double(finished) / double(tiles));
         }
@@ -412,6 +441,9 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
       options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   RasterStats stats;
+  std::atomic<uint64_t> shadeTicksTotal{0}, shadedFragments{0};
+  const auto clockStart = std::chrono::steady_clock::now();
+  const uint64_t ticksStart = shadeTicks();
   arena.execute([&] {
     auto start = std::chrono::steady_clock::now();
     RasterWorkspace local;
@@ -433,14 +465,20 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
       // The sink's own work between passes (a prefix sum, an allocation) is the sink's to time.
       sink.beginPass(pass, options.width, options.height);
       start = std::chrono::steady_clock::now();
-      stats.fragmentsPerPass.push_back(runPass(g, shader, sink, pass, options,
-                                               passes > 1 && pass == 0 ? &coverage : nullptr,
-                                               pass > 0 ? &coverage : nullptr));
+      stats.fragmentsPerPass.push_back(
+          runPass(g, shader, sink, pass, options, passes > 1 && pass == 0 ? &coverage : nullptr,
+                  pass > 0 ? &coverage : nullptr, shadeTicksTotal, shadedFragments));
       stats.stages.push_back(
           {passes == 1 ? "raster" : "raster pass " + std::to_string(pass + 1), msSince(start)});
       sink.endPass(pass);
     }
   });
+  if (options.timeShading) {
+    const double ticks = double(shadeTicks() - ticksStart);
+    const double msPerTick = ticks > 0.0 ? msSince(clockStart) / ticks : 0.0;
+    stats.shadeThreadMs = double(shadeTicksTotal.load()) * msPerTick;
+    stats.shadedFragments = shadedFragments.load();
+  }
   return stats;
 }
 
@@ -450,6 +488,7 @@ const char* toString(Shading shading) {
     case Shading::Unlit: return "unlit";
     case Shading::Uv: return "uv";
     case Shading::Normal: return "normal";
+    case Shading::Constant: return "constant";
   }
   return "?";
 }

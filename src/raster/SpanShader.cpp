@@ -256,6 +256,11 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
              b2 = edgeAt(t, in, 2, k, 0, 0);
     const VF perspective = dot3(b0, b1, b2, t.invW);
     hn::StoreU(hn::Div(dot3(b0, b1, b2, t.depthW), perspective), df, out.depth + k);
+    if (s.mode == SpanMode::Constant) {
+      hn::StoreU(hn::Set(DI(), int32_t(s.constantRgba)), DI(),
+                 reinterpret_cast<int32_t*>(out.rgba + k));
+      continue;
+    }
     const VF sInv = hn::Div(hn::Set(df, 1.0f), perspective);
     // Perspective-correct barycentrics: (b * invW) * s.
     const VF l0 = hn::Mul(hn::Mul(b0, hn::Set(df, t.invW[0])), sInv);
@@ -307,6 +312,53 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
   }
 }
 
+// ShadeSpan's shading of a fragment from its interpolated attributes, for hits of any
+// triangles (HitShadeInput): the same operations in the same order.
+void ShadeHits(const SpanShading& s, const HitShadeInput& in, uint32_t* rgbaOut) {
+  const DF df;
+  const DI di;
+  const int lanes = int(hn::Lanes(df));
+  const detail::SrgbBuckets& buckets = detail::srgbBuckets();
+  const VF one = hn::Set(df, 1.0f), zero = hn::Zero(df);
+  for (int k = 0; k < in.n; k += lanes) {
+    if (s.mode == SpanMode::Constant) {
+      hn::StoreU(hn::Set(di, int32_t(s.constantRgba)), di, reinterpret_cast<int32_t*>(rgbaOut + k));
+      continue;
+    }
+    const VF u = hn::Load(df, in.u + k), v = hn::Load(df, in.v + k);
+    VF nx = hn::Load(df, in.nx + k), ny = hn::Load(df, in.ny + k), nz = hn::Load(df, in.nz + k);
+    if (s.mode == SpanMode::Uv) {
+      pack(hn::Sub(u, hn::Floor(u)), hn::Sub(v, hn::Floor(v)), zero, one, rgbaOut + k);
+      continue;
+    }
+    if (s.mode == SpanMode::Normal) {
+      normalize(nx, ny, nz);
+      const VF half = hn::Set(df, 0.5f);
+      pack(hn::Add(hn::Mul(nx, half), half), hn::Add(hn::Mul(ny, half), half),
+           hn::Add(hn::Mul(nz, half), half), one, rgbaOut + k);
+      continue;
+    }
+    VF factor[3] = {one, one, one};
+    if (s.mode == SpanMode::Lit) {
+      normalize(nx, ny, nz);
+      const VF diffuse = hn::Abs(dot3(nx, ny, nz, s.toLight));
+      for (int c = 0; c < 3; ++c)
+        factor[c] = hn::Add(hn::Set(df, s.ambient[c]), hn::Mul(hn::Set(df, s.light[c]), diffuse));
+    }
+    VF texel[4] = {one, one, one, one};
+    if (s.textured)
+      texture(s.texture, u, v, hn::Load(df, in.dudx + k), hn::Load(df, in.dvdx + k),
+              hn::Load(df, in.dudy + k), hn::Load(df, in.dvdy + k), texel);
+    VF rgba[4];
+    for (int c = 0; c < 4; ++c) {
+      rgba[c] = hn::Set(df, s.color[c]);
+      if (s.textured) rgba[c] = hn::Mul(rgba[c], texel[c]);
+      if (c < 3 && s.mode == SpanMode::Lit) rgba[c] = hn::Mul(rgba[c], factor[c]);
+    }
+    packSrgb(rgba[0], rgba[1], rgba[2], rgba[3], buckets, rgbaOut + k);
+  }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace deepimage::raster
 HWY_AFTER_NAMESPACE();
@@ -319,6 +371,12 @@ HWY_EXPORT(ShadeSpan);
 void shadeSpan(const SpanTriangle& t, const SpanShading& shading, const SpanInput& in,
                SpanResult& out) {
   HWY_DYNAMIC_DISPATCH(ShadeSpan)(t, shading, in, out);
+}
+
+HWY_EXPORT(ShadeHits);
+
+void shadeHits(const SpanShading& shading, const HitShadeInput& in, uint32_t* rgba) {
+  HWY_DYNAMIC_DISPATCH(ShadeHits)(shading, in, rgba);
 }
 
 }  // namespace deepimage::raster

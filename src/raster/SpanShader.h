@@ -25,7 +25,8 @@ struct SpanTriangle {
   float nx[3], ny[3], nz[3];
 };
 
-enum class SpanMode : uint8_t { Lit, Unlit, Uv, Normal };
+// Constant: the material's colour and alpha, nothing interpolated but depth (visibility only).
+enum class SpanMode : uint8_t { Lit, Unlit, Uv, Normal, Constant };
 
 // A texture as the kernel gathers from it: Texture::texels() and its levels' tables.
 struct SpanTexture {
@@ -45,6 +46,7 @@ struct SpanShading {
   float light[3];
   float ambient[3];
   SpanTexture texture;
+  uint32_t constantRgba;  // packSrgb8Alpha8(color), for SpanMode::Constant
 };
 
 // Fragments of one triangle, gathered from its row spans (so that short spans still fill
@@ -69,5 +71,24 @@ struct SpanResult {
 
 void shadeSpan(const SpanTriangle& t, const SpanShading& shading, const SpanInput& in,
                SpanResult& out);
+
+// Hits of one material on any triangles (a ray tracer's), one a lane, their attributes already
+// interpolated: uv, its change one pixel right and one down (read only when textured, for the
+// mip level) and the normal before normalizing. Shaded as shadeSpan shades a fragment with the
+// same attributes, so a caller that interpolates like FragmentShader's caller agrees with it
+// to the bit.
+struct HitShadeInput {
+  static constexpr int kCapacity = 64;  // a whole number of vectors on every target
+  alignas(64) float u[kCapacity] = {}, v[kCapacity] = {};
+  alignas(64) float dudx[kCapacity] = {}, dvdx[kCapacity] = {};
+  alignas(64) float dudy[kCapacity] = {}, dvdy[kCapacity] = {};
+  alignas(64) float nx[kCapacity] = {}, ny[kCapacity] = {}, nz[kCapacity] = {};
+  // Lanes from n to the end of its vector are shaded too: they must hold finite values
+  // (texture gathers index by them), which zeros are.
+  int n = 0;
+};
+
+// rgba: room for n rounded up to whole vectors (HitShadeInput::kCapacity always is).
+void shadeHits(const SpanShading& shading, const HitShadeInput& in, uint32_t* rgba);
 
 }  // namespace deepimage::raster

@@ -8,6 +8,7 @@
 #define SHADING_UNLIT 1
 #define SHADING_UV 2
 #define SHADING_NORMAL 3
+#define SHADING_CONSTANT 4
 
 uniform vec4 uColor;  // linear rgb, alpha already multiplied by opacity
 uniform bool uTextured;
@@ -123,6 +124,8 @@ uint shadeFragment(vec2 uv, vec2 dUvDx, vec2 dUvDy, vec3 normal) {
   return packRgba8(vec4(uv - floor(uv), 0.0, 1.0));
 #elif SHADING == SHADING_NORMAL
   return packRgba8(vec4(safeNormalize(normal) * 0.5 + 0.5, 1.0));
+#elif SHADING == SHADING_CONSTANT
+  return packSrgb8Alpha8(uColor);
 #else
   precise vec4 c = uColor;
   if (uTextured) {
