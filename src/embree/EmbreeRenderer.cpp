@@ -421,36 +421,76 @@ void shadeMaterialHits(const TileShading& c, Worker& w, const raster::ShadeMater
   constexpr int kCap = embree::HitLanes::kCapacity;
   for (size_t first = 0; first < count; first += kCap) {
     const int n = int(std::min<size_t>(kCap, count - first));
+    // The hits' vertices are all over the meshes (the rasterizer read them in its geometry
+    // stage): ask for the batch's index lines, then its vertex lines, then read them.
+    const uint32_t geom0 = w.staged[hits[first]].geomID;
+    bool oneInstance = true;
+    for (int j = 0; j < n; ++j) {
+      const HitRecord& hit = w.staged[hits[first + size_t(j)]];
+      oneInstance &= hit.geomID == geom0;
+      __builtin_prefetch(c.instances[hit.geomID].indices + 3 * size_t(hit.primID));
+    }
     for (int j = 0; j < n; ++j) {
       const HitRecord& hit = w.staged[hits[first + size_t(j)]];
       const InstanceData& in = c.instances[hit.geomID];
       const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
+      for (int k = 0; k < 3; ++k) {
+        if (needs.normals && in.normals) __builtin_prefetch(in.normals + idx[k]);
+        if (needs.uv && in.uvs) __builtin_prefetch(in.uvs + idx[k]);
+        if (needs.derivatives || (needs.normals && !in.normals))
+          __builtin_prefetch(in.world + idx[k]);
+      }
+    }
+    L.oneMatrix = oneInstance;
+    if (oneInstance)
+      for (int col = 0; col < 3; ++col)
+        for (int row = 0; row < 3; ++row)
+          L.matrix[3 * col + row] = c.instances[geom0].normalMatrix[col][row];
+    // A run of hits on one triangle (a packet's rays report it together) reads its vertices
+    // once, into tri.
+    struct {
+      uint32_t geom = ~0u, prim = ~0u;
+      bool uvs = false, smooth = false;
+      float uv[6] = {}, p[9] = {}, n[9] = {}, m[9] = {};
+    } tri;
+    for (int j = 0; j < n; ++j) {
+      const HitRecord& hit = w.staged[hits[first + size_t(j)]];
+      if (hit.geomID != tri.geom || hit.primID != tri.prim) {
+        const InstanceData& in = c.instances[hit.geomID];
+        const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
+        tri.geom = hit.geomID, tri.prim = hit.primID;
+        tri.uvs = needs.uv && in.uvs;
+        tri.smooth = needs.normals && in.normals;
+        if (tri.uvs)
+          for (int k = 0; k < 3; ++k)
+            tri.uv[2 * k] = in.uvs[idx[k]].x, tri.uv[2 * k + 1] = in.uvs[idx[k]].y;
+        if ((needs.derivatives && tri.uvs) || (needs.normals && !tri.smooth))
+          for (int k = 0; k < 3; ++k)
+            for (int d = 0; d < 3; ++d) tri.p[3 * k + d] = in.world[idx[k]][d];
+        if (tri.smooth) {
+          for (int k = 0; k < 3; ++k)
+            for (int d = 0; d < 3; ++d) tri.n[3 * k + d] = in.normals[idx[k]][d];
+          for (int col = 0; col < 3; ++col)
+            for (int row = 0; row < 3; ++row) tri.m[3 * col + row] = in.normalMatrix[col][row];
+        }
+      }
       L.bu[j] = hit.u;
       L.bv[j] = hit.v;
-      const bool uvs = needs.uv && in.uvs;
-      const bool smooth = needs.normals && in.normals;
-      if (needs.uv) L.hasUv[j] = uvs ? -1 : 0;
-      if (needs.normals) L.hasNormals[j] = smooth ? -1 : 0;
-      if (uvs)
-        for (int k = 0; k < 3; ++k)
-          L.uv[2 * k][j] = in.uvs[idx[k]].x, L.uv[2 * k + 1][j] = in.uvs[idx[k]].y;
-      if ((needs.derivatives && uvs) || (needs.normals && !smooth))
-        for (int k = 0; k < 3; ++k) {
-          const glm::vec3 p = in.world[idx[k]];
-          L.p[3 * k][j] = p.x, L.p[3 * k + 1][j] = p.y, L.p[3 * k + 2][j] = p.z;
-        }
-      if (needs.derivatives && uvs) {
+      if (needs.uv) L.hasUv[j] = tri.uvs ? -1 : 0;
+      if (needs.normals) L.hasNormals[j] = tri.smooth ? -1 : 0;
+      if (tri.uvs)
+        for (int k = 0; k < 6; ++k) L.uv[k][j] = tri.uv[k];
+      if ((needs.derivatives && tri.uvs) || (needs.normals && !tri.smooth))
+        for (int k = 0; k < 9; ++k) L.p[k][j] = tri.p[k];
+      if (needs.derivatives && tri.uvs) {
         const int px = int(hit.pixel % uint32_t(tw)), py = int(hit.pixel / uint32_t(tw));
         tileRays->copy(px + 1, py, L.right, j);
         tileRays->copy(px, py + 1, L.down, j);
       }
-      if (smooth) {
-        for (int k = 0; k < 3; ++k) {
-          const glm::vec3 v = in.normals[idx[k]];
-          L.normal[3 * k][j] = v.x, L.normal[3 * k + 1][j] = v.y, L.normal[3 * k + 2][j] = v.z;
-        }
-        for (int col = 0; col < 3; ++col)
-          for (int row = 0; row < 3; ++row) L.m[3 * col + row][j] = in.normalMatrix[col][row];
+      if (tri.smooth) {
+        for (int k = 0; k < 9; ++k) L.normal[k][j] = tri.n[k];
+        if (!oneInstance)
+          for (int k = 0; k < 9; ++k) L.m[k][j] = tri.m[k];
       }
     }
     L.n = n;

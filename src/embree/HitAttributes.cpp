@@ -103,10 +103,12 @@ void InterpolateHits(const HitLanes& in, const HitNeeds& needs, raster::HitShade
         s[c] =
             lerp3(l0, l1, l2, load(in.normal[c]), load(in.normal[3 + c]), load(in.normal[6 + c]));
       VF nSmooth[3];
-      for (int r = 0; r < 3; ++r)
-        nSmooth[r] =
-            hn::Add(hn::Add(hn::Mul(load(in.m[r]), s[0]), hn::Mul(load(in.m[3 + r]), s[1])),
-                    hn::Mul(load(in.m[6 + r]), s[2]));
+      for (int r = 0; r < 3; ++r) {
+        const VF m0 = in.oneMatrix ? hn::Set(df, in.matrix[r]) : load(in.m[r]);
+        const VF m1 = in.oneMatrix ? hn::Set(df, in.matrix[3 + r]) : load(in.m[3 + r]);
+        const VF m2 = in.oneMatrix ? hn::Set(df, in.matrix[6 + r]) : load(in.m[6 + r]);
+        nSmooth[r] = hn::Add(hn::Add(hn::Mul(m0, s[0]), hn::Mul(m1, s[1])), hn::Mul(m2, s[2]));
+      }
       // Flat: cross(p1 - p0, p2 - p0).
       const V3 p0 = corner(0);
       const V3 flat = cross(sub(corner(1), p0), sub(corner(2), p0));

@@ -14,10 +14,13 @@ namespace deepimage::embree {
 struct HitLanes {
   static constexpr int kCapacity = raster::HitShadeInput::kCapacity;
   alignas(64) float bu[kCapacity] = {}, bv[kCapacity] = {};  // Embree's (u, v): of p1 and p2
-  alignas(64) float p[9][kCapacity] = {};          // world corners p0, p1, p2: x, y, z each
-  alignas(64) float uv[6][kCapacity] = {};         // their uvs a, b, c: u, v each
-  alignas(64) float normal[9][kCapacity] = {};     // their object-space normals
-  alignas(64) float m[9][kCapacity] = {};          // the instance's normal matrix, column-major
+  alignas(64) float p[9][kCapacity] = {};       // world corners p0, p1, p2: x, y, z each
+  alignas(64) float uv[6][kCapacity] = {};      // their uvs a, b, c: u, v each
+  alignas(64) float normal[9][kCapacity] = {};  // their object-space normals
+  alignas(64) float m[9][kCapacity] = {};       // the instance's normal matrix, column-major
+  // Or, where every lane is on one instance, its matrix once (m is then not read).
+  bool oneMatrix = false;
+  float matrix[9] = {};
   alignas(64) float right[6][kCapacity] = {};      // the ray one pixel right: origin, direction
   alignas(64) float down[6][kCapacity] = {};       // and one pixel down
   alignas(64) int32_t hasUv[kCapacity] = {};       // -1 where the mesh has uvs, else 0
