@@ -332,6 +332,7 @@ struct TileShading {
   const RayGenerator& rays;
   double offX, offY;
   bool simd;
+  bool constant;  // Shading::Constant
 };
 
 // One hit shaded alone with FragmentShader: the reference the SIMD path matches bit for bit.
@@ -510,6 +511,13 @@ void shadeTileHits(const TileShading& c, Worker& w, int x0, int y0, int tw, int 
   w.shadedHits += n;
   if (!c.simd) {
     for (HitRecord& hit : w.staged) shadeHitScalar(c, hit, x0, y0, tw);
+    return;
+  }
+  if (c.constant) {
+    // Visibility only: each hit's key is its material's colour and its depth, no grouping.
+    for (HitRecord& hit : w.staged)
+      hit.key =
+          Fragment{c.shader.material(c.materialSlot[hit.geomID]).span.constantRgba, hit.t}.key();
     return;
   }
   // A counting sort by material over the materials this tile has, in first-seen order.
@@ -724,8 +732,15 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
   const glm::vec4 background = scene->background;
   const bool high = quality == EmbreeBuildQuality::High;
   const double offX = options.sampleOffset.x, offY = options.sampleOffset.y;
-  const TileShading shading{shader, instances.data(),   materialSlot.data(), materials, rays, offX,
-                            offY,   options.simdShading};
+  const TileShading shading{shader,
+                            instances.data(),
+                            materialSlot.data(),
+                            materials,
+                            rays,
+                            offX,
+                            offY,
+                            options.simdShading,
+                            options.shading == Shading::Constant};
   const int tilesX = (width + kTile - 1) / kTile;
   const int tilesY = (height + kTile - 1) / kTile;
   const size_t tiles = size_t(tilesX) * size_t(tilesY);
