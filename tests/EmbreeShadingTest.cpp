@@ -145,6 +145,31 @@ TEST(EmbreeShading, ConstantIsTheMaterialColourOnBothBackends) {
   }
 }
 
+// The per-fragment shading figures `render --stats` prints: the rasterizer times the SIMD
+// shading of every fragment of its shading pass (only when asked), the peer counts every hit it
+// shaded (at least those it kept).
+TEST(EmbreeShading, ShadingTimesCountEveryFragment) {
+  const std::optional<Scene> scene = makeLibraryScene("planes", DataPaths::fromEnvironment());
+  const View& view = scene->views.front();
+  for (bool timed : {false, true}) {
+    RasterOptions o;
+    o.width = 160;
+    o.height = 90;
+    o.timeShading = timed;
+    DeepImageCapture sink;
+    const RasterStats stats = rasterize(*scene, view, o, sink);
+    const DeepImage deep = sink.finish();
+    ASSERT_GT(deep.fragmentCount(), 0u);
+    EXPECT_EQ(stats.shadedFragments, timed ? deep.fragmentCount() : 0u);
+    EXPECT_EQ(stats.shadeThreadMs > 0.0, timed);
+  }
+  const EmbreeScene embree(*scene);
+  const EmbreeResult r = peer(embree, view, Shading::Lit, true);
+  EXPECT_GE(r.stats.shadedHits, r.stats.totalHits);
+  EXPECT_EQ(r.stats.totalHits, r.deep->fragmentCount());
+  EXPECT_GT(r.stats.shadeMs, 0.0);
+}
+
 // A dynamic scene: rebuild() takes the instances where they are now, as a fresh EmbreeScene
 // would; without it the BVH stays where it was built (static).
 TEST(EmbreeDynamic, RebuildFollowsMovedInstances) {
