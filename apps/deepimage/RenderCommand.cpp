@@ -27,7 +27,7 @@ namespace {
 // understands (layouts, techniques, MAX_FRAGS): the Embree peer keeps every hit anyway.
 void refuseLfbOnlyOptions(const CLI::App& render, const BackendInfo& info) {
   for (const char* name : {"--lfb", "--technique", "--presort", "--max-memory", "--layers",
-                           "--page-size", "--predict", "--max-frags", "--stats"}) {
+                           "--page-size", "--predict", "--max-frags"}) {
     if (render.get_option(name)->count() > 0)
       throw Error(std::string(name) + " does not apply to --backend " + info.name +
                   ": the Embree peer collects every hit of each ray and sorts it itself (no "
@@ -68,10 +68,11 @@ FrameOptions frameOptions(const RenderOptions& o, const std::optional<Size>& siz
   f.width = size ? size->width : 0;
   f.height = size ? size->height : 0;
   f.threads = o.threads;
-  f.shading = o.shading == "unlit"    ? Shading::Unlit
-              : o.shading == "uv"     ? Shading::Uv
-              : o.shading == "normal" ? Shading::Normal
-                                      : Shading::Lit;
+  f.shading = o.shading == "unlit"      ? Shading::Unlit
+              : o.shading == "uv"       ? Shading::Uv
+              : o.shading == "normal"   ? Shading::Normal
+              : o.shading == "constant" ? Shading::Constant
+                                        : Shading::Lit;
   f.cull = o.cull == "back" ? CullMode::Back : o.cull == "front" ? CullMode::Front : CullMode::None;
   f.layout = o.lfb.parsedLayout();
   f.lfb = o.lfb.options();
@@ -82,6 +83,7 @@ FrameOptions frameOptions(const RenderOptions& o, const std::optional<Size>& siz
   f.resolve.maxFrags = o.maxFrags;
   f.resolve.threads = o.threads;
   f.keepDeepImage = !o.deepOut.empty();
+  f.timeShading = o.stats;
   f.glExactInterpolation = o.glInterpolation == "exact";
   f.glResolve = parseGlResolveStage(o.glResolve);
   f.bvhQuality = o.bvhQuality == "low"    ? EmbreeBuildQuality::Low
@@ -193,8 +195,10 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("-o,--output", o->output, "Output image, .png or .exr (default: none)");
-  cmd->add_option("--shading", o->shading, "Fragment colour: lit (default), unlit, uv, normal")
-      ->check(CLI::IsMember({"lit", "unlit", "uv", "normal"}));
+  cmd->add_option("--shading", o->shading,
+                  "Fragment colour: lit (default), unlit, uv, normal, or constant (the "
+                  "material's colour and alpha: visibility only)")
+      ->check(CLI::IsMember({"lit", "unlit", "uv", "normal", "constant"}));
   cmd->add_option("--cull", o->cull, "Face culling: none (default), back or front")
       ->check(CLI::IsMember({"none", "back", "front"}));
   o->lfb.add(*cmd);
@@ -210,7 +214,9 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_option("--max-frags", o->maxFrags,
                   "MAX_FRAGS: keep only the nearest N fragments per pixel and report the rest")
       ->check(CLI::Range(1u, 1u << 24));
-  cmd->add_flag("--stats", o->stats, "Also print the LFB's memory by part");
+  cmd->add_flag("--stats", o->stats,
+                "Also print the LFB's memory by part and the shading's ns per fragment (with "
+                "--backend embree: per hit, and the static and dynamic frame times)");
   cmd->add_option("--stats-json", o->statsJson, "Write stages, memory and counts as JSON");
   cmd->add_option("--deep-out", o->deepOut,
                   "Also write every fragment as a deep OpenEXR file (premultiplied RGBA, Z)");

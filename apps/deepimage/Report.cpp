@@ -103,7 +103,22 @@ void printFrameReport(const BackendInfo& info, const FrameOptions& options, cons
   stages.print();
   const std::string note = backend.timingNote(frame);
   if (!note.empty()) std::printf("%s\n", note.c_str());
-  if (memory) printMemory(frame.lfb.memory);
+  if (!memory) return;
+  if (!frame.embree) printMemory(frame.lfb.memory);
+  // Shading per fragment, thread time, so the rasterizer and the peer compare in one run.
+  if (const RasterStats& rs = frame.lfb.raster; !frame.embree && rs.shadedFragments)
+    std::printf("shading: %s fragments, %.2f ns per fragment (thread time; SIMD span shader)\n",
+                withCommas(rs.shadedFragments).c_str(),
+                rs.shadeThreadMs * 1e6 / double(rs.shadedFragments));
+  if (const auto& s = frame.embree) {
+    const double ns = s->shadedHits ? s->shadeMs * s->workers * 1e6 / double(s->shadedHits) : 0.0;
+    std::printf("shading: %s hits, %.2f ns per hit (thread time)\n",
+                withCommas(s->shadedHits).c_str(), ns);
+    std::printf(
+        "static scene (BVH built once, apart): %.1f ms a frame; dynamic (BVH built every "
+        "frame): %.1f ms\n",
+        s->renderMs, s->renderMs + s->buildMs);
+  }
 }
 
 void writeFrameJson(const std::string& path, const BackendInfo& info, const Backend& backend,
@@ -140,6 +155,9 @@ void writeFrameJson(const std::string& path, const BackendInfo& info, const Back
   if (frame.embree) {
     j["triangles"] = frame.embree->triangles;
     j["render_wall_ms"] = frame.embree->renderMs;
+    j["build_ms"] = frame.embree->buildMs;
+    j["shaded_hits"] = frame.embree->shadedHits;
+    j["shade_thread_ms"] = frame.embree->shadeMs * frame.embree->workers;
   } else {
     const LfbStats& lfb = frame.lfb;
     j["triangles"] = lfb.raster.trianglesSubmitted;

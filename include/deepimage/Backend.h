@@ -85,6 +85,8 @@ struct FrameOptions {
   // Keep what readDeepImage needs: the LFB backends always can; Embree keeps its hits only when
   // asked (a copy of every hit).
   bool keepDeepImage = false;
+  // Time the shading per fragment (RasterOptions::timeShading; the Embree peer always does).
+  bool timeShading = false;
   bool glExactInterpolation = true;
   GlResolveStage glResolve = GlResolveStage::Fragment;
   EmbreeBuildQuality bvhQuality = EmbreeBuildQuality::Medium;

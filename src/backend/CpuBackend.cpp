@@ -35,6 +35,7 @@ class CpuBackend final : public Backend {
                                .threads = o.threads,
                                .cull = o.cull,
                                .shading = o.shading,
+                               .timeShading = o.timeShading,
                                .progress = o.progress,
                                .workspace = mWorkspace};
     frame.stages.clear();
