@@ -31,6 +31,14 @@ class CaptureSink {
   virtual bool passCountsOnly(int /*pass*/) const { return false; }
   virtual void beginPass(int /*pass*/, int /*width*/, int /*height*/) {}
   virtual void capture(int pass, std::span<const PixelFragment> batch) = 0;
+  // Geometry capture: a sink that keeps each fragment's eye-space normal says so, and the
+  // rasterizer then delivers the shaded passes here instead, normals[i] (Octahedral.h) beside
+  // batch[i]. Off (the default), the rasterizer computes no normals at all.
+  virtual bool capturesGeometry() const { return false; }
+  virtual void captureGeometry(int pass, std::span<const PixelFragment> batch,
+                               std::span<const uint32_t> /*normals*/) {
+    capture(pass, batch);
+  }
   // A sink with counting passes overrides this; the default hands each pixel of each run to
   // capture() as a fragment with neither colour nor depth.
   // (Inline, so that CaptureSink has no key function and links wherever a sink is defined.)

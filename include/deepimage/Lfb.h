@@ -81,6 +81,17 @@ class Lfb : public CaptureSink {
   // Every pixel's fragments in storage order; fragment multisets equal across layouts.
   DeepImage toDeepImage() const;
 
+  // Geometry capture (CaptureSink.h): each fragment's eye-space normal (Octahedral.h, 4 bytes)
+  // kept in an array parallel to the layout's fragment data. Off by default, and off the
+  // layouts store, sort and resolve exactly as before; set it before captureLfb().
+  void setGeometryCapture(bool on) { mGeometry = on; }
+  bool capturesGeometry() const override { return mGeometry; }
+  // The pixel's normals, appended in the order load() gives its fragments (geometry capture).
+  virtual void loadNormals(size_t pixel, std::vector<uint32_t>& out) const = 0;
+  // toDeepImage() with the normals, normals[i] beside fragments()[i]; throws Error when the
+  // capture kept none.
+  DeepImage toDeepImage(std::vector<uint32_t>& normals) const;
+
   // Capture protocol, driven by captureLfb(): set up for a frame, then after the render say
   // whether the allocation was short (the LFB has then resized itself for the next try).
   virtual void prepare(int width, int height, std::vector<StageTime>& stages) = 0;
@@ -90,6 +101,7 @@ class Lfb : public CaptureSink {
  protected:
   int mWidth = 0;
   int mHeight = 0;
+  bool mGeometry = false;
 };
 
 std::unique_ptr<Lfb> makeLfb(LfbLayout layout, const LfbOptions& options = {});

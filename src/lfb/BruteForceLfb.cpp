@@ -15,10 +15,12 @@ BruteForceLfb::BruteForceLfb(const LfbOptions& options)
 
 void BruteForceLfb::zeroTables() {
   const size_t pixels = pixelCount();
-  checkBudget(pixels * (sizeof(uint32_t) + uint64_t(mLayers) * sizeof(Fragment)),
+  const uint64_t perFragment = sizeof(Fragment) + (mGeometry ? sizeof(uint32_t) : 0);
+  checkBudget(pixels * (sizeof(uint32_t) + uint64_t(mLayers) * perFragment),
               std::to_string(mLayers) + " layers of " + std::to_string(pixels) + " pixels");
   mCounts.resize(pixels);
   mData.resize(pixels * mLayers);
+  if (mGeometry) mNormals.resize(pixels * mLayers);
   mCounts.fill(0);
   mStored = 0;
 }
@@ -39,6 +41,34 @@ void BruteForceLfb::capture(int, std::span<const PixelFragment> batch) {
       if (layers[i].key() > layers[farthest].key()) farthest = i;
     if (pf.fragment.key() < layers[farthest].key()) layers[farthest] = pf.fragment;
   }
+}
+
+// capture() with each fragment's normal kept in the same slot of mNormals.
+void BruteForceLfb::captureGeometry(int, std::span<const PixelFragment> batch,
+                                    std::span<const uint32_t> normals) {
+  for (size_t k = 0; k < batch.size(); ++k) {
+    const PixelFragment& pf = batch[k];
+    const uint32_t slot = mCounts[pf.pixel]++;
+    const size_t base = size_t(pf.pixel) * mLayers;
+    Fragment* layers = mData.data() + base;
+    if (slot < mLayers) {
+      layers[slot] = pf.fragment;
+      mNormals[base + slot] = normals[k];
+      continue;
+    }
+    uint32_t farthest = 0;
+    for (uint32_t i = 1; i < mLayers; ++i)
+      if (layers[i].key() > layers[farthest].key()) farthest = i;
+    if (pf.fragment.key() < layers[farthest].key()) {
+      layers[farthest] = pf.fragment;
+      mNormals[base + farthest] = normals[k];
+    }
+  }
+}
+
+void BruteForceLfb::loadNormals(size_t pixel, std::vector<uint32_t>& out) const {
+  const uint32_t* n = mNormals.data() + pixel * mLayers;
+  out.insert(out.end(), n, n + count(pixel));
 }
 
 void BruteForceLfb::finishCapture(LfbStats& stats) {
@@ -66,9 +96,10 @@ void BruteForceLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 std::vector<MemoryPart> BruteForceLfb::memoryFor(uint32_t fragmentBytes) const {
   const uint64_t pixels = pixelCount();
   const uint64_t slots = pixels * mLayers;
-  return {{"fragment data", mStored * fragmentBytes},
-          {"unused layers", (slots - mStored) * fragmentBytes},
-          {"counts", pixels * sizeof(uint32_t)}};
+  return withNormals({{"fragment data", mStored * fragmentBytes},
+                      {"unused layers", (slots - mStored) * fragmentBytes},
+                      {"counts", pixels * sizeof(uint32_t)}},
+                     slots);
 }
 
 uint32_t BruteForceLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

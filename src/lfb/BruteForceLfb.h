@@ -21,6 +21,9 @@ class BruteForceLfb final : public LfbBase {
   uint64_t fragmentCount() const override { return mStored; }
   std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
+  void captureGeometry(int pass, std::span<const PixelFragment> batch,
+                       std::span<const uint32_t> normals) override;
+  void loadNormals(size_t pixel, std::vector<uint32_t>& out) const override;
   void finishCapture(LfbStats& stats) override;
 
   uint32_t layers() const { return mLayers; }
@@ -30,8 +33,9 @@ class BruteForceLfb final : public LfbBase {
   void zeroTables() override;
 
   uint32_t mLayers;
-  LfbArray<uint32_t> mCounts;  // fragments that arrived, including dropped ones
-  LfbArray<Fragment> mData;    // pixel-major: a pixel's layers are adjacent for the CPU's cache
+  LfbArray<uint32_t> mCounts;   // fragments that arrived, including dropped ones
+  LfbArray<Fragment> mData;     // pixel-major: a pixel's layers are adjacent for the CPU's cache
+  LfbArray<uint32_t> mNormals;  // geometry capture: parallel to mData
   uint64_t mStored = 0;
 };
 

@@ -29,6 +29,27 @@ void CoalescedLfb::capture(int pass, std::span<const PixelFragment> batch) {
   }
 }
 
+// capture() with each fragment's normal at its fragment's index.
+void CoalescedLfb::captureGeometry(int pass, std::span<const PixelFragment> batch,
+                                   std::span<const uint32_t> normals) {
+  if (pass == 0) return capture(pass, batch);
+  const uint32_t width = uint32_t(mWidth);
+  uint32_t* counts = mCounts.data();
+  for (size_t k = 0; k < batch.size(); ++k) {
+    const PixelFragment& pf = batch[k];
+    const uint32_t q = tilesIndex(mViewport, pf.pixel % width, pf.pixel / width);
+    const uint64_t at = base(q) + uint64_t(counts[q]++) * kBlockPixels;
+    mData[at] = pf.fragment;
+    mNormals[at] = normals[k];
+  }
+}
+
+void CoalescedLfb::loadNormals(size_t pixel, std::vector<uint32_t>& out) const {
+  const uint32_t q = tiled(pixel);
+  const uint32_t* n = mNormals.data() + base(q);
+  for (uint32_t i = 0, c = mCounts[q]; i < c; ++i) out.push_back(n[size_t(i) * kBlockPixels]);
+}
+
 void CoalescedLfb::countRuns(int, std::span<const PixelRun> runs) {
   const uint32_t width = uint32_t(mWidth);
   uint32_t* counts = mCounts.data();
@@ -56,10 +77,11 @@ void CoalescedLfb::afterPass(int pass) {
   mCounts.fill(0);
   addStage("block max + prefix scan", msSince(start));
   start = Clock::now();
-  checkBudget(
-      mCounts.size() * sizeof(uint32_t) + blocks * sizeof(uint32_t) + mSlots * sizeof(Fragment),
-      std::to_string(mTotal) + " fragments padded to " + std::to_string(mSlots));
+  checkBudget(mCounts.size() * sizeof(uint32_t) + blocks * sizeof(uint32_t) +
+                  mSlots * (sizeof(Fragment) + (mGeometry ? sizeof(uint32_t) : 0)),
+              std::to_string(mTotal) + " fragments padded to " + std::to_string(mSlots));
   mData.resize(mSlots);
+  if (mGeometry) mNormals.resize(mSlots);
   addStage("allocate", msSince(start));
 }
 
@@ -77,10 +99,11 @@ void CoalescedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 }
 
 std::vector<MemoryPart> CoalescedLfb::memoryFor(uint32_t fragmentBytes) const {
-  return {{"fragment data", mTotal * fragmentBytes},
-          {"block padding", (mSlots - mTotal) * fragmentBytes},
-          {"counts", mCounts.size() * sizeof(uint32_t)},
-          {"block offsets", mBlockOffsets.size() * sizeof(uint32_t)}};
+  return withNormals({{"fragment data", mTotal * fragmentBytes},
+                      {"block padding", (mSlots - mTotal) * fragmentBytes},
+                      {"counts", mCounts.size() * sizeof(uint32_t)},
+                      {"block offsets", mBlockOffsets.size() * sizeof(uint32_t)}},
+                     mSlots);
 }
 
 uint32_t CoalescedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

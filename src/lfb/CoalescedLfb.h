@@ -23,6 +23,9 @@ class CoalescedLfb final : public LfbBase {
   uint64_t fragmentCount() const override { return mTotal; }
   std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
+  void captureGeometry(int pass, std::span<const PixelFragment> batch,
+                       std::span<const uint32_t> normals) override;
+  void loadNormals(size_t pixel, std::vector<uint32_t>& out) const override;
   void countRuns(int pass, std::span<const PixelRun> runs) override;
   void finishCapture(LfbStats& stats) override;
 
@@ -49,6 +52,7 @@ class CoalescedLfb final : public LfbBase {
   LfbArray<uint32_t> mCounts;        // per tiled index; padded pixels stay 0
   LfbArray<uint32_t> mBlockOffsets;  // in units of 32 slots
   LfbArray<Fragment> mData;
+  LfbArray<uint32_t> mNormals;  // geometry capture: parallel to mData
   uint64_t mTotal = 0;
   uint64_t mSlots = 0;  // fragments + padding
 };

@@ -82,6 +82,24 @@ DeepImage Lfb::toDeepImage() const {
   return DeepImage(mWidth, mHeight, std::move(offsets), std::move(fragments));
 }
 
+DeepImage Lfb::toDeepImage(std::vector<uint32_t>& normals) const {
+  if (!mGeometry) throw Error("this LFB captured no geometry (setGeometryCapture)");
+  DeepImage image = toDeepImage();
+  normals.assign(image.fragmentCount(), 0);
+  const std::vector<uint64_t>& offsets = image.offsets();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pixelCount(), 1024), [&](auto r) {
+    std::vector<uint32_t> list;
+    for (size_t p = r.begin(); p != r.end(); ++p) {
+      list.clear();
+      loadNormals(p, list);
+      if (list.size() != offsets[p + 1] - offsets[p])
+        throw Error("LFB: a pixel's normals and fragments differ in number");
+      std::copy(list.begin(), list.end(), normals.begin() + std::ptrdiff_t(offsets[p]));
+    }
+  });
+  return image;
+}
+
 LfbStats captureLfb(Lfb& lfb, const Scene& scene, const View& view, const RasterOptions& raster) {
   LfbStats stats;
   stats.layout = lfb.layout();

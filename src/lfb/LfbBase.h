@@ -36,6 +36,11 @@ class LfbBase : public Lfb {
   // Throws Error when allocating `bytes` in all would break the budget.
   void checkBudget(uint64_t bytes, const std::string& what) const;
   uint64_t sumCounts(const uint32_t* counts, size_t n) const;
+  // The memory parts, with the normals of a geometry capture (4 bytes per slot) when on.
+  std::vector<MemoryPart> withNormals(std::vector<MemoryPart> parts, uint64_t slots) const {
+    if (mGeometry) parts.push_back({"normals", slots * sizeof(uint32_t)});
+    return parts;
+  }
 
   LfbOptions mOptions;
   std::vector<StageTime>* mStages = nullptr;

@@ -34,6 +34,22 @@ void LinearizedLfb::capture(int pass, std::span<const PixelFragment> batch) {
   }
 }
 
+// capture() with each fragment's normal at its fragment's index.
+void LinearizedLfb::captureGeometry(int pass, std::span<const PixelFragment> batch,
+                                    std::span<const uint32_t> normals) {
+  if (pass == 0) return capture(pass, batch);
+  uint32_t* offsets = mOffsets.data();
+  for (size_t i = 0; i < batch.size(); ++i) {
+    const uint32_t slot = offsets[batch[i].pixel]++;
+    mData[slot] = batch[i].fragment;
+    mNormals[slot] = normals[i];
+  }
+}
+
+void LinearizedLfb::loadNormals(size_t pixel, std::vector<uint32_t>& out) const {
+  out.insert(out.end(), mNormals.data() + begin(pixel), mNormals.data() + end(pixel));
+}
+
 void LinearizedLfb::countRuns(int, std::span<const PixelRun> runs) {
   uint32_t* offsets = mOffsets.data();
   for (const PixelRun& run : runs)
@@ -46,9 +62,11 @@ void LinearizedLfb::afterPass(int pass) {
   mTotal = exclusivePrefixSum(mOffsets.data(), mOffsets.size());
   addStage("prefix sums", msSince(start));
   start = Clock::now();
-  checkBudget(pixelCount() * sizeof(uint32_t) + mTotal * sizeof(Fragment),
+  checkBudget(pixelCount() * sizeof(uint32_t) +
+                  mTotal * (sizeof(Fragment) + (mGeometry ? sizeof(uint32_t) : 0)),
               std::to_string(mTotal) + " fragments");
   mData.resize(mTotal);
+  if (mGeometry) mNormals.resize(mTotal);
   addStage("allocate", msSince(start));
 }
 
@@ -67,7 +85,9 @@ void LinearizedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 }
 
 std::vector<MemoryPart> LinearizedLfb::memoryFor(uint32_t fragmentBytes) const {
-  return {{"fragment data", mTotal * fragmentBytes}, {"offsets", pixelCount() * sizeof(uint32_t)}};
+  return withNormals(
+      {{"fragment data", mTotal * fragmentBytes}, {"offsets", pixelCount() * sizeof(uint32_t)}},
+      mTotal);
 }
 
 uint32_t LinearizedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

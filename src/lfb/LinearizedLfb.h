@@ -26,6 +26,9 @@ class LinearizedLfb final : public LfbBase {
   uint64_t fragmentCount() const override { return mTotal; }
   std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
+  void captureGeometry(int pass, std::span<const PixelFragment> batch,
+                       std::span<const uint32_t> normals) override;
+  void loadNormals(size_t pixel, std::vector<uint32_t>& out) const override;
   void countRuns(int pass, std::span<const PixelRun> runs) override;
   void finishCapture(LfbStats& stats) override;
 
@@ -43,6 +46,7 @@ class LinearizedLfb final : public LfbBase {
 
   LfbArray<uint32_t> mOffsets;
   LfbArray<Fragment> mData;
+  LfbArray<uint32_t> mNormals;  // geometry capture: parallel to mData
   uint64_t mTotal = 0;
 };
 

@@ -10,15 +10,18 @@ void LinkedListLfb::allocate(uint64_t nodes) {
   if (nodes >= kNull)
     throw Error("linked-lists LFB: " + std::to_string(nodes) +
                 " fragments do not fit 32-bit node pointers");
-  checkBudget(pixelCount() * sizeof(uint32_t) + nodes * (sizeof(uint32_t) + sizeof(Fragment)),
-              std::to_string(nodes) + " fragments");
+  const uint64_t normal = mGeometry ? sizeof(uint32_t) : 0;
+  checkBudget(
+      pixelCount() * sizeof(uint32_t) + nodes * (sizeof(uint32_t) + sizeof(Fragment) + normal),
+      std::to_string(nodes) + " fragments");
   mNext.resize(nodes);
   mData.resize(nodes);
+  if (mGeometry) mNormals.resize(nodes);
   mCapacity = nodes;
 }
 
 void LinkedListLfb::zeroTables() {
-  if (mCapacity == 0) {
+  if (mCapacity == 0 || (mGeometry && mNormals.size() < mCapacity)) {
     // The first frame has nothing to go on: predict, or guess 8 fragments per pixel.
     const uint64_t guess =
         mOptions.predictedFragments ? mOptions.predictedFragments : uint64_t(pixelCount()) * 8;
@@ -42,6 +45,25 @@ void LinkedListLfb::capture(int, std::span<const PixelFragment> batch) {
     // The thesis's atomicExchange; a pixel belongs to one thread per pass (CaptureSink.h).
     mNext[node] = std::exchange(mHeads[pf.pixel], node);
   }
+}
+
+// capture() with each node's normal at the node's index.
+void LinkedListLfb::captureGeometry(int, std::span<const PixelFragment> batch,
+                                    std::span<const uint32_t> normals) {
+  const uint64_t first = mCounter.fetch_add(batch.size(), std::memory_order_relaxed);
+  if (first >= mCapacity) return;
+  const size_t fit = size_t(std::min<uint64_t>(batch.size(), mCapacity - first));
+  for (size_t i = 0; i < fit; ++i) {
+    const uint32_t node = uint32_t(first + i);
+    mData[node] = batch[i].fragment;
+    mNormals[node] = normals[i];
+    mNext[node] = std::exchange(mHeads[batch[i].pixel], node);
+  }
+}
+
+void LinkedListLfb::loadNormals(size_t pixel, std::vector<uint32_t>& out) const {
+  for (uint32_t node = mHeads[pixel]; node != kNull; node = mNext[node])
+    out.push_back(mNormals[node]);
 }
 
 bool LinkedListLfb::needsRerender() {
@@ -69,10 +91,11 @@ void LinkedListLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 
 std::vector<MemoryPart> LinkedListLfb::memoryFor(uint32_t fragmentBytes) const {
   const uint64_t spare = mCapacity - mUsed;
-  return {{"fragment data", mUsed * fragmentBytes},
-          {"next pointers", mUsed * sizeof(uint32_t)},
-          {"head pointers", pixelCount() * sizeof(uint32_t)},
-          {"unused allocation", spare * (fragmentBytes + sizeof(uint32_t))}};
+  return withNormals({{"fragment data", mUsed * fragmentBytes},
+                      {"next pointers", mUsed * sizeof(uint32_t)},
+                      {"head pointers", pixelCount() * sizeof(uint32_t)},
+                      {"unused allocation", spare * (fragmentBytes + sizeof(uint32_t))}},
+                     mCapacity);
 }
 
 uint32_t LinkedListLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

@@ -20,6 +20,9 @@ class LinkedListLfb final : public LfbBase {
   uint64_t fragmentCount() const override { return mUsed; }
   std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
+  void captureGeometry(int pass, std::span<const PixelFragment> batch,
+                       std::span<const uint32_t> normals) override;
+  void loadNormals(size_t pixel, std::vector<uint32_t>& out) const override;
   bool needsRerender() override;
   void finishCapture(LfbStats& stats) override;
 
@@ -35,6 +38,7 @@ class LinkedListLfb final : public LfbBase {
   LfbArray<uint32_t> mHeads;
   LfbArray<uint32_t> mNext;
   LfbArray<Fragment> mData;
+  LfbArray<uint32_t> mNormals;  // geometry capture: parallel to mData
   std::atomic<uint64_t> mCounter{0};
   uint64_t mCapacity = 0;
   uint64_t mUsed = 0;

@@ -17,15 +17,17 @@ void LinkedPagesLfb::allocate(uint64_t pages) {
   if (pages >= kNull)
     throw Error("linked-pages LFB: " + std::to_string(pages) + " pages do not fit 32 bits");
   checkBudget(pixelCount() * 3 * sizeof(uint32_t) +
-                  pages * (sizeof(uint32_t) + mPageSize * sizeof(Fragment)),
+                  pages * (sizeof(uint32_t) +
+                           mPageSize * (sizeof(Fragment) + (mGeometry ? sizeof(uint32_t) : 0))),
               std::to_string(pages) + " pages of " + std::to_string(mPageSize) + " fragments");
   mNext.resize(pages);
   mData.resize(pages * mPageSize);
+  if (mGeometry) mNormals.resize(pages * mPageSize);
   mCapacityPages = pages;
 }
 
 void LinkedPagesLfb::zeroTables() {
-  if (mCapacityPages == 0) {
+  if (mCapacityPages == 0 || (mGeometry && mNormals.size() < mCapacityPages * mPageSize)) {
     // Pages run part empty: a pixel with n fragments takes ceil(n / pageSize) pages.
     const uint64_t fragments =
         mOptions.predictedFragments ? mOptions.predictedFragments : uint64_t(pixelCount()) * 8;
@@ -65,6 +67,46 @@ void LinkedPagesLfb::capture(int, std::span<const PixelFragment> batch) {
   }
 }
 
+// capture() with each fragment's normal in the same slot of mNormals.
+void LinkedPagesLfb::captureGeometry(int, std::span<const PixelFragment> batch,
+                                     std::span<const uint32_t> normals) {
+  for (size_t k = 0; k < batch.size(); ++k) {
+    const PixelFragment& pf = batch[k];
+    const size_t p = pf.pixel;
+    auto semaphore = mSemaphores.atomic(p);
+    while (semaphore.exchange(1, std::memory_order_acquire) != 0) std::this_thread::yield();
+    const uint32_t n = mCounts[p];
+    const uint32_t slot = n % mPageSize;
+    if (slot == 0) {
+      const uint64_t page = mPageCounter.fetch_add(1, std::memory_order_relaxed);
+      if (page < mCapacityPages) {
+        mNext[page] = mHeads[p];
+        mHeads[p] = uint32_t(page);
+      } else {
+        mHeads[p] = kNull;
+      }
+    }
+    if (mHeads[p] != kNull) {
+      const size_t at = size_t(mHeads[p]) * mPageSize + slot;
+      mData[at] = pf.fragment;
+      mNormals[at] = normals[k];
+    }
+    mCounts[p] = n + 1;
+    semaphore.store(0, std::memory_order_release);
+  }
+}
+
+void LinkedPagesLfb::loadNormals(size_t pixel, std::vector<uint32_t>& out) const {
+  uint32_t remaining = mCounts[pixel];
+  uint32_t inPage = remaining % mPageSize ? remaining % mPageSize : mPageSize;
+  for (uint32_t pg = mHeads[pixel]; pg != kNull && remaining; pg = mNext[pg]) {
+    const uint32_t* n = mNormals.data() + size_t(pg) * mPageSize;
+    out.insert(out.end(), n, n + inPage);
+    remaining -= inPage;
+    inPage = mPageSize;
+  }
+}
+
 bool LinkedPagesLfb::needsRerender() {
   const uint64_t needed = mPageCounter.load();
   if (needed <= mCapacityPages) return false;
@@ -93,14 +135,15 @@ void LinkedPagesLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 std::vector<MemoryPart> LinkedPagesLfb::memoryFor(uint32_t fragmentBytes) const {
   const uint64_t pagesUsed = std::min<uint64_t>(mPageCounter.load(), mCapacityPages);
   const uint64_t pixels = pixelCount();
-  return {{"fragment data", mUsed * fragmentBytes},
-          {"page padding", (pagesUsed * mPageSize - mUsed) * fragmentBytes},
-          {"next pointers", pagesUsed * sizeof(uint32_t)},
-          {"head pointers", pixels * sizeof(uint32_t)},
-          {"counts", pixels * sizeof(uint32_t)},
-          {"semaphores", pixels * sizeof(uint32_t)},
-          {"unused allocation",
-           (mCapacityPages - pagesUsed) * (mPageSize * fragmentBytes + sizeof(uint32_t))}};
+  return withNormals({{"fragment data", mUsed * fragmentBytes},
+                      {"page padding", (pagesUsed * mPageSize - mUsed) * fragmentBytes},
+                      {"next pointers", pagesUsed * sizeof(uint32_t)},
+                      {"head pointers", pixels * sizeof(uint32_t)},
+                      {"counts", pixels * sizeof(uint32_t)},
+                      {"semaphores", pixels * sizeof(uint32_t)},
+                      {"unused allocation", (mCapacityPages - pagesUsed) *
+                                                (mPageSize * fragmentBytes + sizeof(uint32_t))}},
+                     mCapacityPages * mPageSize);
 }
 
 uint32_t LinkedPagesLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

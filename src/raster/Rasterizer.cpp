@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "deepimage/Error.h"
+#include "deepimage/Octahedral.h"
 #include "raster/CoveredRows.h"
 #include "raster/FragmentShader.h"
 #include "raster/RowSpans.h"
@@ -57,6 +58,32 @@ class Batch {
   int mPass;
   size_t mSize = 0;
   std::array<T, kBatchSize> mData;
+};
+
+// A geometry capture's batch (CaptureSink::captureGeometry): fragments with their eye-space
+// normals beside them, in a second array.
+class GeometryBatch {
+ public:
+  GeometryBatch(CaptureSink& sink, int pass) : mSink(sink), mPass(pass) {}
+  ~GeometryBatch() { flush(); }
+  void push(const PixelFragment& item, uint32_t normal) {
+    mData[mSize] = item;
+    mNormals[mSize++] = normal;
+    if (mSize == kBatchSize) flush();
+  }
+  void flush() {
+    if (!mSize) return;
+    mSink.captureGeometry(mPass, std::span<const PixelFragment>(mData.data(), mSize),
+                          std::span<const uint32_t>(mNormals.data(), mSize));
+    mSize = 0;
+  }
+
+ private:
+  CaptureSink& mSink;
+  int mPass;
+  size_t mSize = 0;
+  std::array<PixelFragment, kBatchSize> mData;
+  std::array<uint32_t, kBatchSize> mNormals;
 };
 
 // The triangle's constants for the SIMD span shader (SpanShader.h).
@@ -123,10 +150,11 @@ int coverTriangle(const SetupTriangle& t, int x0, int y0, int x1, int y1, raster
 // Shades the pixels of the triangle that spans(row) hands to row(y, first, last), one row's
 // run of covered pixels at a time, and pushes the fragments to out. (originX, originY) is a
 // pixel near them all (the tile's corner), from which the SIMD path steps the edge values.
-template <class Out, class Spans>
+// kGeometry: also each fragment's eye-space normal (eyeRotation: the view's), pushed beside it.
+template <bool kGeometry, class Out, class Spans>
 void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader, int width,
-                   bool simdShading, int originX, int originY, ShadeScratch& scratch, Out& out,
-                   Spans&& spans) {
+                   bool simdShading, int originX, int originY, ShadeScratch& scratch,
+                   const glm::mat3& eyeRotation, Out& out, Spans&& spans) {
   int64_t stepX[3], stepY[3];
   edgeSteps(t, stepX, stepY);
   const raster::ShadeMaterial& material = shader.material(t.material);
@@ -162,6 +190,19 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
     return Fragment{shader.shade(material, uv, dx, dy, n), depth};
   };
 
+  // The geometry capture's normal: the vertex normals turned into eye space once per triangle,
+  // interpolated perspective-correct from the exact edge values, so the scalar and SIMD paths
+  // (and any thread count) give the same bits.
+  glm::vec3 eyeNormal[3];
+  if constexpr (kGeometry)
+    for (int i = 0; i < 3; ++i) eyeNormal[i] = eyeRotation * t.normal[i];
+  auto normalAt = [&](int64_t r0, int64_t r1, int64_t r2) {
+    const glm::vec3 b{float(r0), float(r1), float(r2)};
+    const float s = 1.0f / glm::dot(b, invW);
+    const glm::vec3 l = b * invW * s;
+    return encodeOctahedral(l.x * eyeNormal[0] + l.y * eyeNormal[1] + l.z * eyeNormal[2]);
+  };
+
   // The SIMD path's inputs (SpanShader.h): the triangle's, set up here; the material's, by
   // the shader; the buffers, per tile.
   raster::SpanTriangle spanTriangle;
@@ -173,8 +214,18 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
   auto flushSpan = [&] {
     if (!spanIn.n) return;
     raster::shadeSpan(spanTriangle, spanShading, spanIn, spanOut);
-    for (int k = 0; k < spanIn.n; ++k)
-      out.push(PixelFragment{spanPixels[k], Fragment{spanOut.rgba[k], spanOut.depth[k]}});
+    for (int k = 0; k < spanIn.n; ++k) {
+      const PixelFragment pf{spanPixels[k], Fragment{spanOut.rgba[k], spanOut.depth[k]}};
+      if constexpr (kGeometry) {
+        int64_t e[3];
+        for (int i = 0; i < 3; ++i)
+          e[i] = spanTriangle.origin[i] + int64_t(spanIn.dx[k]) * stepX[i] +
+                 int64_t(spanIn.dy[k]) * stepY[i];
+        out.push(pf, normalAt(e[0], e[1], e[2]));
+      } else {
+        out.push(pf);
+      }
+    }
     spanIn.n = 0;
   };
   setUpSpan(t, spanTriangle);
@@ -205,7 +256,10 @@ void shadeTriangle(const SetupTriangle& t, const raster::FragmentShader& shader,
     edgeValues(t, first, y, e);
     int64_t r0 = e[0], r1 = e[1], r2 = e[2];
     for (int k = 0; k < n; ++k) {
-      out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)});
+      if constexpr (kGeometry)
+        out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)}, normalAt(r0, r1, r2));
+      else
+        out.push(PixelFragment{pixel + uint32_t(k), shadeAt(r0, r1, r2)});
       r0 += stepX[0], r1 += stepX[1], r2 += stepX[2];
     }
   });
@@ -231,14 +285,17 @@ struct TileCoverage {
 static_assert(kTileSize <= 256, "a tile's rows and columns are kept in 8 bits each");
 static_assert(kTileSize <= raster::kMaxSpan, "a row of a tile fits the span shader's buffers");
 
-// One pass over one tile, on one thread.
+// One pass over one tile, on one thread; kGeometry: a geometry capture's shaded pass.
+template <bool kGeometry>
 class TilePass {
  public:
   TilePass(const Geometry& g, const raster::FragmentShader& shader, CaptureSink& sink, int pass,
-           const RasterOptions& options, size_t tile, std::vector<uint32_t>* kept)
+           const RasterOptions& options, size_t tile, std::vector<uint32_t>* kept,
+           const glm::mat3& eyeRotation)
       : mG(g),
         mShader(shader),
         mOptions(options),
+        mEyeRotation(eyeRotation),
         mCountsOnly(sink.passCountsOnly(pass)),
         mFragmentBatch(sink, pass),
         mRunBatch(sink, pass),
@@ -295,15 +352,15 @@ class TilePass {
           countRun(y, first, last);
         }
       } else {
-        shadeTriangle(t, mShader, mG.width, mOptions.simdShading, tx0, ty0, *mScratch,
-                      mFragmentBatch, [&](auto&& row) {
-                        for (int k = 0; k < n; ++k) {
-                          int y, first, last;
-                          at(k, y, first, last);
-                          fragments += uint64_t(last - first + 1);
-                          row(y, first, last);
-                        }
-                      });
+        shadeTriangle<kGeometry>(t, mShader, mG.width, mOptions.simdShading, tx0, ty0, *mScratch,
+                                 mEyeRotation, mFragmentBatch, [&](auto&& row) {
+                                   for (int k = 0; k < n; ++k) {
+                                     int y, first, last;
+                                     at(k, y, first, last);
+                                     fragments += uint64_t(last - first + 1);
+                                     row(y, first, last);
+                                   }
+                                 });
       }
     }
     mFragments = fragments;
@@ -334,8 +391,8 @@ class TilePass {
       if (mCountsOnly)
         replayRows([this](int y, int first, int last) { countRun(y, first, last); });
       else
-        shadeTriangle(t, mShader, mG.width, mOptions.simdShading, mTx0, mTy0, *mScratch,
-                      mFragmentBatch, replayRows);
+        shadeTriangle<kGeometry>(t, mShader, mG.width, mOptions.simdShading, mTx0, mTy0, *mScratch,
+                                 mEyeRotation, mFragmentBatch, replayRows);
     }
     mFragments = fragments;
     return finish();
@@ -357,8 +414,9 @@ class TilePass {
   const Geometry& mG;
   const raster::FragmentShader& mShader;
   const RasterOptions& mOptions;
+  const glm::mat3& mEyeRotation;
   const bool mCountsOnly;
-  Batch<PixelFragment> mFragmentBatch;
+  std::conditional_t<kGeometry, GeometryBatch, Batch<PixelFragment>> mFragmentBatch;
   Batch<PixelRun> mRunBatch;
   const std::unique_ptr<ShadeScratch> mScratch;
   const int mTx0, mTy0, mTx1, mTy1;
@@ -369,9 +427,10 @@ class TilePass {
 
 // Runs one pass over every tile. keep, when given, is filled with the coverage this pass
 // finds; replay, when given, is the coverage to shade instead of finding it.
+template <bool kGeometry>
 uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, CaptureSink& sink,
                  int pass, const RasterOptions& options, std::vector<TileCoverage>* keep,
-                 const std::vector<TileCoverage>* replay) {
+                 const std::vector<TileCoverage>* replay, const glm::mat3& eyeRotation) {
   const size_t tiles = g.bins.size();
   std::atomic<uint64_t> fragments{0};
   std::atomic<size_t> done{0};
@@ -379,8 +438,8 @@ uint64_t runPass(const Geometry& g, const raster::FragmentShader& shader, Captur
       tbb::blocked_range<size_t>(0, tiles, 1),
       [&](const tbb::blocked_range<size_t>& range) {
         for (size_t tile = range.begin(); tile != range.end(); ++tile) {
-          TilePass tilePass(g, shader, sink, pass, options, tile,
-                            keep ? &(*keep)[tile].words : nullptr);
+          TilePass<kGeometry> tilePass(g, shader, sink, pass, options, tile,
+                                       keep ? &(*keep)[tile].words : nullptr, eyeRotation);
           fragments += replay ? tilePass.replay((*replay)[tile].words) : tilePass.find();
           const size_t finished = ++done;
           if (options.progress) options.progress(double(finished) / double(tiles));
@@ -426,6 +485,8 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
 
     const raster::FragmentShader shader(scene, options.shading);
     const int passes = sink.passCount();
+    const bool geometry = sink.capturesGeometry();
+    const glm::mat3 eyeRotation(view.camera.viewMatrix());
     // With more than one pass, the first finds the coverage and the others replay it.
     std::vector<TileCoverage>& coverage = work.coverage;
     if (passes > 1) coverage.resize(g.bins.size());
@@ -433,9 +494,14 @@ RasterStats rasterize(const Scene& scene, const View& view, const RasterOptions&
       // The sink's own work between passes (a prefix sum, an allocation) is the sink's to time.
       sink.beginPass(pass, options.width, options.height);
       start = std::chrono::steady_clock::now();
-      stats.fragmentsPerPass.push_back(runPass(g, shader, sink, pass, options,
-                                               passes > 1 && pass == 0 ? &coverage : nullptr,
-                                               pass > 0 ? &coverage : nullptr));
+      std::vector<TileCoverage>* keep = passes > 1 && pass == 0 ? &coverage : nullptr;
+      const std::vector<TileCoverage>* replay = pass > 0 ? &coverage : nullptr;
+      // Only a geometry capture's shaded passes compute normals; every other pass runs the
+      // code it always did.
+      stats.fragmentsPerPass.push_back(
+          geometry && !sink.passCountsOnly(pass)
+              ? runPass<true>(g, shader, sink, pass, options, keep, replay, eyeRotation)
+              : runPass<false>(g, shader, sink, pass, options, keep, replay, eyeRotation));
       stats.stages.push_back(
           {passes == 1 ? "raster" : "raster pass " + std::to_string(pass + 1), msSince(start)});
       sink.endPass(pass);
