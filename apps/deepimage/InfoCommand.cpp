@@ -1,6 +1,6 @@
 // deepimage info: what a deep OpenEXR file holds: size and windows, samples, depth complexity,
-// channels, state and compression. Only the sample counts are read, so a file of any size
-// answers in memory that does not grow with its samples.
+// channels, state and compression, and a geometry capture's normals and camera. Only the sample
+// counts are read, so a file of any size answers in memory that does not grow with its samples.
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -12,6 +12,21 @@
 
 namespace deepimage::cli {
 namespace {
+
+std::string vec3(glm::vec3 v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", double(v.x), double(v.y), double(v.z));
+  return buf;
+}
+
+// A matrix as OpenEXR stores it (row vectors): its four rows.
+void printMatrix(const char* name, const glm::mat4& m) {
+  std::printf("%s:", name);
+  for (int r = 0; r < 4; ++r)
+    std::printf(" [%g %g %g %g]", double(m[r][0]), double(m[r][1]), double(m[r][2]),
+                double(m[r][3]));
+  std::printf("\n");
+}
 
 struct InfoOptions {
   std::string path;
@@ -51,6 +66,20 @@ int runInfo(const InfoOptions& o) {
   std::printf("channels: %s\n", channels.c_str());
   std::printf("deepImageState: %s\n", report.deepImageState.c_str());
   std::printf("compression: %s\n", report.compression.c_str());
+  std::printf("normals: %s\n", report.normals ? "N.X, N.Y, N.Z (world space)" : "none");
+  if (report.camera) {
+    const Camera& c = *report.camera;
+    const bool ortho = c.projection == Projection::Orthographic;
+    std::printf("capture camera: %s, eye %s, target %s, up %s, %s %g, near %g, far %g\n",
+                ortho ? "orthographic" : "perspective", vec3(c.eye).c_str(), vec3(c.target).c_str(),
+                vec3(c.up).c_str(), ortho ? "height" : "fov",
+                double(ortho ? c.orthoHeight : c.fovYDegrees), double(c.nearPlane),
+                double(c.farPlane));
+  } else {
+    std::printf("capture camera: none\n");
+  }
+  if (report.worldToCamera) printMatrix("worldToCamera", *report.worldToCamera);
+  if (report.worldToNdc) printMatrix("worldToNDC", *report.worldToNdc);
   for (const std::string& note : report.notes) std::printf("note: %s\n", note.c_str());
   return 0;
 }

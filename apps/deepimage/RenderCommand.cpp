@@ -124,14 +124,19 @@ int runRender(const RenderOptions& o) {
 
   progress.stage(std::string("capturing into the ") + toString(layout) + " LFB");
   const auto lfb = makeLfb(layout, lfbOptions);
+  lfb->setGeometryCapture(!o.deepOut.empty());  // the file keeps normals for `reproject`
   const LfbStats lfbStats = captureLfb(*lfb, scene, view, raster);
   for (const StageTime& s : lfbStats.stages) stages.add("capture: " + s.stage, s.ms);
 
   if (!o.deepOut.empty()) {
     // Before the resolve: RBS-G sorts the LFB in place, and the file is sorted anyway.
     progress.stage("writing " + o.deepOut);
-    stages.timed("write deep image",
-                 [&] { writeDeepExr(o.deepOut, lfb->toDeepImage(), DeepExrOptions{o.deepHalf}); });
+    stages.timed("write deep image", [&] {
+      std::vector<uint32_t> normals;
+      const DeepImage deep = lfb->toDeepImage(normals);
+      writeDeepExr(o.deepOut, deep, DeepExrGeometry{normals, &view.camera},
+                   DeepExrOptions{o.deepHalf});
+    });
   }
 
   t = Clock::now();

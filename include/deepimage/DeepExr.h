@@ -10,10 +10,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <glm/glm.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "deepimage/Camera.h"
 #include "deepimage/DeepImage.h"
 #include "deepimage/Image.h"
 #include "deepimage/PixelWindow.h"
@@ -33,6 +36,18 @@ struct DeepExrOptions {
 // path.
 void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
                   DeepExrOptions options = {});
+
+// A geometry capture in a deep file (docs/CONNECTIVITY.md): each fragment's eye-space normal
+// (Octahedral.h) as the float deep channels N.X, N.Y, N.Z in world space, and the capture
+// camera as OpenEXR's standard worldToCamera and worldToNDC attributes plus deepimage:
+// attributes that rebuild it exactly (projection, eye, target, up, fovY, orthoHeight, near,
+// far). Normals need the camera; a camera alone may be written.
+struct DeepExrGeometry {
+  std::span<const uint32_t> normals;  // beside image.fragments(), or empty
+  const Camera* camera = nullptr;
+};
+void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
+                  const DeepExrGeometry& geometry, DeepExrOptions options = {});
 
 // One deep sample as a file holds it: premultiplied colour, front depth Z and back depth ZBack.
 struct DeepSample {
@@ -75,6 +90,14 @@ struct DeepReadReport {
   PixelWindow displayWindow;
   bool halfColour = false;  // every colour channel present (R, G, B, A) is half
   uint64_t samples = 0;     // as the file's counts give them, before volume samples are split
+  // Geometry (DeepExrGeometry): the capture camera from the deepimage: attributes, whether
+  // the file has N.X, N.Y and N.Z, and OpenEXR's standard camera matrices when present (as
+  // the file stores them: OpenEXR's camera space, row vectors read as a column-major glm
+  // matrix).
+  std::optional<Camera> camera;
+  bool normals = false;
+  std::optional<glm::mat4> worldToCamera;
+  std::optional<glm::mat4> worldToNdc;
 };
 
 // Limits that keep a hostile header from making the reader allocate without bound.
@@ -102,6 +125,13 @@ struct DeepReadOptions {
 // Truncated, corrupt or hostile files, NaN or negative depths throw FileError naming the path.
 DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report = nullptr,
                       const DeepReadOptions& options = {});
+
+// readDeepExr with the geometry: normals (eye space, octahedral) beside the returned image's
+// fragments, sorted with them; empty when the file has no N.X, N.Y, N.Z or no capture camera
+// (or has volume samples, whose pieces have no normal of their own), with a note saying why.
+// report->camera holds the capture camera when there is one.
+DeepImage readDeepExr(const std::filesystem::path& path, std::vector<uint32_t>& normals,
+                      DeepReadReport* report = nullptr, const DeepReadOptions& options = {});
 
 // The same file as float samples in the file's order, volume samples kept; depths are checked
 // as above, -0 reads as 0, and a ZBack below Z or not finite reads as Z.

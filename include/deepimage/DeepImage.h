@@ -51,6 +51,9 @@ class DeepImage {
 
   // Sorts every pixel front to back by Fragment::key (the reference total order).
   void sortPixels();
+  // The same, with beside[i] (an array parallel to fragments(): a geometry capture's normals)
+  // moved with fragments()[i]; equal keys order by their beside values.
+  void sortPixels(std::span<uint32_t> beside);
   DepthComplexity depthComplexity() const;
 
  private:

@@ -46,6 +46,27 @@ void DeepImage::sortPixels() {
   });
 }
 
+void DeepImage::sortPixels(std::span<uint32_t> beside) {
+  if (beside.size() != mFragments.size())
+    throw Error("sortPixels: " + std::to_string(beside.size()) + " values beside " +
+                std::to_string(mFragments.size()) + " fragments");
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pixelCount(), 1024), [&](auto range) {
+    std::vector<std::pair<uint64_t, uint32_t>> list;
+    for (size_t p = range.begin(); p != range.end(); ++p) {
+      const std::span<Fragment> f = pixel(p);
+      if (f.size() < 2) continue;
+      uint32_t* b = beside.data() + mOffsets[p];
+      list.resize(f.size());
+      for (size_t i = 0; i < f.size(); ++i) list[i] = {f[i].key(), b[i]};
+      std::sort(list.begin(), list.end());
+      for (size_t i = 0; i < f.size(); ++i) {
+        f[i] = Fragment::fromKey(list[i].first);
+        b[i] = list[i].second;
+      }
+    }
+  });
+}
+
 DepthComplexity DeepImage::depthComplexity() const {
   return summarizeDepthComplexity(pixelCounts(*this));
 }

@@ -30,6 +30,8 @@
 
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
+#include "deepimage/Octahedral.h"
+#include "io/DeepExrCamera.h"
 #include "io/ExrThreads.h"
 #include "io/VolumeSamples.h"
 
@@ -274,8 +276,12 @@ void checkHeaderSizes(const std::filesystem::path& path, uintmax_t fileSize) {
 // counts, a flattened image) is one pass or two over it.
 class DeepExrFile {
  public:
+  // wantNormals: read N.X, N.Y, N.Z too (otherwise they are ignored channels, as before).
   DeepExrFile(const std::filesystem::path& path, DeepReadReport& report,
-              const DeepReadOptions& options);
+              const DeepReadOptions& options, bool wantNormals = false);
+  // During forEachSampleBand's onBand, with wantNormals and report.normals: the band's
+  // world-space normal component axis (0..2) of sample i, in the order the samples come.
+  const float* bandNormals(int axis) const { return mChannel[NX + axis].data(); }
 
   const PixelWindow& dataWindow() const { return mReport.dataWindow; }
   size_t width() const { return mWidth; }
@@ -296,7 +302,7 @@ class DeepExrFile {
   void forEachSampleBand(const SampleBand& onBand, double from, double to);
 
  private:
-  enum { R, G, B, A, Z, ZBack, kChannels };
+  enum { R, G, B, A, Z, ZBack, NX, NY, NZ, kChannels };
   void readCountBand(int y0, int y1, std::vector<unsigned>& counts);
   void checkTotal(uint64_t total) const;
   void progress(double f) const {
@@ -311,13 +317,22 @@ class DeepExrFile {
   std::unique_ptr<DeepSource> mSource;
   size_t mWidth = 0;
   bool mPresent[kChannels] = {};
+  std::vector<float> mChannel[kChannels];  // one band's samples, channel by channel
   uint64_t mPlausible = 0;
 };
 
-const char* const kChannelNames[] = {"R", "G", "B", "A", "Z", "ZBack"};
+const char* const kChannelNames[] = {"R",
+                                     "G",
+                                     "B",
+                                     "A",
+                                     "Z",
+                                     "ZBack",
+                                     io::kNormalChannels[0],
+                                     io::kNormalChannels[1],
+                                     io::kNormalChannels[2]};
 
 DeepExrFile::DeepExrFile(const std::filesystem::path& path, DeepReadReport& report,
-                         const DeepReadOptions& options)
+                         const DeepReadOptions& options, bool wantNormals)
     : mWhere(path.string()), mReport(report), mOptions(options) {
   std::error_code ec;
   mFileSize = std::filesystem::file_size(path, ec);
@@ -357,19 +372,39 @@ DeepExrFile::DeepExrFile(const std::filesystem::path& path, DeepReadReport& repo
   uint64_t bytesPerSample = 0;
   bool allHalf = true;
   std::vector<std::string> ignored;
+  bool normalFound[3] = {};
   for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
     const std::string name = it.name();
     report.channels.push_back(name + " (" + typeName(it.channel().type) + ")");
     bytesPerSample += typeSize(it.channel().type);
     bool known = false;
-    for (int c = 0; c < kChannels; ++c)
+    for (int c = 0; c < (wantNormals ? int(kChannels) : int(NX)); ++c)
       if (name == kChannelNames[c]) {
         mPresent[c] = known = true;
         if (c <= A && it.channel().type != Imf::HALF) allHalf = false;
       }
+    for (int a = 0; a < 3; ++a) normalFound[a] |= name == io::kNormalChannels[a];
     if (!known) ignored.push_back(name);
   }
   if (!mPresent[Z]) throw FileError(mWhere, "deep image has no Z channel");
+  // The geometry: normals only whole, the camera only when it makes one.
+  report.normals = normalFound[0] && normalFound[1] && normalFound[2];
+  if (!report.normals) mPresent[NX] = mPresent[NY] = mPresent[NZ] = false;
+  if (report.normals && !wantNormals)  // reported as normals, not as ignored channels
+    std::erase_if(ignored, [](const std::string& n) {
+      return n == io::kNormalChannels[0] || n == io::kNormalChannels[1] ||
+             n == io::kNormalChannels[2];
+    });
+  try {
+    report.camera = io::readCameraAttributes(header, mWhere);
+  } catch (const FileError& e) {
+    report.notes.push_back(std::string("capture camera ignored: ") + e.what());
+  }
+  glm::mat4 worldToCamera, worldToNdc;
+  if (io::hasStandardCameraMatrices(header, &worldToCamera, &worldToNdc)) {
+    report.worldToCamera = worldToCamera;
+    report.worldToNdc = worldToNdc;
+  }
   report.halfColour = allHalf && (mPresent[R] || mPresent[G] || mPresent[B] || mPresent[A]);
   if (!ignored.empty()) {
     std::string list;
@@ -447,7 +482,7 @@ void DeepExrFile::forEachSampleBand(const SampleBand& onBand, double from, doubl
   const PixelWindow& dw = dataWindow();
   const size_t w = mWidth;
   std::vector<unsigned> counts, bandCounts;
-  std::vector<float> channel[kChannels];
+  std::vector<float>* channel = mChannel;
   std::vector<float*> pointers[kChannels];
   std::vector<io::DeepSample> samples;
   uint64_t total = 0;
@@ -548,10 +583,18 @@ std::vector<uint64_t> readOffsets(DeepExrFile& file, uint64_t bytesPerSample,
 }
 
 DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report,
-                   const DeepReadOptions& options) {
+                   const DeepReadOptions& options, std::vector<uint32_t>* normals = nullptr) {
   const std::string where = path.string();
-  DeepExrFile file(path, report, options);
+  DeepExrFile file(path, report, options, normals != nullptr);
   std::vector<uint64_t> offsets = readOffsets(file, sizeof(Fragment), "the image", 0.2);
+  // Normals are kept in eye space: the capture camera turns the file's world-space ones.
+  const bool withNormals = normals && report.normals && report.camera;
+  if (normals) normals->clear();
+  if (normals && report.normals && !report.camera)
+    report.notes.push_back("normals ignored: the file has no capture camera");
+  if (withNormals) normals->resize(size_t(offsets.back()));
+  const glm::mat3 worldToEye =
+      report.camera ? glm::mat3(report.camera->viewMatrix()) : glm::mat3(1);
 
   // Pass 2: the samples, converted to straight RGBA8 fragments.
   std::vector<Fragment> fragments(size_t(offsets.back()));
@@ -570,6 +613,13 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report,
           if (counts[p - p0] != offsets[p + 1] - offsets[p])
             throw FileError(where, "sample counts changed while reading");
         const io::DeepSample* pixelSamples = samples;
+        if (withNormals) {
+          const float* n[3] = {file.bandNormals(0), file.bandNormals(1), file.bandNormals(2)};
+          const size_t bandSamples = size_t(offsets[p1] - offsets[p0]);
+          uint32_t* out = normals->data() + offsets[p0];
+          for (size_t i = 0; i < bandSamples; ++i)
+            out[i] = encodeOctahedral(worldToEye * glm::vec3(n[0][i], n[1][i], n[2][i]));
+        }
         for (size_t p = p0; p < p1; ++p) {
           const unsigned n = counts[p - p0];
           bool hasVolume = false;
@@ -613,6 +663,10 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report,
                            "front depth: " +
                            std::to_string(splitSamples) + " fragments in those pixels");
     replacePixels(offsets, fragments, tidied);
+    if (withNormals) {
+      normals->clear();
+      report.notes.push_back("normals dropped: volume samples split into pieces without normals");
+    }
   }
   if (losses.emissive)
     report.notes.push_back(std::to_string(losses.emissive) +
@@ -624,7 +678,10 @@ DeepImage readFile(const std::filesystem::path& path, DeepReadReport& report,
 
   DeepImage image(report.dataWindow, report.displayWindow, std::move(offsets),
                   std::move(fragments));
-  image.sortPixels();
+  if (normals && !normals->empty())
+    image.sortPixels(std::span<uint32_t>(*normals));
+  else
+    image.sortPixels();
   return image;
 }
 
@@ -714,6 +771,12 @@ uint64_t defaultDeepReadBudget() {
 DeepImage readDeepExr(const std::filesystem::path& path, DeepReadReport* report,
                       const DeepReadOptions& options) {
   return guarded(path, report, [&](DeepReadReport& r) { return readFile(path, r, options); });
+}
+
+DeepImage readDeepExr(const std::filesystem::path& path, std::vector<uint32_t>& normals,
+                      DeepReadReport* report, const DeepReadOptions& options) {
+  return guarded(path, report,
+                 [&](DeepReadReport& r) { return readFile(path, r, options, &normals); });
 }
 
 DeepSamples readDeepExrSamples(const std::filesystem::path& path, DeepReadReport* report,

@@ -18,6 +18,8 @@
 #include "deepimage/AtomicFile.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
+#include "deepimage/Octahedral.h"
+#include "io/DeepExrCamera.h"
 #include "io/ExrThreads.h"
 
 namespace deepimage {
@@ -61,13 +63,13 @@ Imf::DeepImageState stateOf(const DeepSamples& image) {
 // One band of rows for the file: each pixel's sample count and its samples, in order.
 struct Band {
   std::vector<unsigned> counts;
-  std::array<std::vector<float>, 6> floats;  // R G B A Z ZBack
+  std::array<std::vector<float>, 9> floats;  // R G B A Z ZBack, and N.X N.Y N.Z with normals
 };
 using FillBand = std::function<void(int y0, int y1, Band& band)>;
 
 void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
                const PixelWindow& displayWindow, Imf::DeepImageState state, DeepExrOptions o,
-               const FillBand& fill) {
+               const FillBand& fill, const DeepExrGeometry& geometry = {}) {
   const Imath::Box2i display(Imath::V2i(displayWindow.minX, displayWindow.minY),
                              Imath::V2i(displayWindow.maxX, displayWindow.maxY));
   const Imath::Box2i data(Imath::V2i(dataWindow.minX, dataWindow.minY),
@@ -80,13 +82,19 @@ void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
   header.channels().insert("Z", Imf::FLOAT);
   header.channels().insert("ZBack", Imf::FLOAT);
   header.insert("deepImageState", Imf::DeepImageStateAttribute(state));
+  const size_t channels = geometry.normals.empty() ? 6 : 9;
+  for (size_t c = 6; c < channels; ++c)
+    header.channels().insert(io::kNormalChannels[c - 6], Imf::FLOAT);
+  if (geometry.camera)
+    io::writeCameraAttributes(header, *geometry.camera,
+                              float(displayWindow.width()) / float(displayWindow.height()));
   io::useExrThreads();
   Imf::DeepScanLineOutputFile file(temp.c_str(), header);
 
   const size_t w = size_t(dataWindow.width());
   Band band;
   std::array<std::vector<half>, 4> halves;  // R G B A when halfChannels
-  std::array<std::vector<char*>, 6> pointers;
+  std::array<std::vector<char*>, 9> pointers;
   for (int y0 = dataWindow.minY; y0 <= dataWindow.maxY; y0 += kBandRows) {
     const int y1 = std::min(dataWindow.maxY + 1, y0 + kBandRows);
     const size_t pixels = size_t(y1 - y0) * w;
@@ -99,7 +107,7 @@ void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
     for (auto& ptrs : pointers) ptrs.assign(pixels, nullptr);
     size_t first = 0;
     for (size_t p = 0; p < pixels; ++p) {
-      for (size_t c = 0; c < 6; ++c) {
+      for (size_t c = 0; c < channels; ++c) {
         char* base = c < 4 && o.halfChannels
                          ? reinterpret_cast<char*>(halves[c].data() + first)
                          : reinterpret_cast<char*>(band.floats[c].data() + first);
@@ -116,8 +124,16 @@ void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
     fb.insertSampleCountSlice(Imf::Slice(Imf::UINT,
                                          reinterpret_cast<char*>(band.counts.data() - before),
                                          sizeof(unsigned), sizeof(unsigned) * w));
-    const char* names[6] = {"R", "G", "B", "A", "Z", "ZBack"};
-    for (size_t c = 0; c < 6; ++c) {
+    const char* names[9] = {"R",
+                            "G",
+                            "B",
+                            "A",
+                            "Z",
+                            "ZBack",
+                            io::kNormalChannels[0],
+                            io::kNormalChannels[1],
+                            io::kNormalChannels[2]};
+    for (size_t c = 0; c < channels; ++c) {
       const bool isHalf = c < 4 && o.halfChannels;
       fb.insert(names[c],
                 Imf::DeepSlice(isHalf ? Imf::HALF : Imf::FLOAT,
@@ -167,6 +183,53 @@ void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
                   }
                 }
               });
+  });
+}
+
+void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
+                  const DeepExrGeometry& geometry, DeepExrOptions options) {
+  if (image.width() <= 0 || image.height() <= 0)
+    throw FileError(path.string(), "cannot write an empty deep image");
+  if (!geometry.normals.empty() && geometry.normals.size() != image.fragmentCount())
+    throw Error("writeDeepExr: " + std::to_string(geometry.normals.size()) + " normals for " +
+                std::to_string(image.fragmentCount()) + " fragments");
+  if (!geometry.normals.empty() && !geometry.camera)
+    throw Error("writeDeepExr: normals need the capture camera (they are written in world space)");
+  DeepImage sorted = image;
+  std::vector<uint32_t> normals(geometry.normals.begin(), geometry.normals.end());
+  if (normals.empty())
+    sorted.sortPixels();
+  else
+    sorted.sortPixels(std::span<uint32_t>(normals));
+  // Eye space to world: the transpose of the view's rotation.
+  const glm::mat3 eyeToWorld =
+      geometry.camera ? glm::transpose(glm::mat3(geometry.camera->viewMatrix())) : glm::mat3(1.0f);
+  const size_t w = size_t(sorted.width());
+  const int minY = sorted.dataWindow().minY;
+  DeepExrGeometry written = geometry;
+  written.normals = normals;
+  writeAtomicallyAs(path, [&](const std::filesystem::path& temp) {
+    writeFile(
+        temp, sorted.dataWindow(), sorted.displayWindow(), stateOf(sorted), options,
+        [&](int y0, int y1, Band& band) {
+          const size_t p0 = size_t(y0 - minY) * w;
+          const size_t p1 = size_t(y1 - minY) * w;
+          for (size_t p = p0; p < p1; ++p) {
+            band.counts[p - p0] = sorted.count(p);
+            const uint64_t first = sorted.offsets()[p];
+            const auto list = sorted.pixel(p);
+            for (size_t k = 0; k < list.size(); ++k) {
+              const std::array<float, 4> c = premultiplied(list[k]);
+              for (size_t i = 0; i < 4; ++i) band.floats[i].push_back(c[i]);
+              band.floats[4].push_back(list[k].depth);
+              band.floats[5].push_back(list[k].depth);
+              if (normals.empty()) continue;
+              const glm::vec3 n = eyeToWorld * decodeOctahedral(normals[first + k]);
+              for (int i = 0; i < 3; ++i) band.floats[6 + size_t(i)].push_back(n[i]);
+            }
+          }
+        },
+        written);
   });
 }
 
