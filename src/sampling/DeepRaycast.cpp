@@ -45,6 +45,7 @@ struct TilePrimitives {
   std::vector<TileIndex> tiles;
   std::vector<Primitive> primitives;
   std::vector<glm::vec2> depthRange;  // per primitive
+  std::vector<uint8_t> lostPixels;    // per capture pixel: 1 where a fragment connects to nothing
 };
 
 // One tile's primitives (groups of three or four) appended to `out`; its depth bounds back.
@@ -127,13 +128,16 @@ TilePrimitives buildPrimitives(const GeometricDeepImage& deep, const Connectivit
   stats.primitives = out.primitives.size();
   stats.lonelyFragments = uint64_t(std::count(connected.begin(), connected.end(), 0));
   // A covered pixel is lost (in part) when one of its fragments connects to nothing.
+  out.lostPixels.assign(image.pixelCount(), 0);
   for (size_t p = 0; p < image.pixelCount(); ++p) {
     const uint64_t first = image.offsets()[p], last = image.offsets()[p + 1];
     if (first == last) continue;
     ++stats.coveredPixels;
-    stats.lostPixels +=
+    const bool lost =
         std::find(connected.begin() + ptrdiff_t(first), connected.begin() + ptrdiff_t(last), 0) !=
         connected.begin() + ptrdiff_t(last);
+    out.lostPixels[p] = lost;
+    stats.lostPixels += lost;
   }
   return out;
 }
@@ -285,6 +289,10 @@ const RaycastStats& DeepRaycaster::setupStats() const {
   return m->stats;
 }
 
+const std::vector<uint8_t>& DeepRaycaster::lostPixelMask() const {
+  return m->tiles.lostPixels;
+}
+
 Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view, int width,
                             int height, RaycastStats* statsOut) const {
   RaycastStats stats = m->stats;
@@ -319,7 +327,8 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
                         const size_t p = size_t(iy) * size_t(image.width()) + size_t(ix);
                         for (uint64_t f = image.offsets()[p]; f < image.offsets()[p + 1]; ++f) {
                           const float t = PrismWalls::depth(frags[f].depth).at(ray);
-                          if (t >= t0 && t < t1) hits.push_back({t, unpackSrgb8Alpha8(frags[f].rgba), f});
+                          if (t >= t0 && t < t1)
+                            hits.push_back({t, unpackSrgb8Alpha8(frags[f].rgba), f});
                         }
                         return true;
                       });

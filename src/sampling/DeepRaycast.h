@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <memory>
+#include <vector>
 
 #include "deepimage/Camera.h"
 #include "deepimage/Image.h"
@@ -68,6 +69,9 @@ class DeepRaycaster {
   Image render(const glm::mat4& worldToCapture, const Camera& view, int width, int height,
                RaycastStats* stats = nullptr) const;
   const RaycastStats& setupStats() const;  // primitives, lonely fragments, lost pixels
+  // Per capture pixel (row-major), 1 where a fragment connects to nothing (the pixels
+  // setupStats().lostPixels counts); empty in the quads mode, which loses nothing.
+  const std::vector<uint8_t>& lostPixelMask() const;
 
  private:
   struct Prepared;

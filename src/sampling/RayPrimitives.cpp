@@ -15,10 +15,13 @@ std::optional<PrimitiveHit> intersectTriangle(const Ray& ray, const glm::vec3& a
   const float inv = 1.0f / det;
   const glm::vec3 s = ray.origin - a;
   const float u = glm::dot(s, p) * inv;
-  if (u < 0.0f || u > 1.0f) return std::nullopt;
+  // Edges closed by a hair: a ray through a capture pixel centre meets its fragment exactly at
+  // a corner, where rounding alone would otherwise miss every primitive of the tile.
+  constexpr float kEdge = 1e-5f;
+  if (u < -kEdge || u > 1.0f + kEdge) return std::nullopt;
   const glm::vec3 q = glm::cross(s, e1);
   const float v = glm::dot(ray.direction, q) * inv;
-  if (v < 0.0f || u + v > 1.0f) return std::nullopt;
+  if (v < -kEdge || u + v > 1.0f + kEdge) return std::nullopt;
   const float t = glm::dot(e2, q) * inv;
   if (!(t > tMin && t < tMax)) return std::nullopt;
   return PrimitiveHit{t, {1.0f - u - v, u, v, 0.0f}};
@@ -83,7 +86,7 @@ std::optional<PatchHit> intersectBilinearPatch(const Ray& ray, const glm::vec3& 
   const int n = solveQuadratic(a2 * c1 - a1 * c2, a2 * d1 - a1 * d2 + b2 * c1 - b1 * c2,
                                b2 * d1 - b1 * d2, roots);
   std::optional<PatchHit> best;
-  constexpr double kEps = 1e-7;
+  constexpr double kEps = 1e-5;  // closed by a hair, as the triangle's edges
   for (int r = 0; r < n; ++r) {
     const double v = roots[r];
     if (v < -kEps || v > 1.0 + kEps) continue;
