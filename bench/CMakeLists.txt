@@ -1,3 +1,8 @@
+# Reprojection quality against direct renders (docs/BENCHMARKS.md): a plain program.
+add_executable(deepimage_reproject_quality ReprojectQuality.cpp)
+target_include_directories(deepimage_reproject_quality PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(deepimage_reproject_quality PRIVATE deepimage_sampling deepimage_warnings)
+
 # Google Benchmark micro-benchmarks. Optional: without the library the rest still builds.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

@@ -5,8 +5,10 @@
 include(CMakePackageConfigHelpers)
 
 set(DEEPIMAGE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/deepimage)
-install(TARGETS deepimage_lib deepimage_sort deepimage_gl EXPORT deepimageTargets
+install(TARGETS deepimage_lib deepimage_sort deepimage_gl deepimage_sampling EXPORT deepimageTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# deepimage::sampling (deep images as geometry): its headers as "sampling/...".
+install(DIRECTORY src/sampling DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(TARGETS deepimage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/deepimage DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT deepimageTargets NAMESPACE deepimage:: DESTINATION ${DEEPIMAGE_CMAKE_DIR})
