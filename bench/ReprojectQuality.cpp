@@ -6,6 +6,8 @@
 // fills where the direct render is empty (false fill); for every connect function and the
 // quads baseline, then the raycast time with and without space leaping. Usage:
 //   deepimage_reproject_quality [scene ...]   (default: tori dragon ship)
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -36,6 +38,14 @@ Camera orbit(const Camera& c, float yawDeg, float pitchDeg) {
                      glm::vec4(offset, 0.0f));
   o.eye = c.target + offset;
   return o;
+}
+
+// The process's CPU time, all threads: on a loaded machine, what idle cores would take.
+double cpuMs() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return 1e3 * double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-3 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double msSince(std::chrono::steady_clock::time_point t) {
@@ -100,13 +110,16 @@ int main(int argc, char** argv) {
       auto t = std::chrono::steady_clock::now();
       const DeepRaycaster raycaster(capture.deep(), o);
       const double setup = msSince(t);
-      std::vector<double> times;
+      std::vector<double> times, cpu;
       for (int r = 0; r < 3; ++r) {
         t = std::chrono::steady_clock::now();
+        const double c0 = cpuMs();
         raycaster.render(capture.worldToCapture(), orbited, kW, kH);
         times.push_back(msSince(t));
+        cpu.push_back(cpuMs() - c0);
       }
       std::sort(times.begin(), times.end());
+      std::sort(cpu.begin(), cpu.end());
       char line[256];
       std::snprintf(
           line, sizeof line, "| %s | %s | %llu | %.0f | %.0f |", name.c_str(), leap ? "on" : "off",
