@@ -92,7 +92,8 @@ fuzz() {
 
 build "$work/deep-exr-fuzzer" "$root/fuzz/DeepExrFuzzer.cpp" "$root/src/io/DeepExrReader.cpp" \
   "$root/src/deep/DeepImage.cpp" "$root/src/deep/DepthComplexity.cpp" \
-  "$root/src/io/AtomicFile.cpp" "$root/src/io/VolumeSamples.cpp" "$root/src/io/DeepMerge.cpp"
+  "$root/src/io/AtomicFile.cpp" "$root/src/io/VolumeSamples.cpp" "$root/src/io/DeepMerge.cpp" \
+  "$root/src/io/DeepExrCamera.cpp" "$root/src/scene/Camera.cpp"
 status=0
 fuzz "$work/deep-exr-fuzzer" "$work/corpus" "$work/seeds" "$deepSeconds" "deep OpenEXR reader" \
   || status=$?
