@@ -121,16 +121,17 @@ int main(int argc, char** argv) {
       std::sort(times.begin(), times.end());
       std::sort(cpu.begin(), cpu.end());
       char line[256];
-      std::snprintf(
-          line, sizeof line, "| %s | %s | %llu | %.0f | %.0f |", name.c_str(), leap ? "on" : "off",
-          static_cast<unsigned long long>(capture.image.fragmentCount()), setup, times[1]);
+      std::snprintf(line, sizeof line, "| %s | %s | %llu | %.0f | %.0f | %.0f |", name.c_str(),
+                    leap ? "on" : "off",
+                    static_cast<unsigned long long>(capture.image.fragmentCount()), setup, times[1],
+                    cpu[1]);
       timing.push_back(line);
     }
     std::fflush(stdout);
   }
   std::printf(
-      "\n| scene | space leaping | fragments | setup ms | raycast ms (median of 3) |\n"
-      "|---|---|---|---|---|\n");
+      "\n| scene | space leaping | fragments | setup ms | raycast ms (median of 3) | raycast CPU "
+      "ms, all threads |\n|---|---|---|---|---|---|\n");
   for (const std::string& l : timing) std::printf("%s\n", l.c_str());
   return 0;
 }
