@@ -7,12 +7,15 @@
 include(CMakePackageConfigHelpers)
 
 set(DEEPIMAGE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/deepimage)
-set(deepimage_installed_libraries deepimage_lib deepimage_sort deepimage_gl deepimage_backend)
+set(deepimage_installed_libraries deepimage_lib deepimage_sort deepimage_gl deepimage_backend
+                                  deepimage_sampling)
 if(TARGET deepimage_embree)
   list(APPEND deepimage_installed_libraries deepimage_embree)
 endif()
 install(TARGETS ${deepimage_installed_libraries} EXPORT deepimageTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# deepimage::sampling (deep images as geometry): its headers as "sampling/...".
+install(DIRECTORY src/sampling DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(TARGETS deepimage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/deepimage DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT deepimageTargets NAMESPACE deepimage:: DESTINATION ${DEEPIMAGE_CMAKE_DIR})

@@ -16,7 +16,8 @@
   X(Flatten)                      \
   X(Merge)                        \
   X(Compare)                      \
-  X(Cache)
+  X(Cache)                        \
+  X(Reproject)
 
 namespace deepimage::cli {
 

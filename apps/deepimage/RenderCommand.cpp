@@ -84,6 +84,7 @@ FrameOptions frameOptions(const RenderOptions& o, const std::optional<Size>& siz
   f.resolve.threads = o.threads;
   f.keepDeepImage = !o.deepOut.empty();
   f.timeShading = o.stats;
+  f.captureGeometry = !o.deepOut.empty();  // the file keeps normals for `reproject`
   f.glExactInterpolation = o.glInterpolation == "exact";
   f.glResolve = parseGlResolveStage(o.glResolve);
   f.bvhQuality = o.bvhQuality == "low"    ? EmbreeBuildQuality::Low
@@ -138,7 +139,11 @@ int runRender(const BackendInfo& info, const RenderOptions& o) {
     stages.timed(std::string(info.kind == BackendKind::Gl ? stage::kWriteDeepImageFromGpu
                                                           : stage::kWriteDeepImage),
                  [&] {
-                   writeDeepExr(o.deepOut, backend->readDeepImage(options),
+                   // With the normals and the camera where the backend kept them, so that
+                   // `reproject` can read the file as geometry.
+                   std::vector<uint32_t> normals;
+                   const DeepImage deep = backend->readGeometricDeepImage(options, normals);
+                   writeDeepExr(o.deepOut, deep, DeepExrGeometry{normals, &view.camera},
                                 DeepExrOptions{o.deepHalf});
                  });
   }

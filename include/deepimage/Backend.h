@@ -87,6 +87,8 @@ struct FrameOptions {
   bool keepDeepImage = false;
   // Time the shading per fragment (RasterOptions::timeShading; the Embree peer always does).
   bool timeShading = false;
+  // Keep each fragment's normal beside it (readGeometricDeepImage), where the backend can.
+  bool captureGeometry = false;
   bool glExactInterpolation = true;
   GlResolveStage glResolve = GlResolveStage::Fragment;
   EmbreeBuildQuality bvhQuality = EmbreeBuildQuality::Medium;
@@ -127,6 +129,14 @@ class Backend {
   virtual void resolve(glm::vec4 background, const FrameOptions& options, Frame& frame) = 0;
   // Every fragment of the last capture (before an RBS-G resolve sorts them in place).
   virtual DeepImage readDeepImage(const FrameOptions& options) = 0;
+  // The same with each fragment's eye-space normal (octahedral) in `normals`, parallel to the
+  // fragments, when the capture kept them (FrameOptions::captureGeometry on a backend that
+  // captures geometry: the CPU's); otherwise `normals` is left empty.
+  virtual DeepImage readGeometricDeepImage(const FrameOptions& options,
+                                           std::vector<uint32_t>& normals) {
+    normals.clear();
+    return readDeepImage(options);
+  }
   // What runs, for the line a report starts with after the scene, view and size:
   // "4 threads, linearized LFB, BMA-RBS-L", "GL backend (llvmpipe ...), ...".
   virtual std::string describe(const FrameOptions& options) const = 0;

@@ -30,6 +30,7 @@ class CpuBackend final : public Backend {
       mLfb = makeLfb(o.layout, o.lfb);
       mLfbOptions = o.lfb;
     }
+    mLfb->setGeometryCapture(o.captureGeometry);
     const RasterOptions raster{.width = o.width,
                                .height = o.height,
                                .threads = o.threads,
@@ -60,6 +61,11 @@ class CpuBackend final : public Backend {
   DeepImage readDeepImage(const FrameOptions&) override {
     if (!mLfb) throw Error("no capture to read a deep image from");
     return mLfb->toDeepImage();
+  }
+  DeepImage readGeometricDeepImage(const FrameOptions& o, std::vector<uint32_t>& normals) override {
+    if (!mLfb) return readDeepImage(o);
+    normals.clear();
+    return mLfb->toDeepImage(normals);
   }
 
  private:
