@@ -9,7 +9,7 @@ add_executable(deepimage main.cpp Progress.cpp CommandSupport.cpp Report.cpp Lfb
                          SceneOverrides.cpp StatsCommand.cpp
                          BenchCommand.cpp BenchGl.cpp SortSweep.cpp
                          ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp InfoCommand.cpp FlattenCommand.cpp
-                         MergeCommand.cpp CompareCommand.cpp CacheCommand.cpp)
+                         MergeCommand.cpp CompareCommand.cpp CacheCommand.cpp DofCommand.cpp)
 target_include_directories(deepimage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deepimage PRIVATE deepimage::deepimage deepimage::gl deepimage_sort
                                         deepimage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -16,5 +16,6 @@ CommandRun addFlattenCommand(CLI::App& app);
 CommandRun addMergeCommand(CLI::App& app);
 CommandRun addCompareCommand(CLI::App& app);
 CommandRun addCacheCommand(CLI::App& app);
+CommandRun addDofCommand(CLI::App& app);
 
 }  // namespace deepimage::cli

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   add(addMergeCommand);
   add(addCompareCommand);
   add(addCacheCommand);
+  add(addDofCommand);
 
   // An interrupted write leaves no temporary file behind.
   deepimage::io::removeTempFilesOnSignal();

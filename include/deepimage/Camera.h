@@ -2,7 +2,10 @@
 // A named view of a scene: a look-at camera with a perspective or orthographic projection.
 // Matrices follow OpenGL conventions (right-handed eye space looking down -z, clip z in [-w, w]).
 #include <glm/glm.hpp>
+#include <optional>
 #include <string>
+
+#include "deepimage/DofSetting.h"
 
 namespace deepimage {
 
@@ -25,6 +28,7 @@ struct Camera {
 struct View {
   std::string name;
   Camera camera;
+  std::optional<DofSetting> dof;  // the view's depth of field, where the scene names one
 };
 
 }  // namespace deepimage

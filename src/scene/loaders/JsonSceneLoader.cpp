@@ -492,7 +492,7 @@ class JsonSceneLoader {
       const json& v = j[i];
       expectObject(v, where);
       checkKeys(v, where,
-                {"name", "projection", "eye", "target", "up", "fov", "height", "near", "far"});
+                {"name", "projection", "eye", "target", "up", "fov", "height", "near", "far", "dof"});
       View view;
       view.name = v.contains("name") ? str(v["name"], child(where, "name"))
                                      : (i == 0 ? "default" : "view" + std::to_string(i));
@@ -535,8 +535,30 @@ class JsonSceneLoader {
       if (cam.farPlane <= cam.nearPlane)
         fail(v.contains("far") ? child(where, "far") : child(where, "near"),
              "far must be greater than near");
+      if (v.contains("dof")) {
+        if (cam.projection != Projection::Perspective)
+          fail(child(where, "dof"), "depth of field needs a perspective view");
+        view.dof = readDof(v["dof"], child(where, "dof"));
+      }
       mScene.views.push_back(std::move(view));
     }
+  }
+
+  // A view's thin lens (ThinLens.h): {"focus": D, "fstop": N | "aperture": A, "sensor": h}.
+  DofSetting readDof(const json& j, const std::string& where) const {
+    expectObject(j, where);
+    checkKeys(j, where, {"focus", "fstop", "aperture", "sensor"});
+    if (!j.contains("focus")) fail(where, "missing \"focus\" (the in-focus distance)");
+    if (j.contains("fstop") == j.contains("aperture"))
+      fail(where, "expected exactly one of \"fstop\" and \"aperture\"");
+    DofSetting dof;
+    dof.focusDistance = number(j["focus"], child(where, "focus"));
+    if (j.contains("fstop")) dof.fNumber = number(j["fstop"], child(where, "fstop"));
+    if (j.contains("aperture"))
+      dof.apertureDiameter = number(j["aperture"], child(where, "aperture"));
+    if (j.contains("sensor")) dof.sensorHeight = number(j["sensor"], child(where, "sensor"));
+    if (const std::string problem = validateDofSetting(dof); !problem.empty()) fail(where, problem);
+    return dof;
   }
 
   fs::path mPath;

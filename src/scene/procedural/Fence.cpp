@@ -78,6 +78,9 @@ Scene makeFence(const DataPaths& data) {
   View view = perspectiveView("default", dragonCentre + glm::vec3(0.25f, 0.3f, 4.0f), dragonCentre,
                               40.0f, 0.1f, 10.0f);
   fitDepthRange(view.camera, scene.bounds(), 0.1f);
+  // Depth of field focused on the dragon: the fence blurs away in front of it (thesis Fig 8.1).
+  view.dof = DofSetting{.apertureDiameter = 0.08f,
+                        .focusDistance = glm::length(view.camera.target - view.camera.eye)};
   scene.views.push_back(view);
   return scene;
 }

@@ -71,6 +71,10 @@ Scene makeAtrium(const DataPaths& data) {
   scene.views.push_back(
       perspectiveView("v2", {6.0f, 6.0f, 4.5f}, {-4.0f, 2.5f, -2.5f}, 60.0f, 0.1f, 45.0f));
   for (View& view : scene.views) fitDepthRange(view.camera, bounds, 0.1f);
+  // Depth of field (ThinLens.h): v1 focuses on the far colonnade's middle, so the near columns
+  // blur in front and the lion end behind; v2 on the courtyard floor below the gallery.
+  scene.views[0].dof = DofSetting{.apertureDiameter = 0.2f, .focusDistance = 9.0f};
+  scene.views[1].dof = DofSetting{.apertureDiameter = 0.15f, .focusDistance = 7.0f};
   return scene;
 }
 

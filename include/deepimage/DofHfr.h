@@ -1,0 +1,33 @@
+#pragma once
+// Depth of field by hierarchical fragment reduction (HFR, thesis section 8.5) on the CPU:
+// fragments become discs of their circle of confusion, merged into a foreground and a
+// background pyramid and composited front to back with saturation blending (docs/DOF.md).
+#include <cstdint>
+
+#include "deepimage/DeepImage.h"
+#include "deepimage/Image.h"
+#include "deepimage/ThinLens.h"
+
+namespace deepimage {
+
+struct HfrOptions {
+  int discsPerCell = 16;    // discs a cell of levels 1 and up keeps (thesis: 16)
+  int centreDiscs = 4;      // discs a pixel of the in-focus level 0 keeps (thesis: 4)
+  float hardness = 1.5f;    // H of the soft disc edge, eq 8.13
+  float blendFactor = 0.5f;  // b of the fade between levels, eq 8.14
+  int threads = 0;           // worker threads; 0: all cores
+};
+
+struct HfrStats {
+  int levels = 0;              // levels above 0 in each pyramid
+  uint64_t discs = 0;          // discs kept over all levels after truncation
+  double buildMs = 0.0;        // level 0 and both pyramids
+  double compositeMs = 0.0;
+};
+
+// `image` must be sorted (DeepImage::sortPixels); lens gives each depth its CoC in pixels of
+// this image's height. Returns linear, premultiplied RGBA, colour unclamped (HDR-capable).
+Image renderHfr(const DeepImage& image, const ThinLens& lens, const HfrOptions& options = {},
+                HfrStats* stats = nullptr);
+
+}  // namespace deepimage

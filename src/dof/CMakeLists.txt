@@ -1,0 +1,1 @@
+target_sources(deepimage_lib PRIVATE ThinLens.cpp HfrKernel.cpp HfrPyramid.cpp HfrComposite.cpp)
