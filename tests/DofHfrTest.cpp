@@ -79,8 +79,9 @@ void expectDiscOfRadius(float radius, float u) {
   // Flat inside (a disc, not a bell): the ramp is 1 out to a third of the radius (H = 1.5).
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      if (std::hypot(float(x - 32), float(y - 32)) < radius / 3.0f - 0.5f)
+      if (std::hypot(float(x - 32), float(y - 32)) < radius / 3.0f - 0.5f) {
         EXPECT_NEAR(out.at(x, y).a, centre, 0.02f * centre) << x << "," << y;
+      }
 }
 
 TEST(DofHfr, BrightPointBehindFocusBecomesADiscOfItsCoc) { expectDiscOfRadius(10.0f, 3.0f); }
