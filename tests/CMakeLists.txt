@@ -37,7 +37,8 @@ add_executable(deepimage_tests
   RaycastPrimitivesTest.cpp
   DeepRaycastTest.cpp
   DofThinLensTest.cpp
-  DofHfrTest.cpp)
+  DofHfrTest.cpp
+  DofCliTest.cpp)
 target_include_directories(deepimage_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(deepimage_tests PRIVATE
   DEEPIMAGE_CLI="$<TARGET_FILE:deepimage>" DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

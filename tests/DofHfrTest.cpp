@@ -84,17 +84,24 @@ void expectDiscOfRadius(float radius, float u) {
       }
 }
 
-TEST(DofHfr, BrightPointBehindFocusBecomesADiscOfItsCoc) { expectDiscOfRadius(10.0f, 3.0f); }
-TEST(DofHfr, BrightPointInFrontOfFocusBecomesADiscOfItsCoc) { expectDiscOfRadius(7.0f, 0.5f); }
-TEST(DofHfr, SmallDiscsSpanTheCentreLevel) { expectDiscOfRadius(1.6f, 2.0f); }
+TEST(DofHfr, BrightPointBehindFocusBecomesADiscOfItsCoc) {
+  expectDiscOfRadius(10.0f, 3.0f);
+}
+TEST(DofHfr, BrightPointInFrontOfFocusBecomesADiscOfItsCoc) {
+  expectDiscOfRadius(7.0f, 0.5f);
+}
+TEST(DofHfr, SmallDiscsSpanTheCentreLevel) {
+  expectDiscOfRadius(1.6f, 2.0f);
+}
 
 // A wall of one colour, out of focus: every pixel keeps the wall's colour, corners included,
 // since each disc's light is divided among the pixels its size reaches inside the image.
 void expectWallKeepsItsColour(float radius) {
   constexpr int w = 48, h = 32;
   const uint32_t colour = 0xff40a0c0u;
-  const DeepImage deep =
-      makeDeep(w, h, [&](int, int) { return std::vector<Fragment>{{colour, 2.0f}}; });
+  const DeepImage deep = makeDeep(w, h, [&](int, int) {
+    return std::vector<Fragment>{{colour, 2.0f}};
+  });
   const Image out = renderHfr(deep, lensFor(radius, 2.0f, h));
   const glm::vec4 want = unpackSrgb8Alpha8(colour);
   for (int y = 0; y < h; ++y)

@@ -64,8 +64,10 @@ int runDof(const DofOptions& o) {
   checkOutputs({{"-o", o.output, ""}}, {o.scene});
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
-  for (const auto& [name, value] : {std::pair{"--fstop", o.fstop}, {"--aperture", o.aperture},
-                                    {"--focus", o.focus}, {"--sensor", o.sensor}})
+  for (const auto& [name, value] : {std::pair{"--fstop", o.fstop},
+                                    {"--aperture", o.aperture},
+                                    {"--focus", o.focus},
+                                    {"--sensor", o.sensor}})
     if (value && !(std::isfinite(*value) && *value > 0.0f))
       throw Error(std::string(name) + ": expected a positive number");
 
@@ -77,7 +79,8 @@ int runDof(const DofOptions& o) {
   const Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
   const View& view = findView(scene, o.view);
   if (view.camera.projection != Projection::Perspective)
-    throw Error("view '" + view.name + "' is orthographic: depth of field needs a perspective view");
+    throw Error("view '" + view.name +
+                "' is orthographic: depth of field needs a perspective view");
   const DofSetting setting = lensSetting(o, view);
   stages.add("load scene", ms(t));
 
@@ -118,8 +121,7 @@ int runDof(const DofOptions& o) {
               threadCount(o.threads) == 1 ? "" : "s", o.discs);
   std::printf("lens: aperture %g, focus %g, CoC radius %.1f px at infinity; %d levels, %s discs\n",
               double(lens.apertureDiameter()), double(lens.focusDistance()),
-              double(0.5f * lens.cocDiameter(INFINITY)), hstats.levels,
-              withCommas(hstats.discs).c_str());
+              double(lens.cocRadius(1e30f)), hstats.levels, withCommas(hstats.discs).c_str());
   stages.print();
   if (!o.output.empty()) std::printf("wrote %s\n", o.output.c_str());
   return 0;
@@ -136,10 +138,12 @@ CommandRun addDofCommand(CLI::App& app) {
   cmd->add_option("--method", o->method, "hfr (default; rays, layers, reference: not yet)");
   cmd->add_option("--fstop", o->fstop,
                   "f-number N: aperture = focal length / N (default: the view's setting)");
-  cmd->add_option("--aperture", o->aperture, "Aperture diameter in scene units (instead of --fstop)");
+  cmd->add_option("--aperture", o->aperture,
+                  "Aperture diameter in scene units (instead of --fstop)");
   cmd->add_option("--focus", o->focus, "Focus distance in scene units (default: the view's)");
-  cmd->add_option("--sensor", o->sensor,
-                  "Sensor height in scene units, for --fstop (default 0.024: 35 mm film in metres)");
+  cmd->add_option(
+      "--sensor", o->sensor,
+      "Sensor height in scene units, for --fstop (default 0.024: 35 mm film in metres)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--discs", o->discs, "HFR discs a cell (default 16)")->check(CLI::Range(1, 255));
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")

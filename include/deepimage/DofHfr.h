@@ -11,17 +11,17 @@
 namespace deepimage {
 
 struct HfrOptions {
-  int discsPerCell = 16;    // discs a cell of levels 1 and up keeps (thesis: 16)
-  int centreDiscs = 4;      // discs a pixel of the in-focus level 0 keeps (thesis: 4)
-  float hardness = 1.5f;    // H of the soft disc edge, eq 8.13
+  int discsPerCell = 16;     // discs a cell of levels 1 and up keeps (thesis: 16)
+  int centreDiscs = 4;       // discs a pixel of the in-focus level 0 keeps (thesis: 4)
+  float hardness = 1.5f;     // H of the soft disc edge, eq 8.13
   float blendFactor = 0.5f;  // b of the fade between levels, eq 8.14
   int threads = 0;           // worker threads; 0: all cores
 };
 
 struct HfrStats {
-  int levels = 0;              // levels above 0 in each pyramid
-  uint64_t discs = 0;          // discs kept over all levels after truncation
-  double buildMs = 0.0;        // level 0 and both pyramids
+  int levels = 0;        // levels above 0 in each pyramid
+  uint64_t discs = 0;    // discs kept over all levels after truncation
+  double buildMs = 0.0;  // level 0 and both pyramids
   double compositeMs = 0.0;
 };
 

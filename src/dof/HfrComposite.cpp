@@ -1,12 +1,13 @@
 // HFR's compositing pass (thesis section 8.5.4, Algorithm 4): each pixel walks the levels front
 // to back (foreground top down to 1, the centre, background 1 up) and, in each, the 5x5 cells
 // around it, saturation-blending every disc that covers it until its alpha reaches one.
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <chrono>
 #include <numeric>
 #include <optional>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "deepimage/DofHfr.h"
 #include "deepimage/Error.h"
@@ -39,14 +40,15 @@ bool compositeLevel(const LevelPass& pass, const ThinLens& lens, const dof::HfrK
   int longest = 0;
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) longest = std::max<int>(longest, level.counts[level.cell(x, y)]);
-  const float dl = float(px), dt = float(py), dr = float(width - 1 - px), db = float(height - 1 - py);
+  const float dl = float(px), dt = float(py), dr = float(width - 1 - px),
+              db = float(height - 1 - py);
   for (int i = 0; i < longest; ++i)
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         if (i >= level.counts[level.cell(x, y)]) continue;
         const Disc& packed = level.list(x, y)[i];
-        const float radius = std::max(std::abs(lens.cocRadius(packed.depth)),
-                                      dof::HfrKernel::kMinRadius);
+        const float radius =
+            std::max(std::abs(lens.cocRadius(packed.depth)), dof::HfrKernel::kMinRadius);
         const glm::vec2 origin(float(x) * side, float(y) * side);
         const dof::WorkDisc disc = dof::unpack(packed, origin, side);
         const float d = glm::length(q - disc.pos) / radius;

@@ -10,9 +10,9 @@
 namespace deepimage::dof {
 
 struct Disc {
-  float depth = 0.0f;    // eye-space u; 0 ends a cell's list early (weight 0 too)
-  uint16_t rgb[3] = {};  // half floats, straight linear colour
-  uint16_t weight = 0;   // half float: merged fragment count / (cell side)^2
+  float depth = 0.0f;     // eye-space u; 0 ends a cell's list early (weight 0 too)
+  uint16_t rgb[3] = {};   // half floats, straight linear colour
+  uint16_t weight = 0;    // half float: merged fragment count / (cell side)^2
   uint32_t alphaPos = 0;  // alpha unorm8 | x 12 bits | y 12 bits (fractions of the cell)
 };
 static_assert(sizeof(Disc) == 16);

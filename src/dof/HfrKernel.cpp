@@ -53,8 +53,7 @@ float HfrKernel::interiorCount(float r) const {
 
 float HfrKernel::quadrant(float a, float b) const {
   const auto grid = [](float v) {
-    return std::clamp((v + 1.0f) * 0.5f * float(kQuadrantSize - 1), 0.0f,
-                      float(kQuadrantSize - 1));
+    return std::clamp((v + 1.0f) * 0.5f * float(kQuadrantSize - 1), 0.0f, float(kQuadrantSize - 1));
   };
   const float gx = grid(a), gy = grid(b);
   const int x0 = std::min(int(gx), kQuadrantSize - 2), y0 = std::min(int(gy), kQuadrantSize - 2);

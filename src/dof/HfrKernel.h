@@ -20,13 +20,13 @@ class HfrKernel {
   static constexpr float kMinRadius = 0.5f;
 
  private:
-  float interiorCount(float r) const;  // the lattice sum over the whole plane
+  float interiorCount(float r) const;      // the lattice sum over the whole plane
   float quadrant(float a, float b) const;  // fraction of the ramp's mass with x > a, y > b
 
   float mHardness;
-  float mIntegral = 0.0f;       // the ramp over the unit disc: the lattice sum's limit / r^2
-  std::vector<float> mCounts;   // interiorCount at r = i / kCountSteps, up to kCountMaxRadius
-  std::vector<float> mQuadrant; // quadrant on a kQuadrantSize^2 grid over [-1, 1]^2
+  float mIntegral = 0.0f;        // the ramp over the unit disc: the lattice sum's limit / r^2
+  std::vector<float> mCounts;    // interiorCount at r = i / kCountSteps, up to kCountMaxRadius
+  std::vector<float> mQuadrant;  // quadrant on a kQuadrantSize^2 grid over [-1, 1]^2
   static constexpr int kCountSteps = 16;
   static constexpr int kCountMaxRadius = 32;
   static constexpr int kQuadrantSize = 129;

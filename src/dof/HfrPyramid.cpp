@@ -1,9 +1,10 @@
 #include "dof/HfrPyramid.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <tbb/parallel_for.h>
 
 #include "deepimage/Error.h"
 #include "deepimage/Fragment.h"

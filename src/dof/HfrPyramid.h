@@ -16,7 +16,7 @@ struct HfrLevel {
   int level = 0;
   int width = 0, height = 0;  // cells
   int capacity = 0;
-  std::vector<Disc> discs;     // cell (x, y)'s list starts at (y * width + x) * capacity
+  std::vector<Disc> discs;  // cell (x, y)'s list starts at (y * width + x) * capacity
   std::vector<uint8_t> counts;
 
   float cellSide() const { return float(1 << level); }
@@ -25,8 +25,8 @@ struct HfrLevel {
 };
 
 struct HfrPyramids {
-  HfrLevel centre;                      // level 0
-  std::vector<HfrLevel> foreground;     // levels 1.. (index 0 is level 1)
+  HfrLevel centre;                   // level 0
+  std::vector<HfrLevel> foreground;  // levels 1.. (index 0 is level 1)
   std::vector<HfrLevel> background;
 };
 

@@ -25,7 +25,7 @@ ThinLens::ThinLens(const DofSetting& s, float fovYDegrees, int viewportHeight) {
   const double tanHalf = std::tan(double(fovYDegrees) * M_PI / 360.0);
   const double F = s.focusDistance;
   const double v0 = double(s.sensorHeight) / (2.0 * tanHalf);  // eq 8.1
-  const double f = 1.0 / (1.0 / F + 1.0 / v0);                  // eq 8.2 with u = F
+  const double f = 1.0 / (1.0 / F + 1.0 / v0);                 // eq 8.2 with u = F
   const double A = s.apertureDiameter ? double(*s.apertureDiameter) : f / double(*s.fNumber);
   mAperture = float(A);
   mFocus = s.focusDistance;

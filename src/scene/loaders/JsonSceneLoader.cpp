@@ -491,8 +491,9 @@ class JsonSceneLoader {
       const std::string where = item("views", i);
       const json& v = j[i];
       expectObject(v, where);
-      checkKeys(v, where,
-                {"name", "projection", "eye", "target", "up", "fov", "height", "near", "far", "dof"});
+      checkKeys(
+          v, where,
+          {"name", "projection", "eye", "target", "up", "fov", "height", "near", "far", "dof"});
       View view;
       view.name = v.contains("name") ? str(v["name"], child(where, "name"))
                                      : (i == 0 ? "default" : "view" + std::to_string(i));

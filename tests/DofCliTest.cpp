@@ -1,0 +1,62 @@
+// `deepimage dof` as a user runs it: an image out, HDR kept in EXR, and bad options refused with
+// exit 2 before anything is written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "CliRunner.h"
+#include "deepimage/ImageIO.h"
+
+namespace deepimage {
+namespace {
+
+namespace fs = std::filesystem;
+using test::freshCliDir;
+using test::runCli;
+
+TEST(DofCli, WritesAnImageOfTheRequestedSize) {
+  const fs::path dir = freshCliDir("DofCli", "writes");
+  const fs::path png = dir / "tori.png", exr = dir / "tori.exr";
+  const std::string common = "dof --scene tori --size 64x40 --focus 5 --aperture 0.5 -q ";
+  auto r = runCli(common + "-o " + png.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("HFR"), std::string::npos) << r.output;
+  const Image image = readPng(png);
+  EXPECT_EQ(image.width, 64);
+  EXPECT_EQ(image.height, 40);
+  r = runCli(common + "-o " + exr.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const Image linear = readExr(exr);
+  EXPECT_EQ(linear.width, 64);
+  EXPECT_EQ(linear.pixels.size(), image.pixels.size());
+}
+
+TEST(DofCli, BadOptionsExitTwoAndWriteNothing) {
+  const fs::path dir = freshCliDir("DofCli", "bad");
+  const fs::path out = dir / "out.png";
+  const std::pair<std::string, std::string> cases[] = {
+      {"--scene tori --size 32x32", "names no depth of field"},
+      {"--scene tori --focus 5", "names no depth of field"},
+      {"--scene tori --focus 5 --fstop 0", "--fstop: expected a positive number"},
+      {"--scene tori --focus -1 --fstop 2", "--focus: expected a positive number"},
+      {"--scene tori --focus 5 --fstop 2 --aperture 1", "give one, not both"},
+      {"--scene tori --focus 5 --fstop 2 --method rays", "--method rays: not built yet"},
+      {"--scene tori --focus 5 --fstop 2 --size 0x4", "size"},
+      {"--scene nosuchscene --focus 5 --fstop 2", "nosuchscene"},
+      {"--scene tori --view nosuchview --focus 5 --fstop 2", "nosuchview"},
+      {"--scene grids --focus 5 --fstop 2", "orthographic"},
+  };
+  for (const auto& [args, needle] : cases) {
+    SCOPED_TRACE(args);
+    const auto r = runCli("dof " + args + " -q -o " + out.string());
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const auto r = runCli("dof --scene tori --focus 5 --fstop 2 -q -o " + (dir / "x.txt").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.txt"));
+}
+
+}  // namespace
+}  // namespace deepimage
