@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <numeric>
 #include <optional>
 
@@ -50,14 +51,15 @@ bool compositeLevel(const LevelPass& pass, const ThinLens& lens, const dof::HfrK
         const float radius =
             std::max(std::abs(lens.cocRadius(packed.depth)), dof::HfrKernel::kMinRadius);
         const glm::vec2 origin(float(x) * side, float(y) * side);
-        const dof::WorkDisc disc = dof::unpack(packed, origin, side);
-        const float d = glm::length(q - disc.pos) / radius;
-        if (d >= 1.0f) continue;
+        const glm::vec2 offset = q - dof::unpackPosition(packed, origin, side);
+        const float d2 = glm::dot(offset, offset);
+        if (d2 >= radius * radius) continue;  // most discs of the 5x5 cells miss the pixel
         const float blend = dof::levelBlend(radius / threshold, blendFactor, pass.bottom, pass.top);
         if (blend <= 0.0f) continue;
+        const dof::WorkDisc disc = dof::unpack(packed, origin, side);
         // The disc's light spread over the discs of its size that reach this pixel.
-        const float alpha =
-            disc.weight * kernel.ramp(d) * blend / kernel.discCount(radius, dl, dt, dr, db);
+        const float alpha = disc.weight * kernel.rampTable(std::sqrt(d2) / radius) * blend /
+                            kernel.discCount(radius, dl, dt, dr, db);
         const float s = std::min(1.0f - dst.a, alpha * disc.rgba.a);  // eq 8.12
         dst += s * glm::vec4(glm::vec3(disc.rgba), 1.0f);
         if (dst.a >= 1.0f - 1e-6f) return false;  // saturated: nothing behind shows

@@ -36,6 +36,13 @@ inline Disc pack(const WorkDisc& d, glm::vec2 cellOrigin, float cellSide) {
   return out;
 }
 
+// The position alone: the compositing pass tests coverage before it unpacks anything else.
+inline glm::vec2 unpackPosition(const Disc& d, glm::vec2 cellOrigin, float cellSide) {
+  const float fx = float((d.alphaPos >> 8) & 0xfff) / 4096.0f;
+  const float fy = float(d.alphaPos >> 20) / 4096.0f;
+  return cellOrigin + glm::vec2(fx, fy) * cellSide;
+}
+
 inline WorkDisc unpack(const Disc& d, glm::vec2 cellOrigin, float cellSide) {
   WorkDisc out;
   out.depth = d.depth;

@@ -7,6 +7,8 @@
 namespace deepimage::dof {
 
 HfrKernel::HfrKernel(float hardness) : mHardness(hardness) {
+  mRamp.resize(size_t(kRampSteps + 1));
+  for (size_t i = 0; i < mRamp.size(); ++i) mRamp[i] = ramp(float(i) / float(kRampSteps));
   // The lattice sum: sum over integer offsets (i, j) of ramp(|(i, j)| / r).
   mCounts.resize(size_t(kCountMaxRadius * kCountSteps + 1));
   for (size_t s = 0; s < mCounts.size(); ++s) {
