@@ -43,7 +43,7 @@ target_include_directories(deepimage_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(deepimage_tests PRIVATE
   DEEPIMAGE_CLI="$<TARGET_FILE:deepimage>" DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(deepimage_tests PRIVATE deepimage::deepimage deepimage::gl deepimage_sort
-                                              deepimage_sampling deepimage_warnings
+                                              deepimage_sampling deepimage_dof deepimage_warnings
                                               GTest::gtest_main nlohmann_json::nlohmann_json
                                               OpenEXR::OpenEXR)
 add_dependencies(deepimage_tests deepimage)

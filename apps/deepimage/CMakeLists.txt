@@ -12,4 +12,5 @@ add_executable(deepimage main.cpp Progress.cpp CommandSupport.cpp Report.cpp Lfb
                          MergeCommand.cpp CompareCommand.cpp CacheCommand.cpp DofCommand.cpp)
 target_include_directories(deepimage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deepimage PRIVATE deepimage::deepimage deepimage::gl deepimage_sort
-                                        deepimage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+                                        deepimage_dof deepimage_warnings CLI11::CLI11
+                                        nlohmann_json::nlohmann_json)
