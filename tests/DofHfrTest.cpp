@@ -116,6 +116,23 @@ TEST(DofHfr, ConstantWallKeepsItsBrightnessToTheEdges) {
   expectWallKeepsItsColour(11.0f);
 }
 
+TEST(DofHfr, MergingATransparentFragmentDoesNotDarkenColour) {
+  // Six fragments a pixel into level 0's four discs: the transparent black ones (a texture's
+  // cut-outs) merge with their neighbours, whose colour must stay as it is, not go to half.
+  constexpr int w = 8, h = 8;
+  const uint32_t colour = 0xff2080e0u;
+  const DeepImage deep = makeDeep(w, h, [&](int, int) {
+    return std::vector<Fragment>{{0x00000000u, 1.0f}, {colour, 1.0f},        {0x00000000u, 1.001f},
+                                 {colour, 1.001f},    {0x00000000u, 1.002f}, {colour, 1.002f}};
+  });
+  const Image out = renderHfr(deep, lensFor(2.0f, 4.0f, h));
+  const glm::vec4 want = unpackSrgb8Alpha8(colour);
+  for (const glm::vec4& p : out.pixels) {
+    ASSERT_NEAR(p.a, 1.0f, 1e-3f);
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(p[c], want[c], 2e-3f) << c;
+  }
+}
+
 TEST(DofHfr, RefusesAnUnsortedDeepImage) {
   DeepImage deep(1, 1, {0, 2}, {{0xffffffffu, 3.0f}, {0xffffffffu, 2.0f}});
   EXPECT_THROW(renderHfr(deep, lensFor(2.0f, 2.0f, 1)), Error);

@@ -47,13 +47,18 @@ class MergeList {
       const float s = sigma(mDiscs[size_t(i)], mDiscs[size_t(i + 1)]);
       if (s < bestSigma) bestSigma = s, best = i;
     }
-    // Eq 8.11: every attribute averaged by weight, the weights summed.
+    // Eq 8.11: every attribute averaged by weight, the weights summed. Colour is averaged as
+    // premultiplied (by weight times alpha), so a cut-out's transparent black does not darken.
     WorkDisc& a = mDiscs[size_t(best)];
     const WorkDisc& b = mDiscs[size_t(best + 1)];
     const float w = a.weight + b.weight;
     const float ta = a.weight / w, tb = b.weight / w;
+    const float ca = a.weight * a.rgba.a, cb = b.weight * b.rgba.a;
+    const glm::vec3 rgb = ca + cb > 0.0f
+                              ? (ca * glm::vec3(a.rgba) + cb * glm::vec3(b.rgba)) / (ca + cb)
+                              : ta * glm::vec3(a.rgba) + tb * glm::vec3(b.rgba);
     a.depth = ta * a.depth + tb * b.depth;
-    a.rgba = ta * a.rgba + tb * b.rgba;
+    a.rgba = glm::vec4(rgb, ta * a.rgba.a + tb * b.rgba.a);
     a.pos = ta * a.pos + tb * b.pos;
     a.weight = w;
     for (int i = best + 1; i + 1 < mCount; ++i) mDiscs[size_t(i)] = mDiscs[size_t(i + 1)];
