@@ -17,7 +17,8 @@
   X(Merge)                        \
   X(Compare)                      \
   X(Cache)                        \
-  X(Reproject)
+  X(Reproject)                    \
+  X(Dof)
 
 namespace deepimage::cli {
 
