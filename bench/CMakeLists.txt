@@ -1,3 +1,8 @@
+# Approximate OIT against the exact resolve (issue 21): a plain program that prints tables.
+add_executable(deepimage_approx_bench ApproxOitBench.cpp)
+target_include_directories(deepimage_approx_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(deepimage_approx_bench PRIVATE deepimage::deepimage deepimage_warnings)
+
 # Google Benchmark micro-benchmarks. Optional: without the library the rest still builds.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

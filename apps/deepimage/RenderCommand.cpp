@@ -14,6 +14,7 @@
 #include "RenderGl.h"
 #include "Report.h"
 #include "SceneOverrides.h"
+#include "deepimage/ApproxOit.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
@@ -68,7 +69,15 @@ int runRender(const RenderOptions& o) {
   const LfbLayout layout = o.lfb.parsedLayout();
   const LfbOptions lfbOptions = o.lfb.options();
   ResolveOptions resolve;
-  resolve.technique = parseTechnique(o.technique);
+  // Approximate OIT (issue 21): CPU only, on fragments in arrival order (the linearized LFB's).
+  std::optional<ApproxTechnique> approx;
+  if (isApproxTechnique(o.technique)) approx = parseApproxTechnique(o.technique);
+  if (approx && o.backend != "cpu")
+    throw Error("--technique " + approx->name() + " runs on --backend cpu only");
+  if (approx && layout != LfbLayout::Linearized)
+    throw Error("--technique " + approx->name() +
+                " reads fragments in arrival order, which only --lfb linearized keeps");
+  resolve.technique = approx ? Technique{} : parseTechnique(o.technique);
   resolve.technique.presort = resolve.technique.presort || o.presort;
   resolve.op = o.composite == "under" ? CompositeOperator::Under : CompositeOperator::Over;
   resolve.earlyExitVisibility = o.earlyExit;
@@ -135,9 +144,16 @@ int runRender(const RenderOptions& o) {
   }
 
   t = Clock::now();
-  progress.stage("resolving with " + resolve.technique.name());
+  const std::string techniqueName = approx ? approx->name() : resolve.technique.name();
+  progress.stage("resolving with " + techniqueName);
   ResolveStats rstats;
-  const Image image = resolveLfb(*lfb, scene.background, resolve, &rstats);
+  if (approx) {  // WBOIT's eq 10 weighs by window-space depth, over the view's depth range
+    approx->nearPlane = view.camera.nearPlane;
+    approx->farPlane = view.camera.farPlane;
+  }
+  const Image image = approx ? resolveApprox(lfb->toDeepImage(), scene.background, *approx)
+                             : resolveLfb(*lfb, scene.background, resolve, &rstats);
+  if (approx) rstats.stages.push_back({"approximate resolve", ms(t)});
   for (const StageTime& st : rstats.stages) stages.add("resolve: " + st.stage, st.ms);
 
   if (!o.output.empty()) {
@@ -150,17 +166,16 @@ int runRender(const RenderOptions& o) {
   const DepthComplexity dc = lfbDepthComplexity(*lfb);
   std::printf("scene %s, view %s, %dx%d, %d thread%s, %s LFB, %s\n", scene.name.c_str(),
               view.name.c_str(), raster.width, raster.height, threadCount(o.threads),
-              threadCount(o.threads) == 1 ? "" : "s", toString(layout),
-              resolve.technique.name().c_str());
+              threadCount(o.threads) == 1 ? "" : "s", toString(layout), techniqueName.c_str());
   printTriangles(lfbStats.raster);
   printDepthComplexity(dc);
   printLfbNotes(lfbStats);
-  printResolveNotes(rstats, resolve.technique);
+  if (!approx) printResolveNotes(rstats, resolve.technique);
   stages.print();
   if (o.stats) printMemory(lfbStats.memory);
   if (!o.statsJson.empty()) {
     writeStatsJson(o.statsJson, scene.name, view.name, raster, lfbStats, dc, stages,
-                   {"cpu", resolve.technique.name(), "", ""});
+                   {"cpu", techniqueName, "", ""});
     std::printf("wrote %s\n", o.statsJson.c_str());
   }
   if (!o.deepOut.empty()) std::printf("wrote %s\n", o.deepOut.c_str());
@@ -206,9 +221,11 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_option("--cull", o->cull, "Face culling: none (default), back or front")
       ->check(CLI::IsMember({"none", "back", "front"}));
   o->lfb.add(*cmd);
-  cmd->add_option("--technique", o->technique,
-                  "Resolve technique: BASE-IS, BASE-IMS, BASE-RBS-L, RBS-G, BMA-IS, BMA-IMS, "
-                  "BMA-RBS-L (default) or REFERENCE, optionally +PRESORT");
+  cmd->add_option(
+      "--technique", o->technique,
+      "Resolve technique: BASE-IS, BASE-IMS, BASE-RBS-L, RBS-G, BMA-IS, BMA-IMS, "
+      "BMA-RBS-L (default) or REFERENCE, optionally +PRESORT; or an approximation (CPU only): "
+      "WBOIT:weight=eq7..eq10, MLAB:k=N, KBUFFER:k=N, AT:nodes=N");
   cmd->add_flag("--presort", o->presort, "Coherent presort templates per 16x16 tile");
   cmd->add_option("--composite", o->composite, "over (back to front, default) or under")
       ->check(CLI::IsMember({"over", "under"}));
