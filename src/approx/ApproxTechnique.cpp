@@ -94,7 +94,11 @@ ApproxTechnique parseApproxTechnique(const std::string& text) {
     const std::string value = eq == std::string::npos ? "" : part.substr(eq + 1);
     const std::string what = "technique '" + text + "': ";
     if (name != key || value.empty())
-      throw Error(what + "expected " + m + ":" + key + "=<value>, got '" + part + "'");
+      throw Error(what + "expected " + m + ":" +
+                  (m == "WBOIT" ? "weight"
+                   : m == "AT"  ? "nodes"
+                                : "k") +
+                  "=<value>, got '" + part + "'");
     if (t.method == ApproxMethod::Wboit) {
       const WboitWeight all[] = {WboitWeight::Eq7, WboitWeight::Eq8, WboitWeight::Eq9,
                                  WboitWeight::Eq10};
@@ -107,7 +111,7 @@ ApproxTechnique parseApproxTechnique(const std::string& text) {
     uint32_t k = 0;
     const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), k);
     if (ec != std::errc() || ptr != value.data() + value.size() || k < 1 || k > approx::kMaxK)
-      throw Error(what + key + " must be a whole number from 1 to " +
+      throw Error(what + (m == "AT" ? "nodes" : "k") + " must be a whole number from 1 to " +
                   std::to_string(approx::kMaxK));
     t.k = k;
   }

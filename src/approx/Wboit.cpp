@@ -7,23 +7,30 @@
 
 namespace deepimage::approx {
 
+namespace {
+
+// Integer powers by multiplication: std::pow costs more than the rest of a fragment's work.
+float sq(float x) {
+  return x * x;
+}
+float cube(float x) {
+  return x * x * x;
+}
+
+}  // namespace
+
 float wboitWeight(const ApproxTechnique& t, float z, float alpha) {
   const float az = std::fabs(z);
   float w = 0.0f;
   switch (t.weight) {
-    case WboitWeight::Eq7:
-      w = 10.0f / (1e-5f + std::pow(az / 5.0f, 2.0f) + std::pow(az / 200.0f, 6.0f));
-      break;
-    case WboitWeight::Eq8:
-      w = 10.0f / (1e-5f + std::pow(az / 10.0f, 3.0f) + std::pow(az / 200.0f, 6.0f));
-      break;
-    case WboitWeight::Eq9: w = 0.03f / (1e-5f + std::pow(az / 200.0f, 4.0f)); break;
+    case WboitWeight::Eq7: w = 10.0f / (1e-5f + sq(az / 5.0f) + cube(sq(az / 200.0f))); break;
+    case WboitWeight::Eq8: w = 10.0f / (1e-5f + cube(az / 10.0f) + cube(sq(az / 200.0f))); break;
+    case WboitWeight::Eq9: w = 0.03f / (1e-5f + sq(sq(az / 200.0f))); break;
     case WboitWeight::Eq10: {
       // d(z): OpenGL's window-space depth of eye distance z, 0 at the near plane, 1 at the far.
       const float n = t.nearPlane, f = t.farPlane;
       const float d = std::clamp(f * (az - n) / (az * (f - n)), 0.0f, 1.0f);
-      w = 3e3f * std::pow(1.0f - d, 3.0f);
-      return alpha * std::max(1e-2f, w);
+      return alpha * std::max(1e-2f, 3e3f * cube(1.0f - d));
     }
   }
   return alpha * std::clamp(w, 1e-2f, 3e3f);
