@@ -57,8 +57,9 @@ TEST(ApproxOit, NamesParseBackToThemselves) {
   EXPECT_EQ(parseApproxTechnique("wboit:weight=EQ10").weight, WboitWeight::Eq10);
   EXPECT_FALSE(isApproxTechnique("BMA-RBS-L"));
   EXPECT_FALSE(isApproxTechnique("MLABX"));
-  for (const char* bad : {"MLAB:k=0", "MLAB:k=65", "MLAB:k=", "MLAB:k=4x", "MLAB:nodes=4", "AT:k=8",
-                          "WBOIT:weight=eq6", "WBOIT:k=4", "KBUFFER:k=-1", "OIT"})
+  for (const char* bad :
+       {"MLAB:k=0", "MLAB:k=65", "MLAB:k=", "MLAB:k=4x", "MLAB:nodes=4", "AT:k=8",
+        "WBOIT:weight=eq6", "WBOIT:k=4", "MBOIT:moments=6", "KBUFFER:k=-1", "OIT"})
     EXPECT_THROW(parseApproxTechnique(bad), Error) << bad;
 }
 
@@ -69,6 +70,9 @@ TEST(ApproxOit, MemoryAndPassesAreTheDocumentedFormats) {
   EXPECT_EQ(parseApproxTechnique("AT:nodes=8").memoryPerPixel(), 72u);
   EXPECT_EQ(parseApproxTechnique("AT").geometryPasses(), 2u);
   EXPECT_EQ(parseApproxTechnique("MLAB").geometryPasses(), 1u);
+  EXPECT_EQ(parseApproxTechnique("MBOIT").memoryPerPixel(), 28u);
+  EXPECT_EQ(parseApproxTechnique("MBOIT").geometryPasses(), 2u);
+  EXPECT_FALSE(parseApproxTechnique("MBOIT:moments=4").orderDependent());
   EXPECT_FALSE(parseApproxTechnique("WBOIT").orderDependent());
   EXPECT_TRUE(parseApproxTechnique("KBUFFER").orderDependent());
 }
@@ -155,6 +159,21 @@ TEST(ApproxOit, AdaptiveTransparencyFoldsTheExtraNodeForward) {
       resolveApproxPixel(parseApproxTechnique("AT:nodes=1"), arrival, kBackground);
   EXPECT_LE(maxDiff(got, want), 1e-6f);
   EXPECT_GT(maxDiff(got, exact(arrival, kBackground)), 1e-2f);
+}
+
+// Two layers far apart in depth: the moments place the absorbance, so the far layer is
+// attenuated by about the near one's alpha (exactly, without the overestimation bias) while the
+// total coverage is exact; WBOIT's eq 9 weighs both layers nearly alike here.
+TEST(ApproxOit, MomentsSeparateTwoDistantLayers) {
+  const std::vector<Fragment> arrival{at(40.0f, 0x8000ff00u), at(2.0f, 0x800000ffu)};
+  const glm::vec4 want = exact(arrival, kBackground);
+  ApproxTechnique moments = parseApproxTechnique("MBOIT");
+  const glm::vec4 got = resolveApproxPixel(moments, arrival, kBackground);
+  EXPECT_LE(maxDiff(got, want), 0.03f);
+  EXPECT_NEAR(got.a, want.a, 1e-6f);
+  EXPECT_LT(maxDiff(got, want), maxDiff(resolveApproxPixel(parseApproxTechnique("WBOIT:weight=eq9"),
+                                                           arrival, kBackground),
+                                        want));
 }
 
 // McGuire and Bavoil's eq 6 for two fragments, with each weight written out here from the paper:

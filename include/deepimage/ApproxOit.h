@@ -16,10 +16,11 @@
 namespace deepimage {
 
 enum class ApproxMethod {
-  Wboit,    // weighted blended OIT (McGuire and Bavoil 2013)
-  Mlab,     // multi-layer alpha blending (Salvi and Vaidyanathan 2014)
-  KBuffer,  // the nearest k fragments sorted, the rest blended in arrival order behind them
-  Adaptive  // adaptive transparency (Salvi et al. 2011): a visibility function of n nodes
+  Wboit,     // weighted blended OIT (McGuire and Bavoil 2013)
+  Mlab,      // multi-layer alpha blending (Salvi and Vaidyanathan 2014)
+  KBuffer,   // the nearest k fragments sorted, the rest blended in arrival order behind them
+  Adaptive,  // adaptive transparency (Salvi et al. 2011): a visibility function of n nodes
+  Moments    // moment-based OIT (Munstermann et al. 2018): 4 power moments of the absorbance
 };
 
 // McGuire and Bavoil's depth weights, by their equation number in the paper (eq 7-10).
@@ -29,24 +30,28 @@ struct ApproxTechnique {
   ApproxMethod method = ApproxMethod::Wboit;
   uint32_t k = 4;  // MLAB: layers; k-buffer: fragments kept; AT: nodes
   WboitWeight weight = WboitWeight::Eq7;
-  // Eq 10 only: the depth range its window-space depth is taken over (eye-space distances).
+  // Eq 10 and MBOIT (which warps depth logarithmically over it): the depth range its window-space
+  // depth is taken over (eye-space distances).
   float nearPlane = 0.1f;
   float farPlane = 100.0f;
 
-  std::string name() const;  // "WBOIT:weight=eq7", "MLAB:k=4", "KBUFFER:k=8", "AT:nodes=8"
+  std::string name()
+      const;  // "WBOIT:weight=eq7", "MLAB:k=4", "KBUFFER:k=8", "AT:nodes=8", "MBOIT:moments=4"
   // The bytes per pixel a GPU implementation keeps between passes (the formats in APPROX.md).
   uint32_t memoryPerPixel() const;
   uint32_t geometryPasses() const;  // passes over the scene's geometry, not counting the resolve
   bool orderDependent() const;      // whether the image depends on the arrival order
 };
 
-// Whether a --technique string names an approximation (WBOIT, MLAB, KBUFFER or AT, with or
+// Whether a --technique string names an approximation (WBOIT, MLAB, KBUFFER, AT or MBOIT, with or
 // without parameters), so that a caller can route it here instead of to parseTechnique.
 bool isApproxTechnique(const std::string& text);
 // "WBOIT[:weight=eq7|eq8|eq9|eq10]", "MLAB[:k=N]", "KBUFFER[:k=N]", "AT[:nodes=N]",
+// "MBOIT[:moments=4]",
 // case-insensitive; k and nodes in 1..64. Throws Error naming the bad part.
 ApproxTechnique parseApproxTechnique(const std::string& text);
-// The set the benchmark runs: WBOIT eq7-eq10, MLAB k=4 and 8, KBUFFER k=4, 8 and 16, AT nodes=8.
+// The set the benchmark runs: WBOIT eq7-eq10, MLAB k=4 and 8, KBUFFER k=4, 8 and 16, AT nodes=8,
+// MBOIT moments=4.
 std::vector<ApproxTechnique> allApproxTechniques();
 
 // One pixel: its fragments in arrival order, composited over the (premultiplied) background.

@@ -23,6 +23,10 @@ glm::vec4 resolveMlab(uint32_t k, std::span<const Fragment> arrival, glm::vec4 b
 glm::vec4 resolveKBuffer(uint32_t k, std::span<const Fragment> arrival, glm::vec4 background);
 glm::vec4 resolveAdaptive(uint32_t nodes, std::span<const Fragment> arrival, glm::vec4 background);
 
+// t.k is the number of power moments (4).
+glm::vec4 resolveMoments(const ApproxTechnique& t, std::span<const Fragment> arrival,
+                         glm::vec4 background);
+
 // McGuire and Bavoil's weight w(z, alpha) for eye-space depth z (eq 7-10).
 float wboitWeight(const ApproxTechnique& t, float z, float alpha);
 

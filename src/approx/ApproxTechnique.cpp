@@ -37,52 +37,58 @@ std::string ApproxTechnique::name() const {
     case ApproxMethod::Mlab: return "MLAB:k=" + std::to_string(k);
     case ApproxMethod::KBuffer: return "KBUFFER:k=" + std::to_string(k);
     case ApproxMethod::Adaptive: return "AT:nodes=" + std::to_string(k);
+    case ApproxMethod::Moments: return "MBOIT:moments=" + std::to_string(k);
   }
   return "?";
 }
 
 uint32_t ApproxTechnique::memoryPerPixel() const {
   switch (method) {
-    case ApproxMethod::Wboit: return 8 + 1;        // RGBA16F accumulation, R8 revealage
-    case ApproxMethod::Mlab: return 8 * k;         // per layer RGBA8 (colour, transmittance), R32F
-    case ApproxMethod::KBuffer: return 8 * k + 8;  // k 8-byte fragments, an RGBA16F tail
-    case ApproxMethod::Adaptive:
-      return 8 * k + 8;  // per node R32F depth and transmittance;
-                         // RGBA16F colour in pass two
+    case ApproxMethod::Wboit: return 8 + 1;  // RGBA16F accumulation, R8 revealage
+    case ApproxMethod::Mlab: return 8 * k;   // per layer RGBA8 (colour, transmittance), R32F
+    case ApproxMethod::KBuffer:
+      return 8 * k + 8;  // k 8-byte fragments, an RGBA16F tail
+    // Per node R32F depth and transmittance; RGBA16F colour in pass two.
+    case ApproxMethod::Adaptive: return 8 * k + 8;
+    case ApproxMethod::Moments: return 4 + 16 + 8;  // R32F b0, RGBA32F moments, RGBA16F colour
   }
   return 0;
 }
 
 uint32_t ApproxTechnique::geometryPasses() const {
-  return method == ApproxMethod::Adaptive ? 2 : 1;
+  return method == ApproxMethod::Adaptive || method == ApproxMethod::Moments ? 2 : 1;
 }
 
 bool ApproxTechnique::orderDependent() const {
-  return method != ApproxMethod::Wboit;
+  return method != ApproxMethod::Wboit && method != ApproxMethod::Moments;
 }
 
 bool isApproxTechnique(const std::string& text) {
   const std::string m = methodName(upper(text));
-  return m == "WBOIT" || m == "MLAB" || m == "KBUFFER" || m == "AT";
+  return m == "WBOIT" || m == "MLAB" || m == "KBUFFER" || m == "AT" || m == "MBOIT";
 }
 
 ApproxTechnique parseApproxTechnique(const std::string& text) {
   const std::string s = upper(text);
   const std::string m = methodName(s);
   ApproxTechnique t;
-  std::string key;  // the one parameter each method takes
+  std::string key;  // the one parameter each method takes, as written in messages
   if (m == "WBOIT") {
     t.method = ApproxMethod::Wboit;
-    key = "WEIGHT";
+    key = "weight";
+  } else if (m == "MBOIT") {
+    t.method = ApproxMethod::Moments;
+    key = "moments";
   } else if (m == "MLAB" || m == "KBUFFER" || m == "AT") {
     t.method = m == "MLAB" ? ApproxMethod::Mlab
                : m == "AT" ? ApproxMethod::Adaptive
                            : ApproxMethod::KBuffer;
     t.k = m == "AT" ? 8 : 4;
-    key = m == "AT" ? "NODES" : "K";
+    key = m == "AT" ? "nodes" : "k";
   } else {
     throw Error("unknown approximate technique '" + text +
-                "' (WBOIT:weight=eq7|eq8|eq9|eq10, MLAB:k=N, KBUFFER:k=N or AT:nodes=N)");
+                "' (WBOIT:weight=eq7|eq8|eq9|eq10, MLAB:k=N, KBUFFER:k=N, AT:nodes=N or "
+                "MBOIT:moments=4)");
   }
   size_t pos = m.size();
   while (pos < s.size()) {
@@ -93,12 +99,8 @@ ApproxTechnique parseApproxTechnique(const std::string& text) {
     const std::string name = part.substr(0, eq);
     const std::string value = eq == std::string::npos ? "" : part.substr(eq + 1);
     const std::string what = "technique '" + text + "': ";
-    if (name != key || value.empty())
-      throw Error(what + "expected " + m + ":" +
-                  (m == "WBOIT" ? "weight"
-                   : m == "AT"  ? "nodes"
-                                : "k") +
-                  "=<value>, got '" + part + "'");
+    if (name != upper(key) || value.empty())
+      throw Error(what + "expected " + m + ":" + key + "=<value>, got '" + part + "'");
     if (t.method == ApproxMethod::Wboit) {
       const WboitWeight all[] = {WboitWeight::Eq7, WboitWeight::Eq8, WboitWeight::Eq9,
                                  WboitWeight::Eq10};
@@ -108,10 +110,14 @@ ApproxTechnique parseApproxTechnique(const std::string& text) {
       t.weight = *it;
       continue;
     }
+    if (t.method == ApproxMethod::Moments) {
+      if (value != "4") throw Error(what + "moments must be 4 (6, 8 and trigonometric: not yet)");
+      continue;
+    }
     uint32_t k = 0;
     const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), k);
     if (ec != std::errc() || ptr != value.data() + value.size() || k < 1 || k > approx::kMaxK)
-      throw Error(what + (m == "AT" ? "nodes" : "k") + " must be a whole number from 1 to " +
+      throw Error(what + key + " must be a whole number from 1 to " +
                   std::to_string(approx::kMaxK));
     t.k = k;
   }
@@ -122,7 +128,7 @@ std::vector<ApproxTechnique> allApproxTechniques() {
   std::vector<ApproxTechnique> all;
   for (const char* name :
        {"WBOIT:weight=eq7", "WBOIT:weight=eq8", "WBOIT:weight=eq9", "WBOIT:weight=eq10", "MLAB:k=4",
-        "MLAB:k=8", "KBUFFER:k=4", "KBUFFER:k=8", "KBUFFER:k=16", "AT:nodes=8"})
+        "MLAB:k=8", "KBUFFER:k=4", "KBUFFER:k=8", "KBUFFER:k=16", "AT:nodes=8", "MBOIT:moments=4"})
     all.push_back(parseApproxTechnique(name));
   return all;
 }
@@ -134,6 +140,7 @@ glm::vec4 resolveApproxPixel(const ApproxTechnique& t, std::span<const Fragment>
     case ApproxMethod::Mlab: return approx::resolveMlab(t.k, arrival, background);
     case ApproxMethod::KBuffer: return approx::resolveKBuffer(t.k, arrival, background);
     case ApproxMethod::Adaptive: return approx::resolveAdaptive(t.k, arrival, background);
+    case ApproxMethod::Moments: return approx::resolveMoments(t, arrival, background);
   }
   return background;
 }
