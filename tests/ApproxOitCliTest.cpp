@@ -76,6 +76,7 @@ TEST(ApproxOitCli, RenderWritesTheApproximationAndRefusesWhatCannotRun) {
       {"--technique WBOIT --lfb linked-lists", "only --lfb linearized keeps"},
       {"--technique MLAB:k=0", "k must be a whole number from 1 to 64"},
       {"--technique WBOIT:weight=eq11", "weight must be eq7, eq8, eq9 or eq10"},
+      {"--technique MLAB --max-frags 4", "apply to exact techniques"},
   };
   for (const auto& c : refused) {
     const fs::path out = dir / "refused.png";

@@ -77,6 +77,8 @@ int runRender(const RenderOptions& o) {
   if (approx && layout != LfbLayout::Linearized)
     throw Error("--technique " + approx->name() +
                 " reads fragments in arrival order, which only --lfb linearized keeps");
+  if (approx && (o.presort || o.maxFrags > 0 || o.earlyExit > 0.0f || o.composite != "over"))
+    throw Error("--presort, --max-frags, --composite and --early-exit apply to exact techniques");
   resolve.technique = approx ? Technique{} : parseTechnique(o.technique);
   resolve.technique.presort = resolve.technique.presort || o.presort;
   resolve.op = o.composite == "under" ? CompositeOperator::Under : CompositeOperator::Over;
