@@ -77,8 +77,10 @@ void benchView(const std::string& sceneName, const std::string& viewName, int wi
       "| method | passes | bytes/pixel | resolve ms | fuzz | RMSE | PSNR dB | SSIM | "
       "over 2/255 | reversed: fuzz | RMSE | PSNR dB | SSIM | over 2/255 |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  std::printf("| exact BMA-RBS-L | 2 (count, pack) | %.1f (LFB) | %.1f | 0 | 0 | inf | 1 | 0%% | | | | | |\n",
-              double(capture.memoryBytes()) / double(arrival.pixelCount()), exactMs);
+  std::printf(
+      "| exact BMA-RBS-L | 2 (count, pack) | %.1f (LFB) | %.1f | 0 | 0 | inf | 1 | 0%% | | | | | "
+      "|\n",
+      double(capture.memoryBytes()) / double(arrival.pixelCount()), exactMs);
   for (ApproxTechnique t : allApproxTechniques()) {
     t.nearPlane = view->camera.nearPlane;
     t.farPlane = view->camera.farPlane;
