@@ -2,6 +2,10 @@
 add_executable(deepimage_reproject_quality ReprojectQuality.cpp)
 target_include_directories(deepimage_reproject_quality PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(deepimage_reproject_quality PRIVATE deepimage_sampling deepimage_warnings)
+# Approximate OIT against the exact resolve (issue 21): a plain program that prints tables.
+add_executable(deepimage_approx_bench ApproxOitBench.cpp)
+target_include_directories(deepimage_approx_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(deepimage_approx_bench PRIVATE deepimage::deepimage deepimage_warnings)
 
 # Google Benchmark micro-benchmarks. Optional: without the library the rest still builds.
 find_package(benchmark QUIET)

@@ -44,7 +44,10 @@ add_executable(deepimage_tests
   ReprojectTest.cpp
   DofThinLensTest.cpp
   DofHfrTest.cpp
-  DofCliTest.cpp)
+  DofCliTest.cpp
+
+  ApproxOitTest.cpp
+  ApproxOitCliTest.cpp)
 target_include_directories(deepimage_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(deepimage_tests PRIVATE
   DEEPIMAGE_CLI="$<TARGET_FILE:deepimage>" DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,6 +11,7 @@
 #include "Progress.h"
 #include "Report.h"
 #include "SceneOverrides.h"
+#include "deepimage/ApproxOit.h"
 #include "deepimage/Backend.h"
 #include "deepimage/DeepExr.h"
 #include "deepimage/Error.h"
@@ -76,7 +77,14 @@ FrameOptions frameOptions(const RenderOptions& o, const std::optional<Size>& siz
   f.cull = o.cull == "back" ? CullMode::Back : o.cull == "front" ? CullMode::Front : CullMode::None;
   f.layout = o.lfb.parsedLayout();
   f.lfb = o.lfb.options();
-  f.resolve.technique = parseTechnique(o.technique);
+  // Approximate OIT (issue 21): an approximate resolve of the same capture, on the CPU backend.
+  if (isApproxTechnique(o.technique)) {
+    f.approx = parseApproxTechnique(o.technique);
+    if (o.presort || o.maxFrags > 0 || o.earlyExit > 0.0f || o.composite != "over")
+      throw Error("--presort, --max-frags, --composite and --early-exit apply to exact techniques");
+  } else {
+    f.resolve.technique = parseTechnique(o.technique);
+  }
   f.resolve.technique.presort = f.resolve.technique.presort || o.presort;
   f.resolve.op = o.composite == "under" ? CompositeOperator::Under : CompositeOperator::Over;
   f.resolve.earlyExitVisibility = o.earlyExit;
@@ -147,7 +155,11 @@ int runRender(const BackendInfo& info, const RenderOptions& o) {
                                 DeepExrOptions{o.deepHalf});
                  });
   }
-  progress.stage("resolving with " + options.resolve.technique.name());
+  if (options.approx) {  // WBOIT's eq 10 weighs by window-space depth, over the view's range
+    options.approx->nearPlane = view.camera.nearPlane;
+    options.approx->farPlane = view.camera.farPlane;
+  }
+  progress.stage("resolving with " + techniqueName(options));
   const size_t captured = frame.stages.size();
   backend->resolve(scene.background, options, frame);
   for (size_t i = captured; i < frame.stages.size(); ++i) stages.add(*backend, frame.stages[i]);
@@ -207,9 +219,11 @@ CommandRun addRenderCommand(CLI::App& app) {
   cmd->add_option("--cull", o->cull, "Face culling: none (default), back or front")
       ->check(CLI::IsMember({"none", "back", "front"}));
   o->lfb.add(*cmd);
-  cmd->add_option("--technique", o->technique,
-                  "Resolve technique: BASE-IS, BASE-IMS, BASE-RBS-L, RBS-G, BMA-IS, BMA-IMS, "
-                  "BMA-RBS-L (default) or REFERENCE, optionally +PRESORT");
+  cmd->add_option(
+      "--technique", o->technique,
+      "Resolve technique: BASE-IS, BASE-IMS, BASE-RBS-L, RBS-G, BMA-IS, BMA-IMS, "
+      "BMA-RBS-L (default) or REFERENCE, optionally +PRESORT; or an approximation (CPU only): "
+      "WBOIT:weight=eq7..eq10, MLAB:k=N, KBUFFER:k=N, AT:nodes=N, MBOIT:moments=4");
   cmd->add_flag("--presort", o->presort, "Coherent presort templates per 16x16 tile");
   cmd->add_option("--composite", o->composite, "over (back to front, default) or under")
       ->check(CLI::IsMember({"over", "under"}));

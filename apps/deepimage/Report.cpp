@@ -139,7 +139,7 @@ void writeFrameJson(const std::string& path, const BackendInfo& info, const Back
     j["width"] = options.width;
     j["height"] = options.height;
     j["backend"] = info.name;
-    j["technique"] = options.resolve.technique.name();
+    j["technique"] = techniqueName(options);
     if (info.kind == BackendKind::Gl) {
       j["device"] = backend.device();
       j["gl_resolve"] = toString(options.glResolve);

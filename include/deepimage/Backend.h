@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "deepimage/ApproxOit.h"
 #include "deepimage/DeepImage.h"
 #include "deepimage/EmbreeRenderer.h"
 #include "deepimage/GlRenderer.h"
@@ -51,6 +52,7 @@ inline constexpr std::string_view kTrace = "trace";
 inline constexpr std::string_view kShade = "shade";
 inline constexpr std::string_view kSort = "sort";
 inline constexpr std::string_view kComposite = "composite";
+inline constexpr std::string_view kApproximateResolve = "approximate resolve";
 inline constexpr std::string_view kWriteDeepImage = "write deep image";
 inline constexpr std::string_view kWriteDeepImageFromGpu =
     "write deep image (read back from the GPU)";
@@ -66,6 +68,7 @@ void checkImageSize(int width, int height);
 // Throws Error unless the early-exit visibility is a number in [0, 1) and, when on, the
 // operator is under (front to back): the one wording of that rule.
 void checkEarlyExit(const ResolveOptions& resolve);
+// The resolve a frame runs, as reports name it: the approximation's, else the technique's.
 // Worker threads a request for `requested` gets (0: every hardware thread).
 int workerThreadCount(int requested);
 
@@ -89,11 +92,19 @@ struct FrameOptions {
   bool timeShading = false;
   // Keep each fragment's normal beside it (readGeometricDeepImage), where the backend can.
   bool captureGeometry = false;
+  // An approximate resolve (ApproxOit.h) instead of resolve.technique: the CPU backend's, on
+  // the linearized LFB, whose lists keep the order fragments arrived in.
+  std::optional<ApproxTechnique> approx;
   bool glExactInterpolation = true;
   GlResolveStage glResolve = GlResolveStage::Fragment;
   EmbreeBuildQuality bvhQuality = EmbreeBuildQuality::Medium;
   std::function<void(double)> progress;  // fraction of the capture done, from any thread
 };
+
+// The resolve a frame runs, as reports name it: the approximation's, else the technique's.
+inline std::string techniqueName(const FrameOptions& options) {
+  return options.approx ? options.approx->name() : options.resolve.technique.name();
+}
 
 // What a capture and its resolves report. The LFB backends fill lfb and resolve; Embree fills
 // embree (and lfb.raster stays empty).

@@ -21,7 +21,7 @@ class CpuBackend final : public Backend {
   std::string describe(const FrameOptions& o) const override {
     const int threads = workerThreadCount(o.threads);
     return std::to_string(threads) + (threads == 1 ? " thread, " : " threads, ") +
-           toString(o.layout) + " LFB, " + o.resolve.technique.name();
+           toString(o.layout) + " LFB, " + techniqueName(o);
   }
 
   void capture(const Scene& scene, const View& view, const FrameOptions& o, Frame& frame) override {
@@ -50,6 +50,15 @@ class CpuBackend final : public Backend {
 
   void resolve(glm::vec4 background, const FrameOptions& o, Frame& frame) override {
     if (!mLfb) throw Error("resolve before any capture");
+    if (o.approx) {  // the fragments in arrival order, as the linearized LFB keeps them
+      frame.resolve = {};
+      const auto start = util::Clock::now();
+      frame.image = resolveApprox(mLfb->toDeepImage(), background, *o.approx);
+      frame.resolveMs = util::msSince(start);
+      frame.stages.push_back({StagePhase::Resolve, std::string(stage::kApproximateResolve),
+                              frame.resolveMs});
+      return;
+    }
     ResolveOptions ro = o.resolve;
     ro.threads = o.threads;
     frame.resolve = {};
@@ -79,6 +88,9 @@ class CpuBackend final : public Backend {
 void checkCpuOptions(const FrameOptions& o) {
   checkImageSize(o.width, o.height);
   checkEarlyExit(o.resolve);
+  if (o.approx && o.layout != LfbLayout::Linearized)
+    throw Error("--technique " + o.approx->name() +
+                " reads fragments in arrival order, which only --lfb linearized keeps");
 }
 
 std::unique_ptr<Backend> makeCpuBackend() {

@@ -88,6 +88,8 @@ class EmbreeBackend final : public Backend {
 }  // namespace
 
 void checkEmbreeOptions(const FrameOptions& o) {
+  if (o.approx)
+    throw Error("--technique " + o.approx->name() + " runs on --backend cpu only");
   checkImageSize(o.width, o.height);
   checkEarlyExit(o.resolve);
 }

@@ -39,7 +39,7 @@ class GlBackend final : public Backend {
 
   std::string describe(const FrameOptions& o) const override {
     return "GL backend (" + device() + "), " + toString(o.layout) + " LFB, " +
-           o.resolve.technique.name() + ", " + toString(o.glResolve) + " resolve";
+           techniqueName(o) + ", " + toString(o.glResolve) + " resolve";
   }
 
   std::string timingNote(const Frame&) const override {
@@ -91,6 +91,8 @@ class GlBackend final : public Backend {
 }  // namespace
 
 void checkGlOptions(const FrameOptions& o) {
+  if (o.approx)
+    throw Error("--technique " + o.approx->name() + " runs on --backend cpu only");
   checkImageSize(o.width, o.height);
   checkEarlyExit(o.resolve);
   checkGlSupport(o.layout, o.resolve);
