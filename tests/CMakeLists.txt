@@ -32,6 +32,7 @@ add_executable(deepimage_tests
   GlBackendTest.cpp
   GlShaderTest.cpp
   GlCliTest.cpp
+  LayoutMemoryTest.cpp
   ImageCompareTest.cpp
   ConnectivityTest.cpp
   RaycastPrimitivesTest.cpp

@@ -35,6 +35,28 @@ TEST(GlShaderPreprocessor, IncludesOnceWithLineDirectivesAndDefines) {
   EXPECT_EQ(s.text.find("void b()"), s.text.rfind("void b()"));
 }
 
+TEST(GlShaderPreprocessor, DropsTheCppSectionsOfSharedHeaders) {
+  ShaderLibrary lib({{"a.glsl", "#include \"shared.h\"\nvoid a() {}\n"},
+                     {"shared.h",
+                      "#ifdef __cplusplus\n#include <cstdint>\n#if 1\nusing uint = int;\n#endif\n"
+                      "#else\nuint glslOnly;\n#endif\n#define SHARED 1\n"
+                      "#ifdef __cplusplus\nstatic_assert(SHARED == 1);\n#endif\nuint after;\n"}});
+  const gl::AssembledShader s = lib.assemble("a.glsl", {});
+  for (const char* cpp : {"cstdint", "using uint", "static_assert", "__cplusplus", "#else"})
+    EXPECT_EQ(s.text.find(cpp), std::string::npos) << cpp;
+  // Dropped lines stay as blank lines, so the lines after them keep their numbers.
+  EXPECT_NE(s.text.find("#line 200001 2\n\n\n\n\n\n\nuint glslOnly;\n\n#define SHARED 1\n"
+                        "\n\n\nuint after;\n"),
+            std::string::npos)
+      << s.text;
+  // GlShared.h itself: every binding, layout and struct reaches GLSL, no C++ does.
+  const gl::AssembledShader shared = ShaderLibrary().assemble("GlShared.h", {});
+  EXPECT_NE(shared.text.find("#define BINDING_COUNT_SUMMARY"), std::string::npos);
+  EXPECT_NE(shared.text.find("struct CountSummary {"), std::string::npos);
+  EXPECT_EQ(shared.text.find("static_assert("), std::string::npos);
+  EXPECT_EQ(shared.text.find("namespace deepimage"), std::string::npos);
+}
+
 TEST(GlShaderPreprocessor, MissingFilesAndCyclesAreErrors) {
   ShaderLibrary lib({{"a.glsl", "#include \"b.glsl\"\n"}, {"b.glsl", "#include \"a.glsl\"\n"}});
   EXPECT_THROW(lib.assemble("a.glsl", {}), Error);

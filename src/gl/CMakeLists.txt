@@ -3,6 +3,7 @@
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 set(DEEPIMAGE_GL_SHADERS
+    GlShared.h
     common.glsl
     srgb.glsl
     dispatch.glsl

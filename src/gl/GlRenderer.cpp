@@ -22,6 +22,8 @@
 #include "gl/EglContext.h"
 #include "gl/ProgramCache.h"
 #include "gl/RegisterSortGenerator.h"
+#include "gl/shaders/GlShared.h"
+#include "lfb/LayoutMemory.h"
 #include "lfb/LfbBase.h"
 #include "lfb/TilesIndex.h"
 #include "raster/TriangleSetup.h"
@@ -30,6 +32,7 @@ namespace deepimage {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using gl::CountSummary;
 using gl::ProgramDesc;
 using gl::ShaderDefines;
 
@@ -51,10 +54,8 @@ double msSince(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-constexpr uint32_t kNull = 0xffffffffu;
+constexpr uint32_t kNull = LFB_NULL;
 constexpr uint32_t kScanBlock = 1024;
-
-enum Binding : GLuint { kCounts = 0, kData = 1, kOffsets = 2, kNext = 3, kLocks = 4 };
 
 // A buffer that grows to what a frame needs and is kept across frames.
 struct Buffer {
@@ -184,26 +185,17 @@ class StageTimer {
   bool mSync = false;
 };
 
+// SORT's value (GlShared.h ties SORT_* to SortKind).
 int sortDefine(SortKind s) {
   switch (s) {
-    case SortKind::Insertion: return 0;
-    case SortKind::InsertionMerge: return 1;
-    case SortKind::RegisterBlockLocal: return 2;
-    case SortKind::RegisterBlockGlobal: return 3;
+    case SortKind::Insertion:
+    case SortKind::InsertionMerge:
+    case SortKind::RegisterBlockLocal:
+    case SortKind::RegisterBlockGlobal: return int(s);
     case SortKind::Std: break;
     case SortKind::Vq: throw Error("the GL backend has no BASE-VQ technique (vqsort is CPU only)");
   }
   throw Error("the GL backend has no REFERENCE technique (std::sort is CPU only)");
-}
-
-int shadingDefine(Shading s) {
-  switch (s) {
-    case Shading::Lit: return 0;
-    case Shading::Unlit: return 1;
-    case Shading::Uv: return 2;
-    case Shading::Normal: return 3;
-  }
-  return 0;
 }
 
 // Dispatches `groups` work groups of a 1-D compute shader (one that indexes through
@@ -217,21 +209,11 @@ void dispatchLinear(uint64_t groups) {
   glDispatchCompute(GLuint(x), GLuint(y), 1);
 }
 
-// count_summary.comp's results, in its buffer's order (64-bit totals as low, high words).
-struct CountSummary {
-  uint32_t peak = 0, pixels = 0, overLayers = 0, overCap = 0;
-  uint32_t stored[2] = {}, counted[2] = {}, droppedByCap[2] = {}, pad[2] = {};
-  std::array<uint32_t, 32> intervals{};
-  static uint64_t wide(const uint32_t (&w)[2]) { return uint64_t(w[1]) << 32 | w[0]; }
-};
-static_assert(sizeof(CountSummary) == 48 + 32 * 4, "count_summary.comp's std430 layout");
-
 // Entries of the count buffer: a count per pixel, or for the coalesced LFB per tiled pixel,
 // padded to whole blocks of 32.
 uint64_t countSlotsOf(LfbLayout layout, int w, int h) {
-  if (layout != LfbLayout::Coalesced) return uint64_t(w) * uint64_t(h);
-  const lfb::TiledViewport tiled(w, h);
-  return (tiled.pixels() + lfb::kBlockPixels - 1) / lfb::kBlockPixels * lfb::kBlockPixels;
+  return layout == LfbLayout::Coalesced ? lfb::coalescedCountSlots(w, h)
+                                        : uint64_t(w) * uint64_t(h);
 }
 
 bool twoPass(LfbLayout l) {
@@ -287,7 +269,7 @@ struct GlRenderer::Impl {
   // summary without a cap.
   int capturedWidth = 0, capturedHeight = 0;
   LfbLayout capturedLayout = LfbLayout::Linearized;
-  CountSummary captured;
+  CountSummary captured{};
   // One per level of the recursive prefix sum: 1024^6 elements is beyond any frame.
   std::array<Buffer, 6> scanSums;
   GLuint fbo = 0, colour = 0, stencil = 0;
@@ -313,7 +295,7 @@ struct GlRenderer::Impl {
     std::memcpy(tables.data() + 256, kSrgbThreshold, sizeof kSrgbThreshold);
     glCreateBuffers(1, &srgbTables);
     glNamedBufferStorage(srgbTables, GLsizeiptr(sizeof tables), tables.data(), 0);
-    glBindBufferBase(GL_UNIFORM_BUFFER, 0, srgbTables);
+    glBindBufferBase(GL_UNIFORM_BUFFER, BINDING_SRGB_TABLES, srgbTables);
     const std::string& r = context.renderer();
     timer.setSynchronous(r.find("llvmpipe") != std::string::npos ||
                          r.find("softpipe") != std::string::npos ||
@@ -434,7 +416,7 @@ struct GlRenderer::Impl {
     // The CPU rasterizer's sub-pixel grid, which the exact capture snaps to as it does.
     p.defines.push_back({"SUBPIXEL", std::to_string(raster::kSubPixel)});
     p.defines.push_back({"LFB_PASS", std::to_string(pass)});
-    p.defines.push_back({"SHADING", std::to_string(shadingDefine(shading))});
+    p.defines.push_back({"SHADING", std::to_string(int(shading))});
     return programs.get(p);
   }
 
@@ -475,11 +457,11 @@ struct GlRenderer::Impl {
     glProgramUniform1ui(program, glGetUniformLocation(program, "uMaxFrags"), cap);
     glUseProgram(program);
     bindLfb();
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 15, summary.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_COUNT_SUMMARY, summary.id);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     dispatchLinear((uint64_t(w) * uint64_t(h) + 255) / 256);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-    CountSummary c;
+    CountSummary c{};
     glGetNamedBufferSubData(summary.id, 0, sizeof c, &c);
     return c;
   }
@@ -503,12 +485,12 @@ struct GlRenderer::Impl {
   }
 
   void bindLfb() {
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kCounts, counts.id);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kData, data.id);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kOffsets, offsets.id);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kNext, next.id);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLocks, locks.id);
-    glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, allocator.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_LFB_COUNTS, counts.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_LFB_DATA, data.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_LFB_OFFSETS, offsets.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_LFB_NEXT, next.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_LFB_LOCKS, locks.id);
+    glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, BINDING_LFB_ALLOCATOR, allocator.id);
   }
 
   static void setLfbUniforms(GLuint program, int w, int h, uint64_t cap) {
@@ -525,9 +507,9 @@ struct GlRenderer::Impl {
     const GLuint scan = computeProgram("prefix_sum.comp", {{"SCAN_MODE", "0"}});
     glUseProgram(scan);
     glProgramUniform1ui(scan, glGetUniformLocation(scan, "uCount"), n);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, in);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, scanSums[level].id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_SCAN_IN, in);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_SCAN_OUT, out);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_SCAN_SUMS, scanSums[level].id);
     dispatchLinear(groups);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     if (groups == 1) return;
@@ -535,8 +517,8 @@ struct GlRenderer::Impl {
     const GLuint add = computeProgram("prefix_sum.comp", {{"SCAN_MODE", "1"}});
     glUseProgram(add);
     glProgramUniform1ui(add, glGetUniformLocation(add, "uCount"), n);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, out);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, scanSums[level].id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_SCAN_OUT, out);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_SCAN_SUMS, scanSums[level].id);
     dispatchLinear(groups);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
   }
@@ -553,8 +535,8 @@ struct GlRenderer::Impl {
     const GLint locTexels = glGetUniformLocation(program, "uTexelsPerUv");
     const GLint locLevels = glGetUniformLocation(program, "uMipLevels");
     const GLint locBase = glGetUniformLocation(program, "uTextureLevels");
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, scene.texels);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, scene.levels);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_TEXELS, scene.texels);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_TEXTURE_LEVELS, scene.levels);
     const glm::vec3 toLight = -glm::normalize(s.light.direction);
     glUniform3fv(glGetUniformLocation(program, "uToLight"), 1, glm::value_ptr(toLight));
     glUniform3fv(glGetUniformLocation(program, "uLight"), 1, glm::value_ptr(s.light.color));
@@ -751,8 +733,8 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
         const GLuint bm = computeProgram("block_max.comp");
         glUseProgram(bm);
         glProgramUniform1ui(bm, glGetUniformLocation(bm, "uBlocks"), GLuint(blocks));
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, counts.id);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, blockMax.id);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_LFB_COUNTS, counts.id);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_BLOCK_MAX, blockMax.id);
         blockMax.fill(0, (blocks + 1) * 4);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         dispatchLinear((blocks + 255) / 256);
@@ -824,8 +806,8 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   capturedWidth = w;
   capturedHeight = h;
   capturedLayout = layout;
-  const uint64_t stored = CountSummary::wide(captured.stored);
-  const uint64_t dropped = CountSummary::wide(captured.counted) - stored;
+  const uint64_t stored = gl::wide(captured.stored);
+  const uint64_t dropped = gl::wide(captured.counted) - stored;
   stats.fragments = stored;
   stats.droppedFragments = dropped;
   stats.droppedPixels = captured.overLayers;
@@ -839,45 +821,18 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   stats.raster.trianglesSubmitted = s.triangleCount();
   stats.raster.fragmentsPerPass.assign(twoPass(layout) ? 2 : 1, stored + dropped);
 
-  // Memory by part, named as the CPU layouts name them; the GPU keeps per-pixel counts (and
-  // locks) in some layouts where the CPU does not.
-  const uint64_t f = 8;
-  auto& m = stats.memory;
-  switch (layout) {
-    case LfbLayout::BruteForce:
-      m = {{"fragment data", stored * f},
-           {"unused layers", (pixels * lo.bruteForceLayers - stored) * f},
-           {"counts", pixels * 4},
-           {"locks", pixels * 4}};
-      break;
-    case LfbLayout::LinkedLists:
-      m = {{"fragment data", stored * f},
-           {"next pointers", stored * 4},
-           {"head pointers", pixels * 4},
-           {"counts", pixels * 4},
-           {"unused allocation", (capacity - total) * (f + 4)}};
-      break;
-    case LfbLayout::LinkedPages: {
-      const uint64_t used = std::min<uint64_t>(total, capacity);
-      m = {{"fragment data", stored * f},
-           {"page padding", (used * lo.pageSize - stored) * f},
-           {"next pointers", used * 4},
-           {"head pointers", pixels * 4},
-           {"counts", pixels * 4},
-           {"semaphores", pixels * 4},
-           {"unused allocation", (capacity - used) * (lo.pageSize * f + 4)}};
-      break;
-    }
-    case LfbLayout::Linearized:
-      m = {{"fragment data", stored * f}, {"offsets", (pixels + 1) * 4}, {"counts", pixels * 4}};
-      break;
-    case LfbLayout::Coalesced:
-      m = {{"fragment data", stored * f},
-           {"block padding", (stats.allocatedFragments - stored) * f},
-           {"counts", countSlots * 4},
-           {"block offsets", (blocks + 1) * 4}};
-      break;
-  }
+  // Memory by part, as the CPU layouts report it, with the tables only the GPU keeps.
+  stats.memory = lfb::layoutMemory({.layout = layout,
+                                    .pixels = pixels,
+                                    .stored = stored,
+                                    .fragmentBytes = sizeof(Fragment),
+                                    .layers = lo.bruteForceLayers,
+                                    .pageSize = lo.pageSize,
+                                    .capacity = capacity,
+                                    .pagesUsed = std::min<uint64_t>(total, capacity),
+                                    .countSlots = countSlots,
+                                    .slots = stats.allocatedFragments},
+                                   lfb::MemorySide::Gpu);
 }
 
 void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& frame) {
@@ -903,9 +858,9 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   stats.maxFrags = r.maxFrags ? r.maxFrags : std::max(1u, std::bit_ceil(peak));
   stats.sortedPixels = cs.pixels;
   stats.droppedPixels = cs.overCap;
-  stats.droppedFragments = CountSummary::wide(cs.droppedByCap);
+  stats.droppedFragments = gl::wide(cs.droppedByCap);
   std::vector<uint64_t> intervals;
-  for (size_t i = 0; i < cs.intervals.size(); ++i)
+  for (size_t i = 0; i < std::size(cs.intervals); ++i)
     if (cs.intervals[i]) {
       intervals.resize(i + 1, 0);
       intervals[i] = cs.intervals[i];
@@ -930,7 +885,7 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
     glProgramUniform2ui(sizes, glGetUniformLocation(sizes, "uTiles"), tilesX, tilesY);
     glProgramUniform1ui(sizes, glGetUniformLocation(sizes, "uLimit"), limit);
     glUseProgram(sizes);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, presortOffsets.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_PRESORT_OFFSETS, presortOffsets.id);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     glDispatchCompute(GLuint((tiles + 63) / 64), 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
@@ -949,10 +904,10 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
     setLfbUniforms(program, w, h, capacity);
     glProgramUniform2ui(program, glGetUniformLocation(program, "uTiles"), tilesX, tilesY);
     glUseProgram(program);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, presortOffsets.id);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 10, presortKeys.id);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, presortPerm.id);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, presortStats.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_PRESORT_OFFSETS, presortOffsets.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_PRESORT_KEYS, presortKeys.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_PRESORT_PERM, presortPerm.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_PRESORT_STATS, presortStats.id);
     timer.begin(stats.stages, "presort templates");
     glDispatchCompute((tilesX * tilesY + 63) / 64, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
@@ -972,7 +927,7 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
                    r.technique.sort != SortKind::RegisterBlockGlobal;
   if (bma) stats.intervalPixels = intervals;
   if (o.resolveStage == GlResolveStage::Compute) {
-    glBindImageTexture(0, colour, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
+    glBindImageTexture(BINDING_RESOLVE_IMAGE, colour, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
     // BMA's lists leave out pixels without fragments; BASE writes every pixel, and the clear
     // (a few microseconds on a GPU) means a dispatch that missed some cannot pass for right
     // by leaving the last frame's image behind.
@@ -1001,8 +956,8 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
       const GLuint bin = computeProgram("bma_bin.comp", lfbDefines(o.layout, o.lfb));
       setLfbUniforms(bin, w, h, capacity);
       glProgramUniform1ui(bin, glGetUniformLocation(bin, "uMaxFrags"), cap);
-      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 13, intervalPixels.id);
-      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 14, intervalCursors.id);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_INTERVAL_PIXELS, intervalPixels.id);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_INTERVAL_CURSORS, intervalCursors.id);
       glUseProgram(bin);
       timer.begin(stats.stages, "interval lists");
       dispatchLinear((uint64_t(w) * uint64_t(h) + 255) / 256);
@@ -1146,8 +1101,8 @@ DeepImage GlRenderer::readDeepImage(const GlRenderOptions& o, const GlFrame& fra
   Impl::setLfbUniforms(program, o.width, o.height, m.capacity);
   glUseProgram(program);
   m.bindLfb();
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, in.id);
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, out.id);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_EXPORT_OFFSETS, in.id);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_EXPORT_DATA, out.id);
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
   dispatchLinear((pixels + 255) / 256);
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);

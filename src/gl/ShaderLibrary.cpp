@@ -18,6 +18,37 @@ std::string lineDirective(int line, int source) {
          std::to_string(source) + "\n";
 }
 
+// Headers shared with C++ (GlShared.h) hold their C++ side in `#ifdef __cplusplus` ... `#else`
+// or `#endif`: those lines never reach GLSL, nor do their #includes. Not nested in itself.
+class CppSection {
+ public:
+  // Whether the line (without leading blanks) goes to GLSL.
+  bool keep(const std::string& line) {
+    const bool directive = !line.empty() && line[0] == '#';
+    if (mDepth < 0) {
+      if (directive && line.rfind("#ifdef __cplusplus", 0) == 0) {
+        mDepth = 0;
+        mElse = false;
+        return false;
+      }
+      return true;
+    }
+    if (directive && line.rfind("#if", 0) == 0) {
+      ++mDepth;
+    } else if (directive && line.rfind("#endif", 0) == 0) {
+      if (mDepth-- == 0) return false;
+    } else if (directive && line.rfind("#else", 0) == 0 && mDepth == 0) {
+      mElse = true;
+      return false;
+    }
+    return mElse;
+  }
+
+ private:
+  int mDepth = -1;  // #if nesting inside the section; -1 outside one
+  bool mElse = false;
+};
+
 }  // namespace
 
 ShaderLibrary::ShaderLibrary() : ShaderLibrary(embeddedShaderFiles()) {}
@@ -60,9 +91,14 @@ void ShaderLibrary::append(const std::string& name, AssembledShader& out,
   std::istringstream in(it->second);
   std::string line;
   int lineNo = 0;
+  CppSection cpp;
   while (std::getline(in, line)) {
     ++lineNo;
     const size_t first = line.find_first_not_of(" \t");
+    if (!cpp.keep(first == std::string::npos ? std::string() : line.substr(first))) {
+      out.text += '\n';  // a blank line keeps the file's line numbers
+      continue;
+    }
     if (first != std::string::npos && line.compare(first, 8, "#include") == 0) {
       const size_t open = line.find('"', first + 8);
       const size_t close = open == std::string::npos ? open : line.find('"', open + 1);

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 
 namespace deepimage::lfb {
 
@@ -64,11 +65,12 @@ void BruteForceLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 }
 
 std::vector<MemoryPart> BruteForceLfb::memoryFor(uint32_t fragmentBytes) const {
-  const uint64_t pixels = pixelCount();
-  const uint64_t slots = pixels * mLayers;
-  return {{"fragment data", mStored * fragmentBytes},
-          {"unused layers", (slots - mStored) * fragmentBytes},
-          {"counts", pixels * sizeof(uint32_t)}};
+  return layoutMemory({.layout = layout(),
+                       .pixels = pixelCount(),
+                       .stored = mStored,
+                       .fragmentBytes = fragmentBytes,
+                       .layers = mLayers},
+                      MemorySide::Cpu);
 }
 
 uint32_t BruteForceLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

@@ -5,13 +5,14 @@
 #include <algorithm>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 #include "lfb/PrefixSum.h"
 
 namespace deepimage::lfb {
 
 void CoalescedLfb::zeroTables() {
   mViewport = TiledViewport(mWidth, mHeight);
-  const uint64_t slots = (mViewport.pixels() + kBlockPixels - 1) / kBlockPixels * kBlockPixels;
+  const uint64_t slots = coalescedCountSlots(mWidth, mHeight);
   mCounts.resize(slots);
   mCounts.fill(0);
   mBlockOffsets.resize(slots / kBlockPixels);
@@ -77,10 +78,13 @@ void CoalescedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 }
 
 std::vector<MemoryPart> CoalescedLfb::memoryFor(uint32_t fragmentBytes) const {
-  return {{"fragment data", mTotal * fragmentBytes},
-          {"block padding", (mSlots - mTotal) * fragmentBytes},
-          {"counts", mCounts.size() * sizeof(uint32_t)},
-          {"block offsets", mBlockOffsets.size() * sizeof(uint32_t)}};
+  return layoutMemory({.layout = layout(),
+                       .pixels = pixelCount(),
+                       .stored = mTotal,
+                       .fragmentBytes = fragmentBytes,
+                       .countSlots = mCounts.size(),
+                       .slots = mSlots},
+                      MemorySide::Cpu);
 }
 
 uint32_t CoalescedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

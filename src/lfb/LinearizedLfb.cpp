@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 #include "lfb/PrefixSum.h"
 
 namespace deepimage::lfb {
@@ -67,7 +68,11 @@ void LinearizedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 }
 
 std::vector<MemoryPart> LinearizedLfb::memoryFor(uint32_t fragmentBytes) const {
-  return {{"fragment data", mTotal * fragmentBytes}, {"offsets", pixelCount() * sizeof(uint32_t)}};
+  return layoutMemory({.layout = layout(),
+                       .pixels = pixelCount(),
+                       .stored = mTotal,
+                       .fragmentBytes = fragmentBytes},
+                      MemorySide::Cpu);
 }
 
 uint32_t LinearizedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

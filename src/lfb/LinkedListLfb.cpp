@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 
 namespace deepimage::lfb {
 
@@ -68,11 +69,12 @@ void LinkedListLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 }
 
 std::vector<MemoryPart> LinkedListLfb::memoryFor(uint32_t fragmentBytes) const {
-  const uint64_t spare = mCapacity - mUsed;
-  return {{"fragment data", mUsed * fragmentBytes},
-          {"next pointers", mUsed * sizeof(uint32_t)},
-          {"head pointers", pixelCount() * sizeof(uint32_t)},
-          {"unused allocation", spare * (fragmentBytes + sizeof(uint32_t))}};
+  return layoutMemory({.layout = layout(),
+                       .pixels = pixelCount(),
+                       .stored = mUsed,
+                       .fragmentBytes = fragmentBytes,
+                       .capacity = mCapacity},
+                      MemorySide::Cpu);
 }
 
 uint32_t LinkedListLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 
 namespace deepimage::lfb {
 
@@ -91,16 +92,14 @@ void LinkedPagesLfb::load(size_t pixel, std::vector<Fragment>& out) const {
 }
 
 std::vector<MemoryPart> LinkedPagesLfb::memoryFor(uint32_t fragmentBytes) const {
-  const uint64_t pagesUsed = std::min<uint64_t>(mPageCounter.load(), mCapacityPages);
-  const uint64_t pixels = pixelCount();
-  return {{"fragment data", mUsed * fragmentBytes},
-          {"page padding", (pagesUsed * mPageSize - mUsed) * fragmentBytes},
-          {"next pointers", pagesUsed * sizeof(uint32_t)},
-          {"head pointers", pixels * sizeof(uint32_t)},
-          {"counts", pixels * sizeof(uint32_t)},
-          {"semaphores", pixels * sizeof(uint32_t)},
-          {"unused allocation",
-           (mCapacityPages - pagesUsed) * (mPageSize * fragmentBytes + sizeof(uint32_t))}};
+  return layoutMemory({.layout = layout(),
+                       .pixels = pixelCount(),
+                       .stored = mUsed,
+                       .fragmentBytes = fragmentBytes,
+                       .pageSize = mPageSize,
+                       .capacity = mCapacityPages,
+                       .pagesUsed = std::min<uint64_t>(mPageCounter.load(), mCapacityPages)},
+                      MemorySide::Cpu);
 }
 
 uint32_t LinkedPagesLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

@@ -7,8 +7,8 @@
 #include "dispatch.glsl"
 
 layout(local_size_x = 256) in;
-layout(std430, binding = 13) writeonly buffer IntervalPixels { uint intervalPixels[]; };
-layout(std430, binding = 14) buffer IntervalCursors { uint intervalCursors[]; };
+layout(std430, binding = BINDING_INTERVAL_PIXELS) writeonly buffer IntervalPixels { uint intervalPixels[]; };
+layout(std430, binding = BINDING_INTERVAL_CURSORS) buffer IntervalCursors { uint intervalCursors[]; };
 uniform uint uMaxFrags;  // the MAX_FRAGS cap: counts beyond it resolve as the cap
 
 void main() {

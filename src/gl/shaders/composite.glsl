@@ -1,9 +1,8 @@
 // Compositing as in Composite.h, in linear light: straight sRGB8_ALPHA8 fragments decoded by
 // Srgb.h's table, `over` back to front (overStep) or `under` front to back (UnderAccumulator),
 // in float.
+#include "GlShared.h"
 #include "srgb.glsl"
-#define COMPOSITE_OVER 0
-#define COMPOSITE_UNDER 1
 
 uniform vec4 uBackground;
 uniform float uEarlyExit;  // under only: stop below this visibility (0: exact)

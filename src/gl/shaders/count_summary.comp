@@ -8,20 +8,9 @@
 #include "lfb.glsl"
 #include "dispatch.glsl"
 
-#define SUMMARY_INTERVALS 32
-
 layout(local_size_x = 256) in;
-layout(std430, binding = 15) buffer CountSummary {
-  uint summaryPeak;          // of the stored counts, before the cap
-  uint summaryPixels;        // with at least one fragment
-  uint summaryOverLayers;    // pixels that counted more than the brute force's layers
-  uint summaryOverCap;       // pixels beyond the cap
-  uvec2 summaryStored;       // fragments stored (low, high)
-  uvec2 summaryCounted;      // fragments counted (brute force: before its layers)
-  uvec2 summaryDroppedByCap; // fragments beyond the cap
-  uvec2 summaryPad;
-  uint summaryIntervals[SUMMARY_INTERVALS];
-};
+// GlShared.h's CountSummary, which C++ reads back.
+layout(std430, binding = BINDING_COUNT_SUMMARY) buffer CountSummaryBuffer { CountSummary summary; };
 uniform uint uMaxFrags;
 
 shared uint sPeak, sPixels, sOverLayers, sOverCap;
@@ -68,16 +57,17 @@ void main() {
   }
   barrier();
   if (t == 0u && sPixels > 0u) {
-    atomicMax(summaryPeak, sPeak);
-    atomicAdd(summaryPixels, sPixels);
-    atomicAdd(summaryOverLayers, sOverLayers);
-    atomicAdd(summaryOverCap, sOverCap);
-    ATOMIC_ADD64(summaryStored.x, summaryStored.y, sStored[0])
-    atomicAdd(summaryStored.y, sStored[1]);
-    ATOMIC_ADD64(summaryCounted.x, summaryCounted.y, sCounted[0])
-    atomicAdd(summaryCounted.y, sCounted[1]);
-    ATOMIC_ADD64(summaryDroppedByCap.x, summaryDroppedByCap.y, sDroppedByCap[0])
-    atomicAdd(summaryDroppedByCap.y, sDroppedByCap[1]);
+    atomicMax(summary.peak, sPeak);
+    atomicAdd(summary.pixels, sPixels);
+    atomicAdd(summary.overLayers, sOverLayers);
+    atomicAdd(summary.overCap, sOverCap);
+    ATOMIC_ADD64(summary.stored[0], summary.stored[1], sStored[0])
+    atomicAdd(summary.stored[1], sStored[1]);
+    ATOMIC_ADD64(summary.counted[0], summary.counted[1], sCounted[0])
+    atomicAdd(summary.counted[1], sCounted[1]);
+    ATOMIC_ADD64(summary.droppedByCap[0], summary.droppedByCap[1], sDroppedByCap[0])
+    atomicAdd(summary.droppedByCap[1], sDroppedByCap[1]);
   }
-  if (t < uint(SUMMARY_INTERVALS) && sIntervals[t] > 0u) atomicAdd(summaryIntervals[t], sIntervals[t]);
+  if (t < uint(SUMMARY_INTERVALS) && sIntervals[t] > 0u)
+    atomicAdd(summary.intervals[t], sIntervals[t]);
 }

@@ -4,15 +4,9 @@
 //   lfbCount(pixel)           fragments of a pixel
 //   lfbBegin/lfbValid/lfbLoad/lfbNext   iterate a pixel's list in storage order
 //   lfbAddress(pixel, i)      random access, for layouts with addressable lists (RBS-G)
-// LFB_LAYOUT picks one of the five layouts of Lfb.h, in its enum order.
+// LFB_LAYOUT picks one of the five layouts of Lfb.h (GlShared.h ties the values to its enum).
+#include "GlShared.h"
 #include "common.glsl"
-
-#define LFB_BRUTE_FORCE 0
-#define LFB_LINKED_LISTS 1
-#define LFB_LINKED_PAGES 2
-#define LFB_LINEARIZED 3
-#define LFB_COALESCED 4
-#define LFB_NULL 0xffffffffu
 
 #ifndef LFB_PASS
 #define LFB_PASS 1
@@ -21,14 +15,14 @@
 uniform uvec2 uLfbSize;    // width, height in pixels
 uniform uint uLfbCapacity;  // linked lists: nodes; linked pages: pages
 
-layout(std430, binding = 0) coherent buffer LfbCounts { uint lfbCounts[]; };
-layout(std430, binding = 1) coherent buffer LfbData { uvec2 lfbData[]; };
+layout(std430, binding = BINDING_LFB_COUNTS) coherent buffer LfbCounts { uint lfbCounts[]; };
+layout(std430, binding = BINDING_LFB_DATA) coherent buffer LfbData { uvec2 lfbData[]; };
 // Linearized: offsets; coalesced: block offsets (in rows of 32); linked: head pointers.
-layout(std430, binding = 2) coherent buffer LfbOffsets { uint lfbOffsets[]; };
-layout(std430, binding = 3) coherent buffer LfbNext { uint lfbNextPointers[]; };
-layout(std430, binding = 4) coherent buffer LfbLocks { uint lfbLocks[]; };
+layout(std430, binding = BINDING_LFB_OFFSETS) coherent buffer LfbOffsets { uint lfbOffsets[]; };
+layout(std430, binding = BINDING_LFB_NEXT) coherent buffer LfbNext { uint lfbNextPointers[]; };
+layout(std430, binding = BINDING_LFB_LOCKS) coherent buffer LfbLocks { uint lfbLocks[]; };
 #if LFB_LAYOUT == LFB_LINKED_LISTS || LFB_LAYOUT == LFB_LINKED_PAGES
-layout(binding = 0, offset = 0) uniform atomic_uint lfbAllocator;
+layout(binding = BINDING_LFB_ALLOCATOR, offset = 0) uniform atomic_uint lfbAllocator;
 #endif
 
 uint lfbPixel(ivec2 coord) {

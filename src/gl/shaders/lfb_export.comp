@@ -4,8 +4,8 @@
 #include "dispatch.glsl"
 
 layout(local_size_x = 256) in;
-layout(std430, binding = 5) readonly buffer ExportOffsets { uint exportOffsets[]; };
-layout(std430, binding = 6) writeonly buffer ExportData { uvec2 exportData[]; };
+layout(std430, binding = BINDING_EXPORT_OFFSETS) readonly buffer ExportOffsets { uint exportOffsets[]; };
+layout(std430, binding = BINDING_EXPORT_DATA) writeonly buffer ExportData { uvec2 exportData[]; };
 
 void main() {
   uint pixel = linearInvocation();

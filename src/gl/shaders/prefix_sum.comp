@@ -1,13 +1,14 @@
 // Exclusive prefix sum on the GPU, in blocks of 1024 (256 threads x 4): SCAN writes each
 // block's exclusive scan and its total; the totals are scanned the same way (recursively, by
 // the caller); ADD then adds each block's offset. In place is allowed.
+#include "GlShared.h"
 #include "dispatch.glsl"
 
 layout(local_size_x = 256) in;
 
-layout(std430, binding = 0) buffer ScanIn { uint scanIn[]; };
-layout(std430, binding = 1) buffer ScanOut { uint scanOut[]; };
-layout(std430, binding = 2) buffer ScanSums { uint scanSums[]; };
+layout(std430, binding = BINDING_SCAN_IN) buffer ScanIn { uint scanIn[]; };
+layout(std430, binding = BINDING_SCAN_OUT) buffer ScanOut { uint scanOut[]; };
+layout(std430, binding = BINDING_SCAN_SUMS) buffer ScanSums { uint scanSums[]; };
 uniform uint uCount;
 
 shared uint sTotals[256];

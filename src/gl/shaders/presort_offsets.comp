@@ -4,7 +4,7 @@
 #include "lfb.glsl"
 
 layout(local_size_x = 64) in;
-layout(std430, binding = 9) writeonly buffer PresortOffsets { uint presortOffsets[]; };
+layout(std430, binding = BINDING_PRESORT_OFFSETS) writeonly buffer PresortOffsets { uint presortOffsets[]; };
 uniform uvec2 uTiles;  // tiles across, down
 uniform uint uLimit;
 

@@ -4,9 +4,9 @@
 #include "lfb.glsl"
 
 layout(local_size_x = 64) in;
-layout(std430, binding = 9) readonly buffer PresortOffsets { uint presortOffsets[]; };
-layout(std430, binding = 10) buffer PresortKeys { uvec2 presortKeys[]; };
-layout(std430, binding = 11) buffer PresortPerm { uint presortPerm[]; };
+layout(std430, binding = BINDING_PRESORT_OFFSETS) readonly buffer PresortOffsets { uint presortOffsets[]; };
+layout(std430, binding = BINDING_PRESORT_KEYS) buffer PresortKeys { uvec2 presortKeys[]; };
+layout(std430, binding = BINDING_PRESORT_PERM) buffer PresortPerm { uint presortPerm[]; };
 uniform uvec2 uTiles;  // tiles across, down
 
 void main() {

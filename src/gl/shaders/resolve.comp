@@ -6,11 +6,11 @@
 #include "resolve.glsl"
 #include "dispatch.glsl"
 
-layout(rgba32f, binding = 0) uniform writeonly image2D uImage;
+layout(rgba32f, binding = BINDING_RESOLVE_IMAGE) uniform writeonly image2D uImage;
 
 #if BMA_LIST
 layout(local_size_x = 64) in;
-layout(std430, binding = 13) readonly buffer IntervalPixels { uint intervalPixels[]; };
+layout(std430, binding = BINDING_INTERVAL_PIXELS) readonly buffer IntervalPixels { uint intervalPixels[]; };
 uniform uint uListBegin;  // this interval's first entry in intervalPixels
 uniform uint uListCount;
 

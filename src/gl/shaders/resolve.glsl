@@ -9,11 +9,6 @@
 #include "lfb.glsl"
 #include "composite.glsl"
 
-#define SORT_IS 0
-#define SORT_IMS 1
-#define SORT_RBS_L 2
-#define SORT_RBS_G 3
-
 #if SORT == SORT_RBS_G
 #ifndef LFB_ADDRESSABLE
 #error RBS-G sorts in place and needs a layout with addressable lists
@@ -161,9 +156,9 @@ vec4 mergeComposite(uint n) {
 #if PRESORT
 // PRESORT: apply the tile's template and check it, abandoning at the first inversion; only
 // pixels whose count matches the template's and whose order holds skip the sort.
-layout(std430, binding = 9) readonly buffer PresortOffsets { uint presortOffsets[]; };
-layout(std430, binding = 11) readonly buffer PresortPerm { uint presortPerm[]; };
-layout(std430, binding = 12) buffer PresortStats { uint presortedPixels; };
+layout(std430, binding = BINDING_PRESORT_OFFSETS) readonly buffer PresortOffsets { uint presortOffsets[]; };
+layout(std430, binding = BINDING_PRESORT_PERM) readonly buffer PresortPerm { uint presortPerm[]; };
+layout(std430, binding = BINDING_PRESORT_STATS) buffer PresortStats { uint presortedPixels; };
 uniform uvec2 uTiles;
 
 bool templateFits(uint pixel, uint n, out uint begin) {

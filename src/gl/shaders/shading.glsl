@@ -2,12 +2,8 @@
 // light: base colour x texture (texels decoded, then bilinear, linear between mip levels,
 // repeat, LOD from the uv derivatives) x two-sided directional light + ambient; stored like
 // packSrgb8Alpha8 (the uv and normal visualisations like packRgba8).
+#include "GlShared.h"
 #include "srgb.glsl"
-
-#define SHADING_LIT 0
-#define SHADING_UNLIT 1
-#define SHADING_UV 2
-#define SHADING_NORMAL 3
 
 uniform vec4 uColor;  // linear rgb, alpha already multiplied by opacity
 uniform bool uTextured;
@@ -21,8 +17,8 @@ uniform vec3 uAmbient;
 // height): filtering runs in the CPU's float arithmetic and each lane reads its own level
 // (texelFetch from a mipmapped texture returned zeros for some lanes on llvmpipe when the lanes
 // of a quad wanted different levels).
-layout(std430, binding = 7) readonly buffer TexelData { uint texels[]; };
-layout(std430, binding = 8) readonly buffer TexLevels { uvec4 texLevels[]; };
+layout(std430, binding = BINDING_TEXELS) readonly buffer TexelData { uint texels[]; };
+layout(std430, binding = BINDING_TEXTURE_LEVELS) readonly buffer TexLevels { uvec4 texLevels[]; };
 
 vec4 texel(uvec4 level, int x, int y) {
   return unpackSrgb8Alpha8(texels[level.x + uint(y) * level.y + uint(x)]);

@@ -1,7 +1,9 @@
-// Srgb.h's tables, uploaded from the C++ floats (GlRenderer binds them as uniform block 0), and
+// Srgb.h's tables, uploaded from the C++ floats (bound at BINDING_SRGB_TABLES), and
 // its encode and decode: the same comparisons and lookups, so GL's codes and linear values are
 // the CPU's to the bit. std140 packs a float array four to a vec4.
-layout(std140, binding = 0) uniform SrgbTables {
+#include "GlShared.h"
+
+layout(std140, binding = BINDING_SRGB_TABLES) uniform SrgbTables {
   vec4 srgbDecode4[64];
   vec4 srgbThreshold4[64];
 };
