@@ -38,8 +38,27 @@ add_custom_command(
   COMMENT "Embedding GLSL shaders"
   VERBATIM)
 
-add_library(deepimage_gl STATIC EglContext.cpp ShaderLibrary.cpp ProgramCache.cpp
-                                RegisterSortGenerator.cpp GlRenderer.cpp ${embedded})
+add_library(
+  deepimage_gl STATIC
+  EglContext.cpp
+  ShaderLibrary.cpp
+  ProgramCache.cpp
+  RegisterSortGenerator.cpp
+  StageTimer.cpp
+  GpuScene.cpp
+  GlPrograms.cpp
+  LfbTables.cpp
+  GpuScan.cpp
+  GpuCountSummary.cpp
+  Capture.cpp
+  Resolve.cpp
+  Presort.cpp
+  ResolveFragmentBase.cpp
+  ResolveFragmentBma.cpp
+  ResolveComputeBase.cpp
+  ResolveComputeBma.cpp
+  GlRenderer.cpp
+  ${embedded})
 add_library(deepimage::gl ALIAS deepimage_gl)
 set_target_properties(deepimage_gl PROPERTIES EXPORT_NAME gl)
 target_include_directories(deepimage_gl PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
