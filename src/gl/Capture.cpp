@@ -71,12 +71,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
     bindLfb();
 
     if (gl::twoPass(layout)) {
-      const GLuint countProgram = captureProgram(layout, lo, o.shading, 0, o.exactInterpolation);
-      setLfbUniforms(countProgram, w, h, capacity);
-      timer->begin(stages, "count render");
-      scene.draw(s, view, countProgram, w, h, o.cull);
-      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-      timer->end();
+      captureRender(s, view, o, 0, stages, "count render");
 
       if (layout == LfbLayout::Linearized) {
         timer->begin(stages, "prefix sums");
@@ -93,32 +88,25 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
       glGetNamedBufferSubData(offsets.id, GLintptr(lastIndex * 4), 4, &last);
       const uint64_t slots =
           layout == LfbLayout::Linearized ? uint64_t(last) : uint64_t(last) * lfb::kBlockPixels;
-      checkBudget(lo, slots * 8 + (countSlots + blocks) * 4,
+      checkBudget(lo,
+                  {.layout = layout,
+                   .pixels = pixels,
+                   .stored = layout == LfbLayout::Linearized ? slots : 0,
+                   .countSlots = countSlots,
+                   .slots = slots},
                   std::to_string(slots) + " fragment slots");
       data.ensure(slots * 8);
       stats.allocatedFragments = slots;
       stages.push_back({"allocate", lfb::msSince(t)});
       bindLfb();
 
-      const GLuint fillProgram = captureProgram(layout, lo, o.shading, 1, o.exactInterpolation);
-      setLfbUniforms(fillProgram, w, h, capacity);
-      timer->begin(stages, "main render");
-      counts.fill(0, countSlots * 4);
-      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-      scene.draw(s, view, fillProgram, w, h, o.cull);
-      glMemoryBarrier(GL_ALL_BARRIER_BITS);
-      timer->end();
+      captureRender(s, view, o, 1, stages, "main render");
       timer->resolve();
       stats.stages = std::move(stages);
       break;
     }
 
-    const GLuint program = captureProgram(layout, lo, o.shading, 1, o.exactInterpolation);
-    setLfbUniforms(program, w, h, capacity);
-    timer->begin(stages, "main render");
-    scene.draw(s, view, program, w, h, o.cull);
-    glMemoryBarrier(GL_ALL_BARRIER_BITS);
-    timer->end();
+    captureRender(s, view, o, 1, stages, "main render");
     if (layout == LfbLayout::BruteForce) {
       stats.allocatedFragments = pixels * lo.bruteForceLayers;
       timer->resolve();
@@ -178,6 +166,21 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
                                     .countSlots = countSlots,
                                     .slots = stats.allocatedFragments},
                                    lfb::MemorySide::Gpu);
+}
+
+void GlRenderer::Impl::captureRender(const Scene& s, const View& view, const GlRenderOptions& o,
+                                     int pass, std::vector<StageTime>& stages, const char* stage) {
+  const GLuint program = captureProgram(o.layout, o.lfb, o.shading, pass, o.exactInterpolation);
+  setLfbUniforms(program, o.width, o.height, capacity);
+  timer->begin(stages, stage);
+  if (pass == 1 && gl::twoPass(o.layout)) {
+    counts.fill(0, gl::countSlotsOf(o.layout, o.width, o.height) * 4);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+  }
+  scene.draw(s, view, program, o.width, o.height, o.cull);
+  // The count pass feeds a compute scan; the last pass any reader.
+  glMemoryBarrier(pass == 0 ? GL_SHADER_STORAGE_BARRIER_BIT : GL_ALL_BARRIER_BITS);
+  timer->end();
 }
 
 }  // namespace deepimage

@@ -128,7 +128,9 @@ struct GlRenderer::Impl {
   // Grows the layout's buffers for a frame of `pixels` (capacity: linked nodes or pages);
   // throws Error over the memory budget.
   void ensureTables(LfbLayout layout, const LfbOptions& lo, uint64_t pixels, uint64_t countSlots);
-  static void checkBudget(const LfbOptions& lo, uint64_t bytes, const std::string& what);
+  // Throws Error when a frame of these sizes breaks the memory budget.
+  static void checkBudget(const LfbOptions& lo, const lfb::LayoutSizes& sizes,
+                          const std::string& what);
   void zeroTables(LfbLayout layout, uint64_t pixels, uint64_t countSlots);
   void bindLfb();
   static void setLfbUniforms(GLuint program, int w, int h, uint64_t cap);
@@ -146,10 +148,16 @@ struct GlRenderer::Impl {
 
   // Capture.cpp
   void capture(const Scene& s, const View& view, const GlRenderOptions& o, GlFrame& frame);
+  // One render of the capture's pass, timed as `stage`; the fill pass of a two-pass layout
+  // zeroes the counts first, as it counts again.
+  void captureRender(const Scene& s, const View& view, const GlRenderOptions& o, int pass,
+                     std::vector<StageTime>& stages, const char* stage);
 
   // Resolve.cpp and one file per path.
   void resolve(glm::vec4 background, const GlRenderOptions& o, GlFrame& frame);
-  void setResolveUniforms(GLuint program, const gl::ResolveJob& job);
+  // The resolve program for this job and MAX_FRAGS, its uniforms set, in use.
+  GLuint useResolveProgram(const gl::ResolveJob& job, uint32_t maxFrags, GlResolveStage stage,
+                           bool list);
   void presortTemplates(const gl::ResolveJob& job, uint32_t peak, ResolveStats& stats);
   void resolveFragmentBase(const gl::ResolveJob& job, ResolveStats& stats);
   void resolveFragmentBma(const gl::ResolveJob& job, ResolveStats& stats);

@@ -6,7 +6,9 @@
 
 namespace deepimage {
 
-void GlRenderer::Impl::checkBudget(const LfbOptions& lo, uint64_t bytes, const std::string& what) {
+void GlRenderer::Impl::checkBudget(const LfbOptions& lo, const lfb::LayoutSizes& sizes,
+                                   const std::string& what) {
+  const uint64_t bytes = lfb::layoutBytes(sizes, lfb::MemorySide::Gpu);
   if (lo.maxMemoryBytes && bytes > lo.maxMemoryBytes)
     throw Error("the LFB needs " + lfb::formatBytes(bytes) + " for " + what +
                 ", over the --max-memory budget of " + lfb::formatBytes(lo.maxMemoryBytes));
@@ -22,7 +24,7 @@ void GlRenderer::Impl::ensureTables(LfbLayout layout, const LfbOptions& lo, uint
   switch (layout) {
     case LfbLayout::BruteForce:
       checkBudget(
-          lo, pixels * (4 + uint64_t(lo.bruteForceLayers) * 8) + pixels * 4,
+          lo, {.layout = layout, .pixels = pixels, .layers = lo.bruteForceLayers},
           std::to_string(lo.bruteForceLayers) + " layers of " + std::to_string(pixels) + " pixels");
       data.ensure(pixels * lo.bruteForceLayers * 8);
       offsets.ensure(4);
@@ -31,7 +33,8 @@ void GlRenderer::Impl::ensureTables(LfbLayout layout, const LfbOptions& lo, uint
     case LfbLayout::LinkedLists:
       if (capacity >= gl::kNull)
         throw Error("linked-lists LFB: " + std::to_string(capacity) + " nodes do not fit 32 bits");
-      checkBudget(lo, pixels * 8 + capacity * 12, std::to_string(capacity) + " nodes");
+      checkBudget(lo, {.layout = layout, .pixels = pixels, .capacity = capacity},
+                  std::to_string(capacity) + " nodes");
       data.ensure(capacity * 8);
       next.ensure(capacity * 4);
       offsets.ensure(pixels * 4);
@@ -40,7 +43,7 @@ void GlRenderer::Impl::ensureTables(LfbLayout layout, const LfbOptions& lo, uint
       if (capacity >= gl::kNull)
         throw Error("linked-pages LFB: " + std::to_string(capacity) + " pages do not fit 32 bits");
       checkBudget(
-          lo, pixels * 12 + capacity * (4 + uint64_t(lo.pageSize) * 8),
+          lo, {.layout = layout, .pixels = pixels, .pageSize = lo.pageSize, .capacity = capacity},
           std::to_string(capacity) + " pages of " + std::to_string(lo.pageSize) + " fragments");
       data.ensure(capacity * lo.pageSize * 8);
       next.ensure(capacity * 4);

@@ -82,7 +82,10 @@ void GlRenderer::Impl::resolve(glm::vec4 bg, const GlRenderOptions& o, GlFrame& 
   stats.stages.push_back({"read image", lfb::msSince(t)});
 }
 
-void GlRenderer::Impl::setResolveUniforms(GLuint program, const gl::ResolveJob& job) {
+GLuint GlRenderer::Impl::useResolveProgram(const gl::ResolveJob& job, uint32_t maxFrags,
+                                           GlResolveStage stage, bool list) {
+  const GlRenderOptions& o = job.options;
+  const GLuint program = resolveProgram(o.layout, o.lfb, o.resolve, maxFrags, stage, list);
   const glm::vec4 bg = job.background;
   setLfbUniforms(program, job.options.width, job.options.height, capacity);
   glProgramUniform4f(program, glGetUniformLocation(program, "uBackground"), bg.r, bg.g, bg.b, bg.a);
@@ -90,6 +93,8 @@ void GlRenderer::Impl::setResolveUniforms(GLuint program, const gl::ResolveJob& 
     glProgramUniform1f(program, loc, job.options.resolve.earlyExitVisibility);
   if (const GLint loc = glGetUniformLocation(program, "uTiles"); loc >= 0)
     glProgramUniform2ui(program, loc, job.tilesX, job.tilesY);
+  glUseProgram(program);
+  return program;
 }
 
 }  // namespace deepimage

@@ -13,10 +13,7 @@ void GlRenderer::Impl::clearResolveImage(glm::vec4 background) {
 
 void GlRenderer::Impl::resolveComputeBase(const gl::ResolveJob& job, ResolveStats& stats) {
   const GlRenderOptions& o = job.options;
-  const GLuint program =
-      resolveProgram(o.layout, o.lfb, o.resolve, stats.maxFrags, GlResolveStage::Compute, false);
-  setResolveUniforms(program, job);
-  glUseProgram(program);
+  useResolveProgram(job, stats.maxFrags, GlResolveStage::Compute, false);
   timer->begin(stats.stages, "sort + composite");
   clearResolveImage(job.background);
   glDispatchCompute(GLuint((o.width + 7) / 8), GLuint((o.height + 7) / 8), 1);

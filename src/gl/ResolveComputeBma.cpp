@@ -28,13 +28,10 @@ void GlRenderer::Impl::resolveComputeBma(const gl::ResolveJob& job, ResolveStats
   for (uint32_t i = 0; i < intervals.size(); ++i) {
     if (!intervals[i]) continue;
     const GLuint program =
-        resolveProgram(o.layout, o.lfb, o.resolve, std::min(bmaIntervalMax(i), job.cap),
-                       GlResolveStage::Compute, true);
-    setResolveUniforms(program, job);
+        useResolveProgram(job, std::min(bmaIntervalMax(i), job.cap), GlResolveStage::Compute, true);
     glProgramUniform1ui(program, glGetUniformLocation(program, "uListBegin"), begins[i]);
     glProgramUniform1ui(program, glGetUniformLocation(program, "uListCount"),
                         uint32_t(intervals[i]));
-    glUseProgram(program);
     gl::dispatchLinear((intervals[i] + 63) / 64);
   }
   timer->end();

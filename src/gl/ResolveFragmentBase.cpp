@@ -5,11 +5,7 @@
 namespace deepimage {
 
 void GlRenderer::Impl::resolveFragmentBase(const gl::ResolveJob& job, ResolveStats& stats) {
-  const GlRenderOptions& o = job.options;
-  const GLuint program =
-      resolveProgram(o.layout, o.lfb, o.resolve, stats.maxFrags, GlResolveStage::Fragment, false);
-  setResolveUniforms(program, job);
-  glUseProgram(program);
+  useResolveProgram(job, stats.maxFrags, GlResolveStage::Fragment, false);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDisable(GL_STENCIL_TEST);
   timer->begin(stats.stages, "sort + composite");

@@ -36,11 +36,7 @@ void GlRenderer::Impl::resolveFragmentBma(const gl::ResolveJob& job, ResolveStat
   glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
   for (uint32_t i = 0; i < intervals.size(); ++i) {
     if (!intervals[i]) continue;
-    const GLuint program =
-        resolveProgram(o.layout, o.lfb, o.resolve, std::min(bmaIntervalMax(i), job.cap),
-                       GlResolveStage::Fragment, false);
-    setResolveUniforms(program, job);
-    glUseProgram(program);
+    useResolveProgram(job, std::min(bmaIntervalMax(i), job.cap), GlResolveStage::Fragment, false);
     glStencilFunc(GL_EQUAL, GLint(i + 1), 0xff);
     drawFullscreen();
   }

@@ -16,8 +16,9 @@ BruteForceLfb::BruteForceLfb(const LfbOptions& options)
 
 void BruteForceLfb::zeroTables() {
   const size_t pixels = pixelCount();
-  checkBudget(pixels * (sizeof(uint32_t) + uint64_t(mLayers) * sizeof(Fragment)),
-              std::to_string(mLayers) + " layers of " + std::to_string(pixels) + " pixels");
+  checkBudget(
+      layoutBytes({.layout = layout(), .pixels = pixels, .layers = mLayers}, MemorySide::Cpu),
+      std::to_string(mLayers) + " layers of " + std::to_string(pixels) + " pixels");
   mCounts.resize(pixels);
   mData.resize(pixels * mLayers);
   mCounts.fill(0);
@@ -64,13 +65,8 @@ void BruteForceLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   out.insert(out.end(), f, f + count(pixel));
 }
 
-std::vector<MemoryPart> BruteForceLfb::memoryFor(uint32_t fragmentBytes) const {
-  return layoutMemory({.layout = layout(),
-                       .pixels = pixelCount(),
-                       .stored = mStored,
-                       .fragmentBytes = fragmentBytes,
-                       .layers = mLayers},
-                      MemorySide::Cpu);
+LayoutSizes BruteForceLfb::layoutSizes() const {
+  return {.layout = layout(), .pixels = pixelCount(), .stored = mStored, .layers = mLayers};
 }
 
 uint32_t BruteForceLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

@@ -19,7 +19,7 @@ class BruteForceLfb final : public LfbBase {
     return reinterpret_cast<uint64_t*>(mData.data() + pixel * mLayers);
   }
   uint64_t fragmentCount() const override { return mStored; }
-  std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
+  LayoutSizes layoutSizes() const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
   void finishCapture(LfbStats& stats) override;
 

@@ -57,9 +57,13 @@ void CoalescedLfb::afterPass(int pass) {
   mCounts.fill(0);
   addStage("block max + prefix scan", msSince(start));
   start = Clock::now();
-  checkBudget(
-      mCounts.size() * sizeof(uint32_t) + blocks * sizeof(uint32_t) + mSlots * sizeof(Fragment),
-      std::to_string(mTotal) + " fragments padded to " + std::to_string(mSlots));
+  checkBudget(layoutBytes({.layout = layout(),
+                           .pixels = pixelCount(),
+                           .stored = mTotal,
+                           .countSlots = mCounts.size(),
+                           .slots = mSlots},
+                          MemorySide::Cpu),
+              std::to_string(mTotal) + " fragments padded to " + std::to_string(mSlots));
   mData.resize(mSlots);
   addStage("allocate", msSince(start));
 }
@@ -77,14 +81,12 @@ void CoalescedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   for (uint32_t i = 0, n = mCounts[q]; i < n; ++i) out.push_back(f[size_t(i) * kBlockPixels]);
 }
 
-std::vector<MemoryPart> CoalescedLfb::memoryFor(uint32_t fragmentBytes) const {
-  return layoutMemory({.layout = layout(),
-                       .pixels = pixelCount(),
-                       .stored = mTotal,
-                       .fragmentBytes = fragmentBytes,
-                       .countSlots = mCounts.size(),
-                       .slots = mSlots},
-                      MemorySide::Cpu);
+LayoutSizes CoalescedLfb::layoutSizes() const {
+  return {.layout = layout(),
+          .pixels = pixelCount(),
+          .stored = mTotal,
+          .countSlots = mCounts.size(),
+          .slots = mSlots};
 }
 
 uint32_t CoalescedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

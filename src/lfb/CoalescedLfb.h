@@ -21,7 +21,7 @@ class CoalescedLfb final : public LfbBase {
   void load(size_t pixel, std::vector<Fragment>& out) const override;
   uint32_t loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const override;
   uint64_t fragmentCount() const override { return mTotal; }
-  std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
+  LayoutSizes layoutSizes() const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
   void countRuns(int pass, std::span<const PixelRun> runs) override;
   void finishCapture(LfbStats& stats) override;

@@ -57,6 +57,12 @@ std::vector<MemoryPart> layoutMemory(const LayoutSizes& s, MemorySide side) {
   return m;
 }
 
+uint64_t layoutBytes(const LayoutSizes& sizes, MemorySide side) {
+  uint64_t sum = 0;
+  for (const MemoryPart& p : layoutMemory(sizes, side)) sum += p.bytes;
+  return sum;
+}
+
 uint64_t coalescedCountSlots(int width, int height) {
   const TiledViewport tiled(width, height);
   return (tiled.pixels() + kBlockPixels - 1) / kBlockPixels * kBlockPixels;

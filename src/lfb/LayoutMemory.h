@@ -30,6 +30,9 @@ struct LayoutSizes {
 // The parts, in the order both backends report them.
 std::vector<MemoryPart> layoutMemory(const LayoutSizes& sizes, MemorySide side);
 
+// All the parts together: what an allocation of these sizes takes (the memory budget's measure).
+uint64_t layoutBytes(const LayoutSizes& sizes, MemorySide side);
+
 // The coalesced LFB's count entries: a count per tiled pixel, padded to whole blocks.
 uint64_t coalescedCountSlots(int width, int height);
 

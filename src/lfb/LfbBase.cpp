@@ -45,6 +45,12 @@ void LfbBase::endPass(int pass) {
   afterPass(pass);
 }
 
+std::vector<MemoryPart> LfbBase::memoryFor(uint32_t fragmentBytes) const {
+  LayoutSizes sizes = layoutSizes();
+  sizes.fragmentBytes = fragmentBytes;
+  return layoutMemory(sizes, MemorySide::Cpu);
+}
+
 void LfbBase::checkBudget(uint64_t bytes, const std::string& what) const {
   if (mOptions.maxMemoryBytes && bytes > mOptions.maxMemoryBytes)
     throw Error(std::string(toString(layout())) + " LFB needs " + formatBytes(bytes) + " for " +

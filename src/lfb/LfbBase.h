@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "deepimage/Lfb.h"
+#include "lfb/LayoutMemory.h"
 
 namespace deepimage::lfb {
 
@@ -24,12 +25,16 @@ class LfbBase : public Lfb {
   void prepare(int width, int height, std::vector<StageTime>& stages) override;
   void beginPass(int pass, int width, int height) override;
   void endPass(int pass) override;
+  // The layout's parts from its sizes (LayoutMemory.h), as the GL backend reports them too.
+  std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const final;
 
  protected:
   // Zeroes the tables for a new frame (the "zero tables" stage).
   virtual void zeroTables() = 0;
   // Work between a pass and the next (prefix sums, allocation); records its own stages.
   virtual void afterPass(int /*pass*/) {}
+  // The frame's sizes, for its memory table.
+  virtual LayoutSizes layoutSizes() const = 0;
   virtual const char* passName(int pass) const { return pass == 0 ? "main render" : "render"; }
 
   void addStage(std::string name, double ms) { mStages->push_back({std::move(name), ms}); }

@@ -47,8 +47,9 @@ void LinearizedLfb::afterPass(int pass) {
   mTotal = exclusivePrefixSum(mOffsets.data(), mOffsets.size());
   addStage("prefix sums", msSince(start));
   start = Clock::now();
-  checkBudget(pixelCount() * sizeof(uint32_t) + mTotal * sizeof(Fragment),
-              std::to_string(mTotal) + " fragments");
+  checkBudget(
+      layoutBytes({.layout = layout(), .pixels = pixelCount(), .stored = mTotal}, MemorySide::Cpu),
+      std::to_string(mTotal) + " fragments");
   mData.resize(mTotal);
   addStage("allocate", msSince(start));
 }
@@ -67,12 +68,8 @@ void LinearizedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   out.insert(out.end(), mData.data() + begin(pixel), mData.data() + end(pixel));
 }
 
-std::vector<MemoryPart> LinearizedLfb::memoryFor(uint32_t fragmentBytes) const {
-  return layoutMemory({.layout = layout(),
-                       .pixels = pixelCount(),
-                       .stored = mTotal,
-                       .fragmentBytes = fragmentBytes},
-                      MemorySide::Cpu);
+LayoutSizes LinearizedLfb::layoutSizes() const {
+  return {.layout = layout(), .pixels = pixelCount(), .stored = mTotal};
 }
 
 uint32_t LinearizedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

@@ -24,7 +24,7 @@ class LinearizedLfb final : public LfbBase {
     return reinterpret_cast<uint64_t*>(mData.data() + begin(pixel));
   }
   uint64_t fragmentCount() const override { return mTotal; }
-  std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
+  LayoutSizes layoutSizes() const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
   void countRuns(int pass, std::span<const PixelRun> runs) override;
   void finishCapture(LfbStats& stats) override;

@@ -11,8 +11,9 @@ void LinkedListLfb::allocate(uint64_t nodes) {
   if (nodes >= kNull)
     throw Error("linked-lists LFB: " + std::to_string(nodes) +
                 " fragments do not fit 32-bit node pointers");
-  checkBudget(pixelCount() * sizeof(uint32_t) + nodes * (sizeof(uint32_t) + sizeof(Fragment)),
-              std::to_string(nodes) + " fragments");
+  checkBudget(
+      layoutBytes({.layout = layout(), .pixels = pixelCount(), .capacity = nodes}, MemorySide::Cpu),
+      std::to_string(nodes) + " fragments");
   mNext.resize(nodes);
   mData.resize(nodes);
   mCapacity = nodes;
@@ -68,13 +69,8 @@ void LinkedListLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   for (uint32_t node = mHeads[pixel]; node != kNull; node = mNext[node]) out.push_back(mData[node]);
 }
 
-std::vector<MemoryPart> LinkedListLfb::memoryFor(uint32_t fragmentBytes) const {
-  return layoutMemory({.layout = layout(),
-                       .pixels = pixelCount(),
-                       .stored = mUsed,
-                       .fragmentBytes = fragmentBytes,
-                       .capacity = mCapacity},
-                      MemorySide::Cpu);
+LayoutSizes LinkedListLfb::layoutSizes() const {
+  return {.layout = layout(), .pixels = pixelCount(), .stored = mUsed, .capacity = mCapacity};
 }
 
 uint32_t LinkedListLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

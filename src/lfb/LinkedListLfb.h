@@ -18,7 +18,7 @@ class LinkedListLfb final : public LfbBase {
   void load(size_t pixel, std::vector<Fragment>& out) const override;
   uint32_t loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const override;
   uint64_t fragmentCount() const override { return mUsed; }
-  std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const override;
+  LayoutSizes layoutSizes() const override;
   void capture(int pass, std::span<const PixelFragment> batch) override;
   bool needsRerender() override;
   void finishCapture(LfbStats& stats) override;

@@ -17,9 +17,11 @@ LinkedPagesLfb::LinkedPagesLfb(const LfbOptions& options)
 void LinkedPagesLfb::allocate(uint64_t pages) {
   if (pages >= kNull)
     throw Error("linked-pages LFB: " + std::to_string(pages) + " pages do not fit 32 bits");
-  checkBudget(pixelCount() * 3 * sizeof(uint32_t) +
-                  pages * (sizeof(uint32_t) + mPageSize * sizeof(Fragment)),
-              std::to_string(pages) + " pages of " + std::to_string(mPageSize) + " fragments");
+  checkBudget(
+      layoutBytes(
+          {.layout = layout(), .pixels = pixelCount(), .pageSize = mPageSize, .capacity = pages},
+          MemorySide::Cpu),
+      std::to_string(pages) + " pages of " + std::to_string(mPageSize) + " fragments");
   mNext.resize(pages);
   mData.resize(pages * mPageSize);
   mCapacityPages = pages;
@@ -91,15 +93,13 @@ void LinkedPagesLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   }
 }
 
-std::vector<MemoryPart> LinkedPagesLfb::memoryFor(uint32_t fragmentBytes) const {
-  return layoutMemory({.layout = layout(),
-                       .pixels = pixelCount(),
-                       .stored = mUsed,
-                       .fragmentBytes = fragmentBytes,
-                       .pageSize = mPageSize,
-                       .capacity = mCapacityPages,
-                       .pagesUsed = std::min<uint64_t>(mPageCounter.load(), mCapacityPages)},
-                      MemorySide::Cpu);
+LayoutSizes LinkedPagesLfb::layoutSizes() const {
+  return {.layout = layout(),
+          .pixels = pixelCount(),
+          .stored = mUsed,
+          .pageSize = mPageSize,
+          .capacity = mCapacityPages,
+          .pagesUsed = std::min<uint64_t>(mPageCounter.load(), mCapacityPages)};
 }
 
 uint32_t LinkedPagesLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {
