@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "deepimage/Fragment.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/Rasterizer.h"
 #include "deepimage/Technique.h"
@@ -104,6 +105,9 @@ static_assert(SHADING_UV == int(Shading::Uv));
 static_assert(SHADING_NORMAL == int(Shading::Normal));
 static_assert(COMPOSITE_OVER == int(CompositeOperator::Over));
 static_assert(COMPOSITE_UNDER == int(CompositeOperator::Under));
+// A fragment is a uvec2 in GLSL (lfbData, exportData; x = RGBA8, y = depth): the CPU's Fragment.
+static_assert(sizeof(Fragment) == 8 && offsetof(Fragment, rgba) == 0 &&
+              offsetof(Fragment, depth) == 4);
 // std430: uint and uint[] members at 4-byte strides, no padding.
 static_assert(offsetof(CountSummary, overCap) == 12);
 static_assert(offsetof(CountSummary, stored) == 16);
