@@ -33,6 +33,7 @@ add_executable(deepimage_tests
   GlBackendTest.cpp
   GlShaderTest.cpp
   GlCliTest.cpp
+  LayoutMemoryTest.cpp
   ImageCompareTest.cpp
   ConnectivityTest.cpp
   RaycastPrimitivesTest.cpp

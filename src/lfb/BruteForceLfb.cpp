@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 
 namespace deepimage::lfb {
 
@@ -15,9 +16,13 @@ BruteForceLfb::BruteForceLfb(const LfbOptions& options)
 
 void BruteForceLfb::zeroTables() {
   const size_t pixels = pixelCount();
-  const uint64_t perFragment = sizeof(Fragment) + (mGeometry ? sizeof(uint32_t) : 0);
-  checkBudget(pixels * (sizeof(uint32_t) + uint64_t(mLayers) * perFragment),
-              std::to_string(mLayers) + " layers of " + std::to_string(pixels) + " pixels");
+  checkBudget(
+      layoutBytes({.layout = layout(),
+                   .pixels = pixels,
+                   .layers = mLayers,
+                   .normalSlots = mGeometry ? pixels * mLayers : 0},
+                  MemorySide::Cpu),
+      std::to_string(mLayers) + " layers of " + std::to_string(pixels) + " pixels");
   mCounts.resize(pixels);
   mData.resize(pixels * mLayers);
   if (mGeometry) mNormals.resize(pixels * mLayers);
@@ -93,13 +98,12 @@ void BruteForceLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   out.insert(out.end(), f, f + count(pixel));
 }
 
-std::vector<MemoryPart> BruteForceLfb::memoryFor(uint32_t fragmentBytes) const {
-  const uint64_t pixels = pixelCount();
-  const uint64_t slots = pixels * mLayers;
-  return withNormals({{"fragment data", mStored * fragmentBytes},
-                      {"unused layers", (slots - mStored) * fragmentBytes},
-                      {"counts", pixels * sizeof(uint32_t)}},
-                     slots);
+LayoutSizes BruteForceLfb::layoutSizes() const {
+  return {.layout = layout(),
+          .pixels = pixelCount(),
+          .stored = mStored,
+          .layers = mLayers,
+          .normalSlots = mGeometry ? pixelCount() * mLayers : 0};
 }
 
 uint32_t BruteForceLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

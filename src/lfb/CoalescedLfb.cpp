@@ -5,13 +5,14 @@
 #include <algorithm>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 #include "lfb/PrefixSum.h"
 
 namespace deepimage::lfb {
 
 void CoalescedLfb::zeroTables() {
   mViewport = TiledViewport(mWidth, mHeight);
-  const uint64_t slots = (mViewport.pixels() + kBlockPixels - 1) / kBlockPixels * kBlockPixels;
+  const uint64_t slots = coalescedCountSlots(mWidth, mHeight);
   mCounts.resize(slots);
   mCounts.fill(0);
   mBlockOffsets.resize(slots / kBlockPixels);
@@ -77,8 +78,13 @@ void CoalescedLfb::afterPass(int pass) {
   mCounts.fill(0);
   addStage("block max + prefix scan", msSince(start));
   start = Clock::now();
-  checkBudget(mCounts.size() * sizeof(uint32_t) + blocks * sizeof(uint32_t) +
-                  mSlots * (sizeof(Fragment) + (mGeometry ? sizeof(uint32_t) : 0)),
+  checkBudget(layoutBytes({.layout = layout(),
+                           .pixels = pixelCount(),
+                           .stored = mTotal,
+                           .countSlots = mCounts.size(),
+                           .slots = mSlots,
+                           .normalSlots = mGeometry ? mSlots : 0},
+                          MemorySide::Cpu),
               std::to_string(mTotal) + " fragments padded to " + std::to_string(mSlots));
   mData.resize(mSlots);
   if (mGeometry) mNormals.resize(mSlots);
@@ -98,12 +104,13 @@ void CoalescedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   for (uint32_t i = 0, n = mCounts[q]; i < n; ++i) out.push_back(f[size_t(i) * kBlockPixels]);
 }
 
-std::vector<MemoryPart> CoalescedLfb::memoryFor(uint32_t fragmentBytes) const {
-  return withNormals({{"fragment data", mTotal * fragmentBytes},
-                      {"block padding", (mSlots - mTotal) * fragmentBytes},
-                      {"counts", mCounts.size() * sizeof(uint32_t)},
-                      {"block offsets", mBlockOffsets.size() * sizeof(uint32_t)}},
-                     mSlots);
+LayoutSizes CoalescedLfb::layoutSizes() const {
+  return {.layout = layout(),
+          .pixels = pixelCount(),
+          .stored = mTotal,
+          .countSlots = mCounts.size(),
+          .slots = mSlots,
+          .normalSlots = mGeometry ? mSlots : 0};
 }
 
 uint32_t CoalescedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

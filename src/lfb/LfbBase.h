@@ -6,6 +6,7 @@
 
 #include "deepimage/Lfb.h"
 #include "util/Timing.h"
+#include "lfb/LayoutMemory.h"
 
 namespace deepimage::lfb {
 
@@ -21,23 +22,22 @@ class LfbBase : public Lfb {
   void prepare(int width, int height, std::vector<StageTime>& stages) override;
   void beginPass(int pass, int width, int height) override;
   void endPass(int pass) override;
+  // The layout's parts from its sizes (LayoutMemory.h), as the GL backend reports them too.
+  std::vector<MemoryPart> memoryFor(uint32_t fragmentBytes) const final;
 
  protected:
   // Zeroes the tables for a new frame (the "zero tables" stage).
   virtual void zeroTables() = 0;
   // Work between a pass and the next (prefix sums, allocation); records its own stages.
   virtual void afterPass(int /*pass*/) {}
+  // The frame's sizes, for its memory table.
+  virtual LayoutSizes layoutSizes() const = 0;
   virtual const char* passName(int pass) const { return pass == 0 ? "main render" : "render"; }
 
   void addStage(std::string name, double ms) { mStages->push_back({std::move(name), ms}); }
   // Throws Error when allocating `bytes` in all would break the budget.
   void checkBudget(uint64_t bytes, const std::string& what) const;
   uint64_t sumCounts(const uint32_t* counts, size_t n) const;
-  // The memory parts, with the normals of a geometry capture (4 bytes per slot) when on.
-  std::vector<MemoryPart> withNormals(std::vector<MemoryPart> parts, uint64_t slots) const {
-    if (mGeometry) parts.push_back({"normals", slots * sizeof(uint32_t)});
-    return parts;
-  }
 
   LfbOptions mOptions;
   std::vector<StageTime>* mStages = nullptr;

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 #include "lfb/PrefixSum.h"
 
 namespace deepimage::lfb {
@@ -62,9 +63,13 @@ void LinearizedLfb::afterPass(int pass) {
   mTotal = exclusivePrefixSum(mOffsets.data(), mOffsets.size());
   addStage("prefix sums", msSince(start));
   start = Clock::now();
-  checkBudget(pixelCount() * sizeof(uint32_t) +
-                  mTotal * (sizeof(Fragment) + (mGeometry ? sizeof(uint32_t) : 0)),
-              std::to_string(mTotal) + " fragments");
+  checkBudget(
+      layoutBytes({.layout = layout(),
+                   .pixels = pixelCount(),
+                   .stored = mTotal,
+                   .normalSlots = mGeometry ? mTotal : 0},
+                  MemorySide::Cpu),
+      std::to_string(mTotal) + " fragments");
   mData.resize(mTotal);
   if (mGeometry) mNormals.resize(mTotal);
   addStage("allocate", msSince(start));
@@ -84,10 +89,11 @@ void LinearizedLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   out.insert(out.end(), mData.data() + begin(pixel), mData.data() + end(pixel));
 }
 
-std::vector<MemoryPart> LinearizedLfb::memoryFor(uint32_t fragmentBytes) const {
-  return withNormals(
-      {{"fragment data", mTotal * fragmentBytes}, {"offsets", pixelCount() * sizeof(uint32_t)}},
-      mTotal);
+LayoutSizes LinearizedLfb::layoutSizes() const {
+  return {.layout = layout(),
+          .pixels = pixelCount(),
+          .stored = mTotal,
+          .normalSlots = mGeometry ? mTotal : 0};
 }
 
 uint32_t LinearizedLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

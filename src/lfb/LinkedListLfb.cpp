@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 
 namespace deepimage::lfb {
 
@@ -10,9 +11,12 @@ void LinkedListLfb::allocate(uint64_t nodes) {
   if (nodes >= kNull)
     throw Error("linked-lists LFB: " + std::to_string(nodes) +
                 " fragments do not fit 32-bit node pointers");
-  const uint64_t normal = mGeometry ? sizeof(uint32_t) : 0;
   checkBudget(
-      pixelCount() * sizeof(uint32_t) + nodes * (sizeof(uint32_t) + sizeof(Fragment) + normal),
+      layoutBytes({.layout = layout(),
+                   .pixels = pixelCount(),
+                   .capacity = nodes,
+                   .normalSlots = mGeometry ? nodes : 0},
+                  MemorySide::Cpu),
       std::to_string(nodes) + " fragments");
   mNext.resize(nodes);
   mData.resize(nodes);
@@ -89,13 +93,12 @@ void LinkedListLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   for (uint32_t node = mHeads[pixel]; node != kNull; node = mNext[node]) out.push_back(mData[node]);
 }
 
-std::vector<MemoryPart> LinkedListLfb::memoryFor(uint32_t fragmentBytes) const {
-  const uint64_t spare = mCapacity - mUsed;
-  return withNormals({{"fragment data", mUsed * fragmentBytes},
-                      {"next pointers", mUsed * sizeof(uint32_t)},
-                      {"head pointers", pixelCount() * sizeof(uint32_t)},
-                      {"unused allocation", spare * (fragmentBytes + sizeof(uint32_t))}},
-                     mCapacity);
+LayoutSizes LinkedListLfb::layoutSizes() const {
+  return {.layout = layout(),
+          .pixels = pixelCount(),
+          .stored = mUsed,
+          .capacity = mCapacity,
+          .normalSlots = mGeometry ? mCapacity : 0};
 }
 
 uint32_t LinkedListLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {

@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "deepimage/Error.h"
+#include "lfb/LayoutMemory.h"
 
 namespace deepimage::lfb {
 
@@ -16,10 +17,15 @@ LinkedPagesLfb::LinkedPagesLfb(const LfbOptions& options)
 void LinkedPagesLfb::allocate(uint64_t pages) {
   if (pages >= kNull)
     throw Error("linked-pages LFB: " + std::to_string(pages) + " pages do not fit 32 bits");
-  checkBudget(pixelCount() * 3 * sizeof(uint32_t) +
-                  pages * (sizeof(uint32_t) +
-                           mPageSize * (sizeof(Fragment) + (mGeometry ? sizeof(uint32_t) : 0))),
-              std::to_string(pages) + " pages of " + std::to_string(mPageSize) + " fragments");
+  checkBudget(
+      layoutBytes(
+          {.layout = layout(),
+           .pixels = pixelCount(),
+           .pageSize = mPageSize,
+           .capacity = pages,
+           .normalSlots = mGeometry ? uint64_t(pages) * mPageSize : 0},
+          MemorySide::Cpu),
+      std::to_string(pages) + " pages of " + std::to_string(mPageSize) + " fragments");
   mNext.resize(pages);
   mData.resize(pages * mPageSize);
   if (mGeometry) mNormals.resize(pages * mPageSize);
@@ -132,18 +138,14 @@ void LinkedPagesLfb::load(size_t pixel, std::vector<Fragment>& out) const {
   }
 }
 
-std::vector<MemoryPart> LinkedPagesLfb::memoryFor(uint32_t fragmentBytes) const {
-  const uint64_t pagesUsed = std::min<uint64_t>(mPageCounter.load(), mCapacityPages);
-  const uint64_t pixels = pixelCount();
-  return withNormals({{"fragment data", mUsed * fragmentBytes},
-                      {"page padding", (pagesUsed * mPageSize - mUsed) * fragmentBytes},
-                      {"next pointers", pagesUsed * sizeof(uint32_t)},
-                      {"head pointers", pixels * sizeof(uint32_t)},
-                      {"counts", pixels * sizeof(uint32_t)},
-                      {"semaphores", pixels * sizeof(uint32_t)},
-                      {"unused allocation", (mCapacityPages - pagesUsed) *
-                                                (mPageSize * fragmentBytes + sizeof(uint32_t))}},
-                     mCapacityPages * mPageSize);
+LayoutSizes LinkedPagesLfb::layoutSizes() const {
+  return {.layout = layout(),
+          .pixels = pixelCount(),
+          .stored = mUsed,
+          .pageSize = mPageSize,
+          .capacity = mCapacityPages,
+          .pagesUsed = std::min<uint64_t>(mPageCounter.load(), mCapacityPages),
+          .normalSlots = mGeometry ? uint64_t(mCapacityPages) * mPageSize : 0};
 }
 
 uint32_t LinkedPagesLfb::loadKeys(size_t pixel, uint64_t* out, uint32_t capacity) const {
