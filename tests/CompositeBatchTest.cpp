@@ -1,9 +1,11 @@
 // CompositeBatch against overStep, one fragment after another: bit for bit, on every SIMD
-// target this build has and this CPU runs, for empty to long lists, partial and full batches,
-// and lists lying before the first one's (where the batch blends one pixel at a time).
+// target this build has and this CPU runs, for empty to long lists (past kMaxSteps, which
+// add() blends at once), partial and full batches, in any order in memory, and keys
+// overwritten as soon as add() returns (it decodes them then).
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -27,7 +29,8 @@ bool sameBits(const glm::vec4& a, const glm::vec4& b) {
 TEST(CompositeBatch, EqualsOverStepOnEveryTarget) {
   const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
   ASSERT_FALSE(targets.empty());
-  const uint32_t lengths[] = {0, 1, 2, 3, 7, 15, 16, 17, 31, 32, 33, 64, 100, 500};
+  const uint32_t lengths[] = {0,  1,  2,  3,  7,  15,  16,  17,
+                              31, 32, 33, 64, 65, 100, 500, resolve::CompositeBatch::kMaxSteps + 1};
   for (int64_t target : targets) {
     SCOPED_TRACE(hwy::TargetName(target));
     hwy::SetSupportedTargetsForTest(target);
@@ -58,9 +61,12 @@ TEST(CompositeBatch, EqualsOverStepOnEveryTarget) {
       std::vector<glm::vec4> out(pixels, glm::vec4(-1.0f));
       {
         resolve::CompositeBatch batch(background);
+        std::vector<uint64_t> copy;
         for (int q = 0; q < pixels; ++q) {
           const int p = backwards ? pixels - 1 - q : q;
-          batch.add(keys.data() + starts[p], counts[p], &out[p]);
+          copy.assign(keys.begin() + starts[p], keys.begin() + starts[p] + counts[p]);
+          batch.add(copy.data(), counts[p], &out[p]);
+          std::fill(copy.begin(), copy.end(), ~uint64_t(0));  // the batch must not read them now
           if (rng.next() % 11 == 0) batch.flush();
         }
       }
