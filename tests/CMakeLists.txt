@@ -18,6 +18,7 @@ add_executable(deepimage_tests
   CompositeBatchTest.cpp
   ProceduralScenesTest.cpp
   LoaderTest.cpp
+  ObjPlainParserTest.cpp
   TextureTest.cpp
   NormalsTest.cpp
   MeshCacheTest.cpp

@@ -11,6 +11,7 @@
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <map>
@@ -25,6 +26,7 @@
 #include "scene/loaders/LoaderDetail.h"
 #include "scene/loaders/MeshCache.h"
 #include "scene/loaders/MeshNormals.h"
+#include "scene/loaders/ObjPlainParser.h"
 
 namespace deepimage {
 
@@ -89,6 +91,14 @@ class MeshFileLoader {
 
   Scene load() {
     checkStructure();
+    // The plain OBJ subset without assimp (the same scene, several times faster); the rest,
+    // or every OBJ with DEEPIMAGE_OBJ_VIA_ASSIMP=1 (to compare), through assimp.
+    if (mObj && !std::getenv("DEEPIMAGE_OBJ_VIA_ASSIMP"))
+      if (std::optional<detail::PlainObj> plain = detail::readPlainObj(mPath, mBytes)) {
+        mBytes = {};
+        return loadPlain(*plain);
+      }
+    mBytes = {};
     Assimp::Importer importer;
     // Point and line primitives are kept (no SortByPType) so that they can be reported.
     // Missing normals are made here (MeshNormals.h), not by assimp's GenSmoothNormals, whose
@@ -125,7 +135,8 @@ class MeshFileLoader {
     if (ext != ".obj" && ext != ".ply" && ext != ".gltf" && ext != ".glb")
       fail("unsupported extension '" + mPath.extension().string() +
            "' (expected .obj, .ply, .gltf or .glb; .json for scenes)");
-    const std::string bytes = detail::readFileBytes(mPath);
+    mBytes = detail::readFileBytes(mPath);
+    const std::string& bytes = mBytes;
     if (bytes.empty()) fail("empty file");
     if (ext == ".obj") detail::checkObjFile(mPath, bytes);
     if (ext == ".ply") detail::checkPlyFile(mPath, bytes);
@@ -169,38 +180,62 @@ class MeshFileLoader {
 
   // ---- materials and textures ----
 
+  // A material as a file gives it, before the rules of addMaterials.
+  struct SourceMaterial {
+    std::string name;
+    glm::vec4 diffuse{1.0f};  // alpha: glTF's coverage
+    float opacity = 1.0f;
+    bool hasTexture = false;
+    std::string texture;  // its name (assimp may give an empty one)
+  };
+
   void convertMaterials(const aiScene& ai) {
-    std::vector<unsigned> textureAlone;  // materials with colour 0 beside a texture
+    std::vector<SourceMaterial> sources;
     for (unsigned i = 0; i < ai.mNumMaterials; ++i) {
       const aiMaterial& m = *ai.mMaterials[i];
-      Material mat;
+      SourceMaterial& src = sources.emplace_back();
       aiString name;
-      mat.name = m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS ? name.C_Str() : "";
-      if (mat.name.empty()) mat.name = "material" + std::to_string(i);
-
+      src.name = m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS ? name.C_Str() : "";
       // glTF's base colour factor and OBJ's Kd both arrive as the diffuse colour. Its alpha is
       // glTF's coverage, which assimp also reports as the opacity: count it once.
       aiColor4D diffuse(1.0f, 1.0f, 1.0f, 1.0f);
       if (m.Get(AI_MATKEY_BASE_COLOR, diffuse) != AI_SUCCESS)
         m.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
-      mat.baseColor = glm::clamp(glm::vec4(diffuse.r, diffuse.g, diffuse.b, 1.0f), 0.0f, 1.0f);
-      // Material colours are sRGB here as everywhere (shading decodes them); glTF's factor is
-      // linear by its specification, so it is encoded to come back as given.
-      if (mGltf)
-        for (int c = 0; c < 3; ++c)
-          mat.baseColor[c] = float(linearToSrgb(double(mat.baseColor[c])));
+      src.diffuse = glm::vec4(diffuse.r, diffuse.g, diffuse.b, diffuse.a);
       float opacity = diffuse.a;
       m.Get(AI_MATKEY_OPACITY, opacity);
       aiString alphaMode;
       if (m.Get("$mat.gltf.alphaMode", 0, 0, alphaMode) == AI_SUCCESS &&
           std::string(alphaMode.C_Str()) == "OPAQUE")
         opacity = 1.0f;  // glTF: alpha is ignored unless the material asks for blending
-      mat.opacity = std::isfinite(opacity) ? std::clamp(opacity, 0.0f, 1.0f) : 1.0f;
-
+      src.opacity = opacity;
       aiString texPath;
       if (m.GetTexture(aiTextureType_DIFFUSE, 0, &texPath) == AI_SUCCESS ||
           m.GetTexture(aiTextureType_BASE_COLOR, 0, &texPath) == AI_SUCCESS) {
-        mat.diffuseTexture = textureFor(ai, texPath.C_Str(), mat.name);
+        src.hasTexture = true;
+        src.texture = texPath.C_Str();
+      }
+    }
+    addMaterials(sources, &ai);
+  }
+
+  void addMaterials(const std::vector<SourceMaterial>& sources, const aiScene* ai) {
+    std::vector<unsigned> textureAlone;  // materials with colour 0 beside a texture
+    for (unsigned i = 0; i < sources.size(); ++i) {
+      const SourceMaterial& src = sources[i];
+      Material mat;
+      mat.name = src.name;
+      if (mat.name.empty()) mat.name = "material" + std::to_string(i);
+      mat.baseColor = glm::clamp(glm::vec4(glm::vec3(src.diffuse), 1.0f), 0.0f, 1.0f);
+      // Material colours are sRGB here as everywhere (shading decodes them); glTF's factor is
+      // linear by its specification, so it is encoded to come back as given.
+      if (mGltf)
+        for (int c = 0; c < 3; ++c)
+          mat.baseColor[c] = float(linearToSrgb(double(mat.baseColor[c])));
+      const float opacity = src.opacity;
+      mat.opacity = std::isfinite(opacity) ? std::clamp(opacity, 0.0f, 1.0f) : 1.0f;
+      if (src.hasTexture) {
+        mat.diffuseTexture = textureFor(ai, src.texture, mat.name);
         if (glm::vec3(mat.baseColor) == glm::vec3(0.0f)) textureAlone.push_back(i);
       }
       mScene.materials.push_back(std::move(mat));
@@ -237,8 +272,9 @@ class MeshFileLoader {
     for (size_t i = 0; i < mPending.size(); ++i) {
       if (problems[i].empty()) continue;
       failed[mPending[i].slot] = true;
-      warn(mRecord, mPath,
-           "texture of material '" + printable(mPending[i].material) + "' unusable: " + problems[i]);
+      warn(
+          mRecord, mPath,
+          "texture of material '" + printable(mPending[i].material) + "' unusable: " + problems[i]);
     }
     std::vector<Texture> kept;
     for (size_t t = 0; t < mScene.textures.size(); ++t) {
@@ -252,9 +288,9 @@ class MeshFileLoader {
   }
 
   // Each texture is decoded once per file however many materials use it.
-  int32_t textureFor(const aiScene& ai, const std::string& reference, const std::string& material) {
+  int32_t textureFor(const aiScene* ai, const std::string& reference, const std::string& material) {
     if (reference.empty()) return -1;
-    if (const aiTexture* embedded = ai.GetEmbeddedTexture(reference.c_str()))
+    if (const aiTexture* embedded = ai ? ai->GetEmbeddedTexture(reference.c_str()) : nullptr)
       return embeddedTexture(*embedded, reference);
 
     fs::path resolved = resolveTexture(reference);
@@ -352,28 +388,23 @@ class MeshFileLoader {
       mesh.positions.resize(src.mNumVertices);
       for (unsigned v = 0; v < src.mNumVertices; ++v) {
         const aiVector3D& p = src.mVertices[v];
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-          fail(where + ": vertex " + std::to_string(v) + " has a non-finite position");
         mesh.positions[v] = glm::vec3(p.x, p.y, p.z);
       }
       if (src.mNormals) {
         mesh.normals.resize(src.mNumVertices);
         for (unsigned v = 0; v < src.mNumVertices; ++v) {
           const aiVector3D& n = src.mNormals[v];
-          // Degenerate triangles give zero or NaN normals: leave those to the flat fallback.
-          const glm::vec3 g(n.x, n.y, n.z);
-          const float len = glm::length(g);
-          mesh.normals[v] = (std::isfinite(len) && len > 0.0f) ? g / len : glm::vec3(0, 0, 1);
+          mesh.normals[v] = glm::vec3(n.x, n.y, n.z);
         }
       }
       if (src.HasTextureCoords(0)) {
         mesh.uvs.resize(src.mNumVertices);
         for (unsigned v = 0; v < src.mNumVertices; ++v) {
           const aiVector3D& t = src.mTextureCoords[0][v];
-          mesh.uvs[v] =
-              (std::isfinite(t.x) && std::isfinite(t.y)) ? glm::vec2(t.x, t.y) : glm::vec2(0.0f);
+          mesh.uvs[v] = glm::vec2(t.x, t.y);
         }
       }
+      checkAttributes(mesh, where);
       size_t notTriangles = 0;
       mesh.indices.reserve(static_cast<size_t>(src.mNumFaces) * 3);
       for (unsigned f = 0; f < src.mNumFaces; ++f) {
@@ -393,12 +424,75 @@ class MeshFileLoader {
       if (notTriangles)
         fail(where + ": " + std::to_string(notTriangles) +
              " faces with fewer than 3 vertices (points or lines); only triangles render");
-      // Assimp's OBJ reader gives every face corner its own vertex; PLY and glTF are indexed
-      // already (joining cost seconds on the 871k-triangle dragon for nothing).
-      if (mObj) detail::weldIdenticalVertices(mesh);
-      if (!src.mNormals) detail::generateNormals(mesh);
+      finishMesh(mesh, src.mNormals != nullptr);
       mScene.meshes.push_back(std::move(mesh));
     }
+  }
+
+  // Positions must be finite; zero or NaN normals (degenerate triangles) become +z, for the
+  // flat fallback; non-finite uvs become 0.
+  void checkAttributes(Mesh& mesh, const std::string& where) const {
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      const glm::vec3& p = mesh.positions[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        fail(where + ": vertex " + std::to_string(v) + " has a non-finite position");
+    }
+    for (glm::vec3& n : mesh.normals) {
+      const float len = glm::length(n);
+      n = (std::isfinite(len) && len > 0.0f) ? n / len : glm::vec3(0, 0, 1);
+    }
+    for (glm::vec2& t : mesh.uvs)
+      if (!std::isfinite(t.x) || !std::isfinite(t.y)) t = glm::vec2(0.0f);
+  }
+
+  // Assimp's OBJ reader gives every face corner its own vertex; PLY and glTF are indexed
+  // already (joining cost seconds on the 871k-triangle dragon for nothing).
+  void finishMesh(Mesh& mesh, bool hadNormals) const {
+    if (mObj) detail::weldIdenticalVertices(mesh);
+    if (!hadNormals) detail::generateNormals(mesh);
+  }
+
+  // ---- the plain OBJ subset (ObjPlainParser.h) ----
+
+  Scene loadPlain(detail::PlainObj& plain) {
+    mScene.name = mPath.stem().string();
+    std::vector<SourceMaterial> sources;
+    for (const detail::PlainObjMaterial& m : plain.materials)
+      sources.push_back({m.name, glm::vec4(m.diffuse, 1.0f), m.opacity, !m.diffuseTexture.empty(),
+                         m.diffuseTexture});
+    addMaterials(sources, nullptr);
+    mScene.meshes.resize(plain.meshes.size());
+    // Each mesh on its own: the checks, the weld and (without normals) their generation.
+    std::vector<std::exception_ptr> failures(plain.meshes.size());
+    tbb::parallel_for(size_t(0), plain.meshes.size(), [&](size_t i) {
+      try {
+        detail::PlainObjMesh& src = plain.meshes[i];
+        Mesh& mesh = mScene.meshes[i];
+        mesh.name = std::move(src.name);
+        mesh.material = std::min(src.material, static_cast<uint32_t>(mScene.materials.size() - 1));
+        mesh.positions = std::move(src.positions);
+        mesh.normals = std::move(src.normals);
+        mesh.uvs = std::move(src.uvs);
+        const bool hadNormals = !mesh.normals.empty();
+        mesh.indices.resize(mesh.positions.size());
+        for (size_t k = 0; k < mesh.indices.size(); ++k) mesh.indices[k] = uint32_t(k);
+        checkAttributes(mesh, "mesh " + std::to_string(i) + " '" + printable(mesh.name, 80) + "'");
+        finishMesh(mesh, hadNormals);
+      } catch (...) {
+        failures[i] = std::current_exception();
+      }
+    });
+    for (const std::exception_ptr& f : failures)
+      if (f) std::rethrow_exception(f);
+    for (uint32_t i = 0; i < mScene.meshes.size(); ++i) {
+      if (!detail::placesFinitely(mScene.meshes[i], glm::mat4(1.0f)))
+        fail("node '" + printable(mScene.meshes[i].name, 80) +
+             "': its transform takes the mesh's positions out of the float range");
+      mScene.instances.push_back({i, glm::mat4(1.0f), std::nullopt});
+    }
+    if (mScene.triangleCount() == 0) fail("no triangles");
+    mScene.views.push_back(mScene.framingView());
+    return std::move(mScene);
   }
 
   void walkNodes(const aiScene& ai, const aiNode& node, const glm::mat4& parent) {
@@ -420,6 +514,7 @@ class MeshFileLoader {
   fs::path mFolder;
   bool mGltf;
   bool mObj;
+  std::string mBytes;  // the file, from checkStructure until it is parsed
   Scene mScene;
   std::map<std::string, int32_t> mTextureByPath;
   struct PendingTexture {

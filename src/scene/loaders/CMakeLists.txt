@@ -5,6 +5,7 @@ target_sources(deepimage_lib PRIVATE
   MeshCache.cpp
   MeshNormals.cpp
   ObjCheck.cpp
+  ObjPlainParser.cpp
   PlyCheck.cpp
   ReferencedFiles.cpp
   TextureLoader.cpp)
