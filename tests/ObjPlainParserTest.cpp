@@ -204,6 +204,34 @@ TEST_F(ObjPlainParserTest, OutsideTheSubsetIsLeftToAssimp) {
   EXPECT_TRUE(accepted(write("ok.obj", head + "o a\nusemtl a\nf 1 2 3\n")));
 }
 
+// Textures decode while the OBJ is read (prefetchTextures): one that fails still warns as
+// before, after the load, and leaves its material untextured; a good one is used.
+TEST_F(ObjPlainParserTest, PrefetchedTexturesWarnAndLoadAsBefore) {
+  writePng("good.png");
+  write("broken.png", "not a png at all");
+  write("t.mtl", "newmtl b\nKd 1 1 1\nmap_Kd broken.png\nnewmtl g\nKd 1 1 1\nmap_Kd good.png\n");
+  const fs::path obj = write("t.obj",
+                             "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
+                             "o a\nusemtl b\nf 1/1 2/1 3/1\no c\nusemtl g\nf 1/1 3/1 2/1\n");
+  expectSameAsAssimp(obj);
+  testing::internal::CaptureStderr();
+  const Scene scene = loadMeshFile(obj);
+  const std::string warnings = testing::internal::GetCapturedStderr();
+  EXPECT_NE(warnings.find("texture of material 'b' unusable: " + (mDir / "broken.png").string()),
+            std::string::npos)
+      << warnings;
+  ASSERT_EQ(scene.textures.size(), 1u);
+  EXPECT_EQ(scene.textures[0].width(), 2);
+  for (const Material& m : scene.materials) {
+    if (m.name == "b") {
+      EXPECT_EQ(m.diffuseTexture, -1);
+    }
+    if (m.name == "g") {
+      EXPECT_EQ(m.diffuseTexture, 0);
+    }
+  }
+}
+
 TEST_F(ObjPlainParserTest, ErrorsReadAsAssimpsPathGivesThem) {
   write("m.mtl", "newmtl a\nKd 1 1 1\n");
   // Finite as a double (checkObjFile), infinite as assimp's float.

@@ -6,12 +6,14 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <exception>
 #include <iostream>
 #include <map>
@@ -138,7 +140,10 @@ class MeshFileLoader {
     mBytes = detail::readFileBytes(mPath);
     const std::string& bytes = mBytes;
     if (bytes.empty()) fail("empty file");
-    if (ext == ".obj") detail::checkObjFile(mPath, bytes);
+    if (ext == ".obj") {
+      prefetchTextures(bytes);
+      detail::checkObjFile(mPath, bytes);
+    }
     if (ext == ".ply") detail::checkPlyFile(mPath, bytes);
     if (ext == ".gltf" || ext == ".glb") detail::checkGltfFile(mPath, bytes, ext == ".glb");
     recordReferences(bytes, ext);
@@ -179,6 +184,40 @@ class MeshFileLoader {
   }
 
   // ---- materials and textures ----
+
+  // The OBJ's textures start decoding (mip chains included) while the OBJ is checked and
+  // parsed: the files its libraries name with map_Kd, resolved as textureFor will resolve
+  // them, inside the folder. decodePendingTextures takes what matches; a texture it does not
+  // ask for costs time, not a different scene.
+  void prefetchTextures(const std::string& objBytes) {
+    std::error_code ec;
+    for (const std::string& library : statementArguments(objBytes, "mtllib")) {
+      const fs::path mtl = mFolder / library;
+      if (!fs::is_regular_file(mtl, ec) || !detail::isInsideFolder(mFolder, mtl)) continue;
+      std::string mtlBytes;
+      try {
+        mtlBytes = detail::readFileBytes(mtl);
+      } catch (const FileError&) {
+        continue;  // the OBJ check and assimp report it
+      }
+      for (const std::string& reference : statementArguments(mtlBytes, "map_Kd")) {
+        const fs::path file = resolveTexture(reference);
+        if (file.empty() || !detail::isInsideFolder(mFolder, file) || mPrefetched.count(file))
+          continue;
+        PrefetchedTexture& slot = mPrefetchSlots.emplace_back();
+        mPrefetched[file] = &slot;
+        mPrefetch.group.run([&slot, file] {
+          try {
+            slot.texture = loadTexture(file);
+          } catch (const FileError& e) {
+            slot.problem = e.what();
+          } catch (...) {
+            slot.failure = std::current_exception();
+          }
+        });
+      }
+    }
+  }
 
   // A material as a file gives it, before the rules of addMaterials.
   struct SourceMaterial {
@@ -254,10 +293,21 @@ class MeshFileLoader {
   // The texture files found by textureFor, decoded (and their mip chains built) in parallel
   // into the slots reserved for them; those that fail are dropped with a warning, in order.
   void decodePendingTextures() {
+    mPrefetch.group.wait();
     std::vector<std::exception_ptr> failures(mPending.size());
     std::vector<std::string> problems(mPending.size());
     tbb::parallel_for(size_t(0), mPending.size(), [&](size_t i) {
       try {
+        if (auto it = mPrefetched.find(mPending[i].path); it != mPrefetched.end()) {
+          PrefetchedTexture& done = *it->second;
+          if (done.failure) std::rethrow_exception(done.failure);
+          if (!done.problem.empty()) {
+            problems[i] = done.problem;
+            return;
+          }
+          mScene.textures[mPending[i].slot] = std::move(done.texture);
+          return;
+        }
         mScene.textures[mPending[i].slot] = loadTexture(mPending[i].path);
       } catch (const FileError& e) {
         problems[i] = e.what();
@@ -523,6 +573,24 @@ class MeshFileLoader {
     std::string material;  // the first to use it, for a warning
   };
   std::vector<PendingTexture> mPending;
+  struct PrefetchedTexture {
+    Texture texture;
+    std::string problem;  // a FileError's message
+    std::exception_ptr failure;
+  };
+  std::deque<PrefetchedTexture> mPrefetchSlots;  // stable while the tasks fill them
+  std::map<fs::path, PrefetchedTexture*> mPrefetched;
+  // Declared last, so destroyed first: a load that fails early waits for its tasks.
+  struct WaitingGroup {
+    tbb::task_group group;
+    ~WaitingGroup() {
+      group.cancel();
+      try {
+        group.wait();
+      } catch (...) {
+      }
+    }
+  } mPrefetch;
 };
 
 }  // namespace
