@@ -130,9 +130,18 @@ HWY_INLINE VF mipLog2(VF x) {
 HWY_INLINE void sampleLevel(const SpanTexture& tex, hn::Vec<DI> level, VF u, VF v, VF out[4]) {
   const DF df;
   const DI di;
-  const auto width = hn::GatherIndex(di, tex.levelWidth, level);
-  const auto height = hn::GatherIndex(di, tex.levelHeight, level);
-  const auto offset = hn::GatherIndex(di, tex.levelOffset, level);
+  // Neighbouring fragments mostly share a level: then its size and offset are set, not gathered.
+  hn::Vec<DI> width, height, offset;
+  const int32_t first = hn::GetLane(level);
+  if (hn::AllTrue(di, hn::Eq(level, hn::Set(di, first)))) {
+    width = hn::Set(di, tex.levelWidth[first]);
+    height = hn::Set(di, tex.levelHeight[first]);
+    offset = hn::Set(di, tex.levelOffset[first]);
+  } else {
+    width = hn::GatherIndex(di, tex.levelWidth, level);
+    height = hn::GatherIndex(di, tex.levelHeight, level);
+    offset = hn::GatherIndex(di, tex.levelOffset, level);
+  }
   const VF half = hn::Set(df, 0.5f), one = hn::Set(df, 1.0f);
   const VF x = hn::Sub(hn::Mul(fract(u), hn::ConvertTo(df, width)), half);
   const VF y = hn::Sub(hn::Mul(fract(hn::Sub(one, v)), hn::ConvertTo(df, height)), half);
