@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cstring>
 
-#include "deepimage/Fragment.h"
 #include "resolve/PixelKernels.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -75,29 +74,13 @@ void CompositeBatch::grow(uint32_t steps) {
   mRowCapacity = capacity;
 }
 
-void CompositeBatch::add(const uint64_t* keys, uint32_t n, glm::vec4* out) {
-  if (!n) {
-    *out = mBackground;
-    return;
-  }
+void CompositeBatch::addLong(const uint64_t* keys, uint32_t n, glm::vec4* out) {
   if (n > kMaxSteps) {
     *out = compositeSorted(keys, n, {mBackground, CompositeOperator::Over, 0.0f});
     return;
   }
-  if (n > mRowCapacity) grow(n);
-  const int lane = mSize;
-  Step* row = mRows.get();
-  for (uint32_t s = 0; s < n; ++s, ++row) {
-    const glm::vec4 f = unpackSrgb8Alpha8(uint32_t(keys[n - 1 - s]));
-    row->channel[0][lane] = f.r;
-    row->channel[1][lane] = f.g;
-    row->channel[2][lane] = f.b;
-    row->channel[3][lane] = f.a;
-  }
-  mCounts[lane] = n;
-  mOut[lane] = out;
-  mSteps = std::max(mSteps, n);
-  if (++mSize == kCapacity) flush();
+  grow(n);
+  add(keys, n, out);
 }
 
 void CompositeBatch::flush() {

@@ -12,7 +12,19 @@
 #include <glm/glm.hpp>
 #include <memory>
 
+#include "deepimage/Srgb.h"
+
 namespace deepimage::resolve {
+
+// float(a) * (1.0f / 255.0f) for each alpha code a, as unpackSrgb8Alpha8 computes it.
+struct Alpha8Table {
+  float scale[256];
+};
+inline constexpr Alpha8Table kAlpha8 = [] {
+  Alpha8Table t{};
+  for (int a = 0; a < 256; ++a) t.scale[a] = float(a) * (1.0f / 255.0f);
+  return t;
+}();
 
 class CompositeBatch {
  public:
@@ -28,7 +40,30 @@ class CompositeBatch {
 
   // Composites keys[0, n), sorted ascending (front to back), over the background into *out:
   // now or by flush(). The keys are read (decoded) before add() returns.
-  void add(const uint64_t* keys, uint32_t n, glm::vec4* out);
+  void add(const uint64_t* keys, uint32_t n, glm::vec4* out) {
+    if (!n) {
+      *out = mBackground;
+      return;
+    }
+    if (n > mRowCapacity) {
+      addLong(keys, n, out);
+      return;
+    }
+    const int lane = mSize;
+    Step* row = mRows.get();
+    for (uint32_t s = 0; s < n; ++s, ++row) {
+      // unpackSrgb8Alpha8, the alpha's scale looked up too (the same floats).
+      const uint32_t rgba = uint32_t(keys[n - 1 - s]);
+      row->channel[0][lane] = kSrgbDecode[rgba & 0xff];
+      row->channel[1][lane] = kSrgbDecode[(rgba >> 8) & 0xff];
+      row->channel[2][lane] = kSrgbDecode[(rgba >> 16) & 0xff];
+      row->channel[3][lane] = kAlpha8.scale[rgba >> 24];
+    }
+    mCounts[lane] = n;
+    mOut[lane] = out;
+    if (n > mSteps) mSteps = n;
+    if (++mSize == kCapacity) flush();
+  }
   void flush();
 
   // One blend step of the batch: lane j's fragment (decoded to linear RGB and alpha) for
@@ -38,6 +73,8 @@ class CompositeBatch {
   };
 
  private:
+  // A list longer than the rows hold: more rows, or (past kMaxSteps) blended at once.
+  void addLong(const uint64_t* keys, uint32_t n, glm::vec4* out);
   void grow(uint32_t steps);
 
   glm::vec4 mBackground;
