@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 
+#include "deepimage/Error.h"
 #include "scene/loaders/LoaderDetail.h"
 
 namespace deepimage::detail {
@@ -182,7 +183,11 @@ std::optional<PlainObj> readPlainObj(const fs::path& path, std::string_view byte
     std::error_code ec;
     const fs::path file = path.parent_path() / std::string(line.words[1]);
     if (!fs::is_regular_file(file, ec)) return ok = false;
-    mtlBytes = readFileBytes(file);
+    try {
+      mtlBytes = readFileBytes(file);
+    } catch (const FileError&) {
+      return ok = false;  // unreadable: assimp's to report as it does
+    }
     return true;
   });
   if (!ok) return std::nullopt;
