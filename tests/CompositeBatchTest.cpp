@@ -79,5 +79,36 @@ TEST(CompositeBatch, EqualsOverStepOnEveryTarget) {
   hwy::SetSupportedTargetsForTest(0);  // back to what the CPU supports
 }
 
+// Batches reuse their thread's rows: a later batch over rows a longer list left behind, and
+// two batches alive at once on one thread, each blend only their own lists.
+TEST(CompositeBatch, BatchesOnOneThreadKeepTheirListsApart) {
+  TestRandom rng(5);
+  auto list = [&](uint32_t n) {
+    std::vector<uint64_t> keys(n);
+    for (uint64_t& k : keys) k = rng.next();
+    return keys;
+  };
+  const glm::vec4 background(0.25f, 0.5f, 0.75f, 1.0f);
+  const std::vector<uint64_t> longList = list(300), a = list(3), b = list(5), c = list(7);
+  glm::vec4 out[4];
+  {
+    resolve::CompositeBatch first(background);
+    first.add(longList.data(), 300, &out[0]);
+  }
+  {
+    resolve::CompositeBatch outer(background);
+    outer.add(a.data(), 3, &out[1]);
+    {
+      resolve::CompositeBatch inner(background);
+      inner.add(b.data(), 5, &out[2]);
+    }
+    outer.add(c.data(), 7, &out[3]);
+  }
+  EXPECT_TRUE(sameBits(out[0], overOneByOne(longList.data(), 300, background)));
+  EXPECT_TRUE(sameBits(out[1], overOneByOne(a.data(), 3, background)));
+  EXPECT_TRUE(sameBits(out[2], overOneByOne(b.data(), 5, background)));
+  EXPECT_TRUE(sameBits(out[3], overOneByOne(c.data(), 7, background)));
+}
+
 }  // namespace
 }  // namespace deepimage::test

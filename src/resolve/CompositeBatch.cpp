@@ -66,6 +66,31 @@ namespace deepimage::resolve {
 
 HWY_EXPORT(CompositeOver);
 
+namespace {
+struct ThreadRows {
+  std::unique_ptr<CompositeBatch::Step[]> rows;
+  uint32_t capacity = 0;
+  bool lent = false;
+};
+thread_local ThreadRows tRows;
+}  // namespace
+
+CompositeBatch::CompositeBatch(glm::vec4 background) : mBackground(background) {
+  if (tRows.lent) return;
+  tRows.lent = true;
+  mThreadRows = true;
+  mRows = std::move(tRows.rows);
+  mRowCapacity = tRows.capacity;
+}
+
+CompositeBatch::~CompositeBatch() {
+  flush();
+  if (!mThreadRows) return;
+  tRows.rows = std::move(mRows);
+  tRows.capacity = mRowCapacity;
+  tRows.lent = false;
+}
+
 void CompositeBatch::grow(uint32_t steps) {
   const uint32_t capacity = std::max(steps, std::min(kMaxSteps, std::max(64u, 2 * mRowCapacity)));
   std::unique_ptr<Step[]> rows(new Step[capacity]());  // zeros: every lane reads finite floats

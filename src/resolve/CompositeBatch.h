@@ -33,8 +33,10 @@ class CompositeBatch {
   // (256 bytes a step) stay within the caches.
   static constexpr uint32_t kMaxSteps = 2048;
 
-  explicit CompositeBatch(glm::vec4 background) : mBackground(background) {}
-  ~CompositeBatch() { flush(); }
+  // The rows are the thread's, kept from one batch to the next (a resolve makes one batch per
+  // range of pixels); a second batch alive on the same thread has rows of its own.
+  explicit CompositeBatch(glm::vec4 background);
+  ~CompositeBatch();
   CompositeBatch(const CompositeBatch&) = delete;
   CompositeBatch& operator=(const CompositeBatch&) = delete;
 
@@ -82,6 +84,7 @@ class CompositeBatch {
   uint32_t mSteps = 0;  // the longest list in the batch
   uint32_t mRowCapacity = 0;
   std::unique_ptr<Step[]> mRows;
+  bool mThreadRows = false;  // mRows is the thread's, to give back
   uint32_t mCounts[kCapacity];
   glm::vec4* mOut[kCapacity];
 };
