@@ -4,38 +4,87 @@
 // last (a multiply and an add, about 6 cycles), so one pixel at a time leaves most of a core
 // idle; sixteen chains side by side fill it. Each lane does overStep's operations in its order
 // (no FMA contraction), so every pixel's colour is the bits overStep gives.
+//
+// add() decodes a list's fragments (unpackSrgb8Alpha8: scalar table loads, cheap) into rows of
+// the batch, one row per blend step with each channel's sixteen lanes side by side, so the
+// vector blend only loads: no gathers of keys or of the sRGB decode table.
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <memory>
+
+#include "deepimage/Srgb.h"
 
 namespace deepimage::resolve {
+
+// float(a) * (1.0f / 255.0f) for each alpha code a, as unpackSrgb8Alpha8 computes it.
+struct Alpha8Table {
+  float scale[256];
+};
+inline constexpr Alpha8Table kAlpha8 = [] {
+  Alpha8Table t{};
+  for (int a = 0; a < 256; ++a) t.scale[a] = float(a) * (1.0f / 255.0f);
+  return t;
+}();
 
 class CompositeBatch {
  public:
   static constexpr int kCapacity = 16;
+  // Longer lists are blended as add() sees them, one fragment after another: the batch's rows
+  // (256 bytes a step) stay within the caches.
+  static constexpr uint32_t kMaxSteps = 2048;
 
-  explicit CompositeBatch(glm::vec4 background) : mBackground(background) {}
-  ~CompositeBatch() { flush(); }
+  // The rows are the thread's, kept from one batch to the next (a resolve makes one batch per
+  // range of pixels); a second batch alive on the same thread has rows of its own.
+  explicit CompositeBatch(glm::vec4 background);
+  ~CompositeBatch();
   CompositeBatch(const CompositeBatch&) = delete;
   CompositeBatch& operator=(const CompositeBatch&) = delete;
 
   // Composites keys[0, n), sorted ascending (front to back), over the background into *out:
-  // now or by flush(). The keys must stay where they are until then.
+  // now or by flush(). The keys are read (decoded) before add() returns.
   void add(const uint64_t* keys, uint32_t n, glm::vec4* out) {
     if (!n) {
       *out = mBackground;
       return;
     }
-    mKeys[mSize] = keys;
-    mCounts[mSize] = n;
-    mOut[mSize] = out;
+    if (n > mRowCapacity) {
+      addLong(keys, n, out);
+      return;
+    }
+    const int lane = mSize;
+    Step* row = mRows.get();
+    for (uint32_t s = 0; s < n; ++s, ++row) {
+      // unpackSrgb8Alpha8, the alpha's scale looked up too (the same floats).
+      const uint32_t rgba = uint32_t(keys[n - 1 - s]);
+      row->channel[0][lane] = kSrgbDecode[rgba & 0xff];
+      row->channel[1][lane] = kSrgbDecode[(rgba >> 8) & 0xff];
+      row->channel[2][lane] = kSrgbDecode[(rgba >> 16) & 0xff];
+      row->channel[3][lane] = kAlpha8.scale[rgba >> 24];
+    }
+    mCounts[lane] = n;
+    mOut[lane] = out;
+    if (n > mSteps) mSteps = n;
     if (++mSize == kCapacity) flush();
   }
   void flush();
 
+  // One blend step of the batch: lane j's fragment (decoded to linear RGB and alpha) for
+  // channel c at channel[c][j].
+  struct alignas(64) Step {
+    float channel[4][kCapacity];
+  };
+
  private:
+  // A list longer than the rows hold: more rows, or (past kMaxSteps) blended at once.
+  void addLong(const uint64_t* keys, uint32_t n, glm::vec4* out);
+  void grow(uint32_t steps);
+
   glm::vec4 mBackground;
   int mSize = 0;
-  const uint64_t* mKeys[kCapacity];
+  uint32_t mSteps = 0;  // the longest list in the batch
+  uint32_t mRowCapacity = 0;
+  std::unique_ptr<Step[]> mRows;
+  bool mThreadRows = false;  // mRows is the thread's, to give back
   uint32_t mCounts[kCapacity];
   glm::vec4* mOut[kCapacity];
 };
