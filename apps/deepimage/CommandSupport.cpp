@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "deepimage/AtomicFile.h"
 #include "deepimage/Backend.h"
@@ -15,6 +16,25 @@
 namespace deepimage::cli {
 
 namespace fs = std::filesystem;
+
+std::vector<float> parseNumberList(const std::string& text, size_t n, float lo, float hi,
+                                   const Error& bad) {
+  std::vector<float> values;
+  std::istringstream in(text);
+  for (std::string part; std::getline(in, part, ',');) {
+    size_t used = 0;
+    float v = 0.0f;
+    try {
+      v = std::stof(part, &used);
+    } catch (const std::exception&) {
+      throw bad;
+    }
+    if (used != part.size() || !std::isfinite(v) || v < lo || v > hi) throw bad;
+    values.push_back(v);
+  }
+  if (values.size() != n || text.empty() || text.back() == ',') throw bad;
+  return values;
+}
 
 Size parseSize(const std::string& text) {
   const size_t x = text.find_first_of("xX");

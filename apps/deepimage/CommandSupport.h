@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "deepimage/DataPaths.h"
+#include "deepimage/Error.h"
 #include "deepimage/Scene.h"
 
 namespace deepimage::cli {
@@ -20,6 +21,9 @@ struct Size {
 
 // "WxH" with both sides in 1..16384; throws Error otherwise.
 Size parseSize(const std::string& text);
+// "a,b,c..." as exactly n finite numbers, each in [lo, hi]; throws `bad` otherwise.
+std::vector<float> parseNumberList(const std::string& text, size_t n, float lo, float hi,
+                                   const Error& bad);
 
 // "512M", "2G", "1.5GiB", "4096" (bytes); binary units. Throws Error otherwise, also for less
 // than one byte and for infinite or absurd sizes (which would otherwise read as "no budget").

@@ -11,12 +11,14 @@
 #include "Commands.h"
 #include "Progress.h"
 #include "Report.h"
+#include "deepimage/Backend.h"
 #include "deepimage/DofHfr.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
 #include "deepimage/Lfb.h"
 #include "deepimage/Rasterizer.h"
 #include "deepimage/ThinLens.h"
+#include "util/Timing.h"
 
 namespace deepimage::cli {
 namespace {
@@ -53,10 +55,8 @@ DofSetting lensSetting(const DofOptions& o, const View& view) {
 }
 
 int runDof(const DofOptions& o) {
-  using Clock = std::chrono::steady_clock;
-  const auto ms = [](Clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-  };
+  using util::Clock;
+  const auto ms = util::msSince;
   // Everything checkable before any work: a typo costs nothing and writes nothing.
   if (o.method != "hfr")
     throw Error("--method " + o.method + ": not built yet (this version has hfr only)");
@@ -84,18 +84,23 @@ int runDof(const DofOptions& o) {
   const DofSetting setting = lensSetting(o, view);
   stages.add("load scene", ms(t));
 
-  RasterOptions raster;
-  raster.width = size ? size->width : scene.defaultWidth;
-  raster.height = size ? size->height : scene.defaultHeight;
-  raster.threads = o.threads;
-  raster.progress = [&progress](double f) { progress.fraction(f); };
-  const ThinLens lens(setting, view.camera.fovYDegrees, raster.height);
+  // The deep image through the backend seam: the CPU backend's linearized LFB.
+  FrameOptions frameOptions;
+  frameOptions.width = size ? size->width : scene.defaultWidth;
+  frameOptions.height = size ? size->height : scene.defaultHeight;
+  frameOptions.threads = o.threads;
+  frameOptions.layout = LfbLayout::Linearized;
+  frameOptions.readCounts = false;
+  frameOptions.progress = [&progress](double f) { progress.fraction(f); };
+  const ThinLens lens(setting, view.camera.fovYDegrees, frameOptions.height);
 
   progress.stage("capturing the deep image");
   t = Clock::now();
-  const auto lfb = makeLfb(LfbLayout::Linearized, LfbOptions{});
-  captureLfb(*lfb, scene, view, raster);
-  DeepImage deep = lfb->toDeepImage();
+  const std::unique_ptr<Backend> backend = makeBackend(BackendKind::Cpu);
+  backend->check(frameOptions);
+  Frame frame;
+  backend->capture(scene, view, frameOptions, frame);
+  DeepImage deep = backend->readDeepImage(frameOptions);
   stages.add("capture", ms(t));
   stages.timed("sort", [&] { deep.sortPixels(); });
 
@@ -117,7 +122,7 @@ int runDof(const DofOptions& o) {
   stages.add("total", ms(total));
   progress.done();
   std::printf("scene %s, view %s, %dx%d, %d thread%s, HFR, %d discs a cell\n", scene.name.c_str(),
-              view.name.c_str(), raster.width, raster.height, threadCount(o.threads),
+              view.name.c_str(), frameOptions.width, frameOptions.height, threadCount(o.threads),
               threadCount(o.threads) == 1 ? "" : "s", o.discs);
   std::printf("lens: aperture %g, focus %g, CoC radius %.1f px at infinity; %d levels, %s discs\n",
               double(lens.apertureDiameter()), double(lens.focusDistance()),

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <glm/gtc/matrix_transform.hpp>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -44,23 +45,10 @@ struct ReprojectOptions {
 
 // "a,b,c..." as n finite numbers; throws Error naming the option otherwise.
 std::vector<float> parseNumbers(const std::string& option, const std::string& text, size_t n) {
-  const Error bad(option + ": expected " + std::to_string(n) +
-                  " numbers separated by commas, got '" + text + "'");
-  std::vector<float> out;
-  std::istringstream in(text);
-  for (std::string part; std::getline(in, part, ',');) {
-    size_t used = 0;
-    float v = 0.0f;
-    try {
-      v = std::stof(part, &used);
-    } catch (const std::exception&) {
-      throw bad;
-    }
-    if (used != part.size() || !std::isfinite(v)) throw bad;
-    out.push_back(v);
-  }
-  if (out.size() != n || text.empty() || text.back() == ',') throw bad;
-  return out;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  return parseNumberList(text, n, -kInf, kInf,
+                         Error(option + ": expected " + std::to_string(n) +
+                               " numbers separated by commas, got '" + text + "'"));
 }
 
 glm::vec3 parseVec3(const std::string& option, const std::string& text) {

@@ -1,5 +1,7 @@
 #include "SceneOverrides.h"
 
+#include "CommandSupport.h"
+
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -12,22 +14,7 @@ namespace {
 // n comma-separated finite numbers, each in [lo, hi].
 std::vector<float> parseNumbers(const std::string& option, const std::string& text, size_t n,
                                 float lo, float hi, const std::string& expected) {
-  const Error bad(option + " '" + text + "': expected " + expected);
-  std::vector<float> values;
-  std::istringstream in(text);
-  for (std::string part; std::getline(in, part, ',');) {
-    size_t used = 0;
-    float v = 0.0f;
-    try {
-      v = std::stof(part, &used);
-    } catch (const std::exception&) {
-      throw bad;
-    }
-    if (used != part.size() || !std::isfinite(v) || v < lo || v > hi) throw bad;
-    values.push_back(v);
-  }
-  if (values.size() != n || text.empty() || text.back() == ',') throw bad;
-  return values;
+  return parseNumberList(text, n, lo, hi, Error(option + " '" + text + "': expected " + expected));
 }
 
 glm::vec3 vec3Of(const std::vector<float>& v) {

@@ -141,12 +141,18 @@ bool culled(const CollectContext& ctx, const HitRecord& h, glm::vec3 dir) {
   return ctx.cull == CullMode::Back ? !front : front;
 }
 
+// The id of a packet's lane past the tile's edge. Embree was seen to report hits for such lanes
+// despite their valid mask of 0 (a hit for pixel row 10 of a 10-row tile), which wrote past the
+// tile's per-pixel tables: the filter drops them.
+constexpr uint32_t kNoPixel = ~0u;
+
 void collectHit(const RTCFilterFunctionNArguments* args) {
   const auto& ctx = *reinterpret_cast<const CollectContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
     // Rejecting keeps the ray's tfar, so traversal goes on and reports every hit.
     args->valid[i] = 0;
+    if (RTCRayN_id(args->ray, args->N, i) == kNoPixel) continue;
     const HitRecord h{RTCRayN_tfar(args->ray, args->N, i),
                       RTCHitN_u(args->hit, args->N, i),
                       RTCHitN_v(args->hit, args->N, i),
@@ -785,11 +791,12 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
                     if (valid[lane]) rays.ray(x + offX, y + offY, o, d);
                     rh.ray.org_x[lane] = o.x, rh.ray.org_y[lane] = o.y, rh.ray.org_z[lane] = o.z;
                     rh.ray.dir_x[lane] = d.x, rh.ray.dir_y[lane] = d.y, rh.ray.dir_z[lane] = d.z;
-                    rh.ray.tnear[lane] = rays.nearPlane();
-                    rh.ray.tfar[lane] = rays.farPlane();
+                    // A lane past the edge: no pixel, and an empty interval (tnear > tfar).
+                    rh.ray.tnear[lane] = valid[lane] ? rays.nearPlane() : 1.0f;
+                    rh.ray.tfar[lane] = valid[lane] ? rays.farPlane() : 0.0f;
                     rh.ray.time[lane] = 0.0f;
                     rh.ray.mask[lane] = ~0u;
-                    rh.ray.id[lane] = uint32_t((y - y0) * tw + (x - x0));
+                    rh.ray.id[lane] = valid[lane] ? uint32_t((y - y0) * tw + (x - x0)) : kNoPixel;
                     rh.ray.flags[lane] = 0;
                     rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
                     rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;

@@ -32,5 +32,8 @@ bool hasStandardCameraMatrices(const Imf::Header& header, glm::mat4* worldToCame
 // relighting and point-cloud nodes, and renderers' N passes, use), float so a normal read back
 // encodes to the same octahedral bits.
 inline constexpr const char* kNormalChannels[3] = {"N.X", "N.Y", "N.Z"};
+// Every channel a deep file of ours may hold, in the order written: colour, depths, normals.
+inline constexpr const char* kDeepChannels[9] = {"R",     "G",   "B",   "A",  "Z",
+                                                 "ZBack", "N.X", "N.Y", "N.Z"};
 
 }  // namespace deepimage::io

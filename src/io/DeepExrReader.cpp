@@ -321,15 +321,7 @@ class DeepExrFile {
   uint64_t mPlausible = 0;
 };
 
-const char* const kChannelNames[] = {"R",
-                                     "G",
-                                     "B",
-                                     "A",
-                                     "Z",
-                                     "ZBack",
-                                     io::kNormalChannels[0],
-                                     io::kNormalChannels[1],
-                                     io::kNormalChannels[2]};
+const auto& kChannelNames = io::kDeepChannels;
 
 DeepExrFile::DeepExrFile(const std::filesystem::path& path, DeepReadReport& report,
                          const DeepReadOptions& options, bool wantNormals)

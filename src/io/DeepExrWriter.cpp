@@ -124,15 +124,7 @@ void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
     fb.insertSampleCountSlice(Imf::Slice(Imf::UINT,
                                          reinterpret_cast<char*>(band.counts.data() - before),
                                          sizeof(unsigned), sizeof(unsigned) * w));
-    const char* names[9] = {"R",
-                            "G",
-                            "B",
-                            "A",
-                            "Z",
-                            "ZBack",
-                            io::kNormalChannels[0],
-                            io::kNormalChannels[1],
-                            io::kNormalChannels[2]};
+    const auto& names = io::kDeepChannels;
     for (size_t c = 0; c < channels; ++c) {
       const bool isHalf = c < 4 && o.halfChannels;
       fb.insert(names[c],
