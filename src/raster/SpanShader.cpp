@@ -251,6 +251,49 @@ HWY_INLINE VF edgeAt(const SpanTriangle& t, const SpanInput& in, int i, int k0, 
   return hn::Load(df, values);
 }
 
+// FragmentShader::shade for a vector of fragments from their interpolated uv and normal: what
+// ShadeSpan and ShadeHits share, the same operations in the same order. derivatives(dudx,
+// dvdx, dudy, dvdy) is called only for a textured material (the mip level's uv footprint).
+template <class Derivatives>
+HWY_INLINE void shadeLanes(const SpanShading& s, VF u, VF v, VF nx, VF ny, VF nz,
+                           const detail::SrgbBuckets& buckets, const Derivatives& derivatives,
+                           uint32_t* rgbaOut) {
+  const DF df;
+  const VF one = hn::Set(df, 1.0f), zero = hn::Zero(df);
+  if (s.mode == SpanMode::Uv) {
+    pack(hn::Sub(u, hn::Floor(u)), hn::Sub(v, hn::Floor(v)), zero, one, rgbaOut);
+    return;
+  }
+  if (s.mode == SpanMode::Normal) {
+    normalize(nx, ny, nz);
+    const VF half = hn::Set(df, 0.5f);
+    pack(hn::Add(hn::Mul(nx, half), half), hn::Add(hn::Mul(ny, half), half),
+         hn::Add(hn::Mul(nz, half), half), one, rgbaOut);
+    return;
+  }
+  VF factor[3] = {one, one, one};
+  if (s.mode == SpanMode::Lit) {
+    normalize(nx, ny, nz);
+    const VF diffuse = hn::Abs(dot3(nx, ny, nz, s.toLight));
+    for (int c = 0; c < 3; ++c)
+      factor[c] = hn::Add(hn::Set(df, s.ambient[c]), hn::Mul(hn::Set(df, s.light[c]), diffuse));
+  }
+  VF texel[4] = {one, one, one, one};
+  if (s.textured) {
+    VF dudx, dvdx, dudy, dvdy;
+    derivatives(dudx, dvdx, dudy, dvdy);
+    texture(s.texture, u, v, dudx, dvdx, dudy, dvdy, texel);
+  }
+  // Colour x texel, then x the lighting factor.
+  VF rgba[4];
+  for (int c = 0; c < 4; ++c) {
+    rgba[c] = hn::Set(df, s.color[c]);
+    if (s.textured) rgba[c] = hn::Mul(rgba[c], texel[c]);
+    if (c < 3 && s.mode == SpanMode::Lit) rgba[c] = hn::Mul(rgba[c], factor[c]);
+  }
+  packSrgb(rgba[0], rgba[1], rgba[2], rgba[3], buckets, rgbaOut);
+}
+
 void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in, SpanResult& out) {
   const DF df;
   const int lanes = int(hn::Lanes(df));
@@ -276,48 +319,22 @@ void ShadeSpan(const SpanTriangle& t, const SpanShading& s, const SpanInput& in,
     const VF l1 = hn::Mul(hn::Mul(b1, hn::Set(df, t.invW[1])), sInv);
     const VF l2 = hn::Mul(hn::Mul(b2, hn::Set(df, t.invW[2])), sInv);
     const VF u = dot3(l0, l1, l2, t.u), v = dot3(l0, l1, l2, t.v);
-    VF nx = dot3(l0, l1, l2, t.nx), ny = dot3(l0, l1, l2, t.ny), nz = dot3(l0, l1, l2, t.nz);
-
-    const VF one = hn::Set(df, 1.0f), zero = hn::Zero(df);
-    if (s.mode == SpanMode::Uv) {
-      pack(hn::Sub(u, hn::Floor(u)), hn::Sub(v, hn::Floor(v)), zero, one, out.rgba + k);
-      continue;
-    }
-    if (s.mode == SpanMode::Normal) {
-      normalize(nx, ny, nz);
-      const VF half = hn::Set(df, 0.5f);
-      pack(hn::Add(hn::Mul(nx, half), half), hn::Add(hn::Mul(ny, half), half),
-           hn::Add(hn::Mul(nz, half), half), one, out.rgba + k);
-      continue;
-    }
-    VF factor[3] = {one, one, one};
-    if (s.mode == SpanMode::Lit) {
-      normalize(nx, ny, nz);
-      const VF diffuse = hn::Abs(dot3(nx, ny, nz, s.toLight));
-      for (int c = 0; c < 3; ++c)
-        factor[c] = hn::Add(hn::Set(df, s.ambient[c]), hn::Mul(hn::Set(df, s.light[c]), diffuse));
-    }
-    VF texel[4] = {one, one, one, one};
-    if (s.textured) {
-      // uv one pixel right and one down, minus uv: the derivatives for the mip level.
+    const VF nx = dot3(l0, l1, l2, t.nx), ny = dot3(l0, l1, l2, t.ny), nz = dot3(l0, l1, l2, t.nz);
+    // uv one pixel right and one down, minus uv: the derivatives for the mip level.
+    auto derivatives = [&](VF& dudx, VF& dvdx, VF& dudy, VF& dvdy) {
+      const VF one = hn::Set(df, 1.0f);
       const VF x0 = edgeAt(t, in, 0, k, 1, 0), x1 = edgeAt(t, in, 1, k, 1, 0),
                x2 = edgeAt(t, in, 2, k, 1, 0);
       const VF xInv = hn::Div(one, dot3(x0, x1, x2, t.invW));
       const VF y0 = edgeAt(t, in, 0, k, 0, 1), y1 = edgeAt(t, in, 1, k, 0, 1),
                y2 = edgeAt(t, in, 2, k, 0, 1);
       const VF yInv = hn::Div(one, dot3(y0, y1, y2, t.invW));
-      texture(s.texture, u, v, hn::Sub(at(x0, x1, x2, t.uW, xInv), u),
-              hn::Sub(at(x0, x1, x2, t.vW, xInv), v), hn::Sub(at(y0, y1, y2, t.uW, yInv), u),
-              hn::Sub(at(y0, y1, y2, t.vW, yInv), v), texel);
-    }
-    // FragmentShader::shade: colour x texel, then x the lighting factor.
-    VF rgba[4];
-    for (int c = 0; c < 4; ++c) {
-      rgba[c] = hn::Set(df, s.color[c]);
-      if (s.textured) rgba[c] = hn::Mul(rgba[c], texel[c]);
-      if (c < 3 && s.mode == SpanMode::Lit) rgba[c] = hn::Mul(rgba[c], factor[c]);
-    }
-    packSrgb(rgba[0], rgba[1], rgba[2], rgba[3], buckets, out.rgba + k);
+      dudx = hn::Sub(at(x0, x1, x2, t.uW, xInv), u);
+      dvdx = hn::Sub(at(x0, x1, x2, t.vW, xInv), v);
+      dudy = hn::Sub(at(y0, y1, y2, t.uW, yInv), u);
+      dvdy = hn::Sub(at(y0, y1, y2, t.vW, yInv), v);
+    };
+    shadeLanes(s, u, v, nx, ny, nz, buckets, derivatives, out.rgba + k);
   }
 }
 
@@ -328,43 +345,17 @@ void ShadeHits(const SpanShading& s, const HitShadeInput& in, uint32_t* rgbaOut)
   const DI di;
   const int lanes = int(hn::Lanes(df));
   const detail::SrgbBuckets& buckets = detail::srgbBuckets();
-  const VF one = hn::Set(df, 1.0f), zero = hn::Zero(df);
   for (int k = 0; k < in.n; k += lanes) {
     if (s.mode == SpanMode::Constant) {
       hn::StoreU(hn::Set(di, int32_t(s.constantRgba)), di, reinterpret_cast<int32_t*>(rgbaOut + k));
       continue;
     }
-    const VF u = hn::Load(df, in.u + k), v = hn::Load(df, in.v + k);
-    VF nx = hn::Load(df, in.nx + k), ny = hn::Load(df, in.ny + k), nz = hn::Load(df, in.nz + k);
-    if (s.mode == SpanMode::Uv) {
-      pack(hn::Sub(u, hn::Floor(u)), hn::Sub(v, hn::Floor(v)), zero, one, rgbaOut + k);
-      continue;
-    }
-    if (s.mode == SpanMode::Normal) {
-      normalize(nx, ny, nz);
-      const VF half = hn::Set(df, 0.5f);
-      pack(hn::Add(hn::Mul(nx, half), half), hn::Add(hn::Mul(ny, half), half),
-           hn::Add(hn::Mul(nz, half), half), one, rgbaOut + k);
-      continue;
-    }
-    VF factor[3] = {one, one, one};
-    if (s.mode == SpanMode::Lit) {
-      normalize(nx, ny, nz);
-      const VF diffuse = hn::Abs(dot3(nx, ny, nz, s.toLight));
-      for (int c = 0; c < 3; ++c)
-        factor[c] = hn::Add(hn::Set(df, s.ambient[c]), hn::Mul(hn::Set(df, s.light[c]), diffuse));
-    }
-    VF texel[4] = {one, one, one, one};
-    if (s.textured)
-      texture(s.texture, u, v, hn::Load(df, in.dudx + k), hn::Load(df, in.dvdx + k),
-              hn::Load(df, in.dudy + k), hn::Load(df, in.dvdy + k), texel);
-    VF rgba[4];
-    for (int c = 0; c < 4; ++c) {
-      rgba[c] = hn::Set(df, s.color[c]);
-      if (s.textured) rgba[c] = hn::Mul(rgba[c], texel[c]);
-      if (c < 3 && s.mode == SpanMode::Lit) rgba[c] = hn::Mul(rgba[c], factor[c]);
-    }
-    packSrgb(rgba[0], rgba[1], rgba[2], rgba[3], buckets, rgbaOut + k);
+    auto derivatives = [&](VF& dudx, VF& dvdx, VF& dudy, VF& dvdy) {
+      dudx = hn::Load(df, in.dudx + k), dvdx = hn::Load(df, in.dvdx + k);
+      dudy = hn::Load(df, in.dudy + k), dvdy = hn::Load(df, in.dvdy + k);
+    };
+    shadeLanes(s, hn::Load(df, in.u + k), hn::Load(df, in.v + k), hn::Load(df, in.nx + k),
+               hn::Load(df, in.ny + k), hn::Load(df, in.nz + k), buckets, derivatives, rgbaOut + k);
   }
 }
 
