@@ -17,15 +17,13 @@ LinkedPagesLfb::LinkedPagesLfb(const LfbOptions& options)
 void LinkedPagesLfb::allocate(uint64_t pages) {
   if (pages >= kNull)
     throw Error("linked-pages LFB: " + std::to_string(pages) + " pages do not fit 32 bits");
-  checkBudget(
-      layoutBytes(
-          {.layout = layout(),
-           .pixels = pixelCount(),
-           .pageSize = mPageSize,
-           .capacity = pages,
-           .normalSlots = mGeometry ? uint64_t(pages) * mPageSize : 0},
-          MemorySide::Cpu),
-      std::to_string(pages) + " pages of " + std::to_string(mPageSize) + " fragments");
+  checkBudget(layoutBytes({.layout = layout(),
+                           .pixels = pixelCount(),
+                           .pageSize = mPageSize,
+                           .capacity = pages,
+                           .normalSlots = mGeometry ? uint64_t(pages) * mPageSize : 0},
+                          MemorySide::Cpu),
+              std::to_string(pages) + " pages of " + std::to_string(mPageSize) + " fragments");
   mNext.resize(pages);
   mData.resize(pages * mPageSize);
   if (mGeometry) mNormals.resize(pages * mPageSize);
@@ -50,8 +48,12 @@ void LinkedPagesLfb::zeroTables() {
   mUsed = 0;
 }
 
-void LinkedPagesLfb::capture(int, std::span<const PixelFragment> batch) {
-  for (const PixelFragment& pf : batch) {
+// Each fragment (and with kNormals its normal, in the same slot of mNormals) into its pixel's
+// current page, linking a new page when that one is full.
+template <bool kNormals>
+void LinkedPagesLfb::store(std::span<const PixelFragment> batch, const uint32_t* normals) {
+  for (size_t k = 0; k < batch.size(); ++k) {
+    const PixelFragment& pf = batch[k];
     const size_t p = pf.pixel;
     auto semaphore = mSemaphores.atomic(p);
     while (semaphore.exchange(1, std::memory_order_acquire) != 0) std::this_thread::yield();
@@ -67,39 +69,23 @@ void LinkedPagesLfb::capture(int, std::span<const PixelFragment> batch) {
         mHeads[p] = kNull;  // out of pages: this frame will be rendered again
       }
     }
-    if (mHeads[p] != kNull) mData[size_t(mHeads[p]) * mPageSize + slot] = pf.fragment;
+    if (mHeads[p] != kNull) {
+      const size_t at = size_t(mHeads[p]) * mPageSize + slot;
+      mData[at] = pf.fragment;
+      if constexpr (kNormals) mNormals[at] = normals[k];
+    }
     mCounts[p] = n + 1;
     semaphore.store(0, std::memory_order_release);
   }
 }
 
-// capture() with each fragment's normal in the same slot of mNormals.
+void LinkedPagesLfb::capture(int, std::span<const PixelFragment> batch) {
+  store<false>(batch, nullptr);
+}
+
 void LinkedPagesLfb::captureGeometry(int, std::span<const PixelFragment> batch,
                                      std::span<const uint32_t> normals) {
-  for (size_t k = 0; k < batch.size(); ++k) {
-    const PixelFragment& pf = batch[k];
-    const size_t p = pf.pixel;
-    auto semaphore = mSemaphores.atomic(p);
-    while (semaphore.exchange(1, std::memory_order_acquire) != 0) std::this_thread::yield();
-    const uint32_t n = mCounts[p];
-    const uint32_t slot = n % mPageSize;
-    if (slot == 0) {
-      const uint64_t page = mPageCounter.fetch_add(1, std::memory_order_relaxed);
-      if (page < mCapacityPages) {
-        mNext[page] = mHeads[p];
-        mHeads[p] = uint32_t(page);
-      } else {
-        mHeads[p] = kNull;
-      }
-    }
-    if (mHeads[p] != kNull) {
-      const size_t at = size_t(mHeads[p]) * mPageSize + slot;
-      mData[at] = pf.fragment;
-      mNormals[at] = normals[k];
-    }
-    mCounts[p] = n + 1;
-    semaphore.store(0, std::memory_order_release);
-  }
+  store<true>(batch, normals.data());
 }
 
 void LinkedPagesLfb::loadNormals(size_t pixel, std::vector<uint32_t>& out) const {

@@ -34,6 +34,8 @@ class LinkedPagesLfb final : public LfbBase {
   Fragment* page(uint32_t p) { return mData.data() + size_t(p) * mPageSize; }
 
  private:
+  template <bool kNormals>
+  void store(std::span<const PixelFragment> batch, const uint32_t* normals);
   void zeroTables() override;
   void allocate(uint64_t pages);
 
