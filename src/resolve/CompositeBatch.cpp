@@ -21,15 +21,19 @@ namespace hn = hwy::HWY_NAMESPACE;
 using DF = hn::CappedTag<float, CompositeBatch::kCapacity>;
 using DI = hn::RebindToSigned<DF>;
 
-// overStep for lanes [first, first + lanes) of the decoded rows: rgb * a + c * (1 - a), and
-// a + c.a * (1 - a), from each lane's last fragment (row 0) to its first. Lanes past their
-// list's end (count[j] <= s) keep their colour.
+// overStep for lanes [first, first + lanes) of the rows: each step's words decoded to linear
+// RGB (kSrgbDecode, gathered) and alpha (float(code) * (1 / 255), as unpackSrgb8Alpha8), then
+// rgb * a + c * (1 - a) and a + c.a * (1 - a), from each lane's last fragment (row 0) to its
+// first. Lanes past their list's end (count[j] <= s) keep their colour; their words, stale or
+// zero, still index the table safely.
 void CompositeOver(const CompositeBatch::Step* rows, const int32_t* count, glm::vec4* const* out,
                    int size, const float* background) {
   const DF df;
   const DI di;
   const int lanes = int(hn::Lanes(df));
   const auto one = hn::Set(df, 1.0f);
+  const auto byteMask = hn::Set(di, 0xff);
+  const auto alphaScale = hn::Set(df, 1.0f / 255.0f);
   for (int first = 0; first < size; first += lanes) {
     const auto n = hn::LoadU(di, count + first);
     const int steps = int(hn::GetLane(hn::MaxOfLanes(di, n)));
@@ -37,10 +41,12 @@ void CompositeOver(const CompositeBatch::Step* rows, const int32_t* count, glm::
     auto c2 = hn::Set(df, background[2]), c3 = hn::Set(df, background[3]);
     for (int s = 0; s < steps; ++s) {
       const auto active = hn::RebindMask(df, hn::Lt(hn::Set(di, s), n));
-      const auto r = hn::LoadU(df, rows[s].channel[0] + first);
-      const auto g = hn::LoadU(df, rows[s].channel[1] + first);
-      const auto b = hn::LoadU(df, rows[s].channel[2] + first);
-      const auto a = hn::LoadU(df, rows[s].channel[3] + first);
+      const auto word = hn::LoadU(di, reinterpret_cast<const int32_t*>(rows[s].rgba) + first);
+      const auto r = hn::GatherIndex(df, kSrgbDecode, hn::And(word, byteMask));
+      const auto g = hn::GatherIndex(df, kSrgbDecode, hn::And(hn::ShiftRight<8>(word), byteMask));
+      const auto b = hn::GatherIndex(df, kSrgbDecode, hn::And(hn::ShiftRight<16>(word), byteMask));
+      const auto a =
+          hn::Mul(hn::ConvertTo(df, hn::And(hn::ShiftRight<24>(word), byteMask)), alphaScale);
       const auto rest = hn::Sub(one, a);
       c0 = hn::IfThenElse(active, hn::Add(hn::Mul(r, a), hn::Mul(c0, rest)), c0);
       c1 = hn::IfThenElse(active, hn::Add(hn::Mul(g, a), hn::Mul(c1, rest)), c1);

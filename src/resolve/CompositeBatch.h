@@ -5,9 +5,11 @@
 // idle; sixteen chains side by side fill it. Each lane does overStep's operations in its order
 // (no FMA contraction), so every pixel's colour is the bits overStep gives.
 //
-// add() decodes a list's fragments (unpackSrgb8Alpha8: scalar table loads, cheap) into rows of
-// the batch, one row per blend step with each channel's sixteen lanes side by side, so the
-// vector blend only loads: no gathers of keys or of the sRGB decode table.
+// add() copies each fragment's colour word into rows of the batch, one row (a cache line) per
+// blend step with the sixteen lanes side by side, so the vector blend loads a step's words at
+// once and decodes them there: the sRGB table by gathers, alpha by a conversion (the same
+// floats unpackSrgb8Alpha8 gives). Decoding in add() took four scalar loads and four stores a
+// fragment, 18% of RBS-G's atrium resolve.
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <memory>
@@ -16,21 +18,11 @@
 
 namespace deepimage::resolve {
 
-// float(a) * (1.0f / 255.0f) for each alpha code a, as unpackSrgb8Alpha8 computes it.
-struct Alpha8Table {
-  float scale[256];
-};
-inline constexpr Alpha8Table kAlpha8 = [] {
-  Alpha8Table t{};
-  for (int a = 0; a < 256; ++a) t.scale[a] = float(a) * (1.0f / 255.0f);
-  return t;
-}();
-
 class CompositeBatch {
  public:
   static constexpr int kCapacity = 16;
   // Longer lists are blended as add() sees them, one fragment after another: the batch's rows
-  // (256 bytes a step) stay within the caches.
+  // (64 bytes a step) stay within the caches.
   static constexpr uint32_t kMaxSteps = 2048;
 
   // The rows are the thread's, kept from one batch to the next (a resolve makes one batch per
@@ -53,14 +45,7 @@ class CompositeBatch {
     }
     const int lane = mSize;
     Step* row = mRows.get();
-    for (uint32_t s = 0; s < n; ++s, ++row) {
-      // unpackSrgb8Alpha8, the alpha's scale looked up too (the same floats).
-      const uint32_t rgba = uint32_t(keys[n - 1 - s]);
-      row->channel[0][lane] = kSrgbDecode[rgba & 0xff];
-      row->channel[1][lane] = kSrgbDecode[(rgba >> 8) & 0xff];
-      row->channel[2][lane] = kSrgbDecode[(rgba >> 16) & 0xff];
-      row->channel[3][lane] = kAlpha8.scale[rgba >> 24];
-    }
+    for (uint32_t s = 0; s < n; ++s, ++row) row->rgba[lane] = uint32_t(keys[n - 1 - s]);
     mCounts[lane] = n;
     mOut[lane] = out;
     if (n > mSteps) mSteps = n;
@@ -68,10 +53,9 @@ class CompositeBatch {
   }
   void flush();
 
-  // One blend step of the batch: lane j's fragment (decoded to linear RGB and alpha) for
-  // channel c at channel[c][j].
+  // One blend step of the batch: lane j's fragment's colour word (sRGB8_ALPHA8) at rgba[j].
   struct alignas(64) Step {
-    float channel[4][kCapacity];
+    uint32_t rgba[kCapacity];
   };
 
  private:
