@@ -16,13 +16,12 @@ BruteForceLfb::BruteForceLfb(const LfbOptions& options)
 
 void BruteForceLfb::zeroTables() {
   const size_t pixels = pixelCount();
-  checkBudget(
-      layoutBytes({.layout = layout(),
-                   .pixels = pixels,
-                   .layers = mLayers,
-                   .normalSlots = mGeometry ? pixels * mLayers : 0},
-                  MemorySide::Cpu),
-      std::to_string(mLayers) + " layers of " + std::to_string(pixels) + " pixels");
+  checkBudget(layoutBytes({.layout = layout(),
+                           .pixels = pixels,
+                           .layers = mLayers,
+                           .normalSlots = mGeometry ? pixels * mLayers : 0},
+                          MemorySide::Cpu),
+              std::to_string(mLayers) + " layers of " + std::to_string(pixels) + " pixels");
   mCounts.resize(pixels);
   mData.resize(pixels * mLayers);
   if (mGeometry) mNormals.resize(pixels * mLayers);
@@ -31,43 +30,34 @@ void BruteForceLfb::zeroTables() {
 }
 
 void BruteForceLfb::capture(int, std::span<const PixelFragment> batch) {
-  for (const PixelFragment& pf : batch) {
-    // A pixel belongs to one thread per pass (CaptureSink.h): no atomic needed.
-    const uint32_t slot = mCounts[pf.pixel]++;
-    Fragment* layers = mData.data() + size_t(pf.pixel) * mLayers;
-    if (slot < mLayers) {
-      layers[slot] = pf.fragment;
-      continue;
-    }
-    // Full: keep the nearest. For the same reason this read-modify-write of the pixel's
-    // layers cannot race (a GPU version would take a per-pixel lock here).
-    uint32_t farthest = 0;
-    for (uint32_t i = 1; i < mLayers; ++i)
-      if (layers[i].key() > layers[farthest].key()) farthest = i;
-    if (pf.fragment.key() < layers[farthest].key()) layers[farthest] = pf.fragment;
-  }
+  store<false>(batch, nullptr);
 }
 
 // capture() with each fragment's normal kept in the same slot of mNormals.
 void BruteForceLfb::captureGeometry(int, std::span<const PixelFragment> batch,
                                     std::span<const uint32_t> normals) {
+  store<true>(batch, normals.data());
+}
+
+template <bool kNormals>
+void BruteForceLfb::store(std::span<const PixelFragment> batch, const uint32_t* normals) {
   for (size_t k = 0; k < batch.size(); ++k) {
     const PixelFragment& pf = batch[k];
+    // A pixel belongs to one thread per pass (CaptureSink.h): no atomic needed.
     const uint32_t slot = mCounts[pf.pixel]++;
     const size_t base = size_t(pf.pixel) * mLayers;
     Fragment* layers = mData.data() + base;
-    if (slot < mLayers) {
-      layers[slot] = pf.fragment;
-      mNormals[base + slot] = normals[k];
-      continue;
+    uint32_t at = slot;
+    if (slot >= mLayers) {
+      // Full: keep the nearest. For the same reason this read-modify-write of the pixel's
+      // layers cannot race (a GPU version would take a per-pixel lock here).
+      at = 0;
+      for (uint32_t i = 1; i < mLayers; ++i)
+        if (layers[i].key() > layers[at].key()) at = i;
+      if (!(pf.fragment.key() < layers[at].key())) continue;
     }
-    uint32_t farthest = 0;
-    for (uint32_t i = 1; i < mLayers; ++i)
-      if (layers[i].key() > layers[farthest].key()) farthest = i;
-    if (pf.fragment.key() < layers[farthest].key()) {
-      layers[farthest] = pf.fragment;
-      mNormals[base + farthest] = normals[k];
-    }
+    layers[at] = pf.fragment;
+    if constexpr (kNormals) mNormals[base + at] = normals[k];
   }
 }
 

@@ -30,6 +30,9 @@ class BruteForceLfb final : public LfbBase {
   const Fragment* pixelData(size_t pixel) const { return mData.data() + pixel * mLayers; }
 
  private:
+  // capture and captureGeometry: one loop, the normals stored only where kNormals.
+  template <bool kNormals>
+  void store(std::span<const PixelFragment> batch, const uint32_t* normals);
   void zeroTables() override;
 
   uint32_t mLayers;

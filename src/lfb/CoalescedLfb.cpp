@@ -21,27 +21,27 @@ void CoalescedLfb::zeroTables() {
 
 // A pixel belongs to one thread per pass (CaptureSink.h), so its count needs no atomic.
 void CoalescedLfb::capture(int pass, std::span<const PixelFragment> batch) {
-  const uint32_t width = uint32_t(mWidth);
-  uint32_t* counts = mCounts.data();
-  for (const PixelFragment& pf : batch) {
-    const uint32_t q = tilesIndex(mViewport, pf.pixel % width, pf.pixel / width);
-    const uint32_t i = counts[q]++;
-    if (pass == 1) mData[base(q) + uint64_t(i) * kBlockPixels] = pf.fragment;
-  }
+  store<false>(pass, batch, nullptr);
 }
 
 // capture() with each fragment's normal at its fragment's index.
 void CoalescedLfb::captureGeometry(int pass, std::span<const PixelFragment> batch,
                                    std::span<const uint32_t> normals) {
-  if (pass == 0) return capture(pass, batch);
+  store<true>(pass, batch, normals.data());
+}
+
+template <bool kNormals>
+void CoalescedLfb::store(int pass, std::span<const PixelFragment> batch, const uint32_t* normals) {
   const uint32_t width = uint32_t(mWidth);
   uint32_t* counts = mCounts.data();
   for (size_t k = 0; k < batch.size(); ++k) {
     const PixelFragment& pf = batch[k];
     const uint32_t q = tilesIndex(mViewport, pf.pixel % width, pf.pixel / width);
-    const uint64_t at = base(q) + uint64_t(counts[q]++) * kBlockPixels;
+    const uint32_t i = counts[q]++;
+    if (pass != 1) continue;
+    const uint64_t at = base(q) + uint64_t(i) * kBlockPixels;
     mData[at] = pf.fragment;
-    mNormals[at] = normals[k];
+    if constexpr (kNormals) mNormals[at] = normals[k];
   }
 }
 

@@ -42,6 +42,9 @@ class CoalescedLfb final : public LfbBase {
   Fragment* data() { return mData.data(); }
 
  private:
+  // capture and captureGeometry: one loop, the normals stored only where kNormals.
+  template <bool kNormals>
+  void store(int pass, std::span<const PixelFragment> batch, const uint32_t* normals);
   void zeroTables() override;
   void afterPass(int pass) override;
   const char* passName(int pass) const override {

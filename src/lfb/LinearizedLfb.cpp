@@ -17,11 +17,24 @@ void LinearizedLfb::zeroTables() {
 
 // A pixel belongs to one thread per pass (CaptureSink.h), so its offset needs no atomic.
 void LinearizedLfb::capture(int pass, std::span<const PixelFragment> batch) {
-  uint32_t* offsets = mOffsets.data();
   if (pass == 0) {
+    uint32_t* offsets = mOffsets.data();
     for (const PixelFragment& pf : batch) ++offsets[pf.pixel];
     return;
   }
+  store<false>(batch, nullptr);
+}
+
+// capture() with each fragment's normal at its fragment's index.
+void LinearizedLfb::captureGeometry(int pass, std::span<const PixelFragment> batch,
+                                    std::span<const uint32_t> normals) {
+  if (pass == 0) return capture(pass, batch);
+  store<true>(batch, normals.data());
+}
+
+template <bool kNormals>
+void LinearizedLfb::store(std::span<const PixelFragment> batch, const uint32_t* normals) {
+  uint32_t* offsets = mOffsets.data();
   Fragment* data = mData.data();
   // Each pixel's list is written a fragment at a time, one triangle after another, so most
   // stores open a cache line that was last used a frame ago: ask for it well before.
@@ -31,19 +44,9 @@ void LinearizedLfb::capture(int pass, std::span<const PixelFragment> batch) {
     __builtin_prefetch(data + offsets[batch[i].pixel], 1);
   for (size_t i = 0; i < n; ++i) {
     if (i + kAhead < n) __builtin_prefetch(data + offsets[batch[i + kAhead].pixel], 1);
-    data[offsets[batch[i].pixel]++] = batch[i].fragment;
-  }
-}
-
-// capture() with each fragment's normal at its fragment's index.
-void LinearizedLfb::captureGeometry(int pass, std::span<const PixelFragment> batch,
-                                    std::span<const uint32_t> normals) {
-  if (pass == 0) return capture(pass, batch);
-  uint32_t* offsets = mOffsets.data();
-  for (size_t i = 0; i < batch.size(); ++i) {
     const uint32_t slot = offsets[batch[i].pixel]++;
-    mData[slot] = batch[i].fragment;
-    mNormals[slot] = normals[i];
+    data[slot] = batch[i].fragment;
+    if constexpr (kNormals) mNormals[slot] = normals[i];
   }
 }
 
@@ -63,13 +66,12 @@ void LinearizedLfb::afterPass(int pass) {
   mTotal = exclusivePrefixSum(mOffsets.data(), mOffsets.size());
   addStage("prefix sums", msSince(start));
   start = Clock::now();
-  checkBudget(
-      layoutBytes({.layout = layout(),
-                   .pixels = pixelCount(),
-                   .stored = mTotal,
-                   .normalSlots = mGeometry ? mTotal : 0},
-                  MemorySide::Cpu),
-      std::to_string(mTotal) + " fragments");
+  checkBudget(layoutBytes({.layout = layout(),
+                           .pixels = pixelCount(),
+                           .stored = mTotal,
+                           .normalSlots = mGeometry ? mTotal : 0},
+                          MemorySide::Cpu),
+              std::to_string(mTotal) + " fragments");
   mData.resize(mTotal);
   if (mGeometry) mNormals.resize(mTotal);
   addStage("allocate", msSince(start));

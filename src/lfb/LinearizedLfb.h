@@ -38,6 +38,9 @@ class LinearizedLfb final : public LfbBase {
   const Fragment* data() const { return mData.data(); }
 
  private:
+  // capture and captureGeometry: one loop, the normals stored only where kNormals.
+  template <bool kNormals>
+  void store(std::span<const PixelFragment> batch, const uint32_t* normals);
   void zeroTables() override;
   void afterPass(int pass) override;
   const char* passName(int pass) const override {

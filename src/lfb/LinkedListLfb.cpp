@@ -11,13 +11,12 @@ void LinkedListLfb::allocate(uint64_t nodes) {
   if (nodes >= kNull)
     throw Error("linked-lists LFB: " + std::to_string(nodes) +
                 " fragments do not fit 32-bit node pointers");
-  checkBudget(
-      layoutBytes({.layout = layout(),
-                   .pixels = pixelCount(),
-                   .capacity = nodes,
-                   .normalSlots = mGeometry ? nodes : 0},
-                  MemorySide::Cpu),
-      std::to_string(nodes) + " fragments");
+  checkBudget(layoutBytes({.layout = layout(),
+                           .pixels = pixelCount(),
+                           .capacity = nodes,
+                           .normalSlots = mGeometry ? nodes : 0},
+                          MemorySide::Cpu),
+              std::to_string(nodes) + " fragments");
   mNext.resize(nodes);
   mData.resize(nodes);
   if (mGeometry) mNormals.resize(nodes);
@@ -38,6 +37,17 @@ void LinkedListLfb::zeroTables() {
 }
 
 void LinkedListLfb::capture(int, std::span<const PixelFragment> batch) {
+  store<false>(batch, nullptr);
+}
+
+// capture() with each node's normal at the node's index.
+void LinkedListLfb::captureGeometry(int, std::span<const PixelFragment> batch,
+                                    std::span<const uint32_t> normals) {
+  store<true>(batch, normals.data());
+}
+
+template <bool kNormals>
+void LinkedListLfb::store(std::span<const PixelFragment> batch, const uint32_t* normals) {
   // One fetch_add per batch: the CPU counterpart of a GPU warp's coalesced counter increment.
   const uint64_t first = mCounter.fetch_add(batch.size(), std::memory_order_relaxed);
   if (first >= mCapacity) return;
@@ -46,22 +56,9 @@ void LinkedListLfb::capture(int, std::span<const PixelFragment> batch) {
     const uint32_t node = uint32_t(first + i);
     const PixelFragment& pf = batch[i];
     mData[node] = pf.fragment;
+    if constexpr (kNormals) mNormals[node] = normals[i];
     // The thesis's atomicExchange; a pixel belongs to one thread per pass (CaptureSink.h).
     mNext[node] = std::exchange(mHeads[pf.pixel], node);
-  }
-}
-
-// capture() with each node's normal at the node's index.
-void LinkedListLfb::captureGeometry(int, std::span<const PixelFragment> batch,
-                                    std::span<const uint32_t> normals) {
-  const uint64_t first = mCounter.fetch_add(batch.size(), std::memory_order_relaxed);
-  if (first >= mCapacity) return;
-  const size_t fit = size_t(std::min<uint64_t>(batch.size(), mCapacity - first));
-  for (size_t i = 0; i < fit; ++i) {
-    const uint32_t node = uint32_t(first + i);
-    mData[node] = batch[i].fragment;
-    mNormals[node] = normals[i];
-    mNext[node] = std::exchange(mHeads[batch[i].pixel], node);
   }
 }
 

@@ -32,6 +32,9 @@ class LinkedListLfb final : public LfbBase {
   Fragment* data() { return mData.data(); }
 
  private:
+  // capture and captureGeometry: one loop, the normals stored only where kNormals.
+  template <bool kNormals>
+  void store(std::span<const PixelFragment> batch, const uint32_t* normals);
   void zeroTables() override;
   void allocate(uint64_t nodes);
 
