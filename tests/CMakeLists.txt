@@ -85,3 +85,12 @@ set_tests_properties(DeepExrFuzz PROPERTIES TIMEOUT 600)
 # Large deep files for measuring the reader (docs/BENCHMARKS.md); not a test.
 add_executable(make_deep_exr MakeDeepExr.cpp)
 target_link_libraries(make_deep_exr PRIVATE deepimage_warnings OpenEXR::OpenEXR)
+
+# `deepimage view` (issue 22): its core without a window, and scripted runs under Xvfb.
+add_executable(deepimage_viewer_tests ViewerCoreTest.cpp ViewerScriptedTest.cpp)
+target_compile_definitions(deepimage_viewer_tests PRIVATE DEEPIMAGE_CLI="$<TARGET_FILE:deepimage>")
+target_link_libraries(deepimage_viewer_tests PRIVATE deepimage_viewer_core deepimage_warnings
+                                                     GTest::gtest_main)
+add_dependencies(deepimage_viewer_tests deepimage)
+gtest_discover_tests(deepimage_viewer_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT DEEPIMAGE_NO_CACHE=1)

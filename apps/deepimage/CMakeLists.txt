@@ -15,3 +15,13 @@ target_include_directories(deepimage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deepimage PRIVATE deepimage::backend deepimage_sort deepimage_sampling
                                         deepimage_dof
                                         deepimage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# `deepimage view`: its window only where GLFW and Dear ImGui are found (viewer/CMakeLists.txt).
+add_subdirectory(viewer)
+target_link_libraries(deepimage PRIVATE deepimage_viewer_core)
+if(TARGET deepimage_viewer)
+  target_link_libraries(deepimage PRIVATE deepimage_viewer)
+  target_compile_definitions(deepimage PRIVATE DEEPIMAGE_HAVE_VIEWER=1)
+else()
+  target_compile_definitions(deepimage PRIVATE DEEPIMAGE_HAVE_VIEWER=0)
+endif()

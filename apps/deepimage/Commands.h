@@ -18,7 +18,8 @@
   X(Compare)                      \
   X(Cache)                        \
   X(Reproject)                    \
-  X(Dof)
+  X(Dof)                          \
+  X(View)
 
 namespace deepimage::cli {
 
