@@ -15,7 +15,9 @@
 namespace deepimage::viewer {
 namespace {
 
-Scene tori() { return makeLibraryScene("tori", DataPaths::fromEnvironment()); }
+Scene tori() {
+  return makeLibraryScene("tori", DataPaths::fromEnvironment());
+}
 
 std::filesystem::path writeScript(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() /
@@ -138,15 +140,16 @@ TEST(ViewerScript, ReadsKeyframesAndInterpolatesCameras) {
 TEST(ViewerScript, NamesTheFileAndTheProblem) {
   const Scene scene = tori();
   EXPECT_NE(scriptError("[1, 2]", scene).find("keyframes"), std::string::npos);
-  EXPECT_NE(scriptError("{\"keyframes\": [{\"frame\": 2}, {\"frame\": 2}]}", scene).find("increase"),
-            std::string::npos);
+  EXPECT_NE(
+      scriptError("{\"keyframes\": [{\"frame\": 2}, {\"frame\": 2}]}", scene).find("increase"),
+      std::string::npos);
   EXPECT_NE(scriptError("{\"keyframes\": [{\"frame\": 0, \"view\": \"nope\"}]}", scene)
                 .find("no view 'nope'"),
             std::string::npos);
-  EXPECT_NE(scriptError("{\"keyframes\": [{\"frame\": 0, \"set\": {\"technique\": \"XYZ\"}}]}",
-                        scene)
-                .find("keyframes[0].set"),
-            std::string::npos);
+  EXPECT_NE(
+      scriptError("{\"keyframes\": [{\"frame\": 0, \"set\": {\"technique\": \"XYZ\"}}]}", scene)
+          .find("keyframes[0].set"),
+      std::string::npos);
   EXPECT_NE(scriptError("{\"keyframes\": [{\"frame\": 0, \"camera\": {\"eye\": [0, 0]}}]}", scene)
                 .find("3 numbers"),
             std::string::npos);

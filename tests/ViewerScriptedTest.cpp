@@ -19,7 +19,9 @@ namespace {
 
 constexpr const char* kSize = "96x64";
 
-bool haveXvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
+bool haveXvfb() {
+  return std::system("command -v xvfb-run > /dev/null 2>&1") == 0;
+}
 
 std::string fileBytes(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -48,30 +50,36 @@ void checkScriptAgainstRender(const std::string& backend) {
   const auto dir = freshCliDir("ViewerScripted", backend);
   const std::string d = dir.string() + "/";
   // Frame 0: linked lists, BASE-IS, the front view. Frame 1: the linearized layout, BMA-RBS-L,
-  // a camera the script gives. Frame 2 passes between keyframes. Frame 3: RBS-G, the top view.
+  // a camera the script gives. Frame 2 passes between keyframes. Frame 3: BMA-IS keeping the
+  // nearest 3 fragments (MAX_FRAGS changes the image: the settings did reach the frame).
   std::ofstream(dir / "script.json") << R"({"keyframes": [
     {"frame": 0, "view": "front", "set": {"technique": "BASE-IS", "lfb": "linked-lists"},
      "screenshot": ")" << d << R"(s0.exr"},
     {"frame": 1, "camera": {"eye": [1.5, 2.25, 6.5], "target": [0.25, 0, 0], "fov": 40},
-     "set": {"technique": "BMA-RBS-L", "lfb": "linearized"}, "screenshot": ")" << d
-                                   << R"(s1.png", "save_view": ")" << d << R"(v1.json"},
-    {"frame": 3, "view": "top", "set": {"technique": "RBS-G"}, "screenshot": ")" << d
-                                   << R"(s3.png", "window_screenshot": ")" << d << R"(w3.png"}
+     "set": {"technique": "BMA-RBS-L", "lfb": "linearized"}, "screenshot": ")"
+                                     << d << R"(s1.png", "save_view": ")" << d << R"(v1.json"},
+    {"frame": 3, "view": "top", "set": {"technique": "BMA-IS", "max_frags": 3}, "screenshot": ")"
+                                     << d << R"(s3.png", "window_screenshot": ")" << d
+                                     << R"(w3.png"}
   ]})";
-  const CliResult view = runViewUnderXvfb("--scene tori --backend " + backend + " --size " +
-                                          kSize + " --script " + d + "script.json --exit");
+  const CliResult view = runViewUnderXvfb("--scene tori --backend " + backend + " --size " + kSize +
+                                          " --script " + d + "script.json --exit");
   ASSERT_EQ(view.exitCode, 0) << view.output;
   EXPECT_NE(view.output.find("frames/s"), std::string::npos) << view.output;
+  for (const char* ran :
+       {"frame 0: ", "linked-lists", "BASE-IS", "frame 1: ", "BMA-RBS-L", "frame 3: ", "BMA-IS"})
+    EXPECT_NE(view.output.find(ran), std::string::npos) << ran << " in\n" << view.output;
 
   const std::string common = " --scene tori --backend " + backend + " --size " + kSize + " -q ";
-  const CliResult r0 = runCli("render" + common +
-                              "--view front --technique BASE-IS --lfb linked-lists -o " + d +
-                              "r0.exr");
+  const CliResult r0 = runCli(
+      "render" + common + "--view front --technique BASE-IS --lfb linked-lists -o " + d + "r0.exr");
   const CliResult r1 = runCli("render" + common +
                               "--view front --eye 1.5,2.25,6.5 --target 0.25,0,0 --fov 40 "
-                              "--technique BMA-RBS-L --lfb linearized -o " + d + "r1.png");
+                              "--technique BMA-RBS-L --lfb linearized -o " +
+                              d + "r1.png");
   const CliResult r3 =
-      runCli("render" + common + "--view top --technique RBS-G --lfb linearized -o " + d + "r3.png");
+      runCli("render" + common +
+             "--view top --technique BMA-IS --max-frags 3 --lfb linearized -o " + d + "r3.png");
   ASSERT_EQ(r0.exitCode, 0) << r0.output;
   ASSERT_EQ(r1.exitCode, 0) << r1.output;
   ASSERT_EQ(r3.exitCode, 0) << r3.output;
@@ -96,9 +104,13 @@ void checkScriptAgainstRender(const std::string& backend) {
   EXPECT_LT(a.identical, a.pixels) << "the panel is missing from the window screenshot";
 }
 
-TEST(ViewerScripted, CpuScreenshotsAreRenderToTheBit) { checkScriptAgainstRender("cpu"); }
+TEST(ViewerScripted, CpuScreenshotsAreRenderToTheBit) {
+  checkScriptAgainstRender("cpu");
+}
 
-TEST(ViewerScripted, GlScreenshotsAreRenderToTheBit) { checkScriptAgainstRender("gl"); }
+TEST(ViewerScripted, GlScreenshotsAreRenderToTheBit) {
+  checkScriptAgainstRender("gl");
+}
 
 TEST(ViewerScripted, WithoutADisplayOneLineAndExit2) {
   const std::string cmd = std::string("env -u DISPLAY -u WAYLAND_DISPLAY ") + DEEPIMAGE_CLI +

@@ -52,8 +52,9 @@ int runView(const ViewOptions& o) {
   if (o.exit && o.frames == 0 && o.script.empty())
     throw Error("--exit needs --frames N or --script FILE (otherwise the window never closes)");
 #if !DEEPIMAGE_HAVE_VIEWER
-  throw Error("this build of deepimage has no viewer (built without GLFW and Dear ImGui: "
-              "scripts/install-deps.sh installs them, then rebuild)");
+  throw Error(
+      "this build of deepimage has no viewer (built without GLFW and Dear ImGui: "
+      "scripts/install-deps.sh installs them, then rebuild)");
 #else
   Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
   viewer::ViewerLaunch launch;
@@ -84,15 +85,17 @@ int runView(const ViewOptions& o) {
 
 CommandRun addViewCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "view", "Fly through a scene in a window: switch techniques and layouts, watch the stage "
-              "times and depth complexity (a --script runs it without a person)");
+      "view",
+      "Fly through a scene in a window: switch techniques and layouts, watch the stage "
+      "times and depth complexity (a --script runs it without a person)");
   auto o = std::make_shared<ViewOptions>();
   cmd->add_option("--scene", o->scene, "A built-in scene or a scene file, as render takes")
       ->required();
   cmd->add_option("--view", o->view, "The view the cameras start at (default: the first)");
   addBackendOption(*cmd, o->backend, {"cpu", "gl"});
-  cmd->add_option("--size", o->size, "The window's starting size WIDTHxHEIGHT (default 960x540); "
-                                     "frames follow the window");
+  cmd->add_option("--size", o->size,
+                  "The window's starting size WIDTHxHEIGHT (default 960x540); "
+                  "frames follow the window");
   cmd->add_option("--lfb", o->lfb, "LFB layout to start with (as render's --lfb)");
   cmd->add_option("--technique", o->technique, "Exact technique to start with (default BMA-RBS-L)");
   cmd->add_flag("--presort", o->presort, "Coherent presort templates per 16x16 tile");
@@ -106,8 +109,9 @@ CommandRun addViewCommand(CLI::App& app) {
   cmd->add_option("--script", o->script,
                   "A JSON script: camera keyframes, setting changes and screenshots at given "
                   "frames (docs/VIEWER.md)");
-  cmd->add_option("--frames", o->frames, "Render this many frames, one after another, then "
-                                         "print the frame rate")
+  cmd->add_option("--frames", o->frames,
+                  "Render this many frames, one after another, then "
+                  "print the frame rate")
       ->check(CLI::Range(1, 1 << 20));
   cmd->add_flag("--exit", o->exit, "Close the window after --frames or the script");
   cmd->add_flag("--no-panel", o->noPanel, "No ImGui panel (F1 toggles it)");

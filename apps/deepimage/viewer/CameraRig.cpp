@@ -15,8 +15,8 @@ glm::vec3 turned(glm::vec3 dir, glm::vec3 up, glm::vec2 turn) {
   up = glm::normalize(up);
   dir = glm::vec3(glm::rotate(glm::mat4(1.0f), -turn.x, up) * glm::vec4(dir, 0.0f));
   const float angle = std::acos(std::clamp(glm::dot(glm::normalize(dir), up), -1.0f, 1.0f));
-  const float pitch = std::clamp(turn.y, angle - (glm::pi<float>() - kPitchMargin),
-                                 angle - kPitchMargin);
+  const float pitch =
+      std::clamp(turn.y, angle - (glm::pi<float>() - kPitchMargin), angle - kPitchMargin);
   const glm::vec3 right = glm::normalize(glm::cross(dir, up));
   return glm::vec3(glm::rotate(glm::mat4(1.0f), pitch, right) * glm::vec4(dir, 0.0f));
 }

@@ -18,9 +18,9 @@ struct ViewerLaunch {
   int width = 960;  // the window's starting size; frames follow its framebuffer
   int height = 540;
   std::optional<ViewerScript> script;
-  int frames = 0;      // frames to show (0: until the window closes; a script: its own count)
-  bool exit = false;   // close after `frames` (or the script)
-  bool panel = true;   // the ImGui panel (off: the frame alone, for timing the bare viewer)
+  int frames = 0;     // frames to show (0: until the window closes; a script: its own count)
+  bool exit = false;  // close after `frames` (or the script)
+  bool panel = true;  // the ImGui panel (off: the frame alone, for timing the bare viewer)
 };
 
 // Opens the window and runs until it closes (or the frames are done, with exit). Throws

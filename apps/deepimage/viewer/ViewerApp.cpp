@@ -7,9 +7,9 @@
 // epoxy first: GLFW must not pull in a GL header of its own.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -182,8 +182,9 @@ struct GlfwSession {
     const char* x = std::getenv("DISPLAY");
     const char* wayland = std::getenv("WAYLAND_DISPLAY");
     if ((!x || !*x) && (!wayland || !*wayland))
-      throw Error("deepimage view needs a display and none is set (DISPLAY is empty); for a "
-                  "scripted run without one: xvfb-run deepimage view ...");
+      throw Error(
+          "deepimage view needs a display and none is set (DISPLAY is empty); for a "
+          "scripted run without one: xvfb-run deepimage view ...");
     glfwSetErrorCallback([](int, const char* what) { std::fprintf(stderr, "glfw: %s\n", what); });
     if (!glfwInit())
       throw Error(std::string("deepimage view: cannot open the display '") + (x ? x : "") +
@@ -199,9 +200,9 @@ struct Input {
 class Viewer {
  public:
   explicit Viewer(const ViewerLaunch& launch)
-      : mLaunch(launch), mRig(launch.start.camera), mWorker(*launch.scene, [] {
-          glfwPostEmptyEvent();
-        }) {
+      : mLaunch(launch),
+        mRig(launch.start.camera),
+        mWorker(*launch.scene, [] { glfwPostEmptyEvent(); }) {
     mPanel.settings = launch.settings;
     mPanel.continuous = launch.frames > 0 && !launch.script;
   }
@@ -223,12 +224,12 @@ class Viewer {
   std::optional<FrameResult> mLast;
   Input mInput;
   glm::dvec2 mMouse{0.0};
-  bool mDirty = true;        // something changed since the last frame was asked for
+  bool mDirty = true;  // something changed since the last frame was asked for
   bool mShowPanel = true;
-  int mWidth = 0, mHeight = 0;  // the framebuffer's
-  int mNextFrame = 0;           // the next frame index to ask for
-  int mShown = 0;               // frames shown
-  std::string mPendingDeep;     // a deep save waits for the next frame
+  int mWidth = 0, mHeight = 0;            // the framebuffer's
+  int mNextFrame = 0;                     // the next frame index to ask for
+  int mShown = 0;                         // frames shown
+  std::string mPendingDeep;               // a deep save waits for the next frame
   std::vector<std::string> mWindowShots;  // window screenshots due once this frame is drawn
   std::vector<double> mShownAt, mFrameMs, mWorkerMs;
   double mCpuStart = 0.0;
@@ -309,11 +310,12 @@ void Viewer::received(FrameResult result) {
     for (const ScriptKeyframe& k : mLaunch.script->keyframes) {
       if (k.frame != int(result.request.serial)) continue;
       if (!result.error.empty())
-        throw Error("view: script frame " + std::to_string(k.frame) + " did not render: " +
-                    result.error);
+        throw Error("view: script frame " + std::to_string(k.frame) +
+                    " did not render: " + result.error);
       if (!k.screenshot.empty()) {
         writeImage(k.screenshot, result.frame.image);
-        std::printf("wrote %s (frame %d)\n", k.screenshot.c_str(), k.frame);
+        std::printf("wrote %s (frame %d: %s)\n", k.screenshot.c_str(), k.frame,
+                    result.describe.c_str());
       }
       if (!k.saveView.empty()) {
         writeText(k.saveView, viewJson(result.request.camera, "viewer"));
@@ -383,12 +385,10 @@ int Viewer::run(GLFWwindow* window) {
   bool prevTab = false, prevF1 = false;
   while (!glfwWindowShouldClose(window)) {
     // Sleep while nothing moves and the frame is in flight: the worker gets the cores.
-    const bool keysHeld = !mLaunch.script && (glfwGetKey(window, GLFW_KEY_W) ||
-                                              glfwGetKey(window, GLFW_KEY_A) ||
-                                              glfwGetKey(window, GLFW_KEY_S) ||
-                                              glfwGetKey(window, GLFW_KEY_D) ||
-                                              glfwGetKey(window, GLFW_KEY_Q) ||
-                                              glfwGetKey(window, GLFW_KEY_E));
+    const bool keysHeld =
+        !mLaunch.script && (glfwGetKey(window, GLFW_KEY_W) || glfwGetKey(window, GLFW_KEY_A) ||
+                            glfwGetKey(window, GLFW_KEY_S) || glfwGetKey(window, GLFW_KEY_D) ||
+                            glfwGetKey(window, GLFW_KEY_Q) || glfwGetKey(window, GLFW_KEY_E));
     if (mWorker.busy() || (!mDirty && !mPanel.continuous && !mLaunch.script))
       glfwWaitEventsTimeout(keysHeld ? 1.0 / 60.0 : 0.25);
     else
@@ -415,13 +415,16 @@ int Viewer::run(GLFWwindow* window) {
     prevF1 = f1;
     handleInput(window, seconds);
 
-    if (std::optional<FrameResult> r = mWorker.take()) received(std::move(*r));
-    const ViewerSettings before = mPanel.settings;
-    const bool sizeChanged = mLast && (mLast->request.width != mWidth ||
-                                       mLast->request.height != mHeight);
-    if (!mWorker.busy() && (mLaunch.script || mPanel.continuous || mDirty || sizeChanged ||
-                            !mPendingDeep.empty()))
+    // The next frame starts before this one is uploaded: the worker never waits on the display.
+    std::optional<FrameResult> finished = mWorker.take();
+    const FrameResult* newest = finished ? &*finished : mLast ? &*mLast : nullptr;
+    const bool sizeChanged =
+        newest && (newest->request.width != mWidth || newest->request.height != mHeight);
+    if (!mWorker.busy() &&
+        (mLaunch.script || mPanel.continuous || mDirty || sizeChanged || !mPendingDeep.empty()))
       submitNext();
+    if (finished) received(std::move(*finished));
+    const ViewerSettings before = mPanel.settings;
 
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
@@ -482,8 +485,9 @@ int runViewer(const ViewerLaunch& launch) {
   WindowSession window{
       glfwCreateWindow(launch.width, launch.height, title.c_str(), nullptr, nullptr)};
   if (!window.window)
-    throw Error("deepimage view: no OpenGL 4.5 core context on this display (GLFW could not "
-                "create the window)");
+    throw Error(
+        "deepimage view: no OpenGL 4.5 core context on this display (GLFW could not "
+        "create the window)");
   glfwMakeContextCurrent(window.window);
   glfwSwapInterval(launch.frames > 0 || launch.script ? 0 : 1);
   ImGuiSession imgui(window.window);

@@ -123,9 +123,10 @@ PanelActions drawPanel(PanelState& p, CameraRig& rig, const FrameResult* last,
                        const FrameWorker& worker, const std::string& title) {
   PanelActions a;
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(360, 0), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowBgAlpha(0.8f);
   ImGui::Begin(title.c_str());
+  ImGui::PushItemWidth(ImGui::GetFontSize() * 9.0f);  // room for the labels
   if (worker.busy())
     ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "frame in flight: %.1f s (capture %d%%)",
                        worker.inFlightMs() / 1000.0, int(worker.captureProgress() * 100.0f));
@@ -157,6 +158,7 @@ PanelActions drawPanel(PanelState& p, CameraRig& rig, const FrameResult* last,
     a.saveView = ImGui::Button("view .json");
     if (!p.message.empty()) ImGui::TextWrapped("%s", p.message.c_str());
   }
+  ImGui::PopItemWidth();
   ImGui::End();
   return a;
 }

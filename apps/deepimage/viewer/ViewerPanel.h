@@ -21,8 +21,8 @@ struct PanelActions {
 };
 
 struct PanelState {
-  ViewerSettings settings;  // edited in place; a change starts a new frame
-  bool continuous = false;  // render frame after frame, not only on a change
+  ViewerSettings settings;                  // edited in place; a change starts a new frame
+  bool continuous = false;                  // render frame after frame, not only on a change
   std::string saveBase = "deepimage-view";  // the save buttons write <base>.png, ...
   std::string message;                      // the last save, or why it failed
   std::deque<float> captureMs, resolveMs;   // the rolling graph

@@ -20,7 +20,7 @@ namespace deepimage::viewer {
 
 struct ScriptKeyframe {
   int frame = 0;
-  std::optional<Camera> camera;                 // a view's camera, or one the script gives
+  std::optional<Camera> camera;                          // a view's camera, or one the script gives
   std::vector<std::pair<std::string, std::string>> set;  // setting, value (setSetting's)
   std::string screenshot;        // the frame's image (.png or .exr), as `render -o` writes it
   std::string windowScreenshot;  // the window as shown, the panel included (.png)
