@@ -30,6 +30,8 @@ demo: build
 	else echo "demo: $(DEMO_SCENE) could not be rendered (see above); rendering powerplant v3"; \
 		$(DEEPIMAGE) render --scene powerplant --view v3 --size $(DEMO_SIZE) -o out/demo.png --stats; \
 	fi
+	@echo "demo: to fly through it in a window (where a display is present; docs/VIEWER.md):"
+	@echo "  $(DEEPIMAGE) view --scene $(DEMO_SCENE) --view $(DEMO_VIEW)"
 
 # ctest, then how many tests skipped and why; with CI=true, a skip for anything but missing
 # hardware (AVX2/AVX-512, a GPU) fails.

@@ -113,6 +113,14 @@ TEST(ViewerCamera, OrbitKeepsTheTargetAndPitchStopsShortOfUp) {
   EXPECT_NEAR(glm::length(rig.camera().eye - c.target), 4.5f, 1e-4f);
   rig.reset();
   EXPECT_EQ(rig.camera().eye, c.eye);
+  // From the start (away from the pole) D swings the eye around the target at its distance.
+  CameraMotion keys;
+  keys.move = {1, 0, 0};
+  keys.seconds = 0.5f;
+  const glm::vec3 before = rig.camera().eye;
+  ASSERT_TRUE(rig.apply(keys));
+  EXPECT_NEAR(glm::length(rig.camera().eye - c.target), 5.0f, 1e-4f);
+  EXPECT_GT(glm::distance(rig.camera().eye, before), 1.0f);
 }
 
 TEST(ViewerScript, ReadsKeyframesAndInterpolatesCameras) {

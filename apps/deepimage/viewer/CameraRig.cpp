@@ -42,7 +42,9 @@ bool CameraRig::apply(const CameraMotion& m) {
     c.eye += step * (m.move.x * right + m.move.y * up + m.move.z * forward);
     c.target = c.eye + dir * distance;
   } else {
-    const glm::vec3 dir = m.turn == glm::vec2(0.0f) ? forward : turned(forward, up, m.turn);
+    // A/D and Q/E turn around the target, a radian a second at speed 1.
+    const glm::vec2 turn = m.turn + glm::vec2(m.move.x, -m.move.y) * (m.speed * m.seconds);
+    const glm::vec3 dir = turn == glm::vec2(0.0f) ? forward : turned(forward, up, turn);
     float d = distance - step * m.move.z;
     d *= std::pow(0.9f, m.zoom);
     d = std::max(d, 1e-3f);

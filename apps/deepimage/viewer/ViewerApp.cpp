@@ -65,7 +65,9 @@ GLuint compile(GLenum type, const char* source) {
   return s;
 }
 
-// The window's GL objects: the frame's texture and the pass that draws it.
+// The window's GL objects: the frame's float texture, and its sRGB encoding (done once a frame,
+// into an 8-bit texture) that every redraw of the window only copies: on llvmpipe the encode's
+// pow per pixel is the display's main cost, and the window redraws several times a frame.
 class FrameDisplay {
  public:
   FrameDisplay() {
@@ -79,43 +81,60 @@ class FrameDisplay {
     glDeleteShader(fs);
     mViewport = glGetUniformLocation(mProgram, "viewport");
     glCreateVertexArrays(1, &mVao);
-    glCreateTextures(GL_TEXTURE_2D, 1, &mTexture);
+    glCreateFramebuffers(1, &mFramebuffer);
   }
   ~FrameDisplay() {
+    glDeleteFramebuffers(1, &mFramebuffer);
     glDeleteTextures(1, &mTexture);
+    glDeleteTextures(1, &mEncoded);
     glDeleteVertexArrays(1, &mVao);
     glDeleteProgram(mProgram);
   }
   void upload(const Image& image) {
     if (image.width != mWidth || image.height != mHeight) {
       glDeleteTextures(1, &mTexture);
-      glCreateTextures(GL_TEXTURE_2D, 1, &mTexture);
-      glTextureStorage2D(mTexture, 1, GL_RGBA32F, image.width, image.height);
-      glTextureParameteri(mTexture, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      glTextureParameteri(mTexture, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      glTextureParameteri(mTexture, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      glTextureParameteri(mTexture, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glDeleteTextures(1, &mEncoded);
+      mTexture = texture(GL_RGBA32F, image.width, image.height);
+      mEncoded = texture(GL_RGBA8, image.width, image.height);
+      glNamedFramebufferTexture(mFramebuffer, GL_COLOR_ATTACHMENT0, mEncoded, 0);
       mWidth = image.width;
       mHeight = image.height;
     }
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTextureSubImage2D(mTexture, 0, 0, 0, image.width, image.height, GL_RGBA, GL_FLOAT,
                         image.pixels.data());
+    glBindFramebuffer(GL_FRAMEBUFFER, mFramebuffer);
+    glViewport(0, 0, mWidth, mHeight);
+    glUseProgram(mProgram);
+    glUniform2f(mViewport, float(mWidth), float(mHeight));
+    glBindTextureUnit(0, mTexture);
+    glBindVertexArray(mVao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
   void draw(int width, int height) const {
     glViewport(0, 0, width, height);
     glClearColor(0.1f, 0.1f, 0.1f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     if (mWidth == 0) return;
-    glUseProgram(mProgram);
-    glUniform2f(mViewport, float(width), float(height));
-    glBindTextureUnit(0, mTexture);
-    glBindVertexArray(mVao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    // A frame of another size (the window was resized while it rendered) is stretched.
+    glBlitNamedFramebuffer(mFramebuffer, 0, 0, 0, mWidth, mHeight, 0, 0, width, height,
+                           GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
 
  private:
-  GLuint mProgram = 0, mVao = 0, mTexture = 0;
+  static GLuint texture(GLenum format, int width, int height) {
+    GLuint t = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &t);
+    glTextureStorage2D(t, 1, format, width, height);
+    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(t, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return t;
+  }
+
+  GLuint mProgram = 0, mVao = 0, mTexture = 0, mEncoded = 0, mFramebuffer = 0;
   GLint mViewport = -1;
   int mWidth = 0, mHeight = 0;
 };
@@ -255,7 +274,7 @@ void Viewer::handleInput(GLFWwindow* window, double seconds) {
   if (!io.WantCaptureMouse) {
     if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS ||
         glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS)
-      m.turn = glm::vec2(delta) * 0.005f;
+      m.turn = glm::vec2(float(delta.x), float(-delta.y)) * 0.005f;  // drag down: look down
     m.zoom = float(mInput.scroll);
   }
   mInput.scroll = 0.0;
@@ -336,7 +355,7 @@ void Viewer::save(const PanelActions& a) {
       mPanel.message = "wrote " + path;
     }
     if (a.saveDeep) {
-      mPendingDeep = mPanel.saveBase + ".exr";
+      mPendingDeep = mPanel.saveBase + "-deep.exr";
       mPanel.message = "the next frame writes " + mPendingDeep;
       mDirty = true;
     }

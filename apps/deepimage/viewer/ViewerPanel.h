@@ -15,7 +15,7 @@ namespace deepimage::viewer {
 struct PanelActions {
   bool saveImagePng = false;
   bool saveImageExr = false;
-  bool saveDeep = false;
+  bool saveDeep = false;  // from the next capture: <base>-deep.exr
   bool saveView = false;
   bool resetCamera = false;
 };
