@@ -30,8 +30,11 @@ std::string fileBytes(const std::filesystem::path& p) {
 
 // Runs `deepimage view` under its own Xvfb server (xvfb-run -a picks a free display).
 CliResult runViewUnderXvfb(const std::string& args) {
-  const std::string cmd = "xvfb-run -a -s '-screen 0 640x480x24' " + std::string(DEEPIMAGE_CLI) +
-                          " view " + args + " 2>&1";
+  // -a searches from -n for a free display: starting from one of its own keeps two tests run
+  // side by side (ctest -j) from racing for the same one.
+  const std::string cmd = "xvfb-run -a -n " + std::to_string(100 + getpid() % 800) +
+                          " -s '-screen 0 640x480x24' " + std::string(DEEPIMAGE_CLI) + " view " +
+                          args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   CliResult r{-1, ""};
   if (!pipe) return r;
@@ -69,6 +72,9 @@ void checkScriptAgainstRender(const std::string& backend) {
   for (const char* ran :
        {"frame 0: ", "linked-lists", "BASE-IS", "frame 1: ", "BMA-RBS-L", "frame 3: ", "BMA-IS"})
     EXPECT_NE(view.output.find(ran), std::string::npos) << ran << " in\n" << view.output;
+  if (backend == "gl") {
+    EXPECT_NE(view.output.find("GL backend"), std::string::npos) << view.output;
+  }
 
   const std::string common = " --scene tori --backend " + backend + " --size " + kSize + " -q ";
   const CliResult r0 = runCli(

@@ -33,7 +33,7 @@ void plot(const char* label, const std::deque<float>& values) {
   const float top = v.empty() ? 1.0f : *std::max_element(v.begin(), v.end());
   const std::string overlay = v.empty() ? "" : std::to_string(int(v.back() + 0.5f)) + " ms";
   ImGui::PlotLines(label, v.data(), int(v.size()), 0, overlay.c_str(), 0.0f, top * 1.1f + 1e-3f,
-                   ImVec2(0, 48));
+                   ImVec2(ImGui::GetContentRegionAvail().x - 64.0f, 40.0f));
 }
 
 std::string bytes(uint64_t b) {
@@ -123,9 +123,11 @@ PanelActions drawPanel(PanelState& p, CameraRig& rig, const FrameResult* last,
                        const FrameWorker& worker, const std::string& title) {
   PanelActions a;
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(360, 0), ImGuiCond_FirstUseEver);
+  // As tall as its content, up to the window's height (then it scrolls).
+  ImGui::SetNextWindowSizeConstraints(ImVec2(360, 0),
+                                      ImVec2(360, ImGui::GetIO().DisplaySize.y - 16.0f));
   ImGui::SetNextWindowBgAlpha(0.8f);
-  ImGui::Begin(title.c_str());
+  ImGui::Begin(title.c_str(), nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::PushItemWidth(ImGui::GetFontSize() * 9.0f);  // room for the labels
   if (worker.busy())
     ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "frame in flight: %.1f s (capture %d%%)",
