@@ -55,16 +55,19 @@ void checkScriptAgainstRender(const std::string& backend) {
   // Frame 0: linked lists, BASE-IS, the front view. Frame 1: the linearized layout, BMA-RBS-L,
   // a camera the script gives. Frame 2 passes between keyframes. Frame 3: BMA-IS keeping the
   // nearest 3 fragments (MAX_FRAGS changes the image: the settings did reach the frame).
-  std::ofstream(dir / "script.json") << R"({"keyframes": [
+  // Frame 4: the depth-complexity overlay. "@/" is the test's folder.
+  std::string script = R"({"keyframes": [
     {"frame": 0, "view": "front", "set": {"technique": "BASE-IS", "lfb": "linked-lists"},
-     "screenshot": ")" << d << R"(s0.exr"},
+     "screenshot": "@/s0.exr"},
     {"frame": 1, "camera": {"eye": [1.5, 2.25, 6.5], "target": [0.25, 0, 0], "fov": 40},
-     "set": {"technique": "BMA-RBS-L", "lfb": "linearized"}, "screenshot": ")"
-                                     << d << R"(s1.png", "save_view": ")" << d << R"(v1.json"},
-    {"frame": 3, "view": "top", "set": {"technique": "BMA-IS", "max_frags": 3}, "screenshot": ")"
-                                     << d << R"(s3.png", "window_screenshot": ")" << d
-                                     << R"(w3.png"}
+     "set": {"technique": "BMA-RBS-L", "lfb": "linearized"}, "screenshot": "@/s1.png",
+     "save_view": "@/v1.json", "deep_out": "@/d1.exr"},
+    {"frame": 3, "view": "top", "set": {"technique": "BMA-IS", "max_frags": 3},
+     "screenshot": "@/s3.png", "window_screenshot": "@/w3.png"},
+    {"frame": 4, "set": {"overlay": true, "max_frags": 0}, "screenshot": "@/s4.png"}
   ]})";
+  for (size_t at; (at = script.find("@/")) != std::string::npos;) script.replace(at, 2, d);
+  std::ofstream(dir / "script.json") << script;
   const CliResult view = runViewUnderXvfb("--scene tori --backend " + backend + " --size " + kSize +
                                           " --script " + d + "script.json --exit");
   ASSERT_EQ(view.exitCode, 0) << view.output;
@@ -82,7 +85,7 @@ void checkScriptAgainstRender(const std::string& backend) {
   const CliResult r1 = runCli("render" + common +
                               "--view front --eye 1.5,2.25,6.5 --target 0.25,0,0 --fov 40 "
                               "--technique BMA-RBS-L --lfb linearized -o " +
-                              d + "r1.png");
+                              d + "r1.png --deep-out " + d + "rd1.exr");
   const CliResult r3 =
       runCli("render" + common +
              "--view top --technique BMA-IS --max-frags 3 --lfb linearized -o " + d + "r3.png");
@@ -93,6 +96,14 @@ void checkScriptAgainstRender(const std::string& backend) {
   EXPECT_TRUE(sameImage(readPng(d + "r1.png"), readPng(d + "s1.png"), "frame1"));
   EXPECT_TRUE(sameImage(readPng(d + "r3.png"), readPng(d + "s3.png"), "frame3"));
   EXPECT_EQ(fileBytes(d + "r1.png"), fileBytes(d + "s1.png"));
+  // The deep image as `render --deep-out` writes it, to the byte.
+  EXPECT_EQ(fileBytes(d + "rd1.exr"), fileBytes(d + "d1.exr"));
+  EXPECT_GT(fileBytes(d + "d1.exr").size(), 1000u);
+  // The overlay is `stats --dc-image`'s false colour, on the same scale (the frame's peak).
+  const CliResult r4 = runCli("stats --scene tori --view top --size " + std::string(kSize) +
+                              " -q --dc-image " + d + "r4.png");
+  ASSERT_EQ(r4.exitCode, 0) << r4.output;
+  EXPECT_TRUE(sameImage(readPng(d + "r4.png"), readPng(d + "s4.png"), "overlay"));
   // The frames differ from one another: the script did change the camera.
   EXPECT_NE(fileBytes(d + "s1.png"), fileBytes(d + "s3.png"));
 

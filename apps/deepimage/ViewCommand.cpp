@@ -1,6 +1,7 @@
 // deepimage view: the interactive viewer (issue 22), a window over the same backends, options
 // and stage names as `render`; and its scripted mode, which runs the same code without a person.
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "CommandSupport.h"
@@ -56,6 +57,7 @@ int runView(const ViewOptions& o) {
       "this build of deepimage has no viewer (built without GLFW and Dear ImGui: "
       "scripts/install-deps.sh installs them, then rebuild)");
 #else
+  if (o.script.empty()) viewer::checkDisplay();  // before the scene loads (a script first)
   Scene scene = loadScene(o.scene, DataPaths::fromEnvironment());
   viewer::ViewerLaunch launch;
   launch.scene = &scene;

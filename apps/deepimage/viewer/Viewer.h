@@ -23,6 +23,9 @@ struct ViewerLaunch {
   bool panel = true;  // the ImGui panel (off: the frame alone, for timing the bare viewer)
 };
 
+// Throws Error (one line, for exit 2) when there is no display to open a window on.
+void checkDisplay();
+
 // Opens the window and runs until it closes (or the frames are done, with exit). Throws
 // Error when there is no display or no OpenGL 4.5 context. Returns the exit code.
 int runViewer(const ViewerLaunch& launch);

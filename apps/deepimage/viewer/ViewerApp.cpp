@@ -28,6 +28,16 @@
 #include "util/Statistics.h"
 
 namespace deepimage::viewer {
+
+void checkDisplay() {
+  const char* x = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  if ((!x || !*x) && (!wayland || !*wayland))
+    throw Error(
+        "deepimage view needs a display and none is set (DISPLAY is empty); for a "
+        "scripted run without one: xvfb-run deepimage view ...");
+}
+
 namespace {
 
 constexpr const char* kVertexShader = R"(#version 450 core
@@ -198,12 +208,8 @@ double processCpuSeconds() {
 
 struct GlfwSession {
   GlfwSession() {
+    checkDisplay();
     const char* x = std::getenv("DISPLAY");
-    const char* wayland = std::getenv("WAYLAND_DISPLAY");
-    if ((!x || !*x) && (!wayland || !*wayland))
-      throw Error(
-          "deepimage view needs a display and none is set (DISPLAY is empty); for a "
-          "scripted run without one: xvfb-run deepimage view ...");
     glfwSetErrorCallback([](int, const char* what) { std::fprintf(stderr, "glfw: %s\n", what); });
     if (!glfwInit())
       throw Error(std::string("deepimage view: cannot open the display '") + (x ? x : "") +
@@ -332,7 +338,8 @@ void Viewer::received(FrameResult result) {
         throw Error("view: script frame " + std::to_string(k.frame) +
                     " did not render: " + result.error);
       if (!k.screenshot.empty()) {
-        writeImage(k.screenshot, result.frame.image);
+        // What the window shows: the image, or with the overlay on its false colour.
+        writeImage(k.screenshot, result.overlay.width > 0 ? result.overlay : result.frame.image);
         std::printf("wrote %s (frame %d: %s)\n", k.screenshot.c_str(), k.frame,
                     result.describe.c_str());
       }
@@ -409,14 +416,19 @@ int Viewer::run(GLFWwindow* window) {
                             glfwGetKey(window, GLFW_KEY_S) || glfwGetKey(window, GLFW_KEY_D) ||
                             glfwGetKey(window, GLFW_KEY_Q) || glfwGetKey(window, GLFW_KEY_E));
     if (mWorker.busy() || (!mDirty && !mPanel.continuous && !mLaunch.script))
-      glfwWaitEventsTimeout(keysHeld ? 1.0 / 60.0 : 0.25);
+      // Twice a second is enough for the in-flight timer, and each redraw (llvmpipe, the X
+      // server's copy) takes CPU from the frame.
+      glfwWaitEventsTimeout(keysHeld ? 1.0 / 60.0 : 0.5);
     else
       glfwPollEvents();
     const auto now = util::Clock::now();
     const double seconds = std::chrono::duration<double>(now - lastTime).count();
     lastTime = now;
     glfwGetFramebufferSize(window, &mWidth, &mHeight);
-    if (mWidth <= 0 || mHeight <= 0) continue;  // minimised
+    if (mWidth <= 0 || mHeight <= 0) {  // minimised: nothing to render into
+      glfwWaitEventsTimeout(0.1);
+      continue;
+    }
 
     const bool tab = glfwGetKey(window, GLFW_KEY_TAB) == GLFW_PRESS;
     const bool f1 = glfwGetKey(window, GLFW_KEY_F1) == GLFW_PRESS;
@@ -465,6 +477,10 @@ int Viewer::run(GLFWwindow* window) {
     if (mLaunch.exit && total > 0 && mShown >= total) break;
   }
   summary();
+  if (mLaunch.script && mShown < total) {
+    std::fprintf(stderr, "view: the window closed at frame %d of the script's %d\n", mShown, total);
+    return 1;
+  }
   return mLaunch.script && mFailures > 0 ? 1 : 0;
 }
 
