@@ -26,6 +26,8 @@ if(DEEPIMAGE_VIEWER AND glfw3_FOUND AND VIEWER_IMGUI_FOUND AND VIEWER_EPOXY_FOUN
                                                  deepimage_warnings)
   message(STATUS "deepimage view: built (GLFW ${glfw3_VERSION}, Dear ImGui "
                  "${VIEWER_IMGUI_VERSION})")
+elseif(NOT DEEPIMAGE_VIEWER)
+  message(STATUS "deepimage view: not built (-DDEEPIMAGE_VIEWER=OFF)")
 else()
   message(STATUS "deepimage view: not built (needs GLFW 3.3 and Dear ImGui: "
                  "scripts/install-deps.sh installs them)")
