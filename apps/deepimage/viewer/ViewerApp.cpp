@@ -22,6 +22,7 @@
 #include "FrameWorker.h"
 #include "Viewer.h"
 #include "ViewerPanel.h"
+#include "deepimage/AtomicFile.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
 #include "deepimage/Srgb.h"
@@ -192,11 +193,15 @@ std::string viewJson(const Camera& c, const std::string& name) {
   return j.dump(2) + "\n";
 }
 
+// Through the output policy and write-then-rename, as every file deepimage writes.
 void writeText(const std::string& path, const std::string& text) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw FileError(path, "cannot open for writing");
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) throw FileError(path, "could not write");
+  io::checkOutputPath(path, ".json");
+  io::writeAtomically(path, [&](const std::filesystem::path& temp) {
+    std::FILE* f = std::fopen(temp.c_str(), "wb");
+    if (!f) throw FileError(path, io::systemReason("cannot open for writing"));
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (std::fclose(f) != 0 || !ok) throw FileError(path, io::systemReason("could not write"));
+  });
 }
 
 double processCpuSeconds() {
