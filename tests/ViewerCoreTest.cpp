@@ -2,6 +2,7 @@
 // and the frame worker, whose frames must be the backend's own to the bit.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <fstream>
 
 #include "CameraRig.h"
@@ -176,11 +177,18 @@ TEST(ViewerFrameWorker, FramesAreTheBackendsToTheBit) {
   request.camera = scene.findView("front")->camera;
   request.width = 48;
   request.height = 32;
-  FrameWorker worker(scene, nullptr);
+  std::atomic<int> woken{0};
+  FrameWorker worker(scene, [&woken] { ++woken; });
   worker.submit(request);
+  // The caller never waits for the frame: it is in flight, a second one is refused, and
+  // nothing is there to take until the worker says so.
+  EXPECT_TRUE(worker.busy());
+  EXPECT_THROW(worker.submit(request), Error);
   std::optional<FrameResult> r;
   while (!(r = worker.take())) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   ASSERT_EQ(r->error, "");
+  EXPECT_EQ(woken.load(), 1);
+  EXPECT_FALSE(worker.take());  // taken once
 
   const FrameOptions options = frameOptions(request.settings, 48, 32);
   const std::unique_ptr<Backend> backend = makeBackend(BackendKind::Cpu);
@@ -199,12 +207,16 @@ TEST(ViewerFrameWorker, FramesAreTheBackendsToTheBit) {
   ASSERT_FALSE(r->stages.empty());
   EXPECT_EQ(r->stages.front().first, backend->stageLabel(frame.stages.front()));
 
-  // A setting the backend refuses is a message, not a crash, and the worker goes on.
-  request.settings.technique = "RBS-G";
-  request.settings.maxFrags = 4;
+  // A frame the backend refuses is a message, not a crash, and the worker goes on.
+  FrameRequest bad = request;
+  bad.width = kMaxImageSide + 1;
+  worker.submit(bad);
+  while (!(r = worker.take())) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_NE(r->error.find("out of range"), std::string::npos) << r->error;
   worker.submit(request);
   while (!(r = worker.take())) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  EXPECT_FALSE(worker.busy());
+  EXPECT_EQ(r->error, "");
+  EXPECT_EQ(util::pixelAgreement(frame.image, r->frame.image, 0.0f).identical, 48u * 32u);
 }
 
 }  // namespace
