@@ -55,7 +55,7 @@ void checkScriptAgainstRender(const std::string& backend) {
   // Frame 0: linked lists, BASE-IS, the front view. Frame 1: the linearized layout, BMA-RBS-L,
   // a camera the script gives. Frame 2 passes between keyframes. Frame 3: BMA-IS keeping the
   // nearest 3 fragments (MAX_FRAGS changes the image: the settings did reach the frame).
-  // Frame 4: the depth-complexity overlay. "@/" is the test's folder.
+  // Frame 4: the depth-complexity overlay. Frame 5: a smaller window. "@/" is the test's folder.
   std::string script = R"({"keyframes": [
     {"frame": 0, "view": "front", "set": {"technique": "BASE-IS", "lfb": "linked-lists"},
      "screenshot": "@/s0.exr"},
@@ -64,7 +64,8 @@ void checkScriptAgainstRender(const std::string& backend) {
      "save_view": "@/v1.json", "deep_out": "@/d1.exr"},
     {"frame": 3, "view": "top", "set": {"technique": "BMA-IS", "max_frags": 3},
      "screenshot": "@/s3.png", "window_screenshot": "@/w3.png"},
-    {"frame": 4, "set": {"overlay": true, "max_frags": 0}, "screenshot": "@/s4.png"}
+    {"frame": 4, "set": {"overlay": true, "max_frags": 0}, "screenshot": "@/s4.png"},
+    {"frame": 5, "window_size": [64, 48], "set": {"overlay": false}, "screenshot": "@/s5.png"}
   ]})";
   for (size_t at; (at = script.find("@/")) != std::string::npos;) script.replace(at, 2, d);
   std::ofstream(dir / "script.json") << script;
@@ -104,6 +105,11 @@ void checkScriptAgainstRender(const std::string& backend) {
                               " -q --dc-image " + d + "r4.png");
   ASSERT_EQ(r4.exitCode, 0) << r4.output;
   EXPECT_TRUE(sameImage(readPng(d + "r4.png"), readPng(d + "s4.png"), "overlay"));
+  // The window was made smaller: the frame followed it.
+  const CliResult r5 = runCli("render --scene tori --backend " + backend +
+                              " --size 64x48 -q --view top --technique BMA-IS -o " + d + "r5.png");
+  ASSERT_EQ(r5.exitCode, 0) << r5.output;
+  EXPECT_TRUE(sameImage(readPng(d + "r5.png"), readPng(d + "s5.png"), "resized"));
   // The frames differ from one another: the script did change the camera.
   EXPECT_NE(fileBytes(d + "s1.png"), fileBytes(d + "s3.png"));
 

@@ -259,6 +259,7 @@ class Viewer {
   int mWidth = 0, mHeight = 0;            // the framebuffer's
   int mNextFrame = 0;                     // the next frame index to ask for
   int mShown = 0;                         // frames shown
+  int mResizedFor = -1;                   // the script frame whose window_size was applied
   std::string mPendingDeep;               // a deep save waits for the next frame
   std::vector<std::string> mWindowShots;  // window screenshots due once this frame is drawn
   std::vector<double> mShownAt, mFrameMs, mWorkerMs;
@@ -429,6 +430,13 @@ int Viewer::run(GLFWwindow* window) {
     const auto now = util::Clock::now();
     const double seconds = std::chrono::duration<double>(now - lastTime).count();
     lastTime = now;
+    // A script's resize, before the frame it belongs to: the frame follows the window.
+    if (mLaunch.script && !mWorker.busy())
+      for (const ScriptKeyframe& k : mLaunch.script->keyframes)
+        if (k.frame == mNextFrame && k.windowSize && mResizedFor != mNextFrame) {
+          glfwSetWindowSize(window, k.windowSize->x, k.windowSize->y);
+          mResizedFor = mNextFrame;
+        }
     glfwGetFramebufferSize(window, &mWidth, &mHeight);
     if (mWidth <= 0 || mHeight <= 0) {  // minimised: nothing to render into
       glfwWaitEventsTimeout(0.1);

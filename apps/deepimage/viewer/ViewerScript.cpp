@@ -147,10 +147,17 @@ ViewerScript readViewerScript(const std::filesystem::path& path, const Scene& sc
         k.deepOut = r.text(value, at);
       } else if (key == "save_view") {
         k.saveView = r.text(value, at);
+      } else if (key == "window_size") {
+        if (!value.is_array() || value.size() != 2 || !value[0].is_number_unsigned() ||
+            !value[1].is_number_unsigned() || value[0].get<uint64_t>() < 1 ||
+            value[1].get<uint64_t>() < 1 || value[0].get<uint64_t>() > 16384 ||
+            value[1].get<uint64_t>() > 16384)
+          r.fail(at, "expected [width, height], each 1 to 16384");
+        k.windowSize = glm::ivec2(value[0].get<int>(), value[1].get<int>());
       } else {
         r.fail(where, "unknown key '" + key +
                           "' (frame, view, camera, set, screenshot, window_screenshot, "
-                          "deep_out, save_view)");
+                          "deep_out, save_view, window_size)");
       }
     }
     if (j.contains("view")) {

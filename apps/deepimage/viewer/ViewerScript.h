@@ -26,6 +26,7 @@ struct ScriptKeyframe {
   std::string windowScreenshot;  // the window as shown, the panel included (.png)
   std::string deepOut;           // the frame's deep image, as `render --deep-out` writes it
   std::string saveView;          // the camera as a scene file's view (JSON)
+  std::optional<glm::ivec2> windowSize;  // resize the window first: the frame follows it
 };
 
 struct ViewerScript {
