@@ -165,6 +165,9 @@ TEST(ViewerScript, NamesTheFileAndTheProblem) {
   EXPECT_NE(scriptError("{\"keyframes\": [{\"frame\": 0, \"zoom\": 2}]}", scene).find("zoom"),
             std::string::npos);
   EXPECT_NE(scriptError("{\"keyframes\": [", scene).find("JSON"), std::string::npos);
+  EXPECT_NE(scriptError("{\"keyframes\": [{\"frame\": 0, \"window_size\": [0, 5]}]}", scene)
+                .find("[width, height]"),
+            std::string::npos);
 }
 
 // The worker's frame is the backend's: the same capture and resolve, the same pixels.
