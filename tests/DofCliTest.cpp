@@ -31,6 +31,20 @@ TEST(DofCli, WritesAnImageOfTheRequestedSize) {
   EXPECT_EQ(linear.pixels.size(), image.pixels.size());
 }
 
+TEST(DofCli, RaysAndLayersWriteImages) {
+  const fs::path dir = freshCliDir("DofCli", "methods");
+  for (const std::string method : {"rays", "layers"}) {
+    const fs::path png = dir / (method + ".png");
+    const auto r = runCli("dof --scene tori --size 48x32 --focus 5 --aperture 0.5 -q --method " +
+                          method + " --rays 4 --layers 8 -o " + png.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    EXPECT_NE(r.output.find(method == "rays" ? "Rays, 4 rays" : "Layers, 8 CoC"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(readPng(png).width, 48);
+  }
+}
+
 TEST(DofCli, BadOptionsExitTwoAndWriteNothing) {
   const fs::path dir = freshCliDir("DofCli", "bad");
   const fs::path out = dir / "out.png";
@@ -40,7 +54,10 @@ TEST(DofCli, BadOptionsExitTwoAndWriteNothing) {
       {"--scene tori --focus 5 --fstop 0", "--fstop: expected a positive number"},
       {"--scene tori --focus -1 --fstop 2", "--focus: expected a positive number"},
       {"--scene tori --focus 5 --fstop 2 --aperture 1", "give one, not both"},
-      {"--scene tori --focus 5 --fstop 2 --method rays", "--method rays: not built yet"},
+      {"--scene tori --focus 5 --fstop 2 --method blur", "--method blur: not built yet"},
+      {"--scene tori --focus 5 --fstop 2 --method rays --rays 0", "--rays"},
+      {"--scene tori --focus 5 --fstop 2 --method layers --layers 0", "--layers"},
+      {"--scene tori --focus 5 --fstop 2 --method layers --layers x", "--layers"},
       {"--scene tori --focus 5 --fstop 2 --size 0x4", "size"},
       {"--scene nosuchscene --focus 5 --fstop 2", "nosuchscene"},
       {"--scene tori --view nosuchview --focus 5 --fstop 2", "nosuchview"},

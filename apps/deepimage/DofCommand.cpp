@@ -1,7 +1,7 @@
 // deepimage dof: depth of field from a view's deep image. Captures every fragment on the CPU,
 // sorts each pixel, turns the fragments into circles of confusion through the thin lens and
-// composites them with HFR (thesis ch. 8; docs/DOF.md). PNG is tone-clamped sRGB with straight
-// alpha, EXR linear HDR and premultiplied, as everywhere else.
+// composites them with HFR, Rays or Layers (thesis ch. 8; docs/DOF.md). PNG is tone-clamped
+// sRGB with straight alpha, EXR linear HDR and premultiplied, as everywhere else.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +13,8 @@
 #include "Report.h"
 #include "deepimage/Backend.h"
 #include "deepimage/DofHfr.h"
+#include "deepimage/DofLayers.h"
+#include "deepimage/DofRays.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
 #include "deepimage/Lfb.h"
@@ -34,6 +36,8 @@ struct DofOptions {
   std::string size;
   std::string output;
   int discs = 16;
+  int rays = 16;
+  int layers = 28;
   int threads = 0;
   bool quiet = false;
 };
@@ -58,8 +62,8 @@ int runDof(const DofOptions& o) {
   using util::Clock;
   const auto ms = util::msSince;
   // Everything checkable before any work: a typo costs nothing and writes nothing.
-  if (o.method != "hfr")
-    throw Error("--method " + o.method + ": not built yet (this version has hfr only)");
+  if (o.method != "hfr" && o.method != "rays" && o.method != "layers")
+    throw Error("--method " + o.method + ": not built yet (this version has hfr, rays, layers)");
   if (!o.output.empty()) imageFormatFor(o.output);
   checkOutputs({{"-o", o.output, ""}}, {o.scene});
   std::optional<Size> size;
@@ -104,14 +108,35 @@ int runDof(const DofOptions& o) {
   stages.add("capture", ms(t));
   stages.timed("sort", [&] { deep.sortPixels(); });
 
-  progress.stage("depth of field (HFR)");
-  HfrOptions hfr;
-  hfr.discsPerCell = o.discs;
-  hfr.threads = o.threads;
   HfrStats hstats;
-  Image image = renderHfr(deep, lens, hfr, &hstats);
-  stages.add("HFR build", hstats.buildMs);
-  stages.add("HFR composite", hstats.compositeMs);
+  RaysStats rstats;
+  LayersStats lstats;
+  Image image;
+  if (o.method == "rays") {
+    progress.stage("depth of field (Rays)");
+    RaysOptions rays;
+    rays.rays = o.rays;
+    rays.threads = o.threads;
+    image = renderRays(deep, lens, rays, &rstats);
+    stages.add("Rays peel + N-buffers", rstats.buildMs);
+    stages.add("Rays trace", rstats.traceMs);
+  } else if (o.method == "layers") {
+    progress.stage("depth of field (Layers)");
+    LayersOptions layers;
+    layers.layers = o.layers;
+    layers.threads = o.threads;
+    image = renderLayers(deep, lens, layers, &lstats);
+    stages.add("Layers peel + mipmap", lstats.buildMs);
+    stages.add("Layers blur + composite", lstats.blurMs);
+  } else {
+    progress.stage("depth of field (HFR)");
+    HfrOptions hfr;
+    hfr.discsPerCell = o.discs;
+    hfr.threads = o.threads;
+    image = renderHfr(deep, lens, hfr, &hstats);
+    stages.add("HFR build", hstats.buildMs);
+    stages.add("HFR composite", hstats.compositeMs);
+  }
   // Over the scene's background, as a resolve puts it (linear, premultiplied).
   for (glm::vec4& p : image.pixels) p += (1.0f - p.a) * scene.background;
 
@@ -121,12 +146,25 @@ int runDof(const DofOptions& o) {
   }
   stages.add("total", ms(total));
   progress.done();
-  std::printf("scene %s, view %s, %dx%d, %d thread%s, HFR, %d discs a cell\n", scene.name.c_str(),
-              view.name.c_str(), frameOptions.width, frameOptions.height, threadCount(o.threads),
-              threadCount(o.threads) == 1 ? "" : "s", o.discs);
-  std::printf("lens: aperture %g, focus %g, CoC radius %.1f px at infinity; %d levels, %s discs\n",
+  const std::string method =
+      o.method == "rays"     ? "Rays, " + std::to_string(o.rays) + " rays a pixel, 4 layers"
+      : o.method == "layers" ? "Layers, " + std::to_string(o.layers) + " CoC intervals"
+                             : "HFR, " + std::to_string(o.discs) + " discs a cell";
+  std::printf("scene %s, view %s, %dx%d, %d thread%s, %s\n", scene.name.c_str(), view.name.c_str(),
+              frameOptions.width, frameOptions.height, threadCount(o.threads),
+              threadCount(o.threads) == 1 ? "" : "s", method.c_str());
+  std::printf("lens: aperture %g, focus %g, CoC radius %.1f px at infinity; ",
               double(lens.apertureDiameter()), double(lens.focusDistance()),
-              double(lens.cocRadius(1e30f)), hstats.levels, withCommas(hstats.discs).c_str());
+              double(lens.cocRadius(1e30f)));
+  if (o.method == "rays")
+    std::printf("%s steps, %s hits, %s rays cut at the step limit\n",
+                withCommas(rstats.steps).c_str(), withCommas(rstats.hits).c_str(),
+                withCommas(rstats.truncated).c_str());
+  else if (o.method == "layers")
+    std::printf("%d layers held fragments, largest blur radius %.1f px\n", lstats.layers,
+                double(lstats.largestRadius));
+  else
+    std::printf("%d levels, %s discs\n", hstats.levels, withCommas(hstats.discs).c_str());
   stages.print();
   if (!o.output.empty()) std::printf("wrote %s\n", o.output.c_str());
   return 0;
@@ -136,11 +174,11 @@ int runDof(const DofOptions& o) {
 
 CommandRun addDofCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "dof", "Depth of field from a view's deep image (thesis ch. 8: HFR on the CPU)");
+      "dof", "Depth of field from a view's deep image (thesis ch. 8: HFR, Rays, Layers on the CPU)");
   auto o = std::make_shared<DofOptions>();
   cmd->add_option("--scene", o->scene, "A built-in scene or a scene file")->required();
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
-  cmd->add_option("--method", o->method, "hfr (default; rays, layers, reference: not yet)");
+  cmd->add_option("--method", o->method, "hfr (default), rays or layers");
   cmd->add_option("--fstop", o->fstop,
                   "f-number N: aperture = focal length / N (default: the view's setting)");
   cmd->add_option("--aperture", o->aperture,
@@ -151,6 +189,10 @@ CommandRun addDofCommand(CLI::App& app) {
       "Sensor height in scene units, for --fstop (default 0.024: 35 mm film in metres)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--discs", o->discs, "HFR discs a cell (default 16)")->check(CLI::Range(1, 255));
+  cmd->add_option("--rays", o->rays, "Rays: lens samples a pixel (default 16)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--layers", o->layers, "Layers: CoC intervals (default 28)")
+      ->check(CLI::Range(1, 1024));
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("-o,--output", o->output, "Output image, .png or .exr (default: none)");

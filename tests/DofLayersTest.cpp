@@ -1,0 +1,116 @@
+// Layers depth of field (CoC intervals of depth-peeled fragments, each blurred by a disc of its
+// CoC and composited front to back) on small hand-built deep images.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "DofTestScenes.h"
+#include "deepimage/DofHfr.h"
+#include "deepimage/DofLayers.h"
+#include "deepimage/Error.h"
+
+namespace deepimage {
+namespace {
+
+using test::dofLensFor;
+using test::makeDofDeep;
+
+TEST(DofLayers, InFocusPlaneIsUnchanged) {
+  // The interval holding the focus plane is not blurred; the opaque plane hides the blurred
+  // interval behind it.
+  constexpr int w = 40, h = 28;
+  std::mt19937 rng(7);
+  std::vector<uint32_t> colours(size_t(w * h));
+  for (uint32_t& c : colours) c = (rng() & 0x00ffffffu) | 0xff000000u;
+  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
+    return std::vector<Fragment>{{colours[size_t(y * w + x)], 1.0f}, {0xff00ff00u, 4.0f}};
+  });
+  LayersStats stats;
+  const Image out = renderLayers(deep, dofLensFor(6.0f, 4.0f, h), {}, &stats);
+  EXPECT_EQ(stats.layers, 2);  // 28 intervals, two of them holding fragments
+  EXPECT_NEAR(stats.largestRadius, 6.0f, 6.0f / 28.0f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const glm::vec4 want = unpackSrgb8Alpha8(colours[size_t(y * w + x)]);
+      for (int c = 0; c < 4; ++c)
+        ASSERT_NEAR(out.at(x, y)[c], want[c], 1e-6f) << x << "," << y << " channel " << c;
+    }
+}
+
+// The blur is divided by the disc's pixels inside the image: a wall keeps its colour to the
+// corners.
+TEST(DofLayers, ConstantWallKeepsItsBrightnessToTheEdges) {
+  constexpr int w = 48, h = 32;
+  const uint32_t colour = 0xff40a0c0u;
+  const DeepImage deep = makeDofDeep(w, h, [&](int, int) {
+    return std::vector<Fragment>{{colour, 2.0f}};
+  });
+  const glm::vec4 want = unpackSrgb8Alpha8(colour);
+  for (float radius : {3.0f, 11.0f}) {
+    const Image out = renderLayers(deep, dofLensFor(radius, 2.0f, h));
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 4; ++c)
+          ASSERT_NEAR(out.at(x, y)[c], want[c], 1e-5f) << radius << ": " << x << "," << y;
+  }
+}
+
+// A single white point becomes a flat disc of its CoC radius holding all its light.
+void expectDiscOfRadius(float radius, float u) {
+  constexpr int w = 64, h = 64;
+  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
+    return x == 32 && y == 32 ? std::vector<Fragment>{{0xffffffffu, u}} : std::vector<Fragment>{};
+  });
+  const Image out = renderLayers(deep, dofLensFor(radius, u, h));
+  float farthest = 0.0f, total = 0.0f;
+  const float centre = out.at(32, 32).a;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float a = out.at(x, y).a, d = std::hypot(float(x - 32), float(y - 32));
+      EXPECT_NEAR(out.at(x, y).r, a, 1e-6f);
+      total += a;
+      if (a > 0.0f) {
+        farthest = std::max(farthest, d);
+        EXPECT_NEAR(a, centre, 1e-6f) << x << "," << y;  // flat: a disc, not a bell
+      }
+    }
+  EXPECT_LE(farthest, radius + 1e-3f);
+  EXPECT_GT(farthest, radius - 1.0f);
+  EXPECT_NEAR(total, 1.0f, 1e-4f);
+}
+
+TEST(DofLayers, BrightPointBehindFocusBecomesADiscOfItsCoc) { expectDiscOfRadius(10.0f, 3.0f); }
+TEST(DofLayers, BrightPointInFrontOfFocusBecomesADiscOfItsCoc) { expectDiscOfRadius(7.0f, 0.5f); }
+
+TEST(DofLayers, TwoPlanesMatchHfrWithinTolerance) {
+  // As for Rays: equal away from the near plane's blurred edge, close on average across it.
+  const DeepImage deep = test::twoPlanes();
+  const ThinLens lens = test::twoPlaneLens();
+  const Image layers = renderLayers(deep, lens);
+  const Image hfr = renderHfr(deep, lens);
+  const test::TwoPlaneDistance d = test::twoPlaneDistance(layers, hfr);
+  EXPECT_LT(d.awayFromEdge, 0.01f);
+  EXPECT_LT(d.mean, 0.01);
+}
+
+TEST(DofLayers, SameImageOnAnyThreadCount) {
+  const DeepImage deep = test::twoPlanes();
+  LayersOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  EXPECT_EQ(renderLayers(deep, test::twoPlaneLens(), one).pixels,
+            renderLayers(deep, test::twoPlaneLens(), two).pixels);
+}
+
+TEST(DofLayers, RefusesBadOptionsAndUnsortedInput) {
+  const DeepImage deep = test::twoPlanes();
+  const ThinLens lens = test::twoPlaneLens();
+  EXPECT_THROW(renderLayers(deep, lens, {.layers = 0}), Error);
+  EXPECT_THROW(renderLayers(deep, lens, {.threads = -1}), Error);
+  DeepImage unsorted(1, 1, {0, 2}, {{0xffffffffu, 3.0f}, {0xffffffffu, 2.0f}});
+  EXPECT_THROW(renderLayers(unsorted, lens), Error);
+}
+
+}  // namespace
+}  // namespace deepimage
