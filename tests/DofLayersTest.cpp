@@ -90,8 +90,8 @@ TEST(DofLayers, TwoPlanesMatchHfrWithinTolerance) {
   const Image layers = renderLayers(deep, lens);
   const Image hfr = renderHfr(deep, lens);
   const test::TwoPlaneDistance d = test::twoPlaneDistance(layers, hfr);
-  EXPECT_LT(d.awayFromEdge, 0.01f);
-  EXPECT_LT(d.mean, 0.01);
+  EXPECT_LT(d.awayFromEdge, 0.002f);  // measured 0.00023 (half-float discs in HFR)
+  EXPECT_LT(d.mean, 0.005);           // measured 0.0019-0.0020
 }
 
 TEST(DofLayers, SameImageOnAnyThreadCount) {

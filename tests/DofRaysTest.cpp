@@ -88,14 +88,14 @@ TEST(DofRays, BrightPointSpreadsToItsCocInFrontOfFocus) { expectSpreadToRadius(7
 TEST(DofRays, TwoPlanesMatchHfrWithinTolerance) {
   // A blurred near plane over the left half of a far one. Away from the near plane's blurred
   // edge both methods give the planes' colours; across it their profiles differ (HFR's soft
-  // disc edge against the rays' hard lens), by at most 0.01 on average over the image.
+  // disc edge against the rays' hard lens), by at most 0.005 on average over the image.
   const DeepImage deep = test::twoPlanes();
   const ThinLens lens = test::twoPlaneLens();
   const Image rays = renderRays(deep, lens);
   const Image hfr = renderHfr(deep, lens);
   const test::TwoPlaneDistance d = test::twoPlaneDistance(rays, hfr);
-  EXPECT_LT(d.awayFromEdge, 0.01f);
-  EXPECT_LT(d.mean, 0.01);
+  EXPECT_LT(d.awayFromEdge, 0.002f);  // measured 0.00023 (half-float discs in HFR)
+  EXPECT_LT(d.mean, 0.005);           // measured 0.0019-0.0020
 }
 
 TEST(DofRays, SameImageOnAnyThreadCount) {
