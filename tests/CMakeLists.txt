@@ -46,6 +46,7 @@ add_executable(deepimage_tests
   ReprojectTest.cpp
   DofThinLensTest.cpp
   DofHfrTest.cpp
+  DofHfrCompositeTest.cpp
   DofCliTest.cpp
   DofRaysTest.cpp
   DofLayersTest.cpp

@@ -38,8 +38,7 @@ TEST(DofCli, RaysAndLayersWriteImages) {
     const auto r = runCli("dof --scene tori --size 48x32 --focus 5 --aperture 0.5 -q --method " +
                           method + " --rays 4 --layers 8 -o " + png.string());
     ASSERT_EQ(r.exitCode, 0) << r.output;
-    EXPECT_NE(r.output.find(method == "rays" ? "Rays, 4 rays" : "Layers, 8 CoC"),
-              std::string::npos)
+    EXPECT_NE(r.output.find(method == "rays" ? "Rays, 4 rays" : "Layers, 8 CoC"), std::string::npos)
         << r.output;
     EXPECT_EQ(readPng(png).width, 48);
   }

@@ -80,8 +80,12 @@ void expectDiscOfRadius(float radius, float u) {
   EXPECT_NEAR(total, 1.0f, 1e-4f);
 }
 
-TEST(DofLayers, BrightPointBehindFocusBecomesADiscOfItsCoc) { expectDiscOfRadius(10.0f, 3.0f); }
-TEST(DofLayers, BrightPointInFrontOfFocusBecomesADiscOfItsCoc) { expectDiscOfRadius(7.0f, 0.5f); }
+TEST(DofLayers, BrightPointBehindFocusBecomesADiscOfItsCoc) {
+  expectDiscOfRadius(10.0f, 3.0f);
+}
+TEST(DofLayers, BrightPointInFrontOfFocusBecomesADiscOfItsCoc) {
+  expectDiscOfRadius(7.0f, 0.5f);
+}
 
 TEST(DofLayers, TwoPlanesMatchHfrWithinTolerance) {
   // As for Rays: equal away from the near plane's blurred edge, close on average across it.

@@ -82,8 +82,12 @@ void expectSpreadToRadius(float radius, float u) {
   EXPECT_NEAR(moment / total, radius * radius / 2.0f, 0.15f * radius * radius / 2.0f);
 }
 
-TEST(DofRays, BrightPointSpreadsToItsCocBehindFocus) { expectSpreadToRadius(10.0f, 3.0f); }
-TEST(DofRays, BrightPointSpreadsToItsCocInFrontOfFocus) { expectSpreadToRadius(7.0f, 0.5f); }
+TEST(DofRays, BrightPointSpreadsToItsCocBehindFocus) {
+  expectSpreadToRadius(10.0f, 3.0f);
+}
+TEST(DofRays, BrightPointSpreadsToItsCocInFrontOfFocus) {
+  expectSpreadToRadius(7.0f, 0.5f);
+}
 
 TEST(DofRays, TwoPlanesMatchHfrWithinTolerance) {
   // A blurred near plane over the left half of a far one. Away from the near plane's blurred

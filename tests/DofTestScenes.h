@@ -45,7 +45,9 @@ inline DeepImage twoPlanes() {
     return f;
   });
 }
-inline ThinLens twoPlaneLens() { return dofLensFor(4.0f, 0.5f, kTwoPlaneHeight); }
+inline ThinLens twoPlaneLens() {
+  return dofLensFor(4.0f, 0.5f, kTwoPlaneHeight);
+}
 
 // How far two renders of twoPlanes() are apart: the mean absolute difference over pixels and
 // channels, and the largest difference more than 6 pixels from the near plane's edge.

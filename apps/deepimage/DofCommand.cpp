@@ -174,7 +174,8 @@ int runDof(const DofOptions& o) {
 
 CommandRun addDofCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "dof", "Depth of field from a view's deep image (thesis ch. 8: HFR, Rays, Layers on the CPU)");
+      "dof",
+      "Depth of field from a view's deep image (thesis ch. 8: HFR, Rays, Layers on the CPU)");
   auto o = std::make_shared<DofOptions>();
   cmd->add_option("--scene", o->scene, "A built-in scene or a scene file")->required();
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");

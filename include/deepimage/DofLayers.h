@@ -18,15 +18,15 @@ struct LayersOptions {
 };
 
 struct LayersStats {
-  int layers = 0;            // intervals that held fragments (the others cost nothing)
+  int layers = 0;              // intervals that held fragments (the others cost nothing)
   float largestRadius = 0.0f;  // the largest blur radius used, pixels
-  double buildMs = 0.0;      // peeling and the min/max mipmap
-  double blurMs = 0.0;       // the layers' blurs and their compositing
+  double buildMs = 0.0;        // peeling and the min/max mipmap
+  double blurMs = 0.0;         // the layers' blurs and their compositing
 };
 
 // `sorted` must be sorted (DeepImage::sortPixels); lens gives each depth its CoC in pixels of
 // this image's height. Returns linear, premultiplied RGBA, colour unclamped, like renderHfr.
-Image renderLayers(const DeepImage& sorted, const ThinLens& lens,
-                   const LayersOptions& options = {}, LayersStats* stats = nullptr);
+Image renderLayers(const DeepImage& sorted, const ThinLens& lens, const LayersOptions& options = {},
+                   LayersStats* stats = nullptr);
 
 }  // namespace deepimage

@@ -21,10 +21,10 @@ struct RaysOptions {
 
 struct RaysStats {
   uint64_t rays = 0;
-  uint64_t steps = 0;        // march steps over all rays
-  uint64_t hits = 0;         // surfaces composited over all rays
-  uint64_t truncated = 0;    // rays stopped by maxSteps before the far end or saturation
-  double buildMs = 0.0;      // peeling and the N-buffers
+  uint64_t steps = 0;      // march steps over all rays
+  uint64_t hits = 0;       // surfaces composited over all rays
+  uint64_t truncated = 0;  // rays stopped by maxSteps before the far end or saturation
+  double buildMs = 0.0;    // peeling and the N-buffers
   double traceMs = 0.0;
 };
 

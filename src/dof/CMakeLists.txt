@@ -2,7 +2,7 @@
 # (views name their DoF settings); HFR is its own library on top, so the OIT core does not
 # carry it.
 target_sources(deepimage_lib PRIVATE ThinLens.cpp)
-add_library(deepimage_dof STATIC HfrKernel.cpp HfrPyramid.cpp HfrComposite.cpp
+add_library(deepimage_dof STATIC HfrKernel.cpp HfrPyramid.cpp HfrComposite.cpp HfrCoverage.cpp
                                 PeeledLayers.cpp NBuffers.cpp LensSamples.cpp RaysRender.cpp
                                 LayersRender.cpp)
 add_library(deepimage::dof ALIAS deepimage_dof)

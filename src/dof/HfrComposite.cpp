@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -12,6 +13,7 @@
 
 #include "deepimage/DofHfr.h"
 #include "deepimage/Error.h"
+#include "dof/HfrCoverage.h"
 #include "dof/HfrKernel.h"
 #include "dof/HfrPyramid.h"
 
@@ -23,47 +25,59 @@ using dof::HfrLevel;
 
 struct LevelPass {
   const HfrLevel* level;
-  bool bottom, top;  // no level below to fade in from / above to fade out into
+  const dof::LevelCoverage* coverage;
 };
 
 // Saturation blending of one level's 5x5 cells into dst; false once dst is saturated. The 25
 // lists are walked side by side, their i-th discs together, so the unsorted union composites
-// nearly in depth order (thesis Fig 8.9).
-bool compositeLevel(const LevelPass& pass, const ThinLens& lens, const dof::HfrKernel& kernel,
-                    float blendFactor, int width, int height, int px, int py, glm::vec4& dst) {
+// nearly in depth order (thesis Fig 8.9). Cells whose discs cannot reach the pixel are left out
+// of the walk: they would add nothing, so the order of the others is the same.
+bool compositeLevel(const LevelPass& pass, const dof::HfrKernel& kernel, int width, int height,
+                    int px, int py, glm::vec4& dst) {
   const HfrLevel& level = *pass.level;
+  const dof::LevelCoverage& coverage = *pass.coverage;
   const float side = level.cellSide();
-  const float threshold = side;  // CoC_t = 2^level
   const glm::vec2 q(float(px) + 0.5f, float(py) + 0.5f);
   const int cx = px >> level.level, cy = py >> level.level;
   const int x0 = std::max(cx - 2, 0), x1 = std::min(cx + 2, level.width - 1);
   const int y0 = std::max(cy - 2, 0), y1 = std::min(cy + 2, level.height - 1);
-  int longest = 0;
+  std::array<int, 25> cells;  // reaching cells in walk order (y, then x)
+  std::array<glm::ivec2, 25> at;
+  int active = 0, longest = 0;
   for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) longest = std::max<int>(longest, level.counts[level.cell(x, y)]);
+    for (int x = x0; x <= x1; ++x) {
+      const size_t c = level.cell(x, y);
+      const glm::vec4 box = coverage.reach[c];
+      if (q.x < box.x || q.y < box.y || q.x > box.z || q.y > box.w) continue;
+      cells[size_t(active)] = int(c);
+      at[size_t(active++)] = {x, y};
+      longest = std::max<int>(longest, level.counts[c]);
+    }
+  if (active == 0) return true;
   const float dl = float(px), dt = float(py), dr = float(width - 1 - px),
               db = float(height - 1 - py);
+  const float edge = std::min({dl, dt, dr, db}) + 0.5f;
   for (int i = 0; i < longest; ++i)
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        if (i >= level.counts[level.cell(x, y)]) continue;
-        const Disc& packed = level.list(x, y)[i];
-        const float radius =
-            std::max(std::abs(lens.cocRadius(packed.depth)), dof::HfrKernel::kMinRadius);
-        const glm::vec2 origin(float(x) * side, float(y) * side);
-        const glm::vec2 offset = q - dof::unpackPosition(packed, origin, side);
-        const float d2 = glm::dot(offset, offset);
-        if (d2 >= radius * radius) continue;  // most discs of the 5x5 cells miss the pixel
-        const float blend = dof::levelBlend(radius / threshold, blendFactor, pass.bottom, pass.top);
-        if (blend <= 0.0f) continue;
-        const dof::WorkDisc disc = dof::unpack(packed, origin, side);
-        // The disc's light spread over the discs of its size that reach this pixel.
-        const float alpha = disc.weight * kernel.rampTable(std::sqrt(d2) / radius) * blend /
-                            kernel.discCount(radius, dl, dt, dr, db);
-        const float s = std::min(1.0f - dst.a, alpha * disc.rgba.a);  // eq 8.12
-        dst += s * glm::vec4(glm::vec3(disc.rgba), 1.0f);
-        if (dst.a >= 1.0f - 1e-6f) return false;  // saturated: nothing behind shows
-      }
+    for (int a = 0; a < active; ++a) {
+      const size_t c = size_t(cells[size_t(a)]);
+      if (i >= level.counts[c]) continue;
+      const dof::DiscCoverage& g = coverage.discs[coverage.first[c] + uint32_t(i)];
+      const glm::vec2 offset = q - g.pos;
+      const float d2 = glm::dot(offset, offset);
+      if (d2 >= g.radius2) continue;  // most discs of the 5x5 cells miss the pixel
+      if (g.blend <= 0.0f) continue;
+      const glm::vec2 origin(float(at[size_t(a)].x) * side, float(at[size_t(a)].y) * side);
+      const dof::WorkDisc disc =
+          dof::unpack(level.list(at[size_t(a)].x, at[size_t(a)].y)[i], origin, side);
+      // The disc's light spread over the discs of its size that reach this pixel.
+      const float count =
+          edge >= g.radius ? g.interiorCount : kernel.discCount(g.radius, dl, dt, dr, db);
+      const float alpha =
+          disc.weight * kernel.rampTable(std::sqrt(d2) / g.radius) * g.blend / count;
+      const float s = std::min(1.0f - dst.a, alpha * disc.rgba.a);  // eq 8.12
+      dst += s * glm::vec4(glm::vec3(disc.rgba), 1.0f);
+      if (dst.a >= 1.0f - 1e-6f) return false;  // saturated: nothing behind shows
+    }
   return true;
 }
 
@@ -91,18 +105,31 @@ Image renderHfrInArena(const DeepImage& image, const ThinLens& lens, const HfrOp
   const dof::HfrPyramids pyramids = dof::buildHfrPyramids(image, lens, options);
   const auto t1 = Clock::now();
 
-  std::vector<LevelPass> passes;
-  const auto& fg = pyramids.foreground;
-  const auto& bg = pyramids.background;
-  for (size_t i = fg.size(); i-- > 0;) passes.push_back({&fg[i], false, i + 1 == fg.size()});
-  passes.push_back({&pyramids.centre, true, fg.empty() && bg.empty()});
-  for (size_t i = 0; i < bg.size(); ++i) passes.push_back({&bg[i], false, i + 1 == bg.size()});
-
   // The tables take a few milliseconds: the thesis's hardness is built once a process.
   static const dof::HfrKernel standard(1.5f);
   std::optional<dof::HfrKernel> custom;
   if (options.hardness != 1.5f) custom.emplace(options.hardness);
   const dof::HfrKernel& kernel = custom ? *custom : standard;
+
+  // Front to back: foreground top down to 1, the centre, background 1 up. Level 0 has no level
+  // below to fade in from, a pyramid's top none above to fade out into.
+  struct Level {
+    const HfrLevel* level;
+    bool bottom, top;
+  };
+  std::vector<Level> order;
+  const auto& fg = pyramids.foreground;
+  const auto& bg = pyramids.background;
+  for (size_t i = fg.size(); i-- > 0;) order.push_back({&fg[i], false, i + 1 == fg.size()});
+  order.push_back({&pyramids.centre, true, fg.empty() && bg.empty()});
+  for (size_t i = 0; i < bg.size(); ++i) order.push_back({&bg[i], false, i + 1 == bg.size()});
+  std::vector<dof::LevelCoverage> coverage;
+  coverage.reserve(order.size());
+  for (const Level& l : order)
+    coverage.push_back(
+        dof::levelCoverage(*l.level, lens, kernel, options.blendFactor, l.bottom, l.top));
+  std::vector<LevelPass> passes;
+  for (size_t i = 0; i < order.size(); ++i) passes.push_back({order[i].level, &coverage[i]});
 
   const int w = image.width(), h = image.height();
   Image out(w, h);
@@ -110,7 +137,7 @@ Image renderHfrInArena(const DeepImage& image, const ThinLens& lens, const HfrOp
     for (int x = 0; x < w; ++x) {
       glm::vec4 dst(0.0f);
       for (const LevelPass& pass : passes)
-        if (!compositeLevel(pass, lens, kernel, options.blendFactor, w, h, x, y, dst)) break;
+        if (!compositeLevel(pass, kernel, w, h, x, y, dst)) break;
       out.at(x, y) = dst;
     }
   });

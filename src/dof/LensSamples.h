@@ -11,7 +11,8 @@ namespace deepimage::dof {
 // A small counter-based generator: splitmix64 of a seed and a running count.
 class PixelRandom {
  public:
-  explicit PixelRandom(uint64_t seed) : mState(seed * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull) {}
+  explicit PixelRandom(uint64_t seed)
+      : mState(seed * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull) {}
   uint64_t next() {
     uint64_t z = (mState += 0x9e3779b97f4a7c15ull);
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;

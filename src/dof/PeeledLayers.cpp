@@ -41,7 +41,9 @@ PeeledLayers peelLayers(const DeepImage& sorted, int layers) {
           }
         return r;
       },
-      [](Range a, Range b) { return Range{std::max(a.first, b.first), std::min(a.second, b.second)}; });
+      [](Range a, Range b) {
+        return Range{std::max(a.first, b.first), std::min(a.second, b.second)};
+      });
   out.nearestW = range.first;
   out.farthestW = out.nearestW > 0.0f ? range.second : 0.0f;
   return out;
