@@ -28,56 +28,82 @@ struct LevelPass {
   const dof::LevelCoverage* coverage;
 };
 
-// Saturation blending of one level's 5x5 cells into dst; false once dst is saturated. The 25
-// lists are walked side by side, their i-th discs together, so the unsorted union composites
-// nearly in depth order (thesis Fig 8.9). Cells whose discs cannot reach the pixel are left out
-// of the walk: they would add nothing, so the order of the others is the same.
-bool compositeLevel(const LevelPass& pass, const dof::HfrKernel& kernel, int width, int height,
-                    int px, int py, glm::vec4& dst) {
-  const HfrLevel& level = *pass.level;
-  const dof::LevelCoverage& coverage = *pass.coverage;
+// The discs of a level that may cover some pixel of a run along a row: the pixels of one row
+// inside one cell share its 5x5 cells, so the walk is worked out once for the run.
+struct Candidate {
+  const dof::DiscCoverage* coverage;
+  const Disc* packed;
+  glm::vec2 origin;  // of the disc's cell
+};
+struct RunCache {
+  int cell = -1;  // the cell column the list is for (the row is fixed)
+  std::vector<Candidate> list;
+};
+
+// The walk of Algorithm 4 over the 5x5 cells around cell (cx, cy): their 25 lists side by side,
+// i-th discs together, so the unsorted union composites nearly in depth order (thesis Fig 8.9).
+// Discs that cannot reach a pixel centre of the run (row y, centres xFirst..xLast) are left out:
+// they would add nothing, so the order of the others is the walk's.
+void buildRun(const HfrLevel& level, const dof::LevelCoverage& coverage, int cx, int cy, float y,
+              float xFirst, float xLast, std::vector<Candidate>& out) {
+  out.clear();
   const float side = level.cellSide();
-  const glm::vec2 q(float(px) + 0.5f, float(py) + 0.5f);
-  const int cx = px >> level.level, cy = py >> level.level;
   const int x0 = std::max(cx - 2, 0), x1 = std::min(cx + 2, level.width - 1);
   const int y0 = std::max(cy - 2, 0), y1 = std::min(cy + 2, level.height - 1);
-  std::array<int, 25> cells;  // reaching cells in walk order (y, then x)
-  std::array<glm::ivec2, 25> at;
+  std::array<glm::ivec2, 25> cells;
   int active = 0, longest = 0;
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      const size_t c = level.cell(x, y);
-      const glm::vec4 box = coverage.reach[c];
-      if (q.x < box.x || q.y < box.y || q.x > box.z || q.y > box.w) continue;
-      cells[size_t(active)] = int(c);
-      at[size_t(active++)] = {x, y};
-      longest = std::max<int>(longest, level.counts[c]);
+  for (int j = y0; j <= y1; ++j)
+    for (int i = x0; i <= x1; ++i) {
+      const glm::vec4 box = coverage.reach[level.cell(i, j)];
+      if (xLast < box.x || y < box.y || xFirst > box.z || y > box.w) continue;
+      cells[size_t(active++)] = {i, j};
+      longest = std::max<int>(longest, level.counts[level.cell(i, j)]);
     }
-  if (active == 0) return true;
+  for (int n = 0; n < longest; ++n)
+    for (int a = 0; a < active; ++a) {
+      const glm::ivec2 at = cells[size_t(a)];
+      const size_t c = level.cell(at.x, at.y);
+      if (n >= level.counts[c]) continue;
+      const dof::DiscCoverage& g = coverage.discs[coverage.first[c] + uint32_t(n)];
+      if (g.blend <= 0.0f) continue;
+      const float r = dof::widenedRadius(g.radius);
+      if (std::abs(g.pos.y - y) > r || g.pos.x + r < xFirst || g.pos.x - r > xLast) continue;
+      out.push_back(
+          {&g, level.list(at.x, at.y) + n, glm::vec2(float(at.x) * side, float(at.y) * side)});
+    }
+}
+
+// Saturation blending of one level into dst; false once dst is saturated.
+bool compositeLevel(const LevelPass& pass, const dof::HfrKernel& kernel, int width, int height,
+                    int px, int py, RunCache& run, glm::vec4& dst) {
+  const HfrLevel& level = *pass.level;
+  const float side = level.cellSide();
+  const int cx = px >> level.level;
+  if (run.cell != cx) {
+    const float first = float(cx << level.level) + 0.5f;
+    const float last = float(std::min((cx + 1) << level.level, width) - 1) + 0.5f;
+    buildRun(level, *pass.coverage, cx, py >> level.level, float(py) + 0.5f, first, last, run.list);
+    run.cell = cx;
+  }
+  if (run.list.empty()) return true;
+  const glm::vec2 q(float(px) + 0.5f, float(py) + 0.5f);
   const float dl = float(px), dt = float(py), dr = float(width - 1 - px),
               db = float(height - 1 - py);
   const float edge = std::min({dl, dt, dr, db}) + 0.5f;
-  for (int i = 0; i < longest; ++i)
-    for (int a = 0; a < active; ++a) {
-      const size_t c = size_t(cells[size_t(a)]);
-      if (i >= level.counts[c]) continue;
-      const dof::DiscCoverage& g = coverage.discs[coverage.first[c] + uint32_t(i)];
-      const glm::vec2 offset = q - g.pos;
-      const float d2 = glm::dot(offset, offset);
-      if (d2 >= g.radius2) continue;  // most discs of the 5x5 cells miss the pixel
-      if (g.blend <= 0.0f) continue;
-      const glm::vec2 origin(float(at[size_t(a)].x) * side, float(at[size_t(a)].y) * side);
-      const dof::WorkDisc disc =
-          dof::unpack(level.list(at[size_t(a)].x, at[size_t(a)].y)[i], origin, side);
-      // The disc's light spread over the discs of its size that reach this pixel.
-      const float count =
-          edge >= g.radius ? g.interiorCount : kernel.discCount(g.radius, dl, dt, dr, db);
-      const float alpha =
-          disc.weight * kernel.rampTable(std::sqrt(d2) / g.radius) * g.blend / count;
-      const float s = std::min(1.0f - dst.a, alpha * disc.rgba.a);  // eq 8.12
-      dst += s * glm::vec4(glm::vec3(disc.rgba), 1.0f);
-      if (dst.a >= 1.0f - 1e-6f) return false;  // saturated: nothing behind shows
-    }
+  for (const Candidate& candidate : run.list) {
+    const dof::DiscCoverage& g = *candidate.coverage;
+    const glm::vec2 offset = q - g.pos;
+    const float d2 = glm::dot(offset, offset);
+    if (d2 >= g.radius2) continue;  // most discs of the 5x5 cells miss the pixel
+    const dof::WorkDisc disc = dof::unpack(*candidate.packed, candidate.origin, side);
+    // The disc's light spread over the discs of its size that reach this pixel.
+    const float count =
+        edge >= g.radius ? g.interiorCount : kernel.discCount(g.radius, dl, dt, dr, db);
+    const float alpha = disc.weight * kernel.rampTable(std::sqrt(d2) / g.radius) * g.blend / count;
+    const float s = std::min(1.0f - dst.a, alpha * disc.rgba.a);  // eq 8.12
+    dst += s * glm::vec4(glm::vec3(disc.rgba), 1.0f);
+    if (dst.a >= 1.0f - 1e-6f) return false;  // saturated: nothing behind shows
+  }
   return true;
 }
 
@@ -134,10 +160,11 @@ Image renderHfrInArena(const DeepImage& image, const ThinLens& lens, const HfrOp
   const int w = image.width(), h = image.height();
   Image out(w, h);
   tbb::parallel_for(0, h, [&](int y) {
+    std::vector<RunCache> runs(passes.size());  // a row's current run at each level
     for (int x = 0; x < w; ++x) {
       glm::vec4 dst(0.0f);
-      for (const LevelPass& pass : passes)
-        if (!compositeLevel(pass, kernel, w, h, x, y, dst)) break;
+      for (size_t l = 0; l < passes.size(); ++l)
+        if (!compositeLevel(passes[l], kernel, w, h, x, y, runs[l], dst)) break;
       out.at(x, y) = dst;
     }
   });

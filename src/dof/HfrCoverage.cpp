@@ -33,9 +33,7 @@ LevelCoverage levelCoverage(const HfrLevel& level, const ThinLens& lens, const H
         d.blend = levelBlend(d.radius / threshold, blendFactor, bottom, top);
         d.interiorCount = kernel.discCount(d.radius, INFINITY, INFINITY, INFINITY, INFINITY);
         if (d.blend <= 0.0f) continue;  // never composited: no need to reach for it
-        // Widened by a thousandth of a pixel and a millionth of the radius: a pixel outside the
-        // box is outside the disc whatever the rounding of the pass's distance.
-        const float r = d.radius * (1.0f + 1e-6f) + 1e-3f;
+        const float r = widenedRadius(d.radius);
         box = {std::min(box.x, d.pos.x - r), std::min(box.y, d.pos.y - r),
                std::max(box.z, d.pos.x + r), std::max(box.w, d.pos.y + r)};
       }

@@ -29,6 +29,12 @@ struct LevelCoverage {
   std::vector<glm::vec4> reach;     // a cell's covered box (min x, min y, max x, max y), widened
 };
 
+// A radius widened by a thousandth of a pixel and a millionth of itself: a pixel centre outside
+// the disc so widened is outside the disc whatever the rounding of the pass's distance.
+inline float widenedRadius(float radius) {
+  return radius * (1.0f + 1e-6f) + 1e-3f;
+}
+
 LevelCoverage levelCoverage(const HfrLevel& level, const ThinLens& lens, const HfrKernel& kernel,
                             float blendFactor, bool bottom, bool top);
 
