@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <optional>
 
 #include "CommandSupport.h"
@@ -112,6 +113,7 @@ int runDof(const DofOptions& o) {
   RaysStats rstats;
   LayersStats lstats;
   Image image;
+  const std::clock_t cpuStart = std::clock();  // process CPU time: wall times mislead under load
   if (o.method == "rays") {
     progress.stage("depth of field (Rays)");
     RaysOptions rays;
@@ -137,6 +139,7 @@ int runDof(const DofOptions& o) {
     stages.add("HFR build", hstats.buildMs);
     stages.add("HFR composite", hstats.compositeMs);
   }
+  const double dofCpuMs = 1000.0 * double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
   // Over the scene's background, as a resolve puts it (linear, premultiplied).
   for (glm::vec4& p : image.pixels) p += (1.0f - p.a) * scene.background;
 
@@ -166,6 +169,7 @@ int runDof(const DofOptions& o) {
   else
     std::printf("%d levels, %s discs\n", hstats.levels, withCommas(hstats.discs).c_str());
   stages.print();
+  std::printf("depth of field: %.0f ms of CPU time (all threads)\n", dofCpuMs);
   if (!o.output.empty()) std::printf("wrote %s\n", o.output.c_str());
   return 0;
 }

@@ -30,14 +30,9 @@ struct LevelPass {
 
 // The discs of a level that may cover some pixel of a run along a row: the pixels of one row
 // inside one cell share its 5x5 cells, so the walk is worked out once for the run.
-struct Candidate {
-  const dof::DiscCoverage* coverage;
-  const Disc* packed;
-  glm::vec2 origin;  // of the disc's cell
-};
 struct RunCache {
   int cell = -1;  // the cell column the list is for (the row is fixed)
-  std::vector<Candidate> list;
+  std::vector<const dof::DiscCoverage*> list;
 };
 
 // The walk of Algorithm 4 over the 5x5 cells around cell (cx, cy): their 25 lists side by side,
@@ -45,9 +40,8 @@ struct RunCache {
 // Discs that cannot reach a pixel centre of the run (row y, centres xFirst..xLast) are left out:
 // they would add nothing, so the order of the others is the walk's.
 void buildRun(const HfrLevel& level, const dof::LevelCoverage& coverage, int cx, int cy, float y,
-              float xFirst, float xLast, std::vector<Candidate>& out) {
+              float xFirst, float xLast, std::vector<const dof::DiscCoverage*>& out) {
   out.clear();
-  const float side = level.cellSide();
   const int x0 = std::max(cx - 2, 0), x1 = std::min(cx + 2, level.width - 1);
   const int y0 = std::max(cy - 2, 0), y1 = std::min(cy + 2, level.height - 1);
   std::array<glm::ivec2, 25> cells;
@@ -68,8 +62,7 @@ void buildRun(const HfrLevel& level, const dof::LevelCoverage& coverage, int cx,
       if (g.blend <= 0.0f) continue;
       const float r = dof::widenedRadius(g.radius);
       if (std::abs(g.pos.y - y) > r || g.pos.x + r < xFirst || g.pos.x - r > xLast) continue;
-      out.push_back(
-          {&g, level.list(at.x, at.y) + n, glm::vec2(float(at.x) * side, float(at.y) * side)});
+      out.push_back(&g);
     }
 }
 
@@ -77,7 +70,6 @@ void buildRun(const HfrLevel& level, const dof::LevelCoverage& coverage, int cx,
 bool compositeLevel(const LevelPass& pass, const dof::HfrKernel& kernel, int width, int height,
                     int px, int py, RunCache& run, glm::vec4& dst) {
   const HfrLevel& level = *pass.level;
-  const float side = level.cellSide();
   const int cx = px >> level.level;
   if (run.cell != cx) {
     const float first = float(cx << level.level) + 0.5f;
@@ -90,18 +82,17 @@ bool compositeLevel(const LevelPass& pass, const dof::HfrKernel& kernel, int wid
   const float dl = float(px), dt = float(py), dr = float(width - 1 - px),
               db = float(height - 1 - py);
   const float edge = std::min({dl, dt, dr, db}) + 0.5f;
-  for (const Candidate& candidate : run.list) {
-    const dof::DiscCoverage& g = *candidate.coverage;
+  for (const dof::DiscCoverage* candidate : run.list) {
+    const dof::DiscCoverage& g = *candidate;
     const glm::vec2 offset = q - g.pos;
     const float d2 = glm::dot(offset, offset);
     if (d2 >= g.radius2) continue;  // most discs of the 5x5 cells miss the pixel
-    const dof::WorkDisc disc = dof::unpack(*candidate.packed, candidate.origin, side);
     // The disc's light spread over the discs of its size that reach this pixel.
     const float count =
         edge >= g.radius ? g.interiorCount : kernel.discCount(g.radius, dl, dt, dr, db);
-    const float alpha = disc.weight * kernel.rampTable(std::sqrt(d2) / g.radius) * g.blend / count;
-    const float s = std::min(1.0f - dst.a, alpha * disc.rgba.a);  // eq 8.12
-    dst += s * glm::vec4(glm::vec3(disc.rgba), 1.0f);
+    const float alpha = g.weight * kernel.rampTable(std::sqrt(d2) / g.radius) * g.blend / count;
+    const float s = std::min(1.0f - dst.a, alpha * g.rgba.a);  // eq 8.12
+    dst += s * glm::vec4(glm::vec3(g.rgba), 1.0f);
     if (dst.a >= 1.0f - 1e-6f) return false;  // saturated: nothing behind shows
   }
   return true;

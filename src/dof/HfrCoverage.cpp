@@ -29,7 +29,10 @@ LevelCoverage levelCoverage(const HfrLevel& level, const ThinLens& lens, const H
         DiscCoverage& d = out.discs[out.first[c] + uint32_t(i)];
         d.radius = std::max(std::abs(lens.cocRadius(packed[i].depth)), HfrKernel::kMinRadius);
         d.radius2 = d.radius * d.radius;
-        d.pos = unpackPosition(packed[i], origin, side);
+        const WorkDisc unpacked = unpack(packed[i], origin, side);
+        d.pos = unpacked.pos;
+        d.rgba = unpacked.rgba;
+        d.weight = unpacked.weight;
         d.blend = levelBlend(d.radius / threshold, blendFactor, bottom, top);
         d.interiorCount = kernel.discCount(d.radius, INFINITY, INFINITY, INFINITY, INFINITY);
         if (d.blend <= 0.0f) continue;  // never composited: no need to reach for it

@@ -1,8 +1,8 @@
 #pragma once
 // What HFR's compositing pass needs of a level's discs before it unpacks them, worked out once a
 // disc instead of once for each of the up to 25 x 4^level pixels that visit it: the disc's
-// position and radius (the same float operations the pass used to repeat), its level blend and
-// interior count, and each cell's box of coverage, so a pixel skips the cells that cannot reach
+// position, radius, colour and weight (the same float operations the pass used to repeat), its
+// level blend and interior count, and each cell's box of coverage, so a pixel skips the cells that cannot reach
 // it. The image does not change: these are the values the pass computed, and skipped cells hold
 // no disc that covers the pixel.
 #include <cstdint>
@@ -21,6 +21,8 @@ struct DiscCoverage {
   float radius2;        // radius * radius
   float blend;          // levelBlend(radius / 2^level, b, bottom, top)
   float interiorCount;  // the kernel's count for a pixel the disc cannot reach past the image
+  glm::vec4 rgba;       // unpacked colour (straight) and alpha
+  float weight;         // unpacked weight: fragments merged into it
 };
 
 struct LevelCoverage {
