@@ -98,6 +98,30 @@ TEST(DofLayers, TwoPlanesMatchHfrWithinTolerance) {
   EXPECT_LT(d.mean, 0.005);           // measured 0.0019-0.0020
 }
 
+TEST(DofLayers, EmptyImageAndClosedApertureAreExact) {
+  const DeepImage empty = makeDofDeep(8, 6, [](int, int) { return std::vector<Fragment>{}; });
+  for (const glm::vec4& p : renderLayers(empty, test::twoPlaneLens()).pixels)
+    EXPECT_EQ(p, glm::vec4(0.0f));
+  // A closed aperture: every CoC is zero, one interval, no blur: the first four fragments of
+  // each pixel composited front to back; the fifth is past the depth peeling.
+  const DeepImage deep = makeDofDeep(8, 6, [](int x, int) {
+    std::vector<Fragment> f;
+    for (int i = 0; i < 5; ++i)
+      f.push_back({0x80204060u + uint32_t(i * 0x10), 1.0f + float(x + i)});
+    return f;
+  });
+  const ThinLens pinhole({.apertureDiameter = 0.0f, .focusDistance = 1.0f}, 90.0f, 6);
+  const Image out = renderLayers(deep, pinhole);
+  for (int x = 0; x < 8; ++x) {
+    glm::vec4 want(0.0f);
+    for (const Fragment& f : deep.pixel(size_t(x)).first(4)) {
+      const glm::vec4 c = unpackSrgb8Alpha8(f.rgba);
+      want += (1.0f - want.a) * c.a * glm::vec4(glm::vec3(c), 1.0f);
+    }
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(out.at(x, 0)[c], want[c], 1e-6f) << x;
+  }
+}
+
 TEST(DofLayers, SameImageOnAnyThreadCount) {
   const DeepImage deep = test::twoPlanes();
   LayersOptions one, two;

@@ -102,6 +102,23 @@ TEST(DofRays, TwoPlanesMatchHfrWithinTolerance) {
   EXPECT_LT(d.mean, 0.005);           // measured 0.0019-0.0020
 }
 
+TEST(DofRays, EmptyImageAndClosedApertureAreExact) {
+  // No fragments: nothing to hit. A closed aperture: every ray is the pinhole's, so the image is
+  // the first four layers composited front to back at each pixel.
+  const DeepImage empty = makeDofDeep(8, 6, [](int, int) { return std::vector<Fragment>{}; });
+  for (const glm::vec4& p : renderRays(empty, test::twoPlaneLens()).pixels)
+    EXPECT_EQ(p, glm::vec4(0.0f));
+  const DeepImage deep = makeDofDeep(8, 6, [](int x, int) {
+    return std::vector<Fragment>{{0x80ff0000u, 1.0f + float(x)}, {0xff0000ffu, 20.0f}};
+  });
+  const ThinLens pinhole({.apertureDiameter = 0.0f, .focusDistance = 1.0f}, 90.0f, 6);
+  const glm::vec4 front = unpackSrgb8Alpha8(0x80ff0000u), back = unpackSrgb8Alpha8(0xff0000ffu);
+  const glm::vec4 want = front.a * glm::vec4(glm::vec3(front), 1.0f) +
+                         (1.0f - front.a) * back.a * glm::vec4(glm::vec3(back), 1.0f);
+  for (const glm::vec4& p : renderRays(deep, pinhole).pixels)
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(p[c], want[c], 1e-6f);
+}
+
 TEST(DofRays, SameImageOnAnyThreadCount) {
   const DeepImage deep = test::twoPlanes();
   RaysOptions one, two;
