@@ -62,7 +62,10 @@ class Tracer {
     for (int i = 0; i < k; ++i) front[size_t(i)] = w >= texel(i, ray.at(w)).w;
     glm::vec4 acc(0.0f);
     const float speed = glm::length(ray.dir);
-    int level = mN.topLevel();
+    // Start with strides of 4 pixels: the nearest layer is usually near, and starting at the top
+    // level costs a halving a level. Strides lengthen again after two empty one-pixel steps.
+    int level = std::min(2, mN.topLevel());
+    int quiet = 0;
     std::array<WRange, kMaxLayers> ranges;
     struct Hit {
       float w;
@@ -119,7 +122,8 @@ class Tracer {
       }
       if (acc.a >= 1.0f - 1e-6f) break;  // saturated: nothing behind shows
       w = w2;
-      level = std::min(1, mN.topLevel());
+      quiet = found == 0 ? quiet + 1 : 0;
+      if (quiet >= 2) level = std::min(1, mN.topLevel());
     }
     return acc;
   }
