@@ -131,9 +131,10 @@ class Tracer {
  private:
   // Positions outside the image read its edge (clamp to edge): a wall reaching past the frame
   // keeps its colour there rather than turning into background.
+  // Clamped in float first, then truncated: the same pixel as floor, without a libm call.
   glm::ivec2 pixel(glm::vec2 q) const {
-    return {std::clamp(int(std::floor(q.x)), 0, mLayers.width - 1),
-            std::clamp(int(std::floor(q.y)), 0, mLayers.height - 1)};
+    return {int(std::clamp(q.x, 0.0f, float(mLayers.width - 1))),
+            int(std::clamp(q.y, 0.0f, float(mLayers.height - 1)))};
   }
   const PeeledTexel& texel(int layer, glm::vec2 q) const {
     const glm::ivec2 p = pixel(q);
