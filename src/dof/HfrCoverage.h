@@ -1,10 +1,9 @@
 #pragma once
-// What HFR's compositing pass needs of a level's discs before it unpacks them, worked out once a
-// disc instead of once for each of the up to 25 x 4^level pixels that visit it: the disc's
-// position, radius, colour and weight (the same float operations the pass used to repeat), its
-// level blend and interior count, and each cell's box of coverage, so a pixel skips the cells that cannot reach
-// it. The image does not change: these are the values the pass computed, and skipped cells hold
-// no disc that covers the pixel.
+// What HFR's compositing pass needs of a level's discs, worked out once a disc instead of once
+// for each of the up to 25 x 4^level pixels that visit it: position, radius, colour and weight
+// (the same float operations the pass used to repeat), level blend and interior count; and each
+// cell's box of coverage, so a pixel skips the cells that cannot reach it. The image does not
+// change: these are the values the pass computed, and what is skipped cannot cover the pixel.
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <vector>
