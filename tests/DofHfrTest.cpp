@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "DofTestScenes.h"
 #include "deepimage/DofHfr.h"
 #include "deepimage/Error.h"
 #include "deepimage/Fragment.h"
@@ -11,27 +12,8 @@
 namespace deepimage {
 namespace {
 
-// One list per pixel from a function giving each pixel's fragments (front to back).
-template <typename PixelFragments>
-DeepImage makeDeep(int w, int h, PixelFragments fragmentsAt) {
-  std::vector<uint64_t> offsets{0};
-  std::vector<Fragment> fragments;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      for (const Fragment& f : fragmentsAt(x, y)) fragments.push_back(f);
-      offsets.push_back(fragments.size());
-    }
-  DeepImage image(w, h, std::move(offsets), std::move(fragments));
-  image.sortPixels();
-  return image;
-}
-
-// A lens whose CoC radius is `radius` pixels at depth u for an image `height` pixels high:
-// F = 1, fov 90 (tan 45 = 1), so r = A height (u - 1) / (4 u) (eq 8.7) and A follows.
-ThinLens lensFor(float radius, float u, int height) {
-  const float aperture = std::abs(radius) * 4.0f * u / (float(height) * std::abs(u - 1.0f));
-  return ThinLens({.apertureDiameter = aperture, .focusDistance = 1.0f}, 90.0f, height);
-}
+using test::dofLensFor;
+using test::makeDofDeep;
 
 TEST(DofHfr, InFocusPlaneIsUnchanged) {
   // A textured opaque plane at the focus distance in front of a blurred one: every pixel keeps
@@ -40,10 +22,10 @@ TEST(DofHfr, InFocusPlaneIsUnchanged) {
   std::mt19937 rng(7);
   std::vector<uint32_t> colours(size_t(w * h));
   for (uint32_t& c : colours) c = (rng() & 0x00ffffffu) | 0xff000000u;
-  const DeepImage deep = makeDeep(w, h, [&](int x, int y) {
+  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
     return std::vector<Fragment>{{colours[size_t(y * w + x)], 1.0f}, {0xff00ff00u, 4.0f}};
   });
-  const ThinLens lens = lensFor(6.0f, 4.0f, h);
+  const ThinLens lens = dofLensFor(6.0f, 4.0f, h);
   ASSERT_NEAR(lens.cocRadius(1.0f), 0.0f, 1e-6f);
   const Image out = renderHfr(deep, lens);
   for (int y = 0; y < h; ++y)
@@ -59,10 +41,10 @@ TEST(DofHfr, InFocusPlaneIsUnchanged) {
 // A single white point: its light spreads over a disc of the CoC's radius, no wider.
 void expectDiscOfRadius(float radius, float u) {
   constexpr int w = 64, h = 64;
-  const DeepImage deep = makeDeep(w, h, [&](int x, int y) {
+  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
     return x == 32 && y == 32 ? std::vector<Fragment>{{0xffffffffu, u}} : std::vector<Fragment>{};
   });
-  const ThinLens lens = lensFor(radius, u, h);
+  const ThinLens lens = dofLensFor(radius, u, h);
   ASSERT_NEAR(std::abs(lens.cocRadius(u)), radius, 1e-3f);
   const Image out = renderHfr(deep, lens);
   float farthest = 0.0f, total = 0.0f, centre = out.at(32, 32).a;
@@ -99,10 +81,10 @@ TEST(DofHfr, SmallDiscsSpanTheCentreLevel) {
 void expectWallKeepsItsColour(float radius) {
   constexpr int w = 48, h = 32;
   const uint32_t colour = 0xff40a0c0u;
-  const DeepImage deep = makeDeep(w, h, [&](int, int) {
+  const DeepImage deep = makeDofDeep(w, h, [&](int, int) {
     return std::vector<Fragment>{{colour, 2.0f}};
   });
-  const Image out = renderHfr(deep, lensFor(radius, 2.0f, h));
+  const Image out = renderHfr(deep, dofLensFor(radius, 2.0f, h));
   const glm::vec4 want = unpackSrgb8Alpha8(colour);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
@@ -121,11 +103,11 @@ TEST(DofHfr, MergingATransparentFragmentDoesNotDarkenColour) {
   // cut-outs) merge with their neighbours, whose colour must stay as it is, not go to half.
   constexpr int w = 8, h = 8;
   const uint32_t colour = 0xff2080e0u;
-  const DeepImage deep = makeDeep(w, h, [&](int, int) {
+  const DeepImage deep = makeDofDeep(w, h, [&](int, int) {
     return std::vector<Fragment>{{0x00000000u, 1.0f}, {colour, 1.0f},        {0x00000000u, 1.001f},
                                  {colour, 1.001f},    {0x00000000u, 1.002f}, {colour, 1.002f}};
   });
-  const Image out = renderHfr(deep, lensFor(2.0f, 4.0f, h));
+  const Image out = renderHfr(deep, dofLensFor(2.0f, 4.0f, h));
   const glm::vec4 want = unpackSrgb8Alpha8(colour);
   for (const glm::vec4& p : out.pixels) {
     ASSERT_NEAR(p.a, 1.0f, 1e-3f);
@@ -135,7 +117,7 @@ TEST(DofHfr, MergingATransparentFragmentDoesNotDarkenColour) {
 
 TEST(DofHfr, RefusesAnUnsortedDeepImage) {
   DeepImage deep(1, 1, {0, 2}, {{0xffffffffu, 3.0f}, {0xffffffffu, 2.0f}});
-  EXPECT_THROW(renderHfr(deep, lensFor(2.0f, 2.0f, 1)), Error);
+  EXPECT_THROW(renderHfr(deep, dofLensFor(2.0f, 2.0f, 1)), Error);
 }
 
 }  // namespace
