@@ -9,6 +9,7 @@
 #include "deepimage/DofHfr.h"
 #include "deepimage/DofRays.h"
 #include "deepimage/Error.h"
+#include "dof/LensSamples.h"
 
 namespace deepimage {
 namespace {
@@ -117,6 +118,31 @@ TEST(DofRays, EmptyImageAndClosedApertureAreExact) {
                          (1.0f - front.a) * back.a * glm::vec4(glm::vec3(back), 1.0f);
   for (const glm::vec4& p : renderRays(deep, pinhole).pixels)
     for (int c = 0; c < 4; ++c) EXPECT_NEAR(p[c], want[c], 1e-6f);
+}
+
+TEST(DofRays, LensSamplesCoverTheDiscEvenly) {
+  // Both sampling paths (a square grid for 16 and 4096, Latin-hypercube strata for 10 and 4000):
+  // inside the unit disc, the same for a seed, and area-preserving (a quarter of the points
+  // within radius 1/2, half of them on the right).
+  for (int count : {16, 10, 4096, 4000}) {
+    std::vector<glm::vec2> a, b, c;
+    dof::lensSamples(42, count, a);
+    dof::lensSamples(42, count, b);
+    dof::lensSamples(43, count, c);
+    ASSERT_EQ(a.size(), size_t(count));
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a, c);
+    int inner = 0, right = 0;
+    for (const glm::vec2 p : a) {
+      EXPECT_LE(glm::length(p), 1.0f + 1e-6f);
+      inner += glm::length(p) < 0.5f;
+      right += p.x > 0.0f;
+    }
+    if (count >= 4000) {
+      EXPECT_NEAR(float(inner) / float(count), 0.25f, 0.02f) << count;
+      EXPECT_NEAR(float(right) / float(count), 0.5f, 0.02f) << count;
+    }
+  }
 }
 
 TEST(DofRays, SameImageOnAnyThreadCount) {
