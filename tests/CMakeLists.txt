@@ -46,7 +46,10 @@ add_executable(deepimage_tests
   ReprojectTest.cpp
   DofThinLensTest.cpp
   DofHfrTest.cpp
+  DofHfrCompositeTest.cpp
   DofCliTest.cpp
+  DofRaysTest.cpp
+  DofLayersTest.cpp
 
   ApproxOitTest.cpp
   ApproxOitCliTest.cpp)
