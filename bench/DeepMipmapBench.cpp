@@ -1,7 +1,6 @@
 // Deep image mipmapping (thesis 7.6-7.7) on the thesis's models: a 512x512 orthographic
 // capture of tori, dragon and ship (the library scenes; the dragon's mesh from DEEPIMAGE_DATA),
-// each fragment's normal from a second render with normal shading (the same fragments in the
-// same order per pixel). Two things are measured:
+// each fragment's eye-space normal from the geometry capture. Two things are measured:
 // - construction time of all levels (2D and 3D) on 1 and 2 threads, as Google benchmarks;
 // - with --curve, thesis Fig 7.20: the mean colour distance (ImageMagick's fuzz, on the 8-bit
 //   sRGB values a PNG over black shows) between each composited 2D level and the same level of
@@ -27,8 +26,8 @@
 #include "deepimage/ReferenceResolve.h"
 #include "deepimage/SceneLibrary.h"
 #include "mipmap/DeepMipmap.h"
+#include "mipmap/MipmapCapture.h"
 #include "mipmap/RegularMipmap.h"
-#include "mipmap/TwoPassCapture.h"
 #include "sampling/DeepRaycast.h"
 #include "util/ImageCompare.h"
 
@@ -41,10 +40,10 @@ using namespace deepimage::sampling;
 constexpr int kSize = 512;
 std::string gPictures;  // --pictures DIR: the images behind the numbers, as PNGs
 
-struct Capture : CaptureWithNormals {
+struct Capture : GeometricCapture {
   std::string name;
-  Camera camera3d;             // the capture's camera in the world
-  CaptureWithNormals quarter;  // the same view captured at a quarter of the size
+  Camera camera3d;           // the capture's camera in the world
+  GeometricCapture quarter;  // the same view captured at a quarter of the size
   Scene scene;
 };
 
@@ -63,8 +62,8 @@ const Capture* captureOf(const std::string& name) {
     const Scene scene = makeLibraryScene(name, DataPaths::fromEnvironment());
     c = std::make_unique<Capture>();
     c->camera3d = orthographicFraming(scene);
-    static_cast<CaptureWithNormals&>(*c) = captureWithNormals(scene, c->camera3d, kSize, kSize);
-    c->quarter = captureWithNormals(scene, c->camera3d, kSize / 4, kSize / 4);
+    static_cast<GeometricCapture&>(*c) = captureForMipmap(scene, c->camera3d, kSize, kSize);
+    c->quarter = captureForMipmap(scene, c->camera3d, kSize / 4, kSize / 4);
     c->name = name;
     c->scene = scene;
   } catch (const std::exception& e) {
@@ -92,7 +91,7 @@ void build(benchmark::State& state, const std::string& name, SamplingMode mode) 
   const double cpu0 = processCpuSeconds();
   uint64_t fragments = 0;
   for (auto _ : state) {
-    const DeepMipmap mip = buildDeepMipmap(c->view(), o);
+    const DeepMipmap mip = buildDeepMipmap(c->deep(), o);
     fragments = 0;
     for (const MipmapLevel& l : mip.levels) fragments += l.image.fragmentCount();
     benchmark::DoNotOptimize(mip.levels.data());
@@ -136,7 +135,7 @@ void printCurve() {
       writePng(gPictures + "/" + name + "-original-512.png", compositeSorted(c->image));
     MipmapOptions o;
     o.mode = SamplingMode::TwoD;
-    const DeepMipmap mip = buildDeepMipmap(c->view(), o);
+    const DeepMipmap mip = buildDeepMipmap(c->deep(), o);
     std::printf("%-8s %-10s %10llu", name.c_str(), "deep-2d",
                 (unsigned long long)c->image.fragmentCount());
     for (int level = 1; (kSize >> level) >= 16; ++level) {
@@ -213,13 +212,13 @@ void printReprojection() {
     const Camera view = orbitedView(c->camera3d);
     const glm::mat4 toCapture = c->camera3d.viewMatrix();
     const RaycastOptions ro;
-    Image reference = raycastDeepImage(c->view(), toCapture, view, 4 * kW, 4 * kH, ro);
+    Image reference = raycastDeepImage(c->deep(), toCapture, view, 4 * kW, 4 * kH, ro);
     reference = boxFilterHalf(boxFilterHalf(reference));
     MipmapOptions o;
     o.mode = SamplingMode::ThreeD;
-    const DeepMipmap mip = buildDeepMipmap(c->view(), o);
+    const DeepMipmap mip = buildDeepMipmap(c->deep(), o);
     const Image deep = raycastDeepImage(mip.level(2).view(), toCapture, view, kW, kH, ro);
-    const Image discard = raycastDeepImage(c->quarter.view(), toCapture, view, kW, kH, ro);
+    const Image discard = raycastDeepImage(c->quarter.deep(), toCapture, view, kW, kH, ro);
     if (!gPictures.empty()) {
       writePng(gPictures + "/" + name + "-reproject-512.png", reference);
       writePng(gPictures + "/" + name + "-reproject-mip3d.png", deep);
@@ -240,7 +239,7 @@ void printReprojection() {
       om.connect = connectParamsFor(m);
       RaycastOptions rm = ro;
       rm.connect = om.connect;
-      const DeepMipmap mm = buildDeepMipmap(c->view(), om);
+      const DeepMipmap mm = buildDeepMipmap(c->deep(), om);
       const Image im = raycastDeepImage(mm.level(2).view(), toCapture, view, kW, kH, rm);
       std::printf("%-8s %-26s %8.4f %8.4f %8.4f %8.4f\n", name.c_str(),
                   ("  connect " + std::string(connectMethodName(m))).c_str(), fuzz(im, reference),

@@ -16,8 +16,8 @@
 #include "deepimage/Composite.h"
 #include "deepimage/Error.h"
 #include "mipmap/DeepMipmap.h"
+#include "mipmap/MipmapCapture.h"
 #include "mipmap/RegularMipmap.h"
-#include "mipmap/TwoPassCapture.h"
 #include "util/ImageCompare.h"
 
 namespace {
@@ -430,16 +430,17 @@ TEST(DeepMipmap, OddSizesReachOneByOne) {
   EXPECT_EQ(std::accumulate(w.begin(), w.end(), uint64_t(0)), square.image.fragmentCount());
 }
 
-// The thesis's tori, rasterised at 128x128 with normals from a second render: the composited
+// The thesis's tori, a 128x128 geometry capture (normals beside the fragments): the composited
 // 2D levels stay close to the regular mipmap (thesis Fig 7.20 stays under 0.06), much closer
 // than discarding pixels gets (a quarter of its distance at most).
 TEST(DeepMipmap, RasterisedToriStayCloseToTheRegularMipmap) {
   std::string missing;
   const std::optional<Scene> scene = test::sceneIfDataPresent("tori", missing);
   ASSERT_TRUE(scene) << missing;
-  const CaptureWithNormals c = captureWithNormals(*scene, orthographicFraming(*scene), 128, 128);
+  const sampling::GeometricCapture c =
+      captureForMipmap(*scene, orthographicFraming(*scene), 128, 128);
   ASSERT_GT(c.image.fragmentCount(), 10000u);
-  const DeepMipmap mip = buildDeepMipmap(c.view(), optionsFor(SamplingMode::TwoD));
+  const DeepMipmap mip = buildDeepMipmap(c.deep(), optionsFor(SamplingMode::TwoD));
   const std::vector<Image> regular = regularMipmap(compositeSorted(c.image));
   for (int level = 1; level <= 3; ++level) {
     const Image deep = compositeSorted(mip.level(level).image);

@@ -13,5 +13,5 @@ add_executable(deepimage main.cpp Progress.cpp CommandSupport.cpp Report.cpp Lfb
                          ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp ${command_sources})
 target_include_directories(deepimage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deepimage PRIVATE deepimage::backend deepimage_sort deepimage_sampling
-                                        deepimage_dof
+                                        deepimage_dof deepimage_mipmap
                                         deepimage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)

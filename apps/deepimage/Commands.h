@@ -18,7 +18,8 @@
   X(Compare)                      \
   X(Cache)                        \
   X(Reproject)                    \
-  X(Dof)
+  X(Dof)                          \
+  X(Mipmap)
 
 namespace deepimage::cli {
 

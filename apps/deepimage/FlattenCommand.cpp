@@ -25,6 +25,7 @@ struct FlattenOptions {
   std::string output;
   std::string background = "0,0,0,0";
   std::string maxMemory;
+  int level = 0;
   bool quiet = false;
 };
 
@@ -70,6 +71,7 @@ int runFlatten(const FlattenOptions& o) {
   const glm::vec4 background = parseBackground(o.background);
   DeepReadOptions read;
   if (!o.maxMemory.empty()) read.maxMemoryBytes = parseBytes(o.maxMemory);
+  read.part = o.level;
   Progress progress(!o.quiet);
   progress.stage("flattening " + o.input);
   read.progress = [&progress](double f) { progress.fraction(f); };
@@ -99,6 +101,8 @@ CommandRun addFlattenCommand(CLI::App& app) {
   cmd->add_option("--background", o->background, "Background colour r,g,b,a (default 0,0,0,0)");
   cmd->add_option("--max-memory", o->maxMemory,
                   "Memory the flat image may take, e.g. 8G (default: 3/4 of this machine's)");
+  cmd->add_option("--level", o->level,
+                  "The level of a `deepimage mipmap` file (its part; default 0)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   return [o] { return runFlatten(*o); };
 }

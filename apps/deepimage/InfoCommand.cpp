@@ -33,6 +33,31 @@ struct InfoOptions {
   bool quiet = false;
 };
 
+// A multi-part file (a `deepimage mipmap`'s levels): one line per part, its counts only.
+void listParts(const InfoOptions& o, const DeepReadReport& first) {
+  const bool levels = first.mipmapLevel.has_value();
+  std::printf("%s: %d (%s)\n", levels ? "levels" : "parts", first.parts,
+              levels ? ("mipmap " + first.mipmapMethod + ", one part each").c_str()
+                     : "only part 0 is described above");
+  for (int i = 0; i < first.parts; ++i) {
+    DeepReadReport r;
+    DeepReadOptions read;
+    read.part = i;
+    uint32_t peak = 0;
+    readDeepExrCounts(
+        o.path,
+        [&](int, std::span<const uint32_t> row) {
+          for (uint32_t n : row) peak = std::max(peak, n);
+        },
+        &r, read);
+    std::printf("  %s %d \"%s\": %dx%d, %llu samples, peak %u, normals %s, camera %s\n",
+                levels ? "level" : "part", r.mipmapLevel.value_or(i), r.partName.c_str(),
+                r.dataWindow.width(), r.dataWindow.height(),
+                static_cast<unsigned long long>(r.samples), peak, r.normals ? "yes" : "no",
+                r.camera ? "yes" : "no");
+  }
+}
+
 int runInfo(const InfoOptions& o) {
   DeepReadReport report;
   uint64_t covered = 0;
@@ -80,6 +105,7 @@ int runInfo(const InfoOptions& o) {
   }
   if (report.worldToCamera) printMatrix("worldToCamera", *report.worldToCamera);
   if (report.worldToNdc) printMatrix("worldToNDC", *report.worldToNdc);
+  if (report.parts > 1) listParts(o, report);
   for (const std::string& note : report.notes) std::printf("note: %s\n", note.c_str());
   return 0;
 }

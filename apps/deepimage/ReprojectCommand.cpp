@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <limits>
 #include <glm/gtc/matrix_transform.hpp>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -40,6 +40,7 @@ struct ReprojectOptions {
   std::string size;
   std::string background = "0,0,0,0";
   std::string json;
+  int level = 0;
   bool quiet = false;
 };
 
@@ -119,6 +120,7 @@ int runReproject(const ReprojectOptions& o) {
   progress.stage("reading " + o.input);
   DeepReadOptions read;
   read.progress = [&progress](double f) { progress.fraction(f); };
+  read.part = o.level;
   DeepReadReport report;
   std::vector<uint32_t> normals;
   auto t = Clock::now();
@@ -245,6 +247,8 @@ CommandRun addReprojectCommand(CLI::App& app) {
   cmd->add_option("--background", o->background,
                   "Linear premultiplied r,g,b,a under the result (default 0,0,0,0)");
   cmd->add_option("--json", o->json, "Also write the timings and connectivity counts as JSON");
+  cmd->add_option("--level", o->level,
+                  "The level of a `deepimage mipmap` file (its part; default 0)");
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
   return [o] { return runReproject(*o); };
 }

@@ -49,6 +49,20 @@ struct DeepExrGeometry {
 void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
                   const DeepExrGeometry& geometry, DeepExrOptions options = {});
 
+// A multi-part deep file: each part a deep scanline image as writeDeepExr writes one, under its
+// own name, with its own windows, geometry and camera. A deep mipmap is one part per level
+// (docs/MIPMAP.md): part i is level i, tagged deepimage:mipmapLevel (int) and deepimage:mipmap
+// (how it was built: "2d", "3d", "discard", "regular"). OpenImageIO reads parts as subimages.
+struct DeepExrPart {
+  std::string name;  // unique in the file
+  const DeepImage* image = nullptr;
+  DeepExrGeometry geometry;
+  int mipmapLevel = -1;      // written when >= 0
+  std::string mipmapMethod;  // written when not empty
+};
+void writeDeepExrParts(const std::filesystem::path& path, std::span<const DeepExrPart> parts,
+                       DeepExrOptions options = {});
+
 // One deep sample as a file holds it: premultiplied colour, front depth Z and back depth ZBack.
 struct DeepSample {
   float front = 0.0f;  // Z
@@ -98,6 +112,12 @@ struct DeepReadReport {
   bool normals = false;
   std::optional<glm::mat4> worldToCamera;
   std::optional<glm::mat4> worldToNdc;
+  // Parts (DeepExrPart): how many the file has, which was read, its name and mipmap tags.
+  int parts = 1;
+  int part = 0;
+  std::string partName;
+  std::optional<int> mipmapLevel;
+  std::string mipmapMethod;
 };
 
 // Limits that keep a hostile header from making the reader allocate without bound.
@@ -114,6 +134,8 @@ struct DeepReadOptions {
   uint64_t maxMemoryBytes = 0;
   // Called now and then with the fraction of the file read so far, from the reading thread.
   std::function<void(double)> progress;
+  // The part to read (0 .. parts - 1; a mipmap's level); one past the last throws FileError.
+  int part = 0;
 };
 
 // Reads a deep scanline or deep tiled OpenEXR file (level 0 of a tiled one) with its samples

@@ -9,8 +9,10 @@
 #include <ImfDeepScanLineInputPart.h>
 #include <ImfDeepTiledInputPart.h>
 #include <ImfHeader.h>
+#include <ImfIntAttribute.h>
 #include <ImfMultiPartInputFile.h>
 #include <ImfPartType.h>
+#include <ImfStringAttribute.h>
 #include <ImfTileDescription.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -151,7 +153,7 @@ class DeepSource {
 
 class ScanLineSource : public DeepSource {
  public:
-  explicit ScanLineSource(Imf::MultiPartInputFile& file) : mPart(file, 0) {}
+  ScanLineSource(Imf::MultiPartInputFile& file, int part) : mPart(file, part) {}
   void setFrameBuffer(const Imf::DeepFrameBuffer& fb) override { mPart.setFrameBuffer(fb); }
   void readCounts(int y0, int y1) override { mPart.readPixelSampleCounts(y0, y1 - 1); }
   void readPixels(int y0, int y1) override { mPart.readPixels(y0, y1 - 1); }
@@ -163,8 +165,8 @@ class ScanLineSource : public DeepSource {
 
 class TiledSource : public DeepSource {
  public:
-  TiledSource(Imf::MultiPartInputFile& file, int minY)
-      : mPart(file, 0), mMinY(minY), mTileHeight(int(mPart.tileYSize())) {}
+  TiledSource(Imf::MultiPartInputFile& file, int minY, int part)
+      : mPart(file, part), mMinY(minY), mTileHeight(int(mPart.tileYSize())) {}
   void setFrameBuffer(const Imf::DeepFrameBuffer& fb) override { mPart.setFrameBuffer(fb); }
   void readCounts(int y0, int y1) override {
     mPart.readPixelSampleCounts(0, mPart.numXTiles(0) - 1, tileOf(y0), tileOf(y1 - 1), 0, 0);
@@ -334,10 +336,26 @@ DeepExrFile::DeepExrFile(const std::filesystem::path& path, DeepReadReport& repo
   io::useExrThreads();
   mFile = std::make_unique<Imf::MultiPartInputFile>(path.c_str());
   if (mFile->parts() < 1) throw FileError(mWhere, "no image parts");
-  const Imf::Header& header = mFile->header(0);
-  if (mFile->parts() > 1)
-    report.notes.push_back("the file has " + std::to_string(mFile->parts()) +
-                           " parts; only the first was read");
+  const int part = options.part;
+  if (part < 0 || part >= mFile->parts()) {
+    // A mipmap's parts are its levels (DeepExrPart).
+    const char* what =
+        mFile->header(0).findTypedAttribute<Imf::IntAttribute>("deepimage:mipmapLevel") ? "level"
+                                                                                        : "part";
+    throw FileError(mWhere, "has no " + std::string(what) + " " + std::to_string(part) + " (its " +
+                                what + "s are 0 to " + std::to_string(mFile->parts() - 1) + ")");
+  }
+  const Imf::Header& header = mFile->header(part);
+  report.parts = mFile->parts();
+  report.part = part;
+  report.partName = header.hasName() ? header.name() : std::string();
+  if (const auto* level = header.findTypedAttribute<Imf::IntAttribute>("deepimage:mipmapLevel"))
+    report.mipmapLevel = level->value();
+  if (const auto* method = header.findTypedAttribute<Imf::StringAttribute>("deepimage:mipmap"))
+    report.mipmapMethod = method->value();
+  if (mFile->parts() > 1 && !report.mipmapLevel)
+    report.notes.push_back("the file has " + std::to_string(mFile->parts()) + " parts; only part " +
+                           std::to_string(part) + " was read");
   const std::string type = header.hasType() ? header.type() : std::string("scanlineimage");
   if (type != Imf::DEEPSCANLINE && type != Imf::DEEPTILE)
     throw FileError(mWhere, "not a deep OpenEXR image (its type is " + type + ")");
@@ -411,9 +429,9 @@ DeepExrFile::DeepExrFile(const std::filesystem::path& path, DeepReadReport& repo
     const Imf::TileDescription td = header.tileDescription();
     if (td.mode != Imf::ONE_LEVEL)
       report.notes.push_back("the file has mipmap or ripmap levels; only level 0 was read");
-    mSource = std::make_unique<TiledSource>(*mFile, dw.min.y);
+    mSource = std::make_unique<TiledSource>(*mFile, dw.min.y, part);
   } else {
-    mSource = std::make_unique<ScanLineSource>(*mFile);
+    mSource = std::make_unique<ScanLineSource>(*mFile, part);
   }
   mPlausible =
       std::max<uint64_t>(mFileSize, 1) * kMaxExpansion / std::max<uint64_t>(bytesPerSample, 1);

@@ -5,8 +5,12 @@
 #include <ImfDeepFrameBuffer.h>
 #include <ImfDeepImageStateAttribute.h>
 #include <ImfDeepScanLineOutputFile.h>
+#include <ImfDeepScanLineOutputPart.h>
 #include <ImfHeader.h>
+#include <ImfIntAttribute.h>
+#include <ImfMultiPartOutputFile.h>
 #include <ImfPartType.h>
+#include <ImfStringAttribute.h>
 #include <half.h>
 
 #include <algorithm>
@@ -67,9 +71,13 @@ struct Band {
 };
 using FillBand = std::function<void(int y0, int y1, Band& band)>;
 
-void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
-               const PixelWindow& displayWindow, Imf::DeepImageState state, DeepExrOptions o,
-               const FillBand& fill, const DeepExrGeometry& geometry = {}) {
+size_t channelCount(const DeepExrGeometry& geometry) {
+  return geometry.normals.empty() ? 6 : 9;
+}
+
+Imf::Header makeHeader(const PixelWindow& dataWindow, const PixelWindow& displayWindow,
+                       Imf::DeepImageState state, DeepExrOptions o,
+                       const DeepExrGeometry& geometry) {
   const Imath::Box2i display(Imath::V2i(displayWindow.minX, displayWindow.minY),
                              Imath::V2i(displayWindow.maxX, displayWindow.maxY));
   const Imath::Box2i data(Imath::V2i(dataWindow.minX, dataWindow.minY),
@@ -82,15 +90,18 @@ void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
   header.channels().insert("Z", Imf::FLOAT);
   header.channels().insert("ZBack", Imf::FLOAT);
   header.insert("deepImageState", Imf::DeepImageStateAttribute(state));
-  const size_t channels = geometry.normals.empty() ? 6 : 9;
-  for (size_t c = 6; c < channels; ++c)
+  for (size_t c = 6; c < channelCount(geometry); ++c)
     header.channels().insert(io::kNormalChannels[c - 6], Imf::FLOAT);
   if (geometry.camera)
     io::writeCameraAttributes(header, *geometry.camera,
                               float(displayWindow.width()) / float(displayWindow.height()));
-  io::useExrThreads();
-  Imf::DeepScanLineOutputFile file(temp.c_str(), header);
+  return header;
+}
 
+// The rows of the data window, a band at a time, into a deep scanline file or part.
+template <class Output>
+void writeBands(Output& file, const PixelWindow& dataWindow, DeepExrOptions o, size_t channels,
+                const FillBand& fill) {
   const size_t w = size_t(dataWindow.width());
   Band band;
   std::array<std::vector<half>, 4> halves;  // R G B A when halfChannels
@@ -137,6 +148,15 @@ void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
   }
 }
 
+void writeFile(const std::filesystem::path& temp, const PixelWindow& dataWindow,
+               const PixelWindow& displayWindow, Imf::DeepImageState state, DeepExrOptions o,
+               const FillBand& fill, const DeepExrGeometry& geometry = {}) {
+  const Imf::Header header = makeHeader(dataWindow, displayWindow, state, o, geometry);
+  io::useExrThreads();
+  Imf::DeepScanLineOutputFile file(temp.c_str(), header);
+  writeBands(file, dataWindow, o, channelCount(geometry), fill);
+}
+
 void writeAtomicallyAs(const std::filesystem::path& path,
                        const std::function<void(const std::filesystem::path&)>& write) {
   io::writeAtomically(path, [&](const std::filesystem::path& temp) {
@@ -148,6 +168,60 @@ void writeAtomicallyAs(const std::filesystem::path& path,
       throw FileError(path.string(), std::string("OpenEXR: ") + e.what());
     }
   });
+}
+
+// An image with its geometry, sorted (normals with their fragments), and what fills a band of
+// its rows: colour and depths, and normals in world space when there are any.
+struct SortedGeometric {
+  DeepImage image;
+  std::vector<uint32_t> normals;
+  const Camera* camera;
+  glm::mat3 eyeToWorld{1.0f};  // the transpose of the view's rotation
+
+  SortedGeometric(const DeepImage& in, const DeepExrGeometry& geometry)
+      : image(in),
+        normals(geometry.normals.begin(), geometry.normals.end()),
+        camera(geometry.camera) {
+    if (normals.empty())
+      image.sortPixels();
+    else
+      image.sortPixels(std::span<uint32_t>(normals));
+    if (camera) eyeToWorld = glm::transpose(glm::mat3(camera->viewMatrix()));
+  }
+  DeepExrGeometry written() const { return {normals, camera}; }
+  FillBand fill() const {
+    return [this](int y0, int y1, Band& band) {
+      const size_t w = size_t(image.width());
+      const int minY = image.dataWindow().minY;
+      const size_t p0 = size_t(y0 - minY) * w;
+      const size_t p1 = size_t(y1 - minY) * w;
+      for (size_t p = p0; p < p1; ++p) {
+        band.counts[p - p0] = image.count(p);
+        const uint64_t first = image.offsets()[p];
+        const auto list = image.pixel(p);
+        for (size_t k = 0; k < list.size(); ++k) {
+          const std::array<float, 4> c = premultiplied(list[k]);
+          for (size_t i = 0; i < 4; ++i) band.floats[i].push_back(c[i]);
+          band.floats[4].push_back(list[k].depth);
+          band.floats[5].push_back(list[k].depth);
+          if (normals.empty()) continue;
+          const glm::vec3 n = eyeToWorld * decodeOctahedral(normals[first + k]);
+          for (int i = 0; i < 3; ++i) band.floats[6 + size_t(i)].push_back(n[i]);
+        }
+      }
+    };
+  }
+};
+
+void checkGeometric(const std::filesystem::path& path, const DeepImage& image,
+                    const DeepExrGeometry& geometry) {
+  if (image.width() <= 0 || image.height() <= 0)
+    throw FileError(path.string(), "cannot write an empty deep image");
+  if (!geometry.normals.empty() && geometry.normals.size() != image.fragmentCount())
+    throw Error("writeDeepExr: " + std::to_string(geometry.normals.size()) + " normals for " +
+                std::to_string(image.fragmentCount()) + " fragments");
+  if (!geometry.normals.empty() && !geometry.camera)
+    throw Error("writeDeepExr: normals need the capture camera (they are written in world space)");
 }
 
 }  // namespace
@@ -180,48 +254,44 @@ void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
 
 void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
                   const DeepExrGeometry& geometry, DeepExrOptions options) {
-  if (image.width() <= 0 || image.height() <= 0)
-    throw FileError(path.string(), "cannot write an empty deep image");
-  if (!geometry.normals.empty() && geometry.normals.size() != image.fragmentCount())
-    throw Error("writeDeepExr: " + std::to_string(geometry.normals.size()) + " normals for " +
-                std::to_string(image.fragmentCount()) + " fragments");
-  if (!geometry.normals.empty() && !geometry.camera)
-    throw Error("writeDeepExr: normals need the capture camera (they are written in world space)");
-  DeepImage sorted = image;
-  std::vector<uint32_t> normals(geometry.normals.begin(), geometry.normals.end());
-  if (normals.empty())
-    sorted.sortPixels();
-  else
-    sorted.sortPixels(std::span<uint32_t>(normals));
-  // Eye space to world: the transpose of the view's rotation.
-  const glm::mat3 eyeToWorld =
-      geometry.camera ? glm::transpose(glm::mat3(geometry.camera->viewMatrix())) : glm::mat3(1.0f);
-  const size_t w = size_t(sorted.width());
-  const int minY = sorted.dataWindow().minY;
-  DeepExrGeometry written = geometry;
-  written.normals = normals;
+  checkGeometric(path, image, geometry);
+  const SortedGeometric sorted(image, geometry);
   writeAtomicallyAs(path, [&](const std::filesystem::path& temp) {
-    writeFile(
-        temp, sorted.dataWindow(), sorted.displayWindow(), stateOf(sorted), options,
-        [&](int y0, int y1, Band& band) {
-          const size_t p0 = size_t(y0 - minY) * w;
-          const size_t p1 = size_t(y1 - minY) * w;
-          for (size_t p = p0; p < p1; ++p) {
-            band.counts[p - p0] = sorted.count(p);
-            const uint64_t first = sorted.offsets()[p];
-            const auto list = sorted.pixel(p);
-            for (size_t k = 0; k < list.size(); ++k) {
-              const std::array<float, 4> c = premultiplied(list[k]);
-              for (size_t i = 0; i < 4; ++i) band.floats[i].push_back(c[i]);
-              band.floats[4].push_back(list[k].depth);
-              band.floats[5].push_back(list[k].depth);
-              if (normals.empty()) continue;
-              const glm::vec3 n = eyeToWorld * decodeOctahedral(normals[first + k]);
-              for (int i = 0; i < 3; ++i) band.floats[6 + size_t(i)].push_back(n[i]);
-            }
-          }
-        },
-        written);
+    writeFile(temp, sorted.image.dataWindow(), sorted.image.displayWindow(), stateOf(sorted.image),
+              options, sorted.fill(), sorted.written());
+  });
+}
+
+void writeDeepExrParts(const std::filesystem::path& path, std::span<const DeepExrPart> parts,
+                       DeepExrOptions options) {
+  if (parts.empty()) throw FileError(path.string(), "cannot write a deep file of no parts");
+  std::vector<SortedGeometric> sorted;
+  std::vector<Imf::Header> headers;
+  sorted.reserve(parts.size());
+  for (const DeepExrPart& part : parts) {
+    if (!part.image) throw Error("writeDeepExrParts: part '" + part.name + "' has no image");
+    checkGeometric(path, *part.image, part.geometry);
+    for (const Imf::Header& h : headers)
+      if (h.name() == part.name)
+        throw Error("writeDeepExrParts: two parts are named '" + part.name + "'");
+    const SortedGeometric& s = sorted.emplace_back(*part.image, part.geometry);
+    Imf::Header header = makeHeader(s.image.dataWindow(), s.image.displayWindow(), stateOf(s.image),
+                                    options, s.written());
+    header.setName(part.name);
+    if (part.mipmapLevel >= 0)
+      header.insert("deepimage:mipmapLevel", Imf::IntAttribute(part.mipmapLevel));
+    if (!part.mipmapMethod.empty())
+      header.insert("deepimage:mipmap", Imf::StringAttribute(part.mipmapMethod));
+    headers.push_back(std::move(header));
+  }
+  writeAtomicallyAs(path, [&](const std::filesystem::path& temp) {
+    io::useExrThreads();
+    Imf::MultiPartOutputFile file(temp.c_str(), headers.data(), int(headers.size()));
+    for (size_t i = 0; i < sorted.size(); ++i) {
+      Imf::DeepScanLineOutputPart part(file, int(i));
+      writeBands(part, sorted[i].image.dataWindow(), options, channelCount(sorted[i].written()),
+                 sorted[i].fill());
+    }
   });
 }
 
