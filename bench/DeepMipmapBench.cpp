@@ -248,6 +248,37 @@ void printReprojection() {
   }
 }
 
+// A digest of every level (fragments, normals, full-precision colour, weights) per scene and
+// mode: two builds that print the same digests built the same levels, bit for bit.
+void printDigests() {
+  for (const std::string& name : sceneNames()) {
+    const Capture* c = captureOf(name);
+    if (!c) continue;
+    for (SamplingMode mode : {SamplingMode::TwoD, SamplingMode::ThreeD}) {
+      MipmapOptions o;
+      o.mode = mode;
+      const DeepMipmap mip = buildDeepMipmap(c->deep(), o);
+      uint64_t h = 1469598103934665603ull;
+      const auto add = [&h](const void* data, size_t bytes) {
+        for (size_t i = 0; i < bytes; ++i)
+          h = (h ^ static_cast<const uint8_t*>(data)[i]) * 1099511628211ull;
+      };
+      uint64_t fragments = 0;
+      for (const MipmapLevel& l : mip.levels) {
+        add(l.image.offsets().data(), l.image.offsets().size() * sizeof(uint64_t));
+        add(l.image.fragments().data(), l.image.fragments().size() * sizeof(Fragment));
+        add(l.geometry.data(), l.geometry.size() * sizeof(FragmentGeometry));
+        add(l.colour.data(), l.colour.size() * sizeof(glm::vec4));
+        add(l.weight.data(), l.weight.size() * sizeof(uint32_t));
+        fragments += l.image.fragmentCount();
+      }
+      std::printf("%-8s %s levels %d fragments %llu digest %016llx\n", name.c_str(),
+                  std::string(samplingModeName(mode)).c_str(), mip.topLevel(),
+                  (unsigned long long)fragments, (unsigned long long)h);
+    }
+  }
+}
+
 void registerBenchmarks() {
   for (const std::string& name : sceneNames())
     for (SamplingMode mode : {SamplingMode::TwoD, SamplingMode::ThreeD})
@@ -267,6 +298,10 @@ int main(int argc, char** argv) {
   bool curve = false;
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--digest") == 0) {
+      printDigests();
+      return 0;
+    }
     if (std::strcmp(argv[i], "--curve") == 0)
       curve = true;
     else if (std::strcmp(argv[i], "--pictures") == 0 && i + 1 < argc)

@@ -40,6 +40,7 @@ add_executable(deepimage_tests
   RaycastPrimitivesTest.cpp
   DeepRaycastTest.cpp
   DeepMipmapTest.cpp
+  DeepMipmapFileTest.cpp
   BackendTest.cpp
   GeometryCaptureTest.cpp
   DeepExrGeometryTest.cpp

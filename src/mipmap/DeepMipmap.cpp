@@ -23,6 +23,7 @@ struct Source {
   const GeometricDeepImage& deep;
   const glm::vec4* colour;
   const uint32_t* weight;
+  const glm::vec3* normals;  // each fragment's normal, decoded once for the level
 
   glm::vec4 colourOf(uint64_t f) const {
     return colour ? colour[f] : unpackSrgb8Alpha8(deep.image.fragments()[f].rgba);
@@ -43,7 +44,7 @@ MergeFragment averageGroup(const Source& s, const FragmentGroup& g, SamplingMode
   for (int m = 0; m < g.size; ++m) {
     const uint64_t f = g.fragment[m];
     const glm::vec4 col = s.colourOf(f);
-    const glm::vec3 n = s.deep.normal(f);
+    const glm::vec3 n = s.normals[f];
     c.mask = uint8_t(c.mask | (1u << g.slot[m]));
     c.weight += s.weightOf(f);
     depthSum += s.deep.image.fragments()[f].depth;
@@ -60,7 +61,7 @@ MergeFragment averageGroup(const Source& s, const FragmentGroup& g, SamplingMode
   const float k = float(g.size);
   c.depth = depthSum / k;
   const float len = glm::length(normalSum);
-  c.normal = len > 1e-6f ? normalSum / len : s.deep.normal(g.fragment[0]);
+  c.normal = len > 1e-6f ? normalSum / len : s.normals[g.fragment[0]];
   if (mode == SamplingMode::TwoD)
     c.colour = sum / k;
   else
@@ -83,8 +84,30 @@ struct RowOutput {
   std::vector<FragmentGeometry> geometry;
   std::vector<glm::vec4> colour;
   std::vector<uint32_t> weight;
-  std::vector<uint32_t> counts;  // per pixel of the row
+  std::vector<uint32_t> counts;       // per pixel of the row
+  std::vector<FragmentGroup> groups;  // one tile's, from the sweep
+
+  void clear() {
+    fragments.clear();
+    geometry.clear();
+    colour.clear();
+    weight.clear();
+    counts.clear();
+  }
 };
+
+// What one level's build works in, kept from level to level so that
+// each level does not fault in fresh pages: the source's positions and normals, decoded once
+// for the sweep and the averaging, and each row of tiles' output before the rows are joined.
+struct LevelScratch {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<RowOutput> rows;
+};
+
+MipmapLevel buildLevelWith(LevelScratch& scratch, const GeometricDeepImage& source,
+                           const glm::vec4* colour, const uint32_t* weight, int level,
+                           const MipmapOptions& options);
 
 }  // namespace
 
@@ -114,7 +137,29 @@ CaptureCamera halfCamera(const CaptureCamera& camera) {
 
 MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour,
                        const uint32_t* weight, int level, const MipmapOptions& options) {
-  const Source src{source, colour, weight};
+  LevelScratch scratch;
+  return buildLevelWith(scratch, source, colour, weight, level, options);
+}
+
+namespace {
+
+MipmapLevel buildLevelWith(LevelScratch& scratch, const GeometricDeepImage& source,
+                           const glm::vec4* colour, const uint32_t* weight, int level,
+                           const MipmapOptions& options) {
+  // Each fragment meets one tile: its position and normal worked out once, rows in parallel.
+  const DeepImage& image = source.image;
+  scratch.positions.resize(image.fragmentCount());
+  scratch.normals.resize(image.fragmentCount());
+  tbb::parallel_for(0, image.height(), [&](int y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const size_t p = size_t(y) * size_t(image.width()) + size_t(x);
+      for (uint64_t f = image.offsets()[p]; f < image.offsets()[p + 1]; ++f) {
+        scratch.positions[f] = source.position(f, x, y);
+        scratch.normals[f] = source.normal(f);
+      }
+    }
+  });
+  const Source src{source, colour, weight, scratch.normals.data()};
   MipmapLevel out;
   out.level = level;
   out.camera = halfCamera(source.camera);
@@ -131,27 +176,19 @@ MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour
   rules.fullWeight = std::ldexp(1.0f, 2 * level);
   rules.minNz = options.minNz;
 
-  const sampling::Connectivity groups =
-      sampling::connectTiles(source, sampling::TileMode::Separate, options.connect);
-  std::vector<RowOutput> rows(static_cast<size_t>(h));
+  if (scratch.rows.size() < size_t(h)) scratch.rows.resize(size_t(h));
+  std::vector<RowOutput>& rows = scratch.rows;
   tbb::parallel_for(0, h, [&](int ty) {
     RowOutput& row = rows[size_t(ty)];
-    row.counts.reserve(size_t(w));
-    // A row of tiles rarely keeps more fragments than half its groups, plus room.
-    const size_t expected = size_t(groups.tileOffsets[size_t(ty + 1) * size_t(w)] -
-                                   groups.tileOffsets[size_t(ty) * size_t(w)]) /
-                                2 +
-                            16;
-    row.fragments.reserve(expected);
-    row.geometry.reserve(expected);
-    row.colour.reserve(expected);
-    row.weight.reserve(expected);
+    row.clear();
     PixelFragments pixel(rules);
     for (int tx = 0; tx < w; ++tx) {
-      const size_t t = size_t(ty) * size_t(w) + size_t(tx);
+      // The tile's groups (the 2x2 sweep, separate tiles), then straight into its pixel.
+      row.groups.clear();
+      sampling::sweepTile(source, scratch.positions.data(), scratch.normals.data(), 2 * tx, 2 * ty,
+                          options.connect, row.groups);
       pixel.clear();
-      for (uint64_t i = groups.tileOffsets[t]; i < groups.tileOffsets[t + 1]; ++i) {
-        const FragmentGroup& g = groups.groups[i];
+      for (const FragmentGroup& g : row.groups) {
         // Silhouettes are kept by their front and back surfaces; in 3D a lone fragment would
         // widen silhouettes and is dropped.
         if (g.kind == FragmentGroup::Kind::Silhouette) continue;
@@ -198,13 +235,14 @@ MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour
   std::vector<uint64_t> offsets{0};
   offsets.reserve(size_t(w) * size_t(h) + 1);
   size_t total = 0;
-  for (const RowOutput& row : rows) total += row.fragments.size();
+  for (int ty = 0; ty < h; ++ty) total += rows[size_t(ty)].fragments.size();
   std::vector<Fragment> fragments;
   fragments.reserve(total);
   out.geometry.reserve(total);
   out.colour.reserve(total);
   out.weight.reserve(total);
-  for (const RowOutput& row : rows) {
+  for (int ty = 0; ty < h; ++ty) {
+    const RowOutput& row = rows[size_t(ty)];
     for (uint32_t n : row.counts) offsets.push_back(offsets.back() + n);
     fragments.insert(fragments.end(), row.fragments.begin(), row.fragments.end());
     out.geometry.insert(out.geometry.end(), row.geometry.begin(), row.geometry.end());
@@ -214,6 +252,8 @@ MipmapLevel buildLevel(const GeometricDeepImage& source, const glm::vec4* colour
   out.image = DeepImage(w, h, std::move(offsets), std::move(fragments));
   return out;
 }
+
+}  // namespace
 
 DeepMipmap buildDeepMipmap(const GeometricDeepImage& input, const MipmapOptions& options) {
   if (options.maxFragments < 1 || options.maxFragments > PixelFragments::kMaxCapacity)
@@ -229,14 +269,16 @@ DeepMipmap buildDeepMipmap(const GeometricDeepImage& input, const MipmapOptions&
   DeepMipmap mip;
   mip.mode = options.mode;
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  LevelScratch scratch;
   arena.execute([&] {
     int w = input.image.width(), h = input.image.height();
     for (int level = 1; w > 1 || h > 1; ++level) {
       if (mip.levels.empty())
-        mip.levels.push_back(buildLevel(input, nullptr, nullptr, level, options));
+        mip.levels.push_back(buildLevelWith(scratch, input, nullptr, nullptr, level, options));
       else {
-        MipmapLevel next = buildLevel(mip.levels.back().view(), mip.levels.back().colour.data(),
-                                      mip.levels.back().weight.data(), level, options);
+        MipmapLevel next =
+            buildLevelWith(scratch, mip.levels.back().view(), mip.levels.back().colour.data(),
+                           mip.levels.back().weight.data(), level, options);
         mip.levels.push_back(std::move(next));
       }
       w = (w + 1) / 2;

@@ -110,6 +110,11 @@ void sweepTile(const GeometricDeepImage& deep, int x0, int y0, const ConnectPara
   sweep(deep, nullptr, nullptr, x0, y0, params, out);
 }
 
+void sweepTile(const GeometricDeepImage& deep, const glm::vec3* positions, const glm::vec3* normals,
+               int x0, int y0, const ConnectParams& params, std::vector<FragmentGroup>& out) {
+  sweep(deep, positions, normals, x0, y0, params, out);
+}
+
 Connectivity connectTiles(const GeometricDeepImage& deep, TileMode mode,
                           const ConnectParams& params) {
   Connectivity c;

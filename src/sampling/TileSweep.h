@@ -34,6 +34,11 @@ struct FragmentGroup {
 // The groups of one tile, in sweep order (front to back), singles included.
 void sweepTile(const GeometricDeepImage& deep, int x0, int y0, const ConnectParams& params,
                std::vector<FragmentGroup>& out);
+// The same with each fragment's eye-space position and unit normal worked out beforehand
+// (indexed as fragments()): what connectTiles does for a whole image, for callers that sweep
+// tile by tile themselves (the deep mipmap).
+void sweepTile(const GeometricDeepImage& deep, const glm::vec3* positions, const glm::vec3* normals,
+               int x0, int y0, const ConnectParams& params, std::vector<FragmentGroup>& out);
 
 struct Connectivity {
   TileMode mode = TileMode::Separate;
