@@ -186,16 +186,30 @@ TEST(DeepMipmapFile, TheCliWritesLevelsThatInfoFlattenReprojectAndOiiotoolRead) 
     EXPECT_EQ(r.exitCode, 0) << r.output;
   }
   if (!haveOiiotool()) GTEST_SKIP() << "oiiotool not found: run scripts/install-deps.sh";
-  const std::string cmd = "oiiotool --info -v " + mip + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_TRUE(pipe);
-  std::string text;
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) text.append(buf, n);
-  ASSERT_EQ(pclose(pipe), 0) << text;
-  EXPECT_NE(text.find("7 subimages"), std::string::npos) << text;
-  EXPECT_NE(text.find("deep"), std::string::npos) << text;
-  EXPECT_NE(text.find("1 x 1"), std::string::npos) << text;
+  // Levels are OpenEXR parts: oiiotool lists them as subimages and reads each one's samples.
+  const auto oiiotool = [](const std::string& args) {
+    FILE* pipe = popen(("oiiotool " + args + " 2>&1").c_str(), "r");
+    std::string text;
+    if (!pipe) return text;
+    char buf[4096];
+    for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) text.append(buf, n);
+    pclose(pipe);
+    return text;
+  };
+  const std::string info = oiiotool("--info -v " + mip);
+  EXPECT_NE(info.find("deep float openexr"), std::string::npos) << info;
+  EXPECT_NE(info.find("7 subimages: 40x32 [f,f,f,f,f,f,f,f,f], 20x16"), std::string::npos) << info;
+  const std::string dump = oiiotool("--dumpdata -a " + mip);
+  const size_t at = dump.find("subimage  2:"), end = dump.find("subimage  3:");
+  ASSERT_NE(at, std::string::npos) << dump.substr(0, 2000);
+  ASSERT_NE(end, std::string::npos);
+  uint64_t samples = 0;
+  for (size_t p = dump.find("Pixel (", at); p < end; p = dump.find("Pixel (", p + 1))
+    samples += std::stoull(dump.substr(dump.find("): ", p) + 3));
+  std::vector<uint32_t> normals;
+  DeepReadOptions level2;
+  level2.part = 2;
+  EXPECT_EQ(samples, readDeepExr(mip, normals, nullptr, level2).fragmentCount());
 }
 
 TEST(DeepMipmapFile, BadInputIsRefusedInOneLineWritingNothing) {
@@ -225,7 +239,7 @@ TEST(DeepMipmapFile, BadInputIsRefusedInOneLineWritingNothing) {
       {"mipmap " + exr + " --max-fragments 17 -o " + out.string(), "--max-fragments"},
       {"mipmap " + exr + " -o " + png.string(), ".exr"},
       {"flatten " + mip + " --level 5 " + png.string(), mip + ": has no level 5"},
-      {"flatten " + exr + " --level 1 " + png.string(), exr + ": has no part 1"},
+      {"flatten " + exr + " --level 1 " + png.string(), exr + ": has no level 1 (one image"},
       {"reproject " + mip + " --level 9 -o " + png.string(), mip + ": has no level 9"},
   };
   for (const Case& c : cases) {

@@ -65,7 +65,7 @@ int runMipmap(const MipmapCliOptions& o) {
       throw FileError(o.input,
                       "has no capture camera (deepimage: attributes); write it with "
                       "`deepimage render --deep-out`");
-    if (normals.empty())
+    if (!report.normals || (normals.empty() && image.fragmentCount() > 0))
       throw FileError(o.input,
                       std::string("has no usable normals (") +
                           (report.normals ? "volume samples or no camera" : "no N.X, N.Y, N.Z") +

@@ -50,9 +50,11 @@ void writeDeepExr(const std::filesystem::path& path, const DeepImage& image,
                   const DeepExrGeometry& geometry, DeepExrOptions options = {});
 
 // A multi-part deep file: each part a deep scanline image as writeDeepExr writes one, under its
-// own name, with its own windows, geometry and camera. A deep mipmap is one part per level
-// (docs/MIPMAP.md): part i is level i, tagged deepimage:mipmapLevel (int) and deepimage:mipmap
-// (how it was built: "2d", "3d", "discard", "regular"). OpenImageIO reads parts as subimages.
+// own name, with its own data window, geometry and camera (OpenEXR makes every part share the
+// first's display window). A deep mipmap is one part per level (docs/MIPMAP.md): part i is
+// level i, its data window the level's size at the origin, tagged deepimage:mipmapLevel (int)
+// and deepimage:mipmap (how it was built: "2d", "3d", "discard", "regular"). OpenImageIO
+// reads parts as subimages.
 struct DeepExrPart {
   std::string name;  // unique in the file
   const DeepImage* image = nullptr;
@@ -112,7 +114,9 @@ struct DeepReadReport {
   bool normals = false;
   std::optional<glm::mat4> worldToCamera;
   std::optional<glm::mat4> worldToNdc;
-  // Parts (DeepExrPart): how many the file has, which was read, its name and mipmap tags.
+  // Parts (DeepExrPart): how many the file has, which was read, its name and mipmap tags. A
+  // mipmap level above 0 reports its data window as its display window too (what a flat image
+  // of the level covers; the file's display window is level 0's).
   int parts = 1;
   int part = 0;
   std::string partName;

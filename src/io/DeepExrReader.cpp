@@ -338,12 +338,13 @@ DeepExrFile::DeepExrFile(const std::filesystem::path& path, DeepReadReport& repo
   if (mFile->parts() < 1) throw FileError(mWhere, "no image parts");
   const int part = options.part;
   if (part < 0 || part >= mFile->parts()) {
-    // A mipmap's parts are its levels (DeepExrPart).
-    const char* what =
-        mFile->header(0).findTypedAttribute<Imf::IntAttribute>("deepimage:mipmapLevel") ? "level"
-                                                                                        : "part";
-    throw FileError(mWhere, "has no " + std::string(what) + " " + std::to_string(part) + " (its " +
-                                what + "s are 0 to " + std::to_string(mFile->parts() - 1) + ")");
+    // A mipmap's parts are its levels (DeepExrPart); a single image has level 0 only.
+    const std::string n = std::to_string(part), last = std::to_string(mFile->parts() - 1);
+    if (mFile->header(0).findTypedAttribute<Imf::IntAttribute>("deepimage:mipmapLevel"))
+      throw FileError(mWhere, "has no level " + n + " (its levels are 0 to " + last + ")");
+    if (mFile->parts() == 1)
+      throw FileError(mWhere, "has no level " + n + " (one image, not a `deepimage mipmap`)");
+    throw FileError(mWhere, "has no part " + n + " (its parts are 0 to " + last + ")");
   }
   const Imf::Header& header = mFile->header(part);
   report.parts = mFile->parts();
@@ -368,6 +369,7 @@ DeepExrFile::DeepExrFile(const std::filesystem::path& path, DeepReadReport& repo
   const Imath::Box2i disp = header.displayWindow();
   report.dataWindow = {dw.min.x, dw.min.y, dw.max.x, dw.max.y};
   report.displayWindow = {disp.min.x, disp.min.y, disp.max.x, disp.max.y};
+  if (report.mipmapLevel.value_or(0) > 0) report.displayWindow = report.dataWindow;
   const int64_t w64 = report.dataWindow.width64();
   const int64_t h64 = report.dataWindow.height64();
   if (w64 < 1 || h64 < 1 || w64 > kDeepExrMaxDimension || h64 > kDeepExrMaxDimension)

@@ -75,9 +75,10 @@ size_t channelCount(const DeepExrGeometry& geometry) {
   return geometry.normals.empty() ? 6 : 9;
 }
 
+// aspect: the camera's (width / height of what it covers); 0: the display window's.
 Imf::Header makeHeader(const PixelWindow& dataWindow, const PixelWindow& displayWindow,
-                       Imf::DeepImageState state, DeepExrOptions o,
-                       const DeepExrGeometry& geometry) {
+                       Imf::DeepImageState state, DeepExrOptions o, const DeepExrGeometry& geometry,
+                       float aspect = 0.0f) {
   const Imath::Box2i display(Imath::V2i(displayWindow.minX, displayWindow.minY),
                              Imath::V2i(displayWindow.maxX, displayWindow.maxY));
   const Imath::Box2i data(Imath::V2i(dataWindow.minX, dataWindow.minY),
@@ -92,9 +93,8 @@ Imf::Header makeHeader(const PixelWindow& dataWindow, const PixelWindow& display
   header.insert("deepImageState", Imf::DeepImageStateAttribute(state));
   for (size_t c = 6; c < channelCount(geometry); ++c)
     header.channels().insert(io::kNormalChannels[c - 6], Imf::FLOAT);
-  if (geometry.camera)
-    io::writeCameraAttributes(header, *geometry.camera,
-                              float(displayWindow.width()) / float(displayWindow.height()));
+  if (aspect <= 0.0f) aspect = float(displayWindow.width()) / float(displayWindow.height());
+  if (geometry.camera) io::writeCameraAttributes(header, *geometry.camera, aspect);
   return header;
 }
 
@@ -275,8 +275,11 @@ void writeDeepExrParts(const std::filesystem::path& path, std::span<const DeepEx
       if (h.name() == part.name)
         throw Error("writeDeepExrParts: two parts are named '" + part.name + "'");
     const SortedGeometric& s = sorted.emplace_back(*part.image, part.geometry);
-    Imf::Header header = makeHeader(s.image.dataWindow(), s.image.displayWindow(), stateOf(s.image),
-                                    options, s.written());
+    // OpenEXR's parts share one display window (the first's); each camera covers its own part.
+    const PixelWindow& data = s.image.dataWindow();
+    Imf::Header header =
+        makeHeader(data, sorted[0].image.displayWindow(), stateOf(s.image), options, s.written(),
+                   float(data.width()) / float(data.height()));
     header.setName(part.name);
     if (part.mipmapLevel >= 0)
       header.insert("deepimage:mipmapLevel", Imf::IntAttribute(part.mipmapLevel));
