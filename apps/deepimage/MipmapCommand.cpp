@@ -23,6 +23,7 @@ struct MipmapCliOptions {
   std::string input;
   std::string output;
   std::string mode = "2d";
+  bool modeGiven = false;
   bool discard = false;
   bool regular = false;
   std::string connect = "half-vector";
@@ -34,6 +35,9 @@ struct MipmapCliOptions {
 int runMipmap(const MipmapCliOptions& o) {
   // Everything that can be refused is refused before reading the file or writing anything.
   checkOutputs({{"-o", o.output, ".exr"}}, {o.input});
+  if (o.discard && o.regular) throw Error("--discard and --regular are two baselines: give one");
+  if ((o.discard || o.regular) && o.modeGiven)
+    throw Error("--mode builds a deep mipmap; --discard and --regular are baselines without one");
   mipmap::MipmapMethod method = mipmap::MipmapMethod::Discard;
   if (o.regular) method = mipmap::MipmapMethod::Regular;
   if (!o.discard && !o.regular)
@@ -111,19 +115,18 @@ CommandRun addMipmapCommand(CLI::App& app) {
       ->required();
   auto* mode = cmd->add_option(
       "--mode", o->mode, "2d (default; read front-on: coverage into alpha) or 3d (from any view)");
-  auto* discard =
-      cmd->add_flag("--discard", o->discard, "Baseline: keep each 2x2 tile's top-left pixel");
-  auto* regular =
-      cmd->add_flag("--regular", o->regular, "Baseline: composite, then box-filter 2x2");
-  discard->excludes(mode)->excludes(regular);
-  regular->excludes(mode);
+  cmd->add_flag("--discard", o->discard, "Baseline: keep each 2x2 tile's top-left pixel");
+  cmd->add_flag("--regular", o->regular, "Baseline: composite, then box-filter 2x2");
   cmd->add_option("--connect", o->connect,
                   "Connect function of the 2x2 sweep: half-vector (default), depth, normal, "
                   "depth-normal, mark97, frey13");
   cmd->add_option("--max-fragments", o->maxFragments, "Fragments a level pixel keeps (1 to 16)");
   cmd->add_option("--threads", o->threads, "Threads (default 0: all)");
   cmd->add_flag("-q,--quiet", o->quiet, "Print nothing but errors");
-  return [o] { return runMipmap(*o); };
+  return [o, mode] {
+    o->modeGiven = mode->count() > 0;
+    return runMipmap(*o);
+  };
 }
 
 }  // namespace deepimage::cli
