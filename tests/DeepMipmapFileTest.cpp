@@ -141,7 +141,9 @@ TEST(DeepMipmapFile, RegularLevelsCompositeToTheRegularMipmapAtTheFrontDepth) {
       }
       const auto px =
           levels[1].image.pixel(size_t(y) * size_t(levels[1].image.width()) + size_t(x));
-      if (!px.empty()) EXPECT_EQ(px[0].depth, front);
+      if (!px.empty()) {
+        EXPECT_EQ(px[0].depth, front);
+      }
     }
 }
 
