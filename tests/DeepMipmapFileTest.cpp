@@ -94,6 +94,47 @@ TEST(DeepMipmapFile, EveryLevelReadsBackWithItsNormalsCameraAndTags) {
   }
 }
 
+// writeDeepExrParts on its own: parts of different sizes share the first's display window,
+// each reads back whole; a file of parts that is no mipmap says "part" and notes what it read.
+TEST(DeepMipmapFile, PartsOfAnyFileReadBackOneByOne) {
+  const fs::path dir = test::freshCliDir("DeepMipmapFile", "parts");
+  const DeepImage a(3, 2, {0, 1, 1, 2, 2, 2, 3},
+                    {{0xff0000ffu, 1.0f}, {0x8000ff00u, 2.0f}, {0xffffffffu, 3.0f}});
+  const DeepImage b(1, 1, {0, 1}, {{0xff00ff00u, 0.5f}});
+  const DeepExrPart parts[2] = {{"first", &a, {}, -1, ""}, {"second", &b, {}, -1, ""}};
+  const fs::path path = dir / "two.exr";
+  writeDeepExrParts(path, parts);
+  DeepReadReport r0, r1;
+  const DeepImage got0 = readDeepExr(path, &r0);
+  DeepReadOptions second;
+  second.part = 1;
+  const DeepImage got1 = readDeepExr(path, &r1, second);
+  EXPECT_EQ(r0.parts, 2);
+  EXPECT_EQ(r0.partName, "first");
+  EXPECT_EQ(r1.partName, "second");
+  EXPECT_FALSE(r1.mipmapLevel);
+  EXPECT_EQ(got0.fragmentCount(), 3u);
+  EXPECT_EQ(got0.offsets(), a.offsets());
+  ASSERT_EQ(got1.fragmentCount(), 1u);
+  EXPECT_EQ(got1.fragments()[0].depth, 0.5f);
+  EXPECT_EQ(r1.dataWindow.width(), 1);
+  EXPECT_EQ(r1.displayWindow.width(), 3);  // OpenEXR: the first part's
+  ASSERT_EQ(r0.notes.size(), 1u);
+  EXPECT_EQ(r0.notes[0], "the file has 2 parts; only part 0 was read");
+  DeepReadOptions third;
+  third.part = 2;
+  try {
+    readDeepExr(path, nullptr, third);
+    ADD_FAILURE() << "part 2 read";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("has no part 2 (its parts are 0 to 1)"), std::string::npos)
+        << e.what();
+  }
+  const DeepExrPart same[2] = {{"x", &a, {}, -1, ""}, {"x", &b, {}, -1, ""}};
+  EXPECT_THROW(writeDeepExrParts(dir / "same.exr", same), Error);
+  EXPECT_FALSE(fs::exists(dir / "same.exr"));
+}
+
 TEST(DeepMipmapFile, DiscardKeepsEachTilesTopLeftPixel) {
   const Tori& t = tori();
   const auto levels =
