@@ -19,6 +19,7 @@
   X(Cache)                        \
   X(Reproject)                    \
   X(Dof)                          \
+  X(Mipmap)                       \
   X(View)
 
 namespace deepimage::cli {
