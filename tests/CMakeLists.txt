@@ -1,5 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# GlShaderTest runs probe compute shaders itself.
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 add_executable(deepimage_tests
   TestScenes.cpp
@@ -57,7 +59,7 @@ target_link_libraries(deepimage_tests PRIVATE deepimage::backend deepimage_sort
                                               deepimage_sampling deepimage_mipmap deepimage_dof
                                               deepimage_warnings
                                               GTest::gtest_main nlohmann_json::nlohmann_json
-                                              OpenEXR::OpenEXR)
+                                              OpenEXR::OpenEXR PkgConfig::EPOXY)
 add_dependencies(deepimage_tests deepimage)
 # The suite leaves the user's mesh cache alone (MeshCacheTest turns it on in a folder of its own).
 gtest_discover_tests(deepimage_tests DISCOVERY_TIMEOUT 60

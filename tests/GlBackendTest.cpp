@@ -234,6 +234,25 @@ INSTANTIATE_TEST_SUITE_P(ThesisScenes, GlBackend,
                            return param.param.scene + "_" + param.param.view;
                          });
 
+// At 160x90 one atrium v1 fragment's lit blue lies next to an sRGB code threshold: while the
+// shading's dot products summed in the driver's order (GLSL's dot()), GL stored it one code
+// lower than the CPU. Every fragment of the view is the CPU's, fragment by fragment.
+TEST(GlBackendOptions, AtriumAt160x90CapturesTheCpusFragments) {
+  GlRenderer& gl = test::sharedGlRenderer();
+  std::string missing;
+  const std::optional<Scene> scene = test::sceneIfDataPresent("atrium", missing);
+  if (!scene) GTEST_SKIP() << "data missing: " << missing;
+  const View* view = scene->findView("v1");
+  ASSERT_NE(view, nullptr);
+  const CpuCapture cpu = captureOnCpu(*scene, *view, 160, 90);
+  GlRenderOptions go;
+  go.width = 160;
+  go.height = 90;
+  const GlFrame frame = gl.capture(*scene, *view, go);
+  EXPECT_EQ(frame.lfb.fragments, cpu.stats.fragments);
+  expectSameFragments(gl, go, frame, *cpu.lfb);
+}
+
 // MAX_FRAGS keeps the nearest fragments on both backends, and early exit stops at the same
 // fragment, so even these inexact resolves agree.
 TEST(GlBackendOptions, MaxFragsAndEarlyExitMatchCpu) {

@@ -21,12 +21,6 @@ in float vDepth;
 #endif
 
 #if EXACT_RASTER
-float dotCpu(vec3 a, vec3 b) {
-  precise vec3 t = a * b;
-  precise float r = t.x + t.y + t.z;
-  return r;
-}
-
 float divideCpu(float a, float b) {
   return float(double(a) / double(b));
 }

@@ -30,8 +30,22 @@ uint packRgba8(vec4 c) {
   return q.r | (q.g << 8) | (q.b << 16) | (q.a << 24);
 }
 
+// glm::dot: the products summed x, y, then z, nothing fused. GLSL's dot() leaves the order open
+// (llvmpipe sums z first, rounding differently in about a third of cases; the lit term's moved
+// an atrium fragment's blue a code), and `precise` need not reach inside a built-in.
+float dotCpu(vec3 a, vec3 b) {
+  precise vec3 t = a * b;
+  precise float r = t.x + t.y + t.z;
+  return r;
+}
+float dotCpu(vec2 a, vec2 b) {
+  precise vec2 t = a * b;
+  precise float r = t.x + t.y;
+  return r;
+}
+
 vec3 safeNormalize(vec3 n) {
-  precise float len2 = dot(n, n);
+  precise float len2 = dotCpu(n, n);
   // std::sqrt and the division round correctly; GLSL's float sqrt and division need not
   // (llvmpipe's do not). Both through double, whose results round to the same floats.
   precise float len = float(sqrt(double(len2)));
@@ -130,11 +144,11 @@ uint shadeFragment(vec2 uv, vec2 dUvDx, vec2 dUvDy, vec3 normal) {
   if (uTextured) {
     precise vec2 dx = dUvDx * uTexelsPerUv;
     precise vec2 dy = dUvDy * uTexelsPerUv;
-    precise float rho2 = cpuMax(dot(dx, dx), dot(dy, dy));
+    precise float rho2 = cpuMax(dotCpu(dx, dx), dotCpu(dy, dy));
     c *= sampleTexture(uv, rho2 > 0.0 ? 0.5 * mipLog2(rho2) : 0.0);
   }
 #if SHADING == SHADING_LIT
-  precise float diffuse = abs(dot(safeNormalize(normal), uToLight));
+  precise float diffuse = abs(dotCpu(safeNormalize(normal), uToLight));
   c = vec4(c.rgb * (uAmbient + uLight * diffuse), c.a);
 #endif
   return packSrgb8Alpha8(c);
