@@ -47,6 +47,8 @@ add_executable(deepimage_tests
   DofThinLensTest.cpp
   DofHfrTest.cpp
   DofCliTest.cpp
+  DofReferenceTest.cpp
+  DofHdrTest.cpp
 
   ApproxOitTest.cpp
   ApproxOitCliTest.cpp)

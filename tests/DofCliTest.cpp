@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "CliRunner.h"
 #include "deepimage/ImageIO.h"
@@ -56,6 +58,54 @@ TEST(DofCli, BadOptionsExitTwoAndWriteNothing) {
   const auto r = runCli("dof --scene tori --focus 5 --fstop 2 -q -o " + (dir / "x.txt").string());
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_FALSE(fs::exists(dir / "x.txt"));
+}
+
+TEST(DofCli, ReferenceTracesTheLensAndReportsConvergence) {
+  const fs::path dir = freshCliDir("DofCli", "reference");
+  const fs::path exr = dir / "ref.exr", json = dir / "ref.json";
+  const auto r = runCli(
+      "dof --scene tori --size 48x32 --focus 5 --aperture 0.5 --method reference "
+      "--spp 8 --threads 2 -q -o " +
+      exr.string() + " --json " + json.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("reference, 8 lens samples"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("convergence"), std::string::npos) << r.output;
+  EXPECT_EQ(readExr(exr).width, 48);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(json));
+  EXPECT_EQ(j["method"], "reference");
+  EXPECT_EQ(j["spp"], 8);
+  ASSERT_EQ(j["convergence"].size(), 3u);  // 2, 4, 8
+  EXPECT_EQ(j["convergence"][2]["samples"], 8);
+  EXPECT_GT(j["convergence"][0]["rmse"].get<double>(), 0.0);
+}
+
+TEST(DofCli, BenchTableDofComparesEachMethodWithTheReference) {
+  // The bridge: procedural, HDR lamps, two views with DoF settings.
+  const fs::path dir = freshCliDir("DofCli", "bench");
+  const fs::path json = dir / "dof.json", md = dir / "dof.md";
+  const auto r = runCli(
+      "bench --table dof --scene bridge --view default,far --size 64x36 --spp 4 "
+      "--repeat 1 --warmup 0 --threads 2 -q --json " +
+      json.string() + " --markdown " + md.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(json));
+  ASSERT_EQ(j["views"].size(), 2u);
+  EXPECT_TRUE(j["views"][0]["hdr"].get<bool>());
+  int hfr = 0;
+  for (const nlohmann::json& row : j["rows"]) {
+    if (row["method"] != "hfr") continue;
+    ++hfr;
+    EXPECT_GT(row["psnr"].get<double>(), 0.0) << row.dump();
+    EXPECT_GT(row["ssim"].get<double>(), 0.0) << row.dump();
+    EXPECT_LE(row["ssim"].get<double>(), 1.0) << row.dump();
+    EXPECT_GT(row["ms"].get<double>(), 0.0) << row.dump();
+  }
+  EXPECT_EQ(hfr, 2);
+  EXPECT_TRUE(fs::exists(md));
+  // A view without a DoF setting is refused before any work.
+  const auto bad = runCli("bench --table dof --scene tori --size 32x32 -q");
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("names no depth of field"), std::string::npos) << bad.output;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "BenchDofTable.h"
 #include "BenchFormat.h"
 #include "BenchMeasure.h"
 #include "CommandSupport.h"
@@ -45,6 +46,7 @@ struct BenchOptions {
   std::string table = "techniques";
   std::string out;  // report mode: every table, JSON and plots into this folder
   bool embree = false;
+  int spp = 64;  // --table dof: the reference's lens samples
   bool quiet = false;
   std::string backend = "cpu";
   std::vector<std::string> glResolve{"fragment"};
@@ -74,6 +76,16 @@ int runBench(const BenchOptions& o) {
     }
   }
   const bool report = !o.out.empty();
+  if (o.table == "dof" && !report)
+    return runDofBench({views,
+                        size.width,
+                        size.height,
+                        o.threads,
+                        o.spp,
+                        {o.warmup, o.repeat},
+                        o.json,
+                        o.markdown,
+                        o.quiet});
   if (report) {
     if (o.table != "techniques") throw Error("--out writes every table: leave out --table");
     if (!o.json.empty() || !o.markdown.empty())
@@ -272,8 +284,11 @@ CommandRun addBenchCommand(CLI::App& app) {
   cmd->add_option("--markdown", o->markdown, "Write the tables as Markdown");
   cmd->add_option("--max-memory", o->lfb.maxMemory, "LFB memory budget, e.g. 8G");
   cmd->add_option("--table", o->table,
-                  "techniques (Tables 5.2/5.3, default) or lfb (Table 3.1: capture stages and "
-                  "memory per layout; use --layouts all)");
+                  "techniques (Tables 5.2/5.3, default), lfb (Table 3.1: capture stages and "
+                  "memory per layout; use --layouts all) or dof (Table 8.1: depth of field "
+                  "against the ray-traced reference)");
+  cmd->add_option("--spp", o->spp, "--table dof: the reference's lens samples (default 64)")
+      ->check(CLI::Range(1, 1 << 20));
   cmd->add_option("--out", o->out,
                   "Report folder: bench.json, bench.md and PNG plots of every table (Tables "
                   "5.2/5.3 with the peers, Fig 3.11 LFB time, Fig 3.12 sort kernels, Fig 4.6 "

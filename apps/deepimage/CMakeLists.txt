@@ -10,8 +10,15 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS plot_bench.py)
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Command.cpp)
 add_executable(deepimage main.cpp Progress.cpp CommandSupport.cpp Report.cpp LfbOptionsCli.cpp
                          SceneOverrides.cpp BenchMeasure.cpp BenchFormat.cpp SortSweep.cpp
+                         BenchDofTable.cpp
                          ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp ${command_sources})
 target_include_directories(deepimage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deepimage PRIVATE deepimage::backend deepimage_sort deepimage_sampling
                                         deepimage_dof
                                         deepimage_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+# `dof --method reference` ray-traces with the Embree peer when it is built.
+if(TARGET deepimage_embree)
+  target_compile_definitions(deepimage PRIVATE DEEPIMAGE_HAVE_EMBREE=1)
+else()
+  target_compile_definitions(deepimage PRIVATE DEEPIMAGE_HAVE_EMBREE=0)
+endif()

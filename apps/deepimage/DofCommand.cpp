@@ -1,14 +1,17 @@
 // deepimage dof: depth of field from a view's deep image. Captures every fragment on the CPU,
 // sorts each pixel, turns the fragments into circles of confusion through the thin lens and
-// composites them with HFR (thesis ch. 8; docs/DOF.md). PNG is tone-clamped sRGB with straight
-// alpha, EXR linear HDR and premultiplied, as everywhere else.
+// composites them with HFR (thesis ch. 8; docs/DOF.md); or ray-traces the reference through the
+// lens with the Embree peer. PNG is tone-clamped sRGB with straight alpha, EXR linear HDR and
+// premultiplied, as everywhere else.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "CommandSupport.h"
 #include "Commands.h"
+#include "DofCapture.h"
 #include "Progress.h"
 #include "Report.h"
 #include "deepimage/Backend.h"
@@ -19,6 +22,9 @@
 #include "deepimage/Rasterizer.h"
 #include "deepimage/ThinLens.h"
 #include "util/Timing.h"
+#if DEEPIMAGE_HAVE_EMBREE
+#include "deepimage/DofReference.h"
+#endif
 
 namespace deepimage::cli {
 namespace {
@@ -34,6 +40,8 @@ struct DofOptions {
   std::string size;
   std::string output;
   int discs = 16;
+  int spp = 64;  // the reference's lens samples a pixel
+  std::string json;
   int threads = 0;
   bool quiet = false;
 };
@@ -54,14 +62,51 @@ DofSetting lensSetting(const DofOptions& o, const View& view) {
   return s;
 }
 
+// Writes the image and the JSON report, prints what ran and the stages.
+void finishDof(const DofOptions& o, const Scene& scene, const View& view, const ThinLens& lens,
+               const FrameOptions& frameOptions, const Image& image, StageTable& stages,
+               util::Clock::time_point total, Progress& progress, nlohmann::json& report,
+               const std::string& note) {
+  if (!o.output.empty()) {
+    progress.stage("writing " + o.output);
+    stages.timed("write", [&] { writeImage(o.output, image); });
+  }
+  stages.add("total", util::msSince(total));
+  progress.done();
+  const std::string method = o.method == "hfr"
+                                 ? "HFR, " + std::to_string(o.discs) + " discs a cell"
+                                 : "reference, " + std::to_string(o.spp) + " lens samples a pixel";
+  std::printf("scene %s, view %s, %dx%d, %d thread%s, %s\n", scene.name.c_str(), view.name.c_str(),
+              frameOptions.width, frameOptions.height, threadCount(o.threads),
+              threadCount(o.threads) == 1 ? "" : "s", method.c_str());
+  std::printf("lens: aperture %g, focus %g, CoC radius %.1f px at infinity\n",
+              double(lens.apertureDiameter()), double(lens.focusDistance()),
+              double(lens.cocRadius(1e30f)));
+  std::printf("%s\n", note.c_str());
+  stages.print();
+  if (!o.output.empty()) std::printf("wrote %s\n", o.output.c_str());
+  if (!o.json.empty()) {
+    nlohmann::json stageJson = nlohmann::json::object();
+    for (const StageTime& row : stages.rows()) stageJson[row.stage] = row.ms;
+    report["stages_ms"] = stageJson;
+    writeTextFile(o.json, report.dump(2) + "\n");
+    std::printf("wrote %s\n", o.json.c_str());
+  }
+}
+
 int runDof(const DofOptions& o) {
   using util::Clock;
   const auto ms = util::msSince;
   // Everything checkable before any work: a typo costs nothing and writes nothing.
-  if (o.method != "hfr")
-    throw Error("--method " + o.method + ": not built yet (this version has hfr only)");
+  if (o.method != "hfr" && o.method != "reference")
+    throw Error("--method " + o.method + ": not built yet (this version has hfr and reference)");
+#if !DEEPIMAGE_HAVE_EMBREE
+  if (o.method == "reference")
+    throw Error(
+        "--method reference needs the Embree peer: this build has none (DEEPIMAGE_EMBREE=OFF)");
+#endif
   if (!o.output.empty()) imageFormatFor(o.output);
-  checkOutputs({{"-o", o.output, ""}}, {o.scene});
+  checkOutputs({{"-o", o.output, ""}, {"--json", o.json, ".json"}}, {o.scene});
   std::optional<Size> size;
   if (!o.size.empty()) size = parseSize(o.size);
   for (const auto& [name, value] : {std::pair{"--fstop", o.fstop},
@@ -85,50 +130,78 @@ int runDof(const DofOptions& o) {
   stages.add("load scene", ms(t));
 
   // The deep image through the backend seam: the CPU backend's linearized LFB.
-  FrameOptions frameOptions;
-  frameOptions.width = size ? size->width : scene.defaultWidth;
-  frameOptions.height = size ? size->height : scene.defaultHeight;
-  frameOptions.threads = o.threads;
-  frameOptions.layout = LfbLayout::Linearized;
-  frameOptions.readCounts = false;
+  FrameOptions frameOptions = dofFrameOptions(size ? size->width : scene.defaultWidth,
+                                              size ? size->height : scene.defaultHeight, o.threads);
   frameOptions.progress = [&progress](double f) { progress.fraction(f); };
   const ThinLens lens(setting, view.camera.fovYDegrees, frameOptions.height);
+  nlohmann::json report = {{"scene", scene.name},
+                           {"view", view.name},
+                           {"method", o.method},
+                           {"width", frameOptions.width},
+                           {"height", frameOptions.height},
+                           {"threads", threadCount(o.threads)},
+                           {"aperture", lens.apertureDiameter()},
+                           {"focus", lens.focusDistance()}};
+  Image image;
+  if (o.method == "reference") {
+#if DEEPIMAGE_HAVE_EMBREE
+    progress.stage("building the BVH");
+    t = Clock::now();
+    const DofReferenceScene traced(scene, o.threads);
+    stages.add("BVH build", ms(t));
+    progress.stage("reference, " + std::to_string(o.spp) + " lens samples");
+    DofReferenceOptions ro;
+    ro.width = frameOptions.width;
+    ro.height = frameOptions.height;
+    ro.samples = o.spp;
+    ro.threads = o.threads;
+    ro.progress = frameOptions.progress;
+    DofReferenceStats rs;
+    image = renderDofReference(traced, view, lens, ro, &rs);
+    stages.add("reference", rs.renderMs);
+    nlohmann::json steps = nlohmann::json::array();
+    for (const DofConvergenceStep& c : rs.convergence)
+      steps.push_back({{"samples", c.samples},
+                       {"rmse", c.rmse},
+                       {"psnr", std::isfinite(c.psnr) ? nlohmann::json(c.psnr) : nullptr}});
+    report["spp"] = o.spp;
+    report["hits"] = rs.hits;
+    report["convergence"] = steps;
+    std::string note = "convergence, RMSE of the n/2-sample image against the n-sample one:";
+    char step[48];
+    for (const DofConvergenceStep& c : rs.convergence) {
+      std::snprintf(step, sizeof step, " %d: %.5f", c.samples, c.rmse);
+      note += step;
+    }
+    finishDof(o, scene, view, lens, frameOptions, image, stages, total, progress, report, note);
+    return 0;
+#endif
+  }
 
   progress.stage("capturing the deep image");
   t = Clock::now();
-  const std::unique_ptr<Backend> backend = makeBackend(BackendKind::Cpu);
-  backend->check(frameOptions);
-  Frame frame;
-  backend->capture(scene, view, frameOptions, frame);
-  DeepImage deep = backend->readDeepImage(frameOptions);
-  stages.add("capture", ms(t));
-  stages.timed("sort", [&] { deep.sortPixels(); });
+  double sortMs = 0.0;
+  const DofDeepImage captured = captureDofDeepImage(scene, view, frameOptions, &sortMs);
+  stages.add(captured.hdr.empty() ? "capture" : "capture (colour and emission passes, sort)",
+             ms(t) - sortMs);
+  if (captured.hdr.empty()) stages.add("sort", sortMs);
 
   progress.stage("depth of field (HFR)");
   HfrOptions hfr;
   hfr.discsPerCell = o.discs;
   hfr.threads = o.threads;
+  hfr.hdr = captured.hdr;
   HfrStats hstats;
-  Image image = renderHfr(deep, lens, hfr, &hstats);
+  image = renderHfr(captured.deep, lens, hfr, &hstats);
   stages.add("HFR build", hstats.buildMs);
   stages.add("HFR composite", hstats.compositeMs);
   // Over the scene's background, as a resolve puts it (linear, premultiplied).
   for (glm::vec4& p : image.pixels) p += (1.0f - p.a) * scene.background;
-
-  if (!o.output.empty()) {
-    progress.stage("writing " + o.output);
-    stages.timed("write", [&] { writeImage(o.output, image); });
-  }
-  stages.add("total", ms(total));
-  progress.done();
-  std::printf("scene %s, view %s, %dx%d, %d thread%s, HFR, %d discs a cell\n", scene.name.c_str(),
-              view.name.c_str(), frameOptions.width, frameOptions.height, threadCount(o.threads),
-              threadCount(o.threads) == 1 ? "" : "s", o.discs);
-  std::printf("lens: aperture %g, focus %g, CoC radius %.1f px at infinity; %d levels, %s discs\n",
-              double(lens.apertureDiameter()), double(lens.focusDistance()),
-              double(lens.cocRadius(1e30f)), hstats.levels, withCommas(hstats.discs).c_str());
-  stages.print();
-  if (!o.output.empty()) std::printf("wrote %s\n", o.output.c_str());
+  report["discs"] = o.discs;
+  report["levels"] = hstats.levels;
+  report["disc_count"] = hstats.discs;
+  finishDof(o, scene, view, lens, frameOptions, image, stages, total, progress, report,
+            std::to_string(hstats.levels) + " levels, " + withCommas(hstats.discs) + " discs");
   return 0;
 }
 
@@ -136,11 +209,14 @@ int runDof(const DofOptions& o) {
 
 CommandRun addDofCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "dof", "Depth of field from a view's deep image (thesis ch. 8: HFR on the CPU)");
+      "dof",
+      "Depth of field (thesis ch. 8): HFR from a view's deep image on the CPU, or the "
+      "ray-traced reference");
   auto o = std::make_shared<DofOptions>();
   cmd->add_option("--scene", o->scene, "A built-in scene or a scene file")->required();
   cmd->add_option("--view", o->view, "A named view of the scene (default: its first view)");
-  cmd->add_option("--method", o->method, "hfr (default; rays, layers, reference: not yet)");
+  cmd->add_option("--method", o->method,
+                  "hfr (default) or reference (ray-traced with Embree; rays, layers: not yet)");
   cmd->add_option("--fstop", o->fstop,
                   "f-number N: aperture = focal length / N (default: the view's setting)");
   cmd->add_option("--aperture", o->aperture,
@@ -151,6 +227,11 @@ CommandRun addDofCommand(CLI::App& app) {
       "Sensor height in scene units, for --fstop (default 0.024: 35 mm film in metres)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (default: the scene's)");
   cmd->add_option("--discs", o->discs, "HFR discs a cell (default 16)")->check(CLI::Range(1, 255));
+  cmd->add_option("--spp", o->spp, "Reference: lens samples a pixel (default 64)")
+      ->check(CLI::Range(1, 1 << 20));
+  cmd->add_option("--json", o->json,
+                  "Also write what ran, the stages and (reference) the "
+                  "convergence as JSON");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("-o,--output", o->output, "Output image, .png or .exr (default: none)");

@@ -3,6 +3,7 @@
 // fragments become discs of their circle of confusion, merged into a foreground and a
 // background pyramid and composited front to back with saturation blending (docs/DOF.md).
 #include <cstdint>
+#include <span>
 
 #include "deepimage/DeepImage.h"
 #include "deepimage/Image.h"
@@ -16,6 +17,9 @@ struct HfrOptions {
   float hardness = 1.5f;     // H of the soft disc edge, eq 8.13
   float blendFactor = 0.5f;  // b of the fade between levels, eq 8.14
   int threads = 0;           // worker threads; 0: all cores
+  // Optional HDR side stream (DofHdr.h), parallel to the sorted fragments: each one's extra
+  // linear light in RGB9E5, added to its 8-bit colour. Empty: the fragments' colour alone.
+  std::span<const uint32_t> hdr;
 };
 
 struct HfrStats {

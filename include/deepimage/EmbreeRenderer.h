@@ -42,6 +42,12 @@ struct EmbreeOptions {
   // Tests move it by a fraction of the rasterizer's sub-pixel snapping to find pixels whose
   // coverage depends on that snapping.
   glm::vec2 sampleOffset{0.5f};
+  // A thin lens's sample (the DoF reference, DofReference.h): every ray leaves from this point
+  // of the lens, eye-space (x, y) in scene units, and crosses its pixel's pinhole ray on the
+  // plane at eye depth lensFocus, which so stays sharp. t is still the eye depth. (0, 0): the
+  // pinhole. Perspective views only.
+  glm::vec2 lensPoint{0.0f};
+  float lensFocus = 1.0f;
   std::function<void(double)> progress;  // fraction of tiles done, from any thread
 };
 

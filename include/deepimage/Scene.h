@@ -17,6 +17,9 @@ struct Material {
   glm::vec4 baseColor{1.0f};    // sRGB-encoded RGB (decoded to shade), alpha x opacity
   float opacity = 1.0f;         // the scene's transparency; fragments carry baseColor.a * opacity
   int32_t diffuseTexture = -1;  // index into Scene::textures, or -1
+  // HDR light (>= 1): depth of field and its reference see the shaded colour times this, in
+  // linear light (lamps); fragments, the OIT path and PNGs keep it at 1 (docs/DOF.md).
+  float emission = 1.0f;
 };
 
 struct Mesh {

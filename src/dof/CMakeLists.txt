@@ -1,7 +1,7 @@
 # Depth of field from deep images (thesis chapter 8). The thin lens is part of deepimage_lib
 # (views name their DoF settings); HFR is its own library on top, so the OIT core does not
 # carry it.
-target_sources(deepimage_lib PRIVATE ThinLens.cpp)
+target_sources(deepimage_lib PRIVATE ThinLens.cpp DofHdr.cpp)
 add_library(deepimage_dof STATIC HfrKernel.cpp HfrPyramid.cpp HfrComposite.cpp)
 add_library(deepimage::dof ALIAS deepimage_dof)
 target_include_directories(deepimage_dof PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)

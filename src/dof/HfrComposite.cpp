@@ -75,6 +75,8 @@ Image renderHfrInArena(const DeepImage& image, const ThinLens& lens, const HfrOp
 Image renderHfr(const DeepImage& image, const ThinLens& lens, const HfrOptions& options,
                 HfrStats* stats) {
   if (options.threads < 0) throw Error("HFR: thread count must be positive");
+  if (!options.hdr.empty() && options.hdr.size() != image.fragmentCount())
+    throw Error("HFR: the HDR stream must have one value a fragment");
   tbb::task_arena arena(options.threads > 0 ? options.threads
                                             : tbb::this_task_arena::max_concurrency());
   return arena.execute([&] { return renderHfrInArena(image, lens, options, stats); });

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 
+#include "deepimage/DofHdr.h"
 #include "deepimage/Error.h"
 #include "deepimage/Fragment.h"
 
@@ -98,10 +99,16 @@ HfrLevel buildCentre(const DeepImage& image, const HfrOptions& options) {
     for (int x = 0; x < w; ++x) {
       list.clear();
       float previous = -INFINITY;
-      for (const Fragment& f : image.pixel(size_t(y) * size_t(w) + size_t(x))) {
+      const size_t pixel = size_t(y) * size_t(w) + size_t(x);
+      const uint64_t first = image.offsets()[pixel];
+      for (const Fragment& f : image.pixel(pixel)) {
         if (f.depth < previous) throw Error("depth of field needs a sorted deep image");
         previous = f.depth;
-        list.insert({f.depth, unpackSrgb8Alpha8(f.rgba), {float(x) + 0.5f, float(y) + 0.5f}, 1.0f});
+        glm::vec4 colour = unpackSrgb8Alpha8(f.rgba);
+        if (!options.hdr.empty())
+          colour += glm::vec4(
+              unpackRgb9e5(options.hdr[first + size_t(&f - image.pixel(pixel).data())]), 0.0f);
+        list.insert({f.depth, colour, {float(x) + 0.5f, float(y) + 0.5f}, 1.0f});
       }
       store(level, x, y, list);
     }

@@ -1,7 +1,7 @@
 # The Embree peer (issue 7), a library of its own so that a consumer of the core library
 # (deepimage::deepimage) does not need Embree: deepimage::embree links it. The public include
 # folder comes with deepimage_lib.
-add_library(deepimage_embree STATIC EmbreeRenderer.cpp HitAttributes.cpp)
+add_library(deepimage_embree STATIC EmbreeRenderer.cpp HitAttributes.cpp DofReference.cpp)
 add_library(deepimage::embree ALIAS deepimage_embree)
 set_target_properties(deepimage_embree PROPERTIES EXPORT_NAME embree)
 target_include_directories(deepimage_embree PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -173,14 +173,16 @@ void collectHit(const RTCFilterFunctionNArguments* args) {
 // Primary rays of a view: one per pixel centre, with t equal to the eye depth.
 class RayGenerator {
  public:
-  RayGenerator(const Camera& camera, int width, int height)
+  // viewMatrix, projection: the camera's, or a lens sample's (lensCamera below).
+  RayGenerator(const Camera& camera, const glm::mat4& viewMatrix, const glm::mat4& projection,
+               int width, int height)
       : mWidth(width), mHeight(height), mNear(camera.nearPlane), mFar(camera.farPlane) {
-    const glm::dmat4 toWorld = glm::inverse(glm::dmat4(camera.viewMatrix()));
+    const glm::dmat4 toWorld = glm::inverse(glm::dmat4(viewMatrix));
     mRight = glm::dvec3(toWorld[0]);
     mUp = glm::dvec3(toWorld[1]);
     mForward = -glm::dvec3(toWorld[2]);
     mEye = glm::dvec3(toWorld[3]);
-    const glm::dmat4 p = glm::dmat4(camera.projectionMatrix(float(width) / float(height)));
+    const glm::dmat4 p = glm::dmat4(projection);
     mOrtho = camera.projection == Projection::Orthographic;
     // Eye-space x, y from NDC: on the plane z = -1 (perspective) or anywhere (orthographic).
     mScale = glm::dvec2(1.0 / p[0][0], 1.0 / p[1][1]);
@@ -211,6 +213,18 @@ class RayGenerator {
   glm::dvec3 mEye, mRight, mUp, mForward;
   glm::dvec2 mScale, mOffset;
 };
+
+// A thin-lens sample as a camera of its own: the eye moved to the lens point (lx, ly) in eye
+// space, the frustum sheared so that the plane at eye depth F projects as before (x/z offset by
+// -lx/F). Its rays are the lens's rays, with t still the eye depth.
+void lensCamera(glm::vec2 lens, float focus, glm::mat4& viewMatrix, glm::mat4& projection) {
+  if (lens == glm::vec2(0.0f)) return;
+  viewMatrix = glm::mat4(1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f,
+                         -lens.x, -lens.y, 0.0f, 1.0f) *
+               viewMatrix;
+  projection[2][0] -= projection[0][0] * lens.x / focus;
+  projection[2][1] -= projection[1][1] * lens.y / focus;
+}
 
 // Where a ray meets the plane of (p0, p1, p2), as barycentrics (u, v) of p1 and p2; false when
 // the ray runs along the plane.
@@ -725,10 +739,14 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
   result.stats.buildMs = buildMs;
   result.stats.triangles = triangles;
 
-  const RayGenerator rays(view.camera, width, height);
-  const EdgeRule edgeRule(
-      view.camera.projectionMatrix(float(width) / float(height)) * view.camera.viewMatrix(), width,
-      height);
+  if (options.lensPoint != glm::vec2(0.0f) &&
+      (view.camera.projection != Projection::Perspective || !(options.lensFocus > 0.0f)))
+    throw Error("a lens sample needs a perspective view and a positive focus distance");
+  glm::mat4 viewMatrix = view.camera.viewMatrix();
+  glm::mat4 projection = view.camera.projectionMatrix(float(width) / float(height));
+  lensCamera(options.lensPoint, options.lensFocus, viewMatrix, projection);
+  const RayGenerator rays(view.camera, viewMatrix, projection, width, height);
+  const EdgeRule edgeRule(projection * viewMatrix, width, height);
   const raster::FragmentShader shader(*scene, options.shading);
   // Each instance's material as the shader resolves it (out of range: the first).
   const uint32_t materials = uint32_t(std::max<size_t>(1, scene->materials.size()));

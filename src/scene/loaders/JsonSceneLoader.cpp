@@ -264,7 +264,7 @@ class JsonSceneLoader {
       const std::string where = item("materials", i);
       const json& m = j[i];
       expectObject(m, where);
-      checkKeys(m, where, {"name", "color", "opacity", "texture"});
+      checkKeys(m, where, {"name", "color", "opacity", "texture", "emission"});
       Material mat;
       if (!m.contains("name")) fail(where, "missing name");
       mat.name = str(m["name"], child(where, "name"));
@@ -275,6 +275,11 @@ class JsonSceneLoader {
         mat.opacity = number(m["opacity"], child(where, "opacity"));
         if (mat.opacity < 0.0f || mat.opacity > 1.0f)
           fail(child(where, "opacity"), "expected a number in [0, 1]");
+      }
+      if (m.contains("emission")) {
+        mat.emission = number(m["emission"], child(where, "emission"));
+        if (!(mat.emission >= 1.0f) || !std::isfinite(mat.emission))
+          fail(child(where, "emission"), "expected a finite number >= 1");
       }
       if (m.contains("texture")) {
         const std::string w = child(where, "texture");

@@ -17,6 +17,7 @@ Scene makeTori(const DataPaths& data);        // Fig 7.18(a): three interlocking
 Scene makeHairball(const DataPaths& data);    // Fig 5.3(f, g): curved tubes in a sphere
 Scene makeSmoke(const DataPaths& data);       // Fig 4.4(b): camera-facing smoke billboards
 Scene makePowerPlant(const DataPaths& data);  // Fig 4.4(c), 5.3(a-c): industrial structure
+Scene makeBridge(const DataPaths& data);      // Fig 8.12: lamps down a bridge at night (HDR)
 Scene makeFence(const DataPaths& data);       // Fig 8.12: chain-link fence before the dragon
 Scene makeAtrium(const DataPaths& data);      // Fig 1.1, 3.8, 5.3(d, e): Crytek Sponza
 Scene makeDragon(const DataPaths& data);      // Fig 3.7, 7.18(b): the Stanford dragon
