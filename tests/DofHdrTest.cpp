@@ -158,6 +158,26 @@ TEST(DofHdr, ReferenceShadesEmissionTheSameWay) {
   EXPECT_GT(bright, 20);
 }
 
+TEST(DofHdr, ToneMapBringsTheBrightestToWhiteAndKeepsOrder) {
+  Image ldr(3, 1);
+  ldr.pixels = {{0.2f, 0.5f, 1.0f, 1.0f}, {0.0f, 0.0f, 0.0f, 0.0f}, {0.9f, 0.9f, 0.9f, 1.0f}};
+  const Image before = ldr;
+  toneMapForDisplay(ldr);
+  EXPECT_EQ(ldr.pixels, before.pixels);  // nothing above 1: as it is
+  Image hdr(4, 1);
+  hdr.pixels = {{40.0f, 40.0f, 40.0f, 1.0f},
+                {2.0f, 2.0f, 2.0f, 1.0f},
+                {0.5f, 0.25f, 0.1f, 1.0f},
+                {0.1f, 0.1f, 0.1f, 1.0f}};
+  toneMapForDisplay(hdr);
+  EXPECT_NEAR(hdr.pixels[0].g, 1.0f, 1e-5f);  // the white point
+  EXPECT_GT(hdr.pixels[1].g, hdr.pixels[2].g);
+  EXPECT_LT(hdr.pixels[1].g, 1.0f);
+  EXPECT_NEAR(hdr.pixels[2].r / hdr.pixels[2].g, 2.0f, 1e-4f);  // hue kept
+  EXPECT_NEAR(hdr.pixels[3].r, 0.1f * 1.00006f / 1.1f, 1e-4f);  // Reinhard: L (1 + L/W^2) / (1 + L)
+  EXPECT_EQ(hdr.pixels[3].a, 1.0f);
+}
+
 TEST(DofHdr, JsonMaterialsTakeAnEmission) {
   const fs::path dir = fs::temp_directory_path() / ("deepimage-dofhdr-" + std::to_string(getpid()));
   fs::create_directories(dir);

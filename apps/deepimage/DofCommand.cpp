@@ -15,6 +15,7 @@
 #include "Progress.h"
 #include "Report.h"
 #include "deepimage/Backend.h"
+#include "deepimage/DofHdr.h"
 #include "deepimage/DofHfr.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
@@ -69,7 +70,12 @@ void finishDof(const DofOptions& o, const Scene& scene, const View& view, const 
                const std::string& note) {
   if (!o.output.empty()) {
     progress.stage("writing " + o.output);
-    stages.timed("write", [&] { writeImage(o.output, image); });
+    stages.timed("write", [&] {
+      if (imageFormatFor(o.output) == ImageFormat::Exr) return writeImage(o.output, image);
+      Image display = image;  // HDR tone-mapped for 8 bits; LDR as it is
+      toneMapForDisplay(display);
+      writeImage(o.output, display);
+    });
   }
   stages.add("total", util::msSince(total));
   progress.done();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "deepimage/DeepImage.h"
+#include "deepimage/Image.h"
 #include "deepimage/Rasterizer.h"
 #include "deepimage/Scene.h"
 
@@ -41,5 +42,11 @@ struct DofDeepImage {
 // geometry rasterizes the same).
 DofDeepImage captureHdrDeepImage(const Scene& scene, const View& view,
                                  const RasterOptions& options);
+
+// What a PNG of an HDR image shows: Reinhard's extended operator (Reinhard et al. 2002, eq 4)
+// on each pixel's luminance (Rec. 709 weights), white at the image's largest luminance, the
+// colour scaled with it; linear premultiplied in and out, alpha kept. An image with nothing
+// above 1 is left as it is.
+void toneMapForDisplay(Image& image);
 
 }  // namespace deepimage

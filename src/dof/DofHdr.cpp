@@ -93,4 +93,22 @@ DofDeepImage captureHdrDeepImage(const Scene& scene, const View& view,
   return out;
 }
 
+void toneMapForDisplay(Image& image) {
+  auto luminance = [](glm::vec4 p) { return 0.2126f * p.r + 0.7152f * p.g + 0.0722f * p.b; };
+  float white = 0.0f, brightest = 0.0f;
+  for (const glm::vec4& p : image.pixels) {
+    white = std::max(white, luminance(p));
+    brightest = std::max({brightest, p.r, p.g, p.b});
+  }
+  if (!(brightest > 1.0f)) return;
+  const float white2 = white * white;
+  for (glm::vec4& p : image.pixels) {
+    const float l = luminance(p);
+    if (!(l > 0.0f)) continue;
+    const float mapped = l * (1.0f + l / white2) / (1.0f + l);
+    const glm::vec3 rgb = glm::min(glm::vec3(p) * (mapped / l), glm::vec3(p.a));
+    p = glm::vec4(rgb, p.a);
+  }
+}
+
 }  // namespace deepimage

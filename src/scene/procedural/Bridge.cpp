@@ -55,7 +55,7 @@ Scene makeBridge(const DataPaths&) {
       const glm::vec3 arm = top + glm::vec3(-side * 1.2f, 0.0f, 0.0f);
       rails.addCylinder(foot, top, 0.09f, 8, false);
       rails.addCylinder(top, arm, 0.05f, 6, false);
-      heads.addSphere(arm - glm::vec3(0.0f, 0.15f, 0.0f), 0.22f, 12, 8);
+      heads.addSphere(arm - glm::vec3(0.0f, 0.2f, 0.0f), 0.3f, 12, 8);
     }
     // Suspension cables sagging between towers every 60 m, seen through the glass.
     for (float z = 0.0f; z > -kLength; z -= 60.0f) {
@@ -75,16 +75,17 @@ Scene makeBridge(const DataPaths&) {
   addMeshInstance(scene, std::move(heads).build());
   addMeshInstance(scene, std::move(cables).build());
 
-  // Standing on the deck looking down it. "default": focused on the third lamp on the left,
-  // the near glass and the far lamps blurred; "far": focused 80 m away, the near lamps huge discs.
+  // Standing on the deck looking down it. "default": focused 12 m away, by the second lamp on the
+  // right, the near glass and the far lamps blurred (CoC radius 14.5 px at infinity at 1080p);
+  // "far": focused 80 m away, the near lamps wide discs.
   const glm::vec3 eye(-1.5f, 1.7f, 8.0f);
   View view = perspectiveView("default", eye, glm::vec3(-0.5f, 2.6f, -40.0f), 50.0f, 0.2f, 300.0f);
   fitDepthRange(view.camera, scene.bounds(), 0.2f);
-  view.dof = DofSetting{.apertureDiameter = 0.12f, .focusDistance = 28.0f};
+  view.dof = DofSetting{.apertureDiameter = 0.3f, .focusDistance = 12.0f};
   scene.views.push_back(view);
   View far = view;
   far.name = "far";
-  far.dof = DofSetting{.apertureDiameter = 0.12f, .focusDistance = 80.0f};
+  far.dof = DofSetting{.apertureDiameter = 0.3f, .focusDistance = 80.0f};
   scene.views.push_back(far);
   return scene;
 }
