@@ -62,8 +62,8 @@ class DofReferenceScene {
   double buildMs() const;
 
  private:
+  float mEmissionScale;  // set by mEmissionScene's initializer: declared before it
   Scene mEmissionScene;
-  float mEmissionScale = 0.0f;
   std::unique_ptr<EmbreeScene> mColour, mEmission;
 };
 

@@ -53,7 +53,8 @@ glm::vec2 lensSample(int i) {
 }
 
 DofReferenceScene::DofReferenceScene(const Scene& scene, int threads)
-    : mEmissionScene(emissionScene(scene, &mEmissionScale)),
+    : mEmissionScale(0.0f),
+      mEmissionScene(emissionScene(scene, &mEmissionScale)),
       mColour(std::make_unique<EmbreeScene>(scene, EmbreeBuildQuality::Medium, threads)) {
   if (mEmissionScale > 0.0f)
     mEmission = std::make_unique<EmbreeScene>(mEmissionScene, EmbreeBuildQuality::Medium, threads);
