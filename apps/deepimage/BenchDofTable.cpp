@@ -27,6 +27,7 @@
 #endif
 
 namespace deepimage::cli {
+#if DEEPIMAGE_HAVE_EMBREE
 namespace {
 
 // What every method reads: one view's sorted deep image and its lens.
@@ -98,6 +99,7 @@ std::string fixed(double v, int digits) {
 }
 
 }  // namespace
+#endif
 
 int runDofBench(const DofBenchOptions& o) {
 #if !DEEPIMAGE_HAVE_EMBREE
