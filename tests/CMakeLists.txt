@@ -53,6 +53,8 @@ add_executable(deepimage_tests
   DofCliTest.cpp
   DofRaysTest.cpp
   DofLayersTest.cpp
+  DofReferenceTest.cpp
+  DofHdrTest.cpp
 
   ApproxOitTest.cpp
   ApproxOitCliTest.cpp)
