@@ -49,7 +49,11 @@ add_executable(deepimage_tests
   DofCliTest.cpp
 
   ApproxOitTest.cpp
-  ApproxOitCliTest.cpp)
+  ApproxOitCliTest.cpp
+  ApproxOitMomentsTest.cpp
+  ApproxOitOrderTest.cpp
+  ApproxOitTableTest.cpp
+  ImageCompareFlipTest.cpp)
 target_include_directories(deepimage_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(deepimage_tests PRIVATE
   DEEPIMAGE_CLI="$<TARGET_FILE:deepimage>" DEEPIMAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

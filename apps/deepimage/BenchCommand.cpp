@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "BenchApproxTable.h"
 #include "BenchFormat.h"
 #include "BenchMeasure.h"
 #include "CommandSupport.h"
@@ -73,6 +74,11 @@ int runBench(const BenchOptions& o) {
       for (const std::string& v : o.views) views.push_back({s, v});
     }
   }
+  if (o.table == "approx") {  // issue 21: BenchApproxTable.cpp
+    if (o.backend != "cpu") throw Error("--table approx runs on the CPU backend");
+    return runApproxTable({views, size.width, size.height, o.warmup, o.repeat, o.threads,
+                           o.techniques, o.json, o.markdown, o.out, &o.overrides, o.quiet});
+  }
   const bool report = !o.out.empty();
   if (report) {
     if (o.table != "techniques") throw Error("--out writes every table: leave out --table");
@@ -102,7 +108,7 @@ int runBench(const BenchOptions& o) {
     checkOutputs({{"--json", o.json, ".json"}, {"--markdown", o.markdown, ".md"}});
 
   if (o.table != "techniques" && o.table != "lfb")
-    throw Error("--table '" + o.table + "': techniques or lfb");
+    throw Error("--table '" + o.table + "': techniques, lfb or approx");
   const BackendInfo& info = findBackend(o.backend);
   const BenchPolicy policy = benchPolicy(info.kind);
   if (info.kind == BackendKind::Gl) {
@@ -272,8 +278,9 @@ CommandRun addBenchCommand(CLI::App& app) {
   cmd->add_option("--markdown", o->markdown, "Write the tables as Markdown");
   cmd->add_option("--max-memory", o->lfb.maxMemory, "LFB memory budget, e.g. 8G");
   cmd->add_option("--table", o->table,
-                  "techniques (Tables 5.2/5.3, default) or lfb (Table 3.1: capture stages and "
-                  "memory per layout; use --layouts all)");
+                  "techniques (Tables 5.2/5.3, default), lfb (Table 3.1: capture stages and "
+                  "memory per layout; use --layouts all) or approx (approximate OIT against "
+                  "the exact resolve; --technique then names approximations)");
   cmd->add_option("--out", o->out,
                   "Report folder: bench.json, bench.md and PNG plots of every table (Tables "
                   "5.2/5.3 with the peers, Fig 3.11 LFB time, Fig 3.12 sort kernels, Fig 4.6 "

@@ -1,7 +1,10 @@
 // deepimage compare: how far apart two flat images are, in the metrics the thesis and its peers
-// report (ImageMagick's fuzz, RMSE, PSNR, SSIM, the share of pixels over a threshold).
+// report (ImageMagick's fuzz, RMSE, PSNR, SSIM, the share of pixels over a threshold) and
+// NVIDIA's LDR-FLIP (util/Flip.h).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -10,6 +13,8 @@
 #include "Report.h"
 #include "deepimage/Error.h"
 #include "deepimage/ImageIO.h"
+#include "deepimage/Srgb.h"
+#include "util/Flip.h"
 #include "util/ImageCompare.h"
 
 namespace deepimage::cli {
@@ -25,13 +30,27 @@ struct CompareCliOptions {
   double threshold = 2.0 / 255.0;
 };
 
+// FLIP reads linear RGB: a PNG's values are sRGB codes (times alpha), decoded here; an EXR's are
+// linear already. Either is clamped to [0, 1] inside FLIP.
+Image linearForFlip(const Image& image, const std::string& path) {
+  if (std::filesystem::path(path).extension() != ".png") return image;
+  Image linear = image;
+  for (glm::vec4& p : linear.pixels)  // the straight code is the stored value over alpha
+    for (int c = 0; c < 3; ++c)
+      p[c] = p.a > 0.0f
+                 ? float(srgbToLinear(std::clamp(double(p[c]) / double(p.a), 0.0, 1.0))) * p.a
+                 : 0.0f;
+  return linear;
+}
+
 // JSON has no infinity or NaN: equal images (PSNR) and tiny ones (SSIM) write null.
 nlohmann::json finiteOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nullptr;
 }
 
 int runCompare(const CompareCliOptions& o) {
-  if (!o.metric.empty()) util::metricValue({}, o.metric);  // an unknown name fails first
+  const bool flipOnly = o.metric == "flip";
+  if (!o.metric.empty() && !flipOnly) util::metricValue({}, o.metric);  // unknown names fail first
   if (!o.diff.empty()) imageFormatFor(o.diff);
   if (!(o.threshold >= 0.0 && o.threshold <= 1.0))
     throw Error("--threshold: expected a number in [0, 1], got " + std::to_string(o.threshold));
@@ -44,6 +63,8 @@ int runCompare(const CompareCliOptions& o) {
   util::CompareOptions options;
   options.threshold = o.threshold;
   const util::ImageDifference d = util::compareImages(a, b, options);
+  // FLIP's reference is the first image (the error map is not symmetric in general).
+  const double flip = util::meanFlip(linearForFlip(a, o.a), linearForFlip(b, o.b));
 
   if (!o.diff.empty()) writeImage(o.diff, util::differenceImage(a, b, o.diffScale));
   if (!o.json.empty()) {
@@ -60,6 +81,8 @@ int runCompare(const CompareCliOptions& o) {
     j["ssim_definition"] =
         "Wang et al. 2004, 11x11 Gaussian sigma 1.5, K1 0.01, K2 0.03, "
         "per channel R, G, B (premultiplied) then averaged, valid windows";
+    j["flip"] = flip;
+    j["flip_definition"] = "LDR-FLIP (Andersson et al. 2020), mean over pixels, 67 pixels per degree";
     j["max"] = d.maxDifference;
     j["threshold"] = o.threshold;
     j["pixels_over"] = d.pixelsOver;
@@ -67,7 +90,7 @@ int runCompare(const CompareCliOptions& o) {
     writeTextFile(o.json, j.dump(2) + "\n");
   }
   if (!o.metric.empty()) {
-    std::printf("%.9g\n", util::metricValue(d, o.metric));
+    std::printf("%.9g\n", flipOnly ? flip : util::metricValue(d, o.metric));
     return 0;
   }
   std::printf("%s vs %s (%dx%d, premultiplied RGB)\n", o.a.c_str(), o.b.c_str(), d.width, d.height);
@@ -78,6 +101,7 @@ int runCompare(const CompareCliOptions& o) {
     std::printf("ssim        %.6f  (11x11 Gaussian, mean of R, G, B)\n", d.ssim);
   else
     std::printf("ssim        n/a   (a side is under the 11-pixel window)\n");
+  std::printf("flip        %.6f  (LDR-FLIP, mean; A is the reference)\n", flip);
   std::printf("max         %.6f\n", d.maxDifference);
   std::printf("over %.4f %.3f%% (%llu of %llu pixels)\n", o.threshold, 100.0 * d.shareOver,
               static_cast<unsigned long long>(d.pixelsOver),
@@ -98,7 +122,7 @@ CommandRun addCompareCommand(CLI::App& app) {
   cmd->add_option("--diff-scale", o->diffScale, "Multiply the difference image (default 1)");
   cmd->add_option("--json", o->json, "Write every metric as JSON");
   cmd->add_option("--metric", o->metric,
-                  "Print one metric only: fuzz, rmse, mse, psnr, ssim, max, share-over");
+                  "Print one metric only: fuzz, rmse, mse, psnr, ssim, flip, max, share-over");
   cmd->add_option("--threshold", o->threshold,
                   "A channel difference above this counts a pixel as over (default 2/255)");
   return [o] { return runCompare(*o); };

@@ -101,6 +101,36 @@ def technique_figure(report, out):
     return save(fig, out, "techniques.png")
 
 
+def approx_figure(report, out):
+    """bench --table approx: error (PSNR against the exact image) against resolve time, a panel
+    per view; dashed lines mark the exact resolves of the same capture."""
+    views = report.get("approx_views", [])
+    if not views:
+        return None
+    cols = min(3, len(views))
+    rows = (len(views) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 3.8 * rows), squeeze=False)
+    for ax, v in zip(axes.flat, views):
+        for r in v["rows"]:
+            psnr = r["error"]["psnr"]
+            psnr = 100.0 if psnr is None else min(psnr, 100.0)  # equal images: off the top
+            ax.scatter(r["resolve_ms"], psnr, s=18)
+            ax.annotate(r["technique"], (r["resolve_ms"], psnr), fontsize=6,
+                        xytext=(3, 2), textcoords="offset points")
+        ax.axvline(v["exact_resolve_ms"], ls="--", color="k", lw=0.8, label="BMA-RBS-L")
+        ax.axvline(v["rbsg_resolve_ms"], ls=":", color="k", lw=0.8, label="RBS-G")
+        ax.set_xscale("log")
+        ax.set_title(f'{v["scene"]} {v["view"]} (peak {v["peak"]})', fontsize=9)
+        ax.set_xlabel("resolve ms (median)", fontsize=8)
+        ax.set_ylabel("PSNR dB vs exact", fontsize=8)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=6, loc="lower right")
+    for ax in list(axes.flat)[len(views):]:
+        ax.axis("off")
+    fig.suptitle("Approximate OIT: error against resolve time (same capture)")
+    return save(fig, out, "approx-error-vs-time.png")
+
+
 def save(fig, out, name):
     fig.tight_layout()
     path = os.path.join(out, name)
@@ -113,7 +143,7 @@ def main():
     with open(sys.argv[1]) as f:
         report = json.load(f)
     out = sys.argv[2]
-    for figure in (technique_figure, lfb_figure, sort_figure, histogram_figure):
+    for figure in (technique_figure, lfb_figure, sort_figure, histogram_figure, approx_figure):
         path = figure(report, out)
         if path:
             print("wrote", path)

@@ -37,7 +37,8 @@ std::string ApproxTechnique::name() const {
     case ApproxMethod::Mlab: return "MLAB:k=" + std::to_string(k);
     case ApproxMethod::KBuffer: return "KBUFFER:k=" + std::to_string(k);
     case ApproxMethod::Adaptive: return "AT:nodes=" + std::to_string(k);
-    case ApproxMethod::Moments: return "MBOIT:moments=" + std::to_string(k);
+    case ApproxMethod::Moments:
+      return (trigonometric ? "MBOIT:trig=" : "MBOIT:moments=") + std::to_string(k);
   }
   return "?";
 }
@@ -50,7 +51,8 @@ uint32_t ApproxTechnique::memoryPerPixel() const {
       return 8 * k + 8;  // k 8-byte fragments, an RGBA16F tail
     // Per node R32F depth and transmittance; RGBA16F colour in pass two.
     case ApproxMethod::Adaptive: return 8 * k + 8;
-    case ApproxMethod::Moments: return 4 + 16 + 8;  // R32F b0, RGBA32F moments, RGBA16F colour
+    // R32F b0, an R32F per real moment (2 per trigonometric one), RGBA16F colour.
+    case ApproxMethod::Moments: return 4 + 4 * (trigonometric ? 2 * k : k) + 8;
   }
   return 0;
 }
@@ -88,7 +90,7 @@ ApproxTechnique parseApproxTechnique(const std::string& text) {
   } else {
     throw Error("unknown approximate technique '" + text +
                 "' (WBOIT:weight=eq7|eq8|eq9|eq10, MLAB:k=N, KBUFFER:k=N, AT:nodes=N or "
-                "MBOIT:moments=4)");
+                "MBOIT:moments=4|6|8 or MBOIT:trig=2|3|4)");
   }
   size_t pos = m.size();
   while (pos < s.size()) {
@@ -99,6 +101,13 @@ ApproxTechnique parseApproxTechnique(const std::string& text) {
     const std::string name = part.substr(0, eq);
     const std::string value = eq == std::string::npos ? "" : part.substr(eq + 1);
     const std::string what = "technique '" + text + "': ";
+    if (t.method == ApproxMethod::Moments && name == "TRIG" && !value.empty()) {
+      if (value != "2" && value != "3" && value != "4")
+        throw Error(what + "trig (trigonometric moments) must be 2, 3 or 4");
+      t.trigonometric = true;
+      t.k = uint32_t(value[0] - '0');
+      continue;
+    }
     if (name != upper(key) || value.empty())
       throw Error(what + "expected " + m + ":" + key + "=<value>, got '" + part + "'");
     if (t.method == ApproxMethod::Wboit) {
@@ -111,7 +120,10 @@ ApproxTechnique parseApproxTechnique(const std::string& text) {
       continue;
     }
     if (t.method == ApproxMethod::Moments) {
-      if (value != "4") throw Error(what + "moments must be 4 (6, 8 and trigonometric: not yet)");
+      if (value != "4" && value != "6" && value != "8")
+        throw Error(what + "moments (power moments) must be 4, 6 or 8");
+      t.trigonometric = false;
+      t.k = uint32_t(value[0] - '0');
       continue;
     }
     uint32_t k = 0;
@@ -128,7 +140,9 @@ std::vector<ApproxTechnique> allApproxTechniques() {
   std::vector<ApproxTechnique> all;
   for (const char* name :
        {"WBOIT:weight=eq7", "WBOIT:weight=eq8", "WBOIT:weight=eq9", "WBOIT:weight=eq10", "MLAB:k=4",
-        "MLAB:k=8", "KBUFFER:k=4", "KBUFFER:k=8", "KBUFFER:k=16", "AT:nodes=8", "MBOIT:moments=4"})
+        "MLAB:k=8", "KBUFFER:k=4", "KBUFFER:k=8", "KBUFFER:k=16", "AT:nodes=4", "AT:nodes=8",
+        "AT:nodes=16", "MBOIT:moments=4", "MBOIT:moments=6", "MBOIT:moments=8", "MBOIT:trig=2",
+        "MBOIT:trig=3", "MBOIT:trig=4"})
     all.push_back(parseApproxTechnique(name));
   return all;
 }

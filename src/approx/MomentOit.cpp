@@ -1,12 +1,18 @@
-// Moment-based OIT (Munstermann, Krumpen, Klein and Peters 2018), four power moments. Pass one
-// sums per pixel the absorbance A_i = -ln(1 - a_i) and its moments A_i x_i^k, k = 1..4, of the
-// warped depth x in [-1, 1]. Pass two bounds the absorbance in front of each fragment from the
-// moments (the Hamburger four-moment bound of moment shadow mapping, Peters and Klein 2015),
-// shades each fragment by exp(-that), and normalises like WBOIT so the total coverage is exact.
+// Moment-based OIT (Munstermann, Krumpen, Klein and Peters 2018). Pass one sums per pixel the
+// absorbance A_i = -ln(1 - a_i) and its moments of the warped depth x in [-1, 1]: power moments
+// A_i x_i^k (k = 1..4, 6 or 8), or trigonometric moments A_i exp(i j phi_i) (j = 1..2, 3 or 4) of
+// the depth as a phase. Pass two bounds the absorbance in front of each fragment from the moments
+// (four power moments: the closed-form Hamburger bound of moment shadow mapping, Peters and Klein
+// 2015; otherwise MomentBounds.h), shades each fragment by exp(-that), and normalises like WBOIT
+// so the total coverage is exact.
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <numbers>
+#include <vector>
 
 #include "approx/ApproxMethods.h"
+#include "approx/MomentBounds.h"
 
 namespace deepimage::approx {
 namespace {
@@ -15,6 +21,19 @@ namespace {
 constexpr double kMomentBias = 5e-7;
 constexpr double kOverestimation = 0.25;
 constexpr float kMaxAlpha = 0.9999f;  // keeps -ln(1 - a) finite
+// More moments make the Hankel matrix worse conditioned: a larger bias, towards the moments the
+// paper's code biases six and eight power moments to (docs/APPROX.md states these are ours).
+constexpr double kBias6 = 5e-6, kBias8 = 5e-5;
+constexpr double kBiasVector6[6] = {0, 0.48, 0, 0.451, 0, 0.45};
+constexpr double kBiasVector8[8] = {0, 0.75, 0, 0.67666666666666667, 0, 0.63, 0, 0.60030303030303034};
+// Trigonometric moments bias towards 0 (the moments of a uniform phase). The wrapping zone, the
+// phases no depth maps to, is the paper's 0.1 pi: x in [-1, 1] maps to phase (x + 1) 0.95 pi.
+constexpr double kTrigBias = 1e-6;
+constexpr double kWrappingZone = 0.1 * std::numbers::pi;
+
+double phaseOf(double x) {
+  return (x + 1.0) * (std::numbers::pi - 0.5 * kWrappingZone);
+}
 
 double warpDepth(float z, float nearPlane, float farPlane) {
   const double l = std::log(std::max(double(z), 1e-30));
@@ -56,23 +75,49 @@ double absorbanceInFront(const double* m, double x) {
 
 glm::vec4 resolveMoments(const ApproxTechnique& t, std::span<const Fragment> arrival,
                          glm::vec4 background) {
-  double b0 = 0.0, m[4] = {0, 0, 0, 0};
+  using Complex = std::complex<double>;
+  const uint32_t n = t.k;  // power moments, or complex trigonometric moments
+  double b0 = 0.0;
+  std::vector<double> power(n, 0.0);
+  std::vector<Complex> trig(n, 0.0);
   for (const Fragment& fragment : arrival) {
     const float a = std::min(unpackSrgb8Alpha8(fragment.rgba).a, kMaxAlpha);
     const double absorbance = -std::log(1.0 - double(a));
     const double x = warpDepth(fragment.depth, t.nearPlane, t.farPlane);
     b0 += absorbance;
-    double xk = 1.0;
-    for (double& mk : m) mk += absorbance * (xk *= x);
+    if (t.trigonometric) {
+      const Complex z = std::polar(1.0, phaseOf(x));
+      Complex zk = 1.0;
+      for (Complex& ck : trig) ck += absorbance * (zk *= z);
+    } else {
+      double xk = 1.0;
+      for (double& mk : power) mk += absorbance * (xk *= x);
+    }
   }
   if (b0 <= 0.0) return background;
-  for (double& mk : m) mk /= b0;
+  for (double& mk : power) mk /= b0;
+  for (Complex& ck : trig) ck /= b0;
+  // The biased, normalised moments with b[0] = 1, for the general bounds.
+  std::vector<double> b(n + 1, 1.0);
+  std::vector<Complex> c(n + 1, 1.0);
+  if (t.trigonometric) {
+    for (uint32_t k = 0; k < n; ++k) c[k + 1] = (1.0 - kTrigBias) * trig[k];
+  } else if (n > 4) {
+    const double bias = n == 6 ? kBias6 : kBias8;
+    const double* vector = n == 6 ? kBiasVector6 : kBiasVector8;
+    for (uint32_t k = 0; k < n; ++k) b[k + 1] = (1.0 - bias) * power[k] + bias * vector[k];
+  }
+  auto inFront = [&](double x) {
+    if (t.trigonometric) return trigonometricMomentBound(c, phaseOf(x), kOverestimation);
+    if (n > 4) return powerMomentBound(b, x, kOverestimation);
+    return absorbanceInFront(power.data(), x);
+  };
   glm::vec3 sumColor(0.0f);
   float sumAlpha = 0.0f;
   for (const Fragment& fragment : arrival) {
     const glm::vec4 f = unpackSrgb8Alpha8(fragment.rgba);
     const double x = warpDepth(fragment.depth, t.nearPlane, t.farPlane);
-    const float transmittance = float(std::exp(-b0 * absorbanceInFront(m, x)));
+    const float transmittance = float(std::exp(-b0 * inFront(x)));
     sumColor += glm::vec3(f) * (f.a * transmittance);
     sumAlpha += f.a * transmittance;
   }
