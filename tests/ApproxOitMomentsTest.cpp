@@ -7,6 +7,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "approx/MomentBounds.h"
@@ -123,26 +124,29 @@ ApproxTechnique named(const char* name) {
 
 TEST(ApproxOitMoments, FewEnoughFragmentsGetTheCanonicalTransmittance) {
   // 2n moments represent n + 1 depths: 4 power moments 3 fragments, ..., 4 trigonometric 5.
+  // To the bias's share: the Hankel matrices of 6 and 8 moments are ill conditioned, so the
+  // 5e-7 bias moves their answer more than it moves 4 power or any trigonometric moments.
   const struct {
     const char* name;
     size_t fragments;
-  } cases[] = {{"MBOIT:moments=4", 3}, {"MBOIT:moments=6", 4}, {"MBOIT:moments=8", 5},
-               {"MBOIT:trig=2", 3},    {"MBOIT:trig=3", 4},    {"MBOIT:trig=4", 5}};
+    float tolerance;
+  } cases[] = {{"MBOIT:moments=4", 3, 2e-4f}, {"MBOIT:moments=6", 4, 2e-3f},
+               {"MBOIT:moments=8", 5, 5e-3f}, {"MBOIT:trig=2", 3, 2e-4f},
+               {"MBOIT:trig=3", 4, 2e-4f},    {"MBOIT:trig=4", 5, 2e-4f}};
   for (const auto& c : cases) {
     const std::vector<Fragment> list = layers(c.fragments);
     const glm::vec4 got = resolveApproxPixel(named(c.name), list, kBackground);
-    EXPECT_LE(maxDiff(got, canonical(list)), 2e-4f) << c.name;
+    EXPECT_LE(maxDiff(got, canonical(list)), c.tolerance) << c.name;
     // and one more fragment than that is not represented exactly
     const std::vector<Fragment> more = layers(c.fragments + 2);
-    EXPECT_GT(maxDiff(resolveApproxPixel(named(c.name), more, kBackground), canonical(more)),
-              1e-3f)
+    EXPECT_GT(maxDiff(resolveApproxPixel(named(c.name), more, kBackground), canonical(more)), 1e-2f)
         << c.name;
   }
 }
 
 TEST(ApproxOitMoments, OneColourAndOneFragmentAreExact) {
-  for (const char* name : {"MBOIT:moments=6", "MBOIT:moments=8", "MBOIT:trig=2", "MBOIT:trig=3",
-                           "MBOIT:trig=4"}) {
+  for (const char* name :
+       {"MBOIT:moments=6", "MBOIT:moments=8", "MBOIT:trig=2", "MBOIT:trig=3", "MBOIT:trig=4"}) {
     std::vector<Fragment> grey = layers(7);
     for (Fragment& f : grey) f.rgba = (f.rgba & 0xff000000u) | 0x406080u;
     EXPECT_LE(maxDiff(resolveApproxPixel(named(name), grey, kBackground), exact(grey)), 1e-5f)
@@ -153,18 +157,26 @@ TEST(ApproxOitMoments, OneColourAndOneFragmentAreExact) {
   }
 }
 
-// Nine layers of different colours: each step up in moments comes closer to the canonical
-// answer (and so to the exact composite, up to the overestimation they share).
-TEST(ApproxOitMoments, MoreMomentsComeCloserOnADeepPixel) {
-  const std::vector<Fragment> list = layers(9);
-  const glm::vec4 want = canonical(list);
-  for (const auto& names : {std::vector<const char*>{"MBOIT:moments=4", "MBOIT:moments=6",
-                                                     "MBOIT:moments=8"},
-                            std::vector<const char*>{"MBOIT:trig=2", "MBOIT:trig=3",
-                                                     "MBOIT:trig=4"}}) {
-    float previous = 1e9f;
+// Deep pixels (12 fragments of random colour, alpha and depth): on average over many, each step
+// up in moments (4, 6, 8 power; 2, 3, 4 trigonometric) comes closer to the exact composite.
+TEST(ApproxOitMoments, MoreMomentsComeCloserOnDeepPixels) {
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<uint32_t> code(0, 255), alpha(40, 160);
+  std::uniform_real_distribution<float> logDepth(0.0f, std::log(300.0f));
+  std::vector<std::vector<Fragment>> pixels(300);
+  for (auto& list : pixels)
+    for (int i = 0; i < 12; ++i)
+      list.push_back({code(rng) | (code(rng) << 8) | (code(rng) << 16) | (alpha(rng) << 24),
+                      1.0f + std::exp(logDepth(rng))});
+  for (const auto& names :
+       {std::vector<const char*>{"MBOIT:moments=4", "MBOIT:moments=6", "MBOIT:moments=8"},
+        std::vector<const char*>{"MBOIT:trig=2", "MBOIT:trig=3", "MBOIT:trig=4"}}) {
+    double previous = 1e9;
     for (const char* name : names) {
-      const float error = maxDiff(resolveApproxPixel(named(name), list, kBackground), want);
+      double error = 0.0;
+      for (const auto& list : pixels)
+        error += maxDiff(resolveApproxPixel(named(name), list, kBackground), exact(list));
+      error /= double(pixels.size());
       EXPECT_LT(error, previous) << name;
       previous = error;
     }

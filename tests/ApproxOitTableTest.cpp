@@ -17,9 +17,10 @@ namespace fs = std::filesystem;
 TEST(ApproxOitTable, BenchWritesEveryApproximationAgainstTheExactImage) {
   const fs::path dir = test::freshCliDir("ApproxOitTable", "tori");
   const fs::path json = dir / "approx.json", md = dir / "approx.md";
-  const auto r = test::runCli("bench --table approx --scene tori --size 64x48 --repeat 1 "
-                              "--warmup 0 -q --json " + json.string() + " --markdown " +
-                              md.string());
+  const auto r = test::runCli(
+      "bench --table approx --scene tori --size 64x48 --repeat 1 "
+      "--warmup 0 -q --json " +
+      json.string() + " --markdown " + md.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::ifstream in(json);
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -51,7 +52,9 @@ TEST(ApproxOitTable, BenchWritesEveryApproximationAgainstTheExactImage) {
       EXPECT_GT(flip, 0.0) << name;
       EXPECT_LT(change, 1e-6) << name;  // order-independent
     }
-    if (name == "KBUFFER:k=4" || name == "MLAB:k=4") EXPECT_GT(change, 1e-5) << name;
+    if (name == "KBUFFER:k=4" || name == "MLAB:k=4") {
+      EXPECT_GT(change, 1e-5) << name;
+    }
   }
   std::ifstream mdIn(md);
   const std::string text{std::istreambuf_iterator<char>(mdIn), {}};
@@ -62,8 +65,10 @@ TEST(ApproxOitTable, BenchWritesEveryApproximationAgainstTheExactImage) {
 TEST(ApproxOitTable, ChosenTechniquesAndWhatCannotRun) {
   const fs::path dir = test::freshCliDir("ApproxOitTable", "chosen");
   const fs::path json = dir / "two.json";
-  auto r = test::runCli("bench --table approx --scene tori --size 32x24 --repeat 1 --warmup 0 "
-                        "-q --technique MLAB:k=2,MBOIT:trig=3 --json " + json.string());
+  auto r = test::runCli(
+      "bench --table approx --scene tori --size 32x24 --repeat 1 --warmup 0 "
+      "-q --technique MLAB:k=2,MBOIT:trig=3 --json " +
+      json.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::ifstream in(json);
   const nlohmann::json j = nlohmann::json::parse(in);

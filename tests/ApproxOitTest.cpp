@@ -59,7 +59,7 @@ TEST(ApproxOit, NamesParseBackToThemselves) {
   EXPECT_FALSE(isApproxTechnique("MLABX"));
   for (const char* bad :
        {"MLAB:k=0", "MLAB:k=65", "MLAB:k=", "MLAB:k=4x", "MLAB:nodes=4", "AT:k=8",
-        "WBOIT:weight=eq6", "WBOIT:k=4", "MBOIT:moments=6", "KBUFFER:k=-1", "OIT"})
+        "WBOIT:weight=eq6", "WBOIT:k=4", "MBOIT:moments=5", "KBUFFER:k=-1", "OIT"})
     EXPECT_THROW(parseApproxTechnique(bad), Error) << bad;
 }
 

@@ -80,19 +80,23 @@ TEST(Flip, IdenticalImagesGiveZeroAndOrderDoesNotMatter) {
 }
 
 // An edge the reference lacks: on a grey field, the test image steps from 0.45 to 0.55 at
-// x = 32. Far from the step only the small colour error remains; at the step the edge
-// detector's response raises it (e_c^(1 - e_f) > e_c for e_c < 1).
+// x = 32. The feature pipeline only ever raises the colour error (e_c^(1 - e_f) >= e_c); far
+// from the step it adds nothing, at the step (where the CSF blur hides most of the colour
+// difference) the edge detector's response raises it clearly.
 TEST(Flip, AnEdgeTheReferenceLacksRaisesTheError) {
   const int w = 64, h = 16;
   const Image reference = flat(w, h, glm::vec3(0.5f));
   Image test = flat(w, h, glm::vec3(0.45f));
   for (int y = 0; y < h; ++y)
     for (int x = w / 2; x < w; ++x) test.at(x, y) = glm::vec4(glm::vec3(0.55f), 1.0f);
-  const std::vector<float> map = util::flipErrorMap(reference, test);
-  const float farLeft = map[size_t(8 * w + 2)], atEdge = map[size_t(8 * w + w / 2)];
-  EXPECT_NEAR(farLeft, util::flipColorError({0.5, 0.5, 0.5}, {0.45, 0.45, 0.45}), 1e-4);
-  EXPECT_GT(atEdge, 1.5f * farLeft);
-  EXPECT_LE(atEdge, 1.0f);
+  std::vector<float> colour;
+  const std::vector<float> map = util::flipErrorMap(reference, test, {}, &colour);
+  for (size_t i = 0; i < map.size(); ++i) EXPECT_GE(map[i], colour[i]);
+  const size_t farLeft = size_t(8 * w + 2), atEdge = size_t(8 * w + w / 2);
+  EXPECT_NEAR(map[farLeft], util::flipColorError({0.5, 0.5, 0.5}, {0.45, 0.45, 0.45}), 1e-4);
+  EXPECT_NEAR(map[farLeft], colour[farLeft], 1e-6);
+  EXPECT_GT(map[atEdge], 1.5f * colour[atEdge]);
+  EXPECT_LE(map[atEdge], 1.0f);
 }
 
 TEST(Flip, TheDefaultViewingConditionsAreThePapers) {

@@ -127,8 +127,8 @@ ViewResult measureView(const ApproxTableRequest& r, const Scene& scene, const st
   const auto reversedLfb = makeLfb(LfbLayout::Linearized);
   v.reversedCaptureMs = captureLfb(*reversedLfb, reversedScene, view, raster).totalMs();
   const DeepImage reversed = reversedLfb->toDeepImage();
-  v.reversedExactSame = resolveLfb(*reversedLfb, scene.background, exact).pixels ==
-                        exactImage.pixels;
+  v.reversedExactSame =
+      resolveLfb(*reversedLfb, scene.background, exact).pixels == exactImage.pixels;
 
   for (ApproxTechnique t : techniques) {
     t.nearPlane = view.camera.nearPlane;
@@ -187,11 +187,11 @@ std::string markdown(const std::vector<ViewResult>& views) {
        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& row : v.rows) {
       const ApproxTechnique& t = row.technique;
-      md << "| " << t.name() << " | " << t.geometryPasses() << " | " << t.memoryPerPixel()
-         << " | " << (t.orderDependent() ? "yes" : "no") << " | " << fixed(row.resolveMs, 1)
-         << " | " << fixed(row.error.d.rmse, 5) << " | " << fixed(row.error.d.psnr, 1) << " | "
-         << fixed(row.error.d.ssim, 4) << " | " << fixed(100.0 * row.error.d.shareOver, 2)
-         << "% | " << fixed(row.error.flip, 4) << " | " << fixed(row.reversed.d.psnr, 1) << " | "
+      md << "| " << t.name() << " | " << t.geometryPasses() << " | " << t.memoryPerPixel() << " | "
+         << (t.orderDependent() ? "yes" : "no") << " | " << fixed(row.resolveMs, 1) << " | "
+         << fixed(row.error.d.rmse, 5) << " | " << fixed(row.error.d.psnr, 1) << " | "
+         << fixed(row.error.d.ssim, 4) << " | " << fixed(100.0 * row.error.d.shareOver, 2) << "% | "
+         << fixed(row.error.flip, 4) << " | " << fixed(row.reversed.d.psnr, 1) << " | "
          << fixed(row.reversed.flip, 4) << " | " << fixed(row.change.d.psnr, 1) << " |\n";
     }
     md << "\n";

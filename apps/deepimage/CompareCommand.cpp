@@ -63,7 +63,7 @@ int runCompare(const CompareCliOptions& o) {
   util::CompareOptions options;
   options.threshold = o.threshold;
   const util::ImageDifference d = util::compareImages(a, b, options);
-  // FLIP's reference is the first image (the error map is not symmetric in general).
+  // FLIP names A the reference; both of its pipelines are symmetric, so the order does not matter.
   const double flip = util::meanFlip(linearForFlip(a, o.a), linearForFlip(b, o.b));
 
   if (!o.diff.empty()) writeImage(o.diff, util::differenceImage(a, b, o.diffScale));
@@ -82,7 +82,8 @@ int runCompare(const CompareCliOptions& o) {
         "Wang et al. 2004, 11x11 Gaussian sigma 1.5, K1 0.01, K2 0.03, "
         "per channel R, G, B (premultiplied) then averaged, valid windows";
     j["flip"] = flip;
-    j["flip_definition"] = "LDR-FLIP (Andersson et al. 2020), mean over pixels, 67 pixels per degree";
+    j["flip_definition"] =
+        "LDR-FLIP (Andersson et al. 2020), mean over pixels, 67 pixels per degree";
     j["max"] = d.maxDifference;
     j["threshold"] = o.threshold;
     j["pixels_over"] = d.pixelsOver;
@@ -101,7 +102,7 @@ int runCompare(const CompareCliOptions& o) {
     std::printf("ssim        %.6f  (11x11 Gaussian, mean of R, G, B)\n", d.ssim);
   else
     std::printf("ssim        n/a   (a side is under the 11-pixel window)\n");
-  std::printf("flip        %.6f  (LDR-FLIP, mean; A is the reference)\n", flip);
+  std::printf("flip        %.6f  (LDR-FLIP, mean over pixels)\n", flip);
   std::printf("max         %.6f\n", d.maxDifference);
   std::printf("over %.4f %.3f%% (%llu of %llu pixels)\n", o.threshold, 100.0 * d.shareOver,
               static_cast<unsigned long long>(d.pixelsOver),

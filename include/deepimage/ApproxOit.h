@@ -39,9 +39,8 @@ struct ApproxTechnique {
   float nearPlane = 0.1f;
   float farPlane = 100.0f;
 
-  std::string name()
-      const;  // "WBOIT:weight=eq7", "MLAB:k=4", "KBUFFER:k=8", "AT:nodes=8", "MBOIT:moments=4",
-              // "MBOIT:trig=3"
+  std::string name() const;  // "WBOIT:weight=eq7", "MLAB:k=4", "KBUFFER:k=8", "AT:nodes=8",
+                             // "MBOIT:moments=4", "MBOIT:trig=3"
   // The bytes per pixel a GPU implementation keeps between passes (the formats in APPROX.md).
   uint32_t memoryPerPixel() const;
   uint32_t geometryPasses() const;  // passes over the scene's geometry, not counting the resolve

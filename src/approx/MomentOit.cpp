@@ -23,9 +23,10 @@ constexpr double kOverestimation = 0.25;
 constexpr float kMaxAlpha = 0.9999f;  // keeps -ln(1 - a) finite
 // More moments make the Hankel matrix worse conditioned: a larger bias, towards the moments the
 // paper's code biases six and eight power moments to (docs/APPROX.md states these are ours).
-constexpr double kBias6 = 5e-6, kBias8 = 5e-5;
+constexpr double kBias6 = 5e-7, kBias8 = 5e-7;
 constexpr double kBiasVector6[6] = {0, 0.48, 0, 0.451, 0, 0.45};
-constexpr double kBiasVector8[8] = {0, 0.75, 0, 0.67666666666666667, 0, 0.63, 0, 0.60030303030303034};
+constexpr double kBiasVector8[8] = {0, 0.75, 0, 0.67666666666666667,
+                                    0, 0.63, 0, 0.60030303030303034};
 // Trigonometric moments bias towards 0 (the moments of a uniform phase). The wrapping zone, the
 // phases no depth maps to, is the paper's 0.1 pi: x in [-1, 1] maps to phase (x + 1) 0.95 pi.
 constexpr double kTrigBias = 1e-6;

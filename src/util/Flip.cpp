@@ -51,10 +51,10 @@ double labF(double t) {
 }
 
 // The paper's constants.
-constexpr double kQc = 0.7;   // exponent of the HyAB distance
-constexpr double kPc = 0.4;   // share of the largest error below which the map is linear
-constexpr double kPt = 0.95;  // the error that share maps to
-constexpr double kQf = 0.5;   // exponent of the feature difference
+constexpr double kQc = 0.7;              // exponent of the HyAB distance
+constexpr double kPc = 0.4;              // share of the largest error below which the map is linear
+constexpr double kPt = 0.95;             // the error that share maps to
+constexpr double kQf = 0.5;              // exponent of the feature difference
 constexpr double kFeatureWidth = 0.082;  // w, degrees: the edge/point detectors' sigma is w/2
 
 // The largest colour error: green against blue, HyAB^0.7.
@@ -88,7 +88,8 @@ Plane filter(const Plane& in, const std::vector<double>& kx, const std::vector<d
     for (int y = r.begin(); y != r.end(); ++y)
       for (int x = 0; x < w; ++x) {
         double s = 0.0;
-        for (int i = -rx; i <= rx; ++i) s += kx[size_t(i + rx)] * in.at(std::clamp(x + i, 0, w - 1), y);
+        for (int i = -rx; i <= rx; ++i)
+          s += kx[size_t(i + rx)] * in.at(std::clamp(x + i, 0, w - 1), y);
         rows.at(x, y) = s;
       }
   });
@@ -96,7 +97,8 @@ Plane filter(const Plane& in, const std::vector<double>& kx, const std::vector<d
     for (int y = r.begin(); y != r.end(); ++y)
       for (int x = 0; x < w; ++x) {
         double s = 0.0;
-        for (int i = -ry; i <= ry; ++i) s += ky[size_t(i + ry)] * rows.at(x, std::clamp(y + i, 0, h - 1));
+        for (int i = -ry; i <= ry; ++i)
+          s += ky[size_t(i + ry)] * rows.at(x, std::clamp(y + i, 0, h - 1));
         out.at(x, y) = s;
       }
   });
@@ -151,8 +153,7 @@ FeatureKernels featureKernels(double ppd) {
   auto normalise = [](std::vector<double>& v, bool signedParts) {
     double pos = 0.0, neg = 0.0;
     for (double w : v) (w > 0 ? pos : neg) += w;
-    for (double& w : v)
-      w = !signedParts ? w / pos : w > 0 ? w / pos : w < 0 ? w / -neg : 0.0;
+    for (double& w : v) w = !signedParts ? w / pos : w > 0 ? w / pos : w < 0 ? w / -neg : 0.0;
   };
   normalise(k.gauss, false);
   normalise(k.first, true);
@@ -186,8 +187,7 @@ Prepared prepare(const Image& image, double ppd) {
   Prepared p(w, h);
   p.lab.resize(image.pixels.size());
   for (size_t i = 0; i < p.lab.size(); ++i) {
-    const glm::dvec3 rgb =
-        glm::clamp(xyzToRgb(yccToXyz({fy.v[i], fx.v[i], fz.v[i]})), 0.0, 1.0);
+    const glm::dvec3 rgb = glm::clamp(xyzToRgb(yccToXyz({fy.v[i], fx.v[i], fz.v[i]})), 0.0, 1.0);
     p.lab[i] = huntLab(rgb);
   }
   const FeatureKernels k = featureKernels(ppd);
@@ -219,15 +219,17 @@ double flipColorError(glm::dvec3 a, glm::dvec3 b) {
 }
 
 std::vector<float> flipErrorMap(const Image& reference, const Image& test,
-                                const FlipOptions& options) {
+                                const FlipOptions& options, std::vector<float>* colourOnly) {
   if (reference.width != test.width || reference.height != test.height)
     throw Error("FLIP: the images differ in size");
   if (!(options.pixelsPerDegree > 0.0)) throw Error("FLIP: pixels per degree must be positive");
   const Prepared r = prepare(reference, options.pixelsPerDegree);
   const Prepared t = prepare(test, options.pixelsPerDegree);
   std::vector<float> map(r.lab.size());
+  if (colourOnly) colourOnly->resize(map.size());
   for (size_t i = 0; i < map.size(); ++i) {
     const double color = compressColorError(std::pow(hyab(r.lab[i], t.lab[i]), kQc));
+    if (colourOnly) (*colourOnly)[i] = float(color);
     const double feature =
         std::max(std::abs(r.edges.v[i] - t.edges.v[i]), std::abs(r.points.v[i] - t.points.v[i]));
     const double ef = std::pow(feature / std::numbers::sqrt2, kQf);

@@ -20,8 +20,10 @@ struct FlipOptions {
 // FLIP's per-pixel error map of test against reference, each a linear RGB image in [0, 1] (the
 // colour a viewer sees over black: premultiplied RGB, clamped; alpha is not read). Images the
 // same size (throws Error otherwise). Edges are handled by repeating the border pixels.
+// colourOnly, if given, receives the colour pipeline's map alone (before the features raise it).
 std::vector<float> flipErrorMap(const Image& reference, const Image& test,
-                                const FlipOptions& options = {});
+                                const FlipOptions& options = {},
+                                std::vector<float>* colourOnly = nullptr);
 // The mean of the error map: the figure FLIP's paper reports per image pair.
 double meanFlip(const Image& reference, const Image& test, const FlipOptions& options = {});
 
