@@ -49,8 +49,9 @@ void roots(size_t m, const Vector& q, Vector& out) {
   Vector z{};
   for (size_t i = 0; i < m; ++i)
     z[i] = std::polar(1.0, 0.4 + 2.0 * std::numbers::pi * double(i) / double(m));
-  for (int iteration = 0; iteration < 200; ++iteration) {
-    double change = 0.0;
+  // Quadratic convergence for simple roots; clustered roots converge linearly, hence the cap.
+  for (int iteration = 0; iteration < 80; ++iteration) {
+    double change = 0.0;  // the largest squared step relative to its root
     for (size_t i = 0; i < m; ++i) {
       Complex p = 1.0;  // the monic polynomial at z[i], by Horner
       for (size_t k = m; k-- > 0;) p = p * z[i] + monic[k];
@@ -59,9 +60,9 @@ void roots(size_t m, const Vector& q, Vector& out) {
         if (j != i) d *= z[i] - z[j];
       const Complex step = p / d;
       z[i] -= step;
-      change = std::max(change, std::abs(step));
+      change = std::max(change, std::norm(step) / (1.0 + std::norm(z[i])));
     }
-    if (change < 1e-13) break;
+    if (change < 1e-24) break;
   }
   for (size_t i = 0; i < m; ++i) out[i + 1] = z[i];
 }
