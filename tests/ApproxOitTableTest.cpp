@@ -81,5 +81,16 @@ TEST(ApproxOitTable, ChosenTechniquesAndWhatCannotRun) {
   EXPECT_EQ(r.exitCode, 2) << r.output;
 }
 
+// --out: the JSON, the Markdown and the error-against-time plot (python3 with matplotlib, as
+// the other bench reports).
+TEST(ApproxOitTable, OutWritesTheReportAndItsPlot) {
+  const fs::path dir = test::freshCliDir("ApproxOitTable", "out") / "report";
+  const auto r = test::runCli("bench --table approx --scene tori --size 32x24 --repeat 1 "
+                              "--warmup 0 -q --technique WBOIT,MLAB:k=4 --out " + dir.string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* name : {"approx.json", "approx.md", "approx-error-vs-time.png"})
+    EXPECT_GT(fs::file_size(dir / name), 100u) << name;
+}
+
 }  // namespace
 }  // namespace deepimage

@@ -223,7 +223,8 @@ CommandRun addRenderCommand(CLI::App& app) {
       "--technique", o->technique,
       "Resolve technique: BASE-IS, BASE-IMS, BASE-RBS-L, RBS-G, BMA-IS, BMA-IMS, "
       "BMA-RBS-L (default) or REFERENCE, optionally +PRESORT; or an approximation (CPU only): "
-      "WBOIT:weight=eq7..eq10, MLAB:k=N, KBUFFER:k=N, AT:nodes=N, MBOIT:moments=4");
+      "WBOIT:weight=eq7..eq10, MLAB:k=N, KBUFFER:k=N, AT:nodes=N, MBOIT:moments=4|6|8, "
+      "MBOIT:trig=2|3|4");
   cmd->add_flag("--presort", o->presort, "Coherent presort templates per 16x16 tile");
   cmd->add_option("--composite", o->composite, "over (back to front, default) or under")
       ->check(CLI::IsMember({"over", "under"}));
