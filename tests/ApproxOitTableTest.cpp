@@ -40,20 +40,21 @@ TEST(ApproxOitTable, BenchWritesEveryApproximationAgainstTheExactImage) {
     EXPECT_EQ(row["bytes_per_pixel"], all[i].memoryPerPixel()) << name;
     EXPECT_EQ(row["passes"], all[i].geometryPasses()) << name;
     const double rmse = row["error"]["rmse"], flip = row["error"]["flip"];
-    const double change = row["reversed_vs_forward"]["rmse"];
+    // The reversed capture is resolved for the order-dependent methods only.
+    ASSERT_EQ(row["reversed_vs_forward"].is_null(), !all[i].orderDependent()) << name;
     if (name == "KBUFFER:k=8" || name == "KBUFFER:k=16") {
       // k at or above the depth complexity: the exact composite to the bit, either order
       EXPECT_EQ(rmse, 0.0) << name;
       EXPECT_TRUE(row["error"]["psnr"].is_null()) << name;  // infinite
       EXPECT_EQ(flip, 0.0) << name;
-      EXPECT_EQ(change, 0.0) << name;
+      EXPECT_EQ(row["reversed_vs_forward"]["rmse"], 0.0) << name;
+      EXPECT_EQ(row["reversed_error"]["rmse"], 0.0) << name;
     } else if (name.rfind("WBOIT", 0) == 0) {
       EXPECT_GT(rmse, 1e-4) << name;
       EXPECT_GT(flip, 0.0) << name;
-      EXPECT_LT(change, 1e-6) << name;  // order-independent
     }
     if (name == "KBUFFER:k=4" || name == "MLAB:k=4") {
-      EXPECT_GT(change, 1e-5) << name;
+      EXPECT_GT(row["reversed_vs_forward"]["rmse"].get<double>(), 1e-5) << name;
     }
   }
   std::ifstream mdIn(md);
@@ -85,8 +86,10 @@ TEST(ApproxOitTable, ChosenTechniquesAndWhatCannotRun) {
 // the other bench reports).
 TEST(ApproxOitTable, OutWritesTheReportAndItsPlot) {
   const fs::path dir = test::freshCliDir("ApproxOitTable", "out") / "report";
-  const auto r = test::runCli("bench --table approx --scene tori --size 32x24 --repeat 1 "
-                              "--warmup 0 -q --technique WBOIT,MLAB:k=4 --out " + dir.string());
+  const auto r = test::runCli(
+      "bench --table approx --scene tori --size 32x24 --repeat 1 "
+      "--warmup 0 -q --technique WBOIT,MLAB:k=4 --out " +
+      dir.string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   for (const char* name : {"approx.json", "approx.md", "approx-error-vs-time.png"})
     EXPECT_GT(fs::file_size(dir / name), 100u) << name;

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "CommandSupport.h"
@@ -77,9 +78,9 @@ nlohmann::json errorJson(const Measured& e) {
 struct Row {
   ApproxTechnique technique;
   double resolveMs = 0.0;
-  Measured error;     // against the exact image
-  Measured reversed;  // the reversed capture's image against the exact image
-  Measured change;    // the reversed capture's image against the forward one
+  Measured error;                    // against the exact image
+  std::optional<Measured> reversed;  // the reversed capture's image against the exact image
+  std::optional<Measured> change;    // the reversed capture's image against the forward one
 };
 
 struct ViewResult {
@@ -138,9 +139,13 @@ ViewResult measureView(const ApproxTableRequest& r, const Scene& scene, const st
     Image image;
     row.resolveMs = timedMedian(r, [&] { image = resolveApprox(arrival, scene.background, t); });
     row.error = measure(image, exactImage);
-    const Image back = resolveApprox(reversed, scene.background, t);
-    row.reversed = measure(back, exactImage);
-    row.change = measure(back, image);
+    // The order-independent methods change by float rounding only (tests/ApproxOitOrderTest):
+    // their reversed columns are left out, which halves the cost of the slowest resolves.
+    if (t.orderDependent()) {
+      const Image back = resolveApprox(reversed, scene.background, t);
+      row.reversed = measure(back, exactImage);
+      row.change = measure(back, image);
+    }
     v.rows.push_back(row);
   }
 
@@ -191,8 +196,12 @@ std::string markdown(const std::vector<ViewResult>& views) {
          << (t.orderDependent() ? "yes" : "no") << " | " << fixed(row.resolveMs, 1) << " | "
          << fixed(row.error.d.rmse, 5) << " | " << fixed(row.error.d.psnr, 1) << " | "
          << fixed(row.error.d.ssim, 4) << " | " << fixed(100.0 * row.error.d.shareOver, 2) << "% | "
-         << fixed(row.error.flip, 4) << " | " << fixed(row.reversed.d.psnr, 1) << " | "
-         << fixed(row.reversed.flip, 4) << " | " << fixed(row.change.d.psnr, 1) << " |\n";
+         << fixed(row.error.flip, 4) << " | ";
+      if (row.reversed)
+        md << fixed(row.reversed->d.psnr, 1) << " | " << fixed(row.reversed->flip, 4) << " | "
+           << fixed(row.change->d.psnr, 1) << " |\n";
+      else
+        md << "- | - | - |\n";
     }
     md << "\n";
   }
@@ -243,14 +252,15 @@ nlohmann::json json(const ApproxTableRequest& r, const std::vector<ViewResult>& 
     nlohmann::json rows = nlohmann::json::array();
     for (const Row& row : v.rows) {
       const ApproxTechnique& t = row.technique;
-      rows.push_back({{"technique", t.name()},
-                      {"passes", t.geometryPasses()},
-                      {"bytes_per_pixel", t.memoryPerPixel()},
-                      {"order_dependent", t.orderDependent()},
-                      {"resolve_ms", row.resolveMs},
-                      {"error", errorJson(row.error)},
-                      {"reversed_error", errorJson(row.reversed)},
-                      {"reversed_vs_forward", errorJson(row.change)}});
+      rows.push_back(
+          {{"technique", t.name()},
+           {"passes", t.geometryPasses()},
+           {"bytes_per_pixel", t.memoryPerPixel()},
+           {"order_dependent", t.orderDependent()},
+           {"resolve_ms", row.resolveMs},
+           {"error", errorJson(row.error)},
+           {"reversed_error", row.reversed ? errorJson(*row.reversed) : nlohmann::json(nullptr)},
+           {"reversed_vs_forward", row.change ? errorJson(*row.change) : nlohmann::json(nullptr)}});
     }
     jv["rows"] = rows;
     list.push_back(jv);
