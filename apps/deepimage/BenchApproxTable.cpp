@@ -124,12 +124,14 @@ ViewResult measureView(const ApproxTableRequest& r, const Scene& scene, const st
   v.exactMs = timedMedian(r, [&] { exactImage = resolveLfb(*lfb, scene.background, exact); });
 
   progress.stage("reversed capture of " + label);
-  const Scene reversedScene = reversePrimitiveOrder(scene);
-  const auto reversedLfb = makeLfb(LfbLayout::Linearized);
-  v.reversedCaptureMs = captureLfb(*reversedLfb, reversedScene, view, raster).totalMs();
-  const DeepImage reversed = reversedLfb->toDeepImage();
-  v.reversedExactSame =
-      resolveLfb(*reversedLfb, scene.background, exact).pixels == exactImage.pixels;
+  const DeepImage reversed = [&] {  // its LFB goes once its lists are out
+    const auto reversedLfb = makeLfb(LfbLayout::Linearized);
+    v.reversedCaptureMs =
+        captureLfb(*reversedLfb, reversePrimitiveOrder(scene), view, raster).totalMs();
+    v.reversedExactSame =
+        resolveLfb(*reversedLfb, scene.background, exact).pixels == exactImage.pixels;
+    return reversedLfb->toDeepImage();
+  }();
 
   for (ApproxTechnique t : techniques) {
     t.nearPlane = view.camera.nearPlane;
