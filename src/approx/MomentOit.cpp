@@ -21,8 +21,8 @@ namespace {
 constexpr double kMomentBias = 5e-7;
 constexpr double kOverestimation = 0.25;
 constexpr float kMaxAlpha = 0.9999f;  // keeps -ln(1 - a) finite
-// More moments make the Hankel matrix worse conditioned: a larger bias, towards the moments the
-// paper's code biases six and eight power moments to (docs/APPROX.md states these are ours).
+// Six and eight power moments: the four-moment strength (we compute in double; the paper's
+// larger float biases cost eight moments their lead), towards the vectors of the paper's code.
 constexpr double kBias6 = 5e-7, kBias8 = 5e-7;
 constexpr double kBiasVector6[6] = {0, 0.48, 0, 0.451, 0, 0.45};
 constexpr double kBiasVector8[8] = {0, 0.75, 0, 0.67666666666666667,
