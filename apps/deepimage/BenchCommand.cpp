@@ -75,7 +75,8 @@ int runBench(const BenchOptions& o) {
     }
   }
   if (o.table == "approx") {  // issue 21: BenchApproxTable.cpp
-    if (o.backend != "cpu") throw Error("--table approx runs on the CPU backend");
+    if (o.backend != "cpu" || o.embree)
+      throw Error("--table approx runs on the CPU backend (no --backend gl, no --embree)");
     return runApproxTable({views, size.width, size.height, o.warmup, o.repeat, o.threads,
                            o.techniques, o.json, o.markdown, o.out, &o.overrides, o.quiet});
   }
