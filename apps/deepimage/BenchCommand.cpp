@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "BenchApproxTable.h"
 #include "BenchDofTable.h"
 #include "BenchFormat.h"
 #include "BenchMeasure.h"
@@ -75,6 +76,12 @@ int runBench(const BenchOptions& o) {
       for (const std::string& v : o.views) views.push_back({s, v});
     }
   }
+  if (o.table == "approx") {  // issue 21: BenchApproxTable.cpp
+    if (o.backend != "cpu" || o.embree)
+      throw Error("--table approx runs on the CPU backend (no --backend gl, no --embree)");
+    return runApproxTable({views, size.width, size.height, o.warmup, o.repeat, o.threads,
+                           o.techniques, o.json, o.markdown, o.out, &o.overrides, o.quiet});
+  }
   const bool report = !o.out.empty();
   if (o.table == "dof" && !report)
     return runDofBench({views,
@@ -114,7 +121,7 @@ int runBench(const BenchOptions& o) {
     checkOutputs({{"--json", o.json, ".json"}, {"--markdown", o.markdown, ".md"}});
 
   if (o.table != "techniques" && o.table != "lfb")
-    throw Error("--table '" + o.table + "': techniques or lfb");
+    throw Error("--table '" + o.table + "': techniques, lfb, dof or approx");
   const BackendInfo& info = findBackend(o.backend);
   const BenchPolicy policy = benchPolicy(info.kind);
   if (info.kind == BackendKind::Gl) {
@@ -285,8 +292,9 @@ CommandRun addBenchCommand(CLI::App& app) {
   cmd->add_option("--max-memory", o->lfb.maxMemory, "LFB memory budget, e.g. 8G");
   cmd->add_option("--table", o->table,
                   "techniques (Tables 5.2/5.3, default), lfb (Table 3.1: capture stages and "
-                  "memory per layout; use --layouts all) or dof (Table 8.1: depth of field "
-                  "against the ray-traced reference)");
+                  "memory per layout; use --layouts all), dof (Table 8.1: depth of field "
+                  "against the ray-traced reference) or approx (approximate OIT against the "
+                  "exact resolve; --technique then names approximations)");
   cmd->add_option("--spp", o->spp, "--table dof: the reference's lens samples (default 64)")
       ->check(CLI::Range(1, 1 << 20));
   cmd->add_option("--out", o->out,
