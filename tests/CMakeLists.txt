@@ -30,6 +30,7 @@ add_executable(deepimage_tests
   OiioInteropTest.cpp
   EmbreeTest.cpp
   EmbreeShadingTest.cpp
+  EmbreePeersTest.cpp
   GlTestSupport.cpp
   GlBackendTest.cpp
   GlShaderTest.cpp

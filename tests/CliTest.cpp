@@ -165,19 +165,20 @@ TEST(Cli, BenchReportWritesTablesJsonAndPlots) {
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::ifstream in(out / "bench.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  // The thesis's seven techniques and the vqsort peer, each exact, and the Embree peer, which
-  // agrees within a tolerance.
+  // The thesis's seven techniques and the vqsort peer, each exact, and the Embree peer, static
+  // and dynamic, which agrees within a tolerance.
   std::set<std::string> techniques;
   for (const auto& row : j.at("rows")) {
     techniques.insert(row.at("technique").get<std::string>());
-    if (row.at("technique") == "EMBREE")
+    if (row.at("technique").get<std::string>().rfind("EMBREE", 0) == 0)
       EXPECT_GT(row.at("agreement_within_2_255").get<double>(), 0.99) << row.dump();
     else
       EXPECT_TRUE(row.at("exact").get<bool>()) << row.dump();
   }
-  EXPECT_EQ(techniques.size(), 9u);
+  EXPECT_EQ(techniques.size(), 10u);
   EXPECT_TRUE(techniques.count("BASE-VQ"));
-  EXPECT_TRUE(techniques.count("EMBREE"));
+  EXPECT_TRUE(techniques.count("EMBREE static"));
+  EXPECT_TRUE(techniques.count("EMBREE dynamic"));
   // Fig 3.11: one point per layout; Fig 4.6: the histogram covers every pixel once.
   EXPECT_EQ(j.at("lfb_points").size(), 5u);
   uint64_t pixels = 0;

@@ -12,6 +12,7 @@
 
 #include "BenchFormat.h"
 #include "BenchMeasure.h"
+#include "BenchPeers.h"
 #include "CommandSupport.h"
 #include "Commands.h"
 #include "LfbOptionsCli.h"
@@ -44,7 +45,7 @@ struct BenchOptions {
   LfbCliOptions lfb;
   std::string table = "techniques";
   std::string out;  // report mode: every table, JSON and plots into this folder
-  bool embree = false;
+  PeerOptions peers;
   bool quiet = false;
   std::string backend = "cpu";
   std::vector<std::string> glResolve{"fragment"};
@@ -107,11 +108,12 @@ int runBench(const BenchOptions& o) {
   const BenchPolicy policy = benchPolicy(info.kind);
   if (info.kind == BackendKind::Gl) {
     if (o.threads) throw Error("--threads has no meaning with --backend gl");
-    if (report || o.embree)
+    if (report)
       throw Error(
-          "--out and --embree report the CPU backend beside its peers; with --backend "
-          "gl use --json and --markdown");
+          "--out reports the CPU backend beside its peers; with --backend gl use --json and "
+          "--markdown");
   }
+  o.peers.check(info.kind);
   // The backend under test; the CPU's is also the reference every other backend is held to.
   const std::unique_ptr<Backend> cpu = makeBackend(BackendKind::Cpu);
   const std::unique_ptr<Backend> measured =
@@ -182,16 +184,10 @@ int runBench(const BenchOptions& o) {
         results.rows.push_back(std::move(row));
       if (report && layout == layouts.front())
         results.histograms.push_back({sceneName, view.name, depthHistogram(reference.counts)});
-      if ((o.embree || report) && layout == layouts.front()) {
-        // The peer rows, in the first layout's column.
-        for (const PeerMode& peer : peerModes()) {
-          progress.stage(sceneName + " " + view.name + " " + peer.label);
-          std::unique_ptr<Backend>& b = peers[peer.backend];
-          if (!b) b = makeBackend(peer.backend);
-          results.rows.push_back(
-              measurePeer(peer, *b, scene, view, frame, repeats, names, reference.image));
-        }
-      }
+      if (layout == layouts.front())  // the peer rows, in the first layout's column
+        measurePeerRows({o.peers, report, *cpu, peers, scene, scenePath, view, frame, techniques,
+                         repeats, names, reference.image, o.overrides, o.lfb, progress},
+                        results.rows);
     }
     if (report) {
       // Fig 3.11: every layout on this view, capture stages and one resolve.
@@ -278,9 +274,7 @@ CommandRun addBenchCommand(CLI::App& app) {
                   "Report folder: bench.json, bench.md and PNG plots of every table (Tables "
                   "5.2/5.3 with the peers, Fig 3.11 LFB time, Fig 3.12 sort kernels, Fig 4.6 "
                   "histograms)");
-  cmd->add_flag("--embree", o->embree,
-                "--table techniques: add the Embree peer's row (EMBREE): every hit of one ray "
-                "per pixel, BVH build included (always in --out reports)");
+  o->peers.add(*cmd);
   addBackendOption(*cmd, o->backend, {"cpu", "gl"});
   cmd->add_option("--gl-resolve", o->glResolve,
                   "--backend gl: where each resolve runs, fragment (default), compute, or "

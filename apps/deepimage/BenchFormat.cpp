@@ -4,70 +4,11 @@
 #include <cstdio>
 #include <sstream>
 
+#include "BenchPeers.h"
 #include "Report.h"
 #include "util/Statistics.h"
 
 namespace deepimage::cli {
-namespace {
-
-// A view's column in the technique tables: the scene and view, and the layout when not the
-// thesis's linearized one.
-std::string columnKey(const BenchRow& r) {
-  return r.scene + " " + r.view + (r.layout != "linearized" ? " " + r.layout : "");
-}
-
-// The peers (BenchMeasure's peer modes present in the rows) against deepimage's fastest exact
-// technique on each view.
-template <class Find>
-std::string peersTable(const std::vector<BenchRow>& rows, const std::vector<std::string>& columns,
-                       const Find& find) {
-  std::vector<const PeerMode*> peers;
-  for (const PeerMode& p : peerModes())
-    if (std::any_of(rows.begin(), rows.end(),
-                    [&](const BenchRow& r) { return r.technique == p.label; }))
-      peers.push_back(&p);
-  if (peers.empty()) return "";
-  std::ostringstream md;
-  char buf[96];
-  std::string against;
-  for (const PeerMode* p : peers) {
-    md << "\n" << p->label << ": " << p->description << "\n";
-    against += (against.empty() ? "" : " and ") + std::string(p->against);
-  }
-  md << "\nPeers: deepimage's fastest technique against " << against
-     << "\n\n| view | fastest technique | T |";
-  for (const PeerMode* p : peers)
-    md << " " << p->label << " T | " << p->label << " / fastest | " << p->label
-       << " pixels within 2/255 |";
-  md << "\n| --- | --- | ---: |";
-  for (size_t i = 0; i < peers.size(); ++i) md << " ---: | ---: | ---: |";
-  md << "\n";
-  for (const auto& c : columns) {
-    const BenchRow* best = nullptr;
-    for (const BenchRow& r : rows)
-      if (!r.peer() && r.exact && columnKey(r) == c && (!best || r.totalMs < best->totalMs))
-        best = &r;
-    bool anyPeer = false;
-    for (const PeerMode* p : peers) anyPeer = anyPeer || find(p->label, c);
-    if (!best || !anyPeer) continue;
-    std::snprintf(buf, sizeof buf, " %.1f |", best->totalMs);
-    md << "| " << c << " | " << rowLabel(*best) << " |" << buf;
-    for (const PeerMode* p : peers) {
-      const BenchRow* e = find(p->label, c);
-      if (!e) {
-        md << " - | - | - |";
-        continue;
-      }
-      std::snprintf(buf, sizeof buf, " %.1f | %.2fx | %.2f%% |", e->totalMs,
-                    e->totalMs / best->totalMs, 100.0 * e->agreement);
-      md << buf;
-    }
-    md << "\n";
-  }
-  return md.str();
-}
-
-}  // namespace
 
 // A row's (or an LFB column's) name in the tables: the technique (or view), and where the GL
 // resolve ran when not in the thesis's fragment pass.
@@ -75,7 +16,7 @@ std::string rowLabel(const std::string& name, const std::string& glResolve) {
   return glResolve == "compute" ? name + " (compute)" : name;
 }
 std::string rowLabel(const BenchRow& r) {
-  return rowLabel(r.technique, r.glResolve);
+  return rowLabel(r.technique, r.glResolve) + (r.shading.empty() ? "" : " " + r.shading);
 }
 
 std::string markdownTables(const std::vector<BenchRow>& rows) {
@@ -102,8 +43,8 @@ std::string markdownTables(const std::vector<BenchRow>& rows) {
     md << "| " << t << " |";
     for (const auto& c : columns) {
       const BenchRow* r = find(t, c);
-      if (!r) {
-        md << " - | - |";
+      if (!r || r->skipped) {
+        md << (r ? " skipped | - |" : " - | - |");
         continue;
       }
       std::snprintf(buf, sizeof buf, " %.1f | %.1f |", r->totalMs, r->resolveMs);
@@ -126,8 +67,10 @@ std::string markdownTables(const std::vector<BenchRow>& rows) {
     int n = 0;
     for (const auto& c : columns) {
       const BenchRow* r = find(t, c);
-      // Against BASE-IS in the same GL resolve stage.
-      const BenchRow* b = r ? find(rowLabel("BASE-IS", r->glResolve), c) : nullptr;
+      // Against BASE-IS in the same GL resolve stage and shading.
+      BenchRow base = r ? *r : BenchRow{};
+      base.technique = "BASE-IS";
+      const BenchRow* b = r && !r->skipped ? find(rowLabel(base), c) : nullptr;
       if (!r || !b) {
         md << " - |";
         continue;
@@ -291,8 +234,13 @@ nlohmann::json benchJson(const BenchSetup& s, const BenchResults& results) {
                       {"presort_share", r.presortShare}};
     if (r.agreement >= 0.0) {
       jr.erase("exact");
-      jr["agreement_within_2_255"] = r.agreement;
+      if (r.identical < 0) jr["agreement_within_2_255"] = r.agreement;
     }
+    if (!r.shading.empty()) jr["shading"] = r.shading;
+    for (const auto& [stage, ms] : r.frameStages) jr["stages_ms"][stage] = ms;
+    if (r.buildMs >= 0) jr["bvh_build_ms"] = r.buildMs;
+    if (r.skipped) jr["skipped"] = true;
+    if (!r.note.empty()) jr["note"] = r.note;
     for (const auto& [stage, ms] : r.resolveStages) jr["resolve_stages_ms"][stage] = ms;
     if (r.identical >= 0) jr["identical_to_cpu"] = r.identical;
     if (!r.glResolve.empty()) jr["gl_resolve"] = r.glResolve;

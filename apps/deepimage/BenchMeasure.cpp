@@ -1,7 +1,6 @@
 #include "BenchMeasure.h"
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 
 #include "deepimage/DepthComplexity.h"
@@ -11,17 +10,6 @@
 
 namespace deepimage::cli {
 namespace {
-
-// The peers bench knows, one line each (in the order their rows and columns appear).
-constexpr std::array kPeerModes{
-    PeerMode{"EMBREE", BackendKind::Embree,
-             "the Embree peer, every hit of one ray per pixel; T = BVH build + trace + shade + "
-             "sort + composite, R = sort + composite",
-             "the Embree peer", nullptr},
-};
-
-// Peers agree with the reference to within this per channel (they cannot to the bit).
-constexpr float kPeerTolerance = 2.0f / 255.0f;
 
 // The capture's stages a frame pays (transfers apart), into a Table 3.1 column.
 void recordCapture(LfbColumn& column, const Frame& frame) {
@@ -58,10 +46,6 @@ const ColumnStage* LfbColumn::find(const std::string& name) const {
   for (const ColumnStage& s : stages)
     if (s.label == name) return &s;
   return nullptr;
-}
-
-std::span<const PeerMode> peerModes() {
-  return kPeerModes;
 }
 
 BenchPolicy benchPolicy(BackendKind kind) {
@@ -179,30 +163,6 @@ std::vector<BenchRow> measureFrames(Backend& backend, const Scene& scene, const 
       rows.push_back(row);
     }
   return rows;
-}
-
-BenchRow measurePeer(const PeerMode& peer, Backend& backend, const Scene& scene, const View& view,
-                     FrameOptions options, const Repeats& repeats, const RowNames& names,
-                     const Image& reference) {
-  if (peer.configure) peer.configure(options);
-  options.readCounts = false;
-  std::vector<double> totals, resolves;
-  Frame frame;
-  for (int i = 0; i < repeats.warmup + repeats.repeat; ++i) {
-    backend.capture(scene, view, options, frame);
-    backend.resolve(scene.background, options, frame);
-    if (i < repeats.warmup) continue;
-    totals.push_back(frame.captureMs + frame.resolveMs);
-    resolves.push_back(frame.resolveMs);
-  }
-  BenchRow row{names.scene, names.view, names.layout, peer.label};
-  row.totalMs = util::median(totals);
-  row.resolveMs = util::median(resolves);
-  row.captureMs = row.totalMs - row.resolveMs;
-  row.fragments = frame.lfb.fragments;
-  row.peak = frame.resolve.peak;
-  row.agreement = util::pixelAgreement(reference, frame.image, kPeerTolerance).withinShare();
-  return row;
 }
 
 LfbColumn measureLfbColumn(Backend& backend, const Scene& scene, const View& view,

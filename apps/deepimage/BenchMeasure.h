@@ -10,18 +10,6 @@
 
 namespace deepimage::cli {
 
-// A peer row of the technique tables: another renderer's exact transparency on the same view,
-// checked against the CPU reference to within 2/255. A new peer mode is a line of peerModes()
-// (and, where it needs one, a FrameOptions setting it changes in configure).
-struct PeerMode {
-  const char* label;  // the row's name: "EMBREE"
-  BackendKind backend;
-  const char* description;  // the note under the times table: what T and R hold
-  const char* against;      // "the Embree peer", in "Peers: ... against the Embree peer"
-  void (*configure)(FrameOptions& options);  // nullptr: the view's options as they are
-};
-std::span<const PeerMode> peerModes();
-
 // How bench runs frames on a backend. sharedCapture: capture apart, then every technique
 // resolves that one capture (the CPU; capture times are the captures' wall times). Otherwise
 // each frame is a capture and a resolve (GL: the counts stay on the GPU, as in a real-time
@@ -70,12 +58,6 @@ std::vector<BenchRow> measureFrames(Backend& backend, const Scene& scene, const 
                                     const std::vector<GlResolveStage>& stages,
                                     const Repeats& repeats, const RowNames& names,
                                     const Reference& reference);
-
-// A peer's row: frames of the peer backend after warm-up, T its capture and resolve, R its
-// resolve, and its image's agreement with the reference.
-BenchRow measurePeer(const PeerMode& peer, Backend& backend, const Scene& scene, const View& view,
-                     FrameOptions options, const Repeats& repeats, const RowNames& names,
-                     const Image& reference);
 
 // One Table 3.1 column: each timed capture's stages, then one BMA-RBS-L resolve of it.
 LfbColumn measureLfbColumn(Backend& backend, const Scene& scene, const View& view,

@@ -24,6 +24,14 @@ struct BenchRow {
   // Peers (EMBREE) cannot be bit-identical: the share of pixels within 2/255 of the reference.
   double agreement = -1.0;
   double identical = -1;  // GL: fraction of pixels bit-identical to the CPU reference
+  // "constant": the row of a --visibility run, constant-colour shading; "": the view's own.
+  std::string shading;
+  // Peers: each stage's median over the timed frames; the static peer's BVH, built once before
+  // them (not in T; -1: none); a peer that did not run (skipped) and why, or what it ran.
+  std::map<std::string, double> frameStages;
+  double buildMs = -1;
+  bool skipped = false;
+  std::string note;
   bool peer() const { return agreement >= 0.0; }
 };
 

@@ -10,7 +10,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS plot_bench.py)
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Command.cpp)
 add_executable(deepimage main.cpp Progress.cpp CommandSupport.cpp Report.cpp LfbOptionsCli.cpp
                          SceneOverrides.cpp BenchMeasure.cpp BenchFormat.cpp SortSweep.cpp
-                         ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp ${command_sources})
+                         BenchPeers.cpp ${CMAKE_CURRENT_BINARY_DIR}/PlotScript.cpp
+                         ${command_sources})
 target_include_directories(deepimage PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(deepimage PRIVATE deepimage::backend deepimage_sort deepimage_sampling
                                         deepimage_dof

@@ -78,9 +78,12 @@ def histogram_figure(report, out):
 
 def technique_figure(report, out):
     """Tables 5.2/5.3 as bars: total time per technique, peers included, for each view."""
-    rows = report.get("rows", [])
+    # A peer that did not run (the GL peer past its time limit) has no time to draw.
+    rows = [r for r in report.get("rows", []) if not r.get("skipped")]
     if not rows:
         return None
+    for r in rows:  # --visibility rows: the technique with its shading
+        r["technique"] += f' {r["shading"]}' if r.get("shading") else ""
     views = list(dict.fromkeys(f'{r["scene"]} {r["view"]}' for r in rows))
     techniques = list(dict.fromkeys(r["technique"] for r in rows))
     fig, ax = plt.subplots(figsize=(max(7, 1.3 * len(views)), 4.5))

@@ -98,6 +98,10 @@ struct FrameOptions {
   bool glExactInterpolation = true;
   GlResolveStage glResolve = GlResolveStage::Fragment;
   EmbreeBuildQuality bvhQuality = EmbreeBuildQuality::Medium;
+  // Embree, a static scene: the first capture of a scene builds the BVH (a Build stage of that
+  // frame only) and later captures of the same Scene object, unchanged, trace it again. Off: a
+  // BVH built every frame (a dynamic scene).
+  bool reuseBvh = false;
   std::function<void(double)> progress;  // fraction of the capture done, from any thread
 };
 

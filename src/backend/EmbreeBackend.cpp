@@ -2,7 +2,7 @@
 // traces, shades, sorts and composites in one pass over tiles, so capture() does the whole
 // frame and resolve() hands over the image; the sort and composite are the resolve's stages.
 // The BVH is built afresh for every capture, as a renderer of a changing scene builds one every
-// frame.
+// frame, unless FrameOptions::reuseBvh asks for a static scene's: built once, traced again.
 #include <cstdio>
 
 #include "backend/Backends.h"
@@ -44,21 +44,35 @@ class EmbreeBackend final : public Backend {
                            .buildQuality = o.bvhQuality,
                            .keepDeepImage = o.keepDeepImage,
                            .progress = o.progress};
-    const EmbreeScene embree(scene, o.bvhQuality, o.threads);
-    mResult = embree.render(view, eo);
+    const bool reuse = o.reuseBvh && mBvh && mBvhScene == &scene &&
+                       mBvhInstances == scene.instances.size() && mBvhQuality == o.bvhQuality &&
+                       mBvhThreads == o.threads;
+    if (!reuse) {
+      mBvh.reset();  // one BVH in memory at a time
+      mBvh = std::make_unique<EmbreeScene>(scene, o.bvhQuality, o.threads);
+      mBvhScene = &scene;
+      mBvhInstances = scene.instances.size();
+      mBvhQuality = o.bvhQuality;
+      mBvhThreads = o.threads;
+    }
+    mResult = mBvh->render(view, eo);
+    if (!o.reuseBvh) mBvh.reset();
     const EmbreeStats& s = mResult.stats;
-    frame.stages = {{StagePhase::Build, std::string(stage::kBuildBvh), embree.buildMs()},
-                    {StagePhase::Capture, std::string(stage::kTrace), s.traceMs},
-                    {StagePhase::Capture, std::string(stage::kShade), s.shadeMs},
-                    {StagePhase::Resolve, std::string(stage::kSort), s.sortMs},
-                    {StagePhase::Resolve, std::string(stage::kComposite), s.compositeMs}};
+    frame.stages.clear();
+    if (!reuse)
+      frame.stages.push_back({StagePhase::Build, std::string(stage::kBuildBvh), s.buildMs});
+    frame.stages.insert(frame.stages.end(),
+                        {{StagePhase::Capture, std::string(stage::kTrace), s.traceMs},
+                         {StagePhase::Capture, std::string(stage::kShade), s.shadeMs},
+                         {StagePhase::Resolve, std::string(stage::kSort), s.sortMs},
+                         {StagePhase::Resolve, std::string(stage::kComposite), s.compositeMs}});
     frame.lfb = {};
     frame.lfb.fragments = s.totalHits;
     frame.resolve = {};
     frame.resolve.peak = s.maxHitsPerPixel;
     frame.embree = s;
     frame.resolveMs = s.sortMs + s.compositeMs;
-    frame.captureMs = s.buildMs + s.renderMs - frame.resolveMs;
+    frame.captureMs = (reuse ? 0.0 : s.buildMs) + s.renderMs - frame.resolveMs;
     frame.counts = o.readCounts ? mResult.hitCounts : std::vector<uint32_t>{};
   }
 
@@ -83,13 +97,18 @@ class EmbreeBackend final : public Backend {
 
  private:
   EmbreeResult mResult;
+  // The last BVH, kept only while captures ask to reuse it, and what it was built from.
+  std::unique_ptr<EmbreeScene> mBvh;
+  const Scene* mBvhScene = nullptr;
+  size_t mBvhInstances = 0;
+  EmbreeBuildQuality mBvhQuality = EmbreeBuildQuality::Medium;
+  int mBvhThreads = 0;
 };
 
 }  // namespace
 
 void checkEmbreeOptions(const FrameOptions& o) {
-  if (o.approx)
-    throw Error("--technique " + o.approx->name() + " runs on --backend cpu only");
+  if (o.approx) throw Error("--technique " + o.approx->name() + " runs on --backend cpu only");
   checkImageSize(o.width, o.height);
   checkEarlyExit(o.resolve);
 }
