@@ -256,7 +256,8 @@ TEST(EmbreeCli, RendersAndRefusesLfbOptions) {
   r = test::runCli(
       "bench --scene grids --size 32x18 --technique BASE-IS --embree --repeat 1 --warmup 0 -q");
   EXPECT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_NE(r.output.find("| EMBREE |"), std::string::npos) << r.output;
+  for (const char* row : {"| EMBREE static |", "| EMBREE dynamic |"})
+    EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
 }
 
 }  // namespace

@@ -121,10 +121,40 @@ class EdgeRule {
 // for a neighbouring triangle too: far wider than the float error of a ray through an edge.
 constexpr float kEdgeBand = 1e-4f;
 
+// A tile's hits as the filter records them, already grouped by material for the shading: one
+// list a material, each in the order Embree reported its hits, and the materials that have
+// hits in first-seen order. (Grouping here saves the shading two passes over every hit.)
+struct StagedHits {
+  std::vector<std::vector<HitRecord>> lists;  // per material slot
+  std::vector<uint32_t> materials;
+  const uint32_t* slot = nullptr;  // per instance (geometry ID): its material slot
+
+  void add(const HitRecord& h) {
+    const uint32_t m = slot[h.geomID];
+    std::vector<HitRecord>& list = lists[m];
+    if (list.empty()) materials.push_back(m);
+    list.push_back(h);
+  }
+  void clear() {
+    for (uint32_t m : materials) lists[m].clear();
+    materials.clear();
+  }
+  size_t size() const {
+    size_t n = 0;
+    for (uint32_t m : materials) n += lists[m].size();
+    return n;
+  }
+  template <class F>
+  void forEach(F&& f) {
+    for (uint32_t m : materials)
+      for (HitRecord& h : lists[m]) f(h);
+  }
+};
+
 // The intersect context the filter receives: Embree's own first, then where hits go.
 struct CollectContext {
   RTCIntersectContext base;
-  std::vector<HitRecord>* hits;
+  StagedHits* hits;
   const InstanceData* instances;
   CullMode cull;
 };
@@ -166,7 +196,7 @@ void collectHit(const RTCFilterFunctionNArguments* args) {
                           RTCRayN_dir_z(args->ray, args->N, i));
       if (culled(ctx, h, dir)) continue;
     }
-    ctx.hits->push_back(h);
+    ctx.hits->add(h);
   }
 }
 
@@ -314,15 +344,12 @@ struct HitBatch {
 
 struct Worker {
   std::vector<uint32_t> edgeScratch;
-  // Shading: each staged hit's material, the hits grouped by material (indices into staged),
-  // per material a count then an end (zero between tiles), the materials of this tile.
-  std::vector<uint32_t> hitMaterial, byMaterial, materialEnd, tileMaterials;
   std::vector<float> rayGrid;  // the tile's rays, for the texture LOD (TileRays)
   std::unique_ptr<HitBatch> batch = std::make_unique<HitBatch>();
   uint64_t shadedHits = 0;
-  std::vector<HitRecord> staged;  // in the order Embree reported them
-  std::vector<HitRecord> hits;    // grouped by pixel
-  std::vector<uint32_t> ends;     // per pixel of the tile: one past its last hit
+  StagedHits staged;
+  std::vector<HitRecord> hits;  // grouped by pixel
+  std::vector<uint32_t> ends;   // per pixel of the tile: one past its last hit
   std::vector<uint64_t> keys;
   double traceMs = 0.0, shadeMs = 0.0, sortMs = 0.0, compositeMs = 0.0;
   uint64_t totalHits = 0;
@@ -333,8 +360,6 @@ struct Worker {
 struct TileShading {
   const raster::FragmentShader& shader;
   const InstanceData* instances;
-  const uint32_t* materialSlot;  // per instance: its material as the shader resolves it
-  uint32_t materials;            // the shader's
   const RayGenerator& rays;
   double offX, offY;
   bool simd;
@@ -410,11 +435,11 @@ class TileRays {
 // One material's hits, kCapacity at a time: gathered into lanes, interpolated and shaded a
 // vector at a time (the rasterizer's SIMD shading, raster::shadeHits).
 void shadeMaterialHits(const TileShading& c, Worker& w, const raster::ShadeMaterial& m,
-                       const uint32_t* hits, size_t count, const TileRays* tileRays, int tw) {
+                       HitRecord* hits, size_t count, const TileRays* tileRays, int tw) {
   const raster::SpanShading& span = m.span;
   if (span.mode == raster::SpanMode::Constant) {
     for (size_t i = 0; i < count; ++i) {
-      HitRecord& hit = w.staged[hits[i]];
+      HitRecord& hit = hits[i];
       hit.key = Fragment{span.constantRgba, hit.t}.key();
     }
     return;
@@ -430,15 +455,15 @@ void shadeMaterialHits(const TileShading& c, Worker& w, const raster::ShadeMater
     const int n = int(std::min<size_t>(kCap, count - first));
     // The hits' vertices are all over the meshes (the rasterizer read them in its geometry
     // stage): ask for the batch's index lines, then its vertex lines, then read them.
-    const uint32_t geom0 = w.staged[hits[first]].geomID;
+    const uint32_t geom0 = hits[first].geomID;
     bool oneInstance = true;
     for (int j = 0; j < n; ++j) {
-      const HitRecord& hit = w.staged[hits[first + size_t(j)]];
+      const HitRecord& hit = hits[first + size_t(j)];
       oneInstance &= hit.geomID == geom0;
       __builtin_prefetch(c.instances[hit.geomID].indices + 3 * size_t(hit.primID));
     }
     for (int j = 0; j < n; ++j) {
-      const HitRecord& hit = w.staged[hits[first + size_t(j)]];
+      const HitRecord& hit = hits[first + size_t(j)];
       const InstanceData& in = c.instances[hit.geomID];
       const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
       for (int k = 0; k < 3; ++k) {
@@ -461,7 +486,7 @@ void shadeMaterialHits(const TileShading& c, Worker& w, const raster::ShadeMater
       float uv[6] = {}, p[9] = {}, n[9] = {}, m[9] = {};
     } tri;
     for (int j = 0; j < n; ++j) {
-      const HitRecord& hit = w.staged[hits[first + size_t(j)]];
+      const HitRecord& hit = hits[first + size_t(j)];
       if (hit.geomID != tri.geom || hit.primID != tri.prim) {
         const InstanceData& in = c.instances[hit.geomID];
         const uint32_t* idx = in.indices + 3 * size_t(hit.primID);
@@ -504,56 +529,34 @@ void shadeMaterialHits(const TileShading& c, Worker& w, const raster::ShadeMater
     embree::interpolateHits(L, needs, b.attributes);
     raster::shadeHits(span, b.attributes, b.rgba);
     for (int j = 0; j < n; ++j) {
-      HitRecord& hit = w.staged[hits[first + size_t(j)]];
+      HitRecord& hit = hits[first + size_t(j)];
       hit.key = Fragment{b.rgba[j], hit.t}.key();
     }
   }
 }
 
-// Fills in the key of each of the tile's staged hits. SIMD: the hits grouped by material
-// (kept in the order Embree reported them within each), then shaded in batches.
+// Fills in the key of each of the tile's staged hits. SIMD: each material's hits (kept in the
+// order Embree reported them) shaded in batches.
 void shadeTileHits(const TileShading& c, Worker& w, int x0, int y0, int tw, int th) {
-  const size_t n = w.staged.size();
-  w.shadedHits += n;
+  w.shadedHits += w.staged.size();
   if (!c.simd) {
-    for (HitRecord& hit : w.staged) shadeHitScalar(c, hit, x0, y0, tw);
+    w.staged.forEach([&](HitRecord& hit) { shadeHitScalar(c, hit, x0, y0, tw); });
     return;
   }
-  if (c.constant) {
-    // Visibility only: each hit's key is its material's colour and its depth, no grouping.
-    for (HitRecord& hit : w.staged)
-      hit.key =
-          Fragment{c.shader.material(c.materialSlot[hit.geomID]).span.constantRgba, hit.t}.key();
-    return;
-  }
-  // A counting sort by material over the materials this tile has, in first-seen order.
-  w.hitMaterial.resize(n);
-  w.tileMaterials.clear();
-  if (w.materialEnd.size() < c.materials) w.materialEnd.assign(c.materials, 0);
-  for (size_t i = 0; i < n; ++i) {
-    const uint32_t m = c.materialSlot[w.staged[i].geomID];
-    w.hitMaterial[i] = m;
-    if (w.materialEnd[m]++ == 0) w.tileMaterials.push_back(m);
-  }
-  uint32_t sum = 0;
-  for (uint32_t m : w.tileMaterials) sum += std::exchange(w.materialEnd[m], sum);  // now: first
-  w.byMaterial.resize(n);
-  for (size_t i = 0; i < n; ++i) w.byMaterial[w.materialEnd[w.hitMaterial[i]]++] = uint32_t(i);
   std::optional<TileRays> tileRays;
-  uint32_t begin = 0;
-  for (uint32_t slot : w.tileMaterials) {
-    const uint32_t end = std::exchange(w.materialEnd[slot], 0);  // zero for the next tile
+  for (uint32_t slot : w.staged.materials) {
+    std::vector<HitRecord>& hits = w.staged.lists[slot];
     const raster::ShadeMaterial& m = c.shader.material(slot);
-    const uint32_t* hits = w.byMaterial.data() + begin;
-    if (!m.spanReady) {
+    if (c.constant) {
+      // Visibility only: each hit's key is its material's colour and its depth.
+      for (HitRecord& hit : hits) hit.key = Fragment{m.span.constantRgba, hit.t}.key();
+    } else if (!m.spanReady) {
       // A texture without levels samples as white in the scalar shader only.
-      for (uint32_t i = begin; i < end; ++i)
-        shadeHitScalar(c, w.staged[w.byMaterial[i]], x0, y0, tw);
+      for (HitRecord& hit : hits) shadeHitScalar(c, hit, x0, y0, tw);
     } else {
       if (m.span.textured && !tileRays) tileRays.emplace(w.rayGrid, c, x0, y0, tw, th);
-      shadeMaterialHits(c, w, m, hits, end - begin, tileRays ? &*tileRays : nullptr, tw);
+      shadeMaterialHits(c, w, m, hits.data(), hits.size(), tileRays ? &*tileRays : nullptr, tw);
     }
-    begin = end;
   }
 }
 
@@ -740,8 +743,6 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
   const double offX = options.sampleOffset.x, offY = options.sampleOffset.y;
   const TileShading shading{shader,
                             instances.data(),
-                            materialSlot.data(),
-                            materials,
                             rays,
                             offX,
                             offY,
@@ -766,6 +767,8 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
           rtcInitIntersectContext(&ctx.base);
           ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // primary rays of one tile
           ctx.base.filter = &collectHit;
+          if (w.staged.lists.size() < materials) w.staged.lists.resize(materials);
+          w.staged.slot = materialSlot.data();
           ctx.hits = &w.staged;
           ctx.instances = instances.data();
           ctx.cull = options.cull;
@@ -835,11 +838,11 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
             // keys sorted.
             t = Clock::now();
             w.ends.assign(pixels, 0);
-            for (const HitRecord& hit : w.staged) ++w.ends[hit.pixel];
+            w.staged.forEach([&](const HitRecord& hit) { ++w.ends[hit.pixel]; });
             uint32_t sum = 0;
             for (uint32_t& e : w.ends) sum += std::exchange(e, sum);  // now: first of each
-            w.hits.resize(w.staged.size());
-            for (const HitRecord& hit : w.staged) w.hits[w.ends[hit.pixel]++] = hit;  // now: ends
+            w.hits.resize(sum);  // then ends: one past each pixel's last
+            w.staged.forEach([&](const HitRecord& hit) { w.hits[w.ends[hit.pixel]++] = hit; });
             w.keys.resize(w.hits.size());
             size_t out = 0, from = 0;
             for (size_t p = 0; p < pixels; ++p) {
