@@ -101,13 +101,16 @@ TEST(EmbreePeersCli, BenchReportsStaticAndDynamicPeersAndVisibilityRows) {
     EXPECT_FALSE(dyn->contains("bvh_build_ms"));
     ASSERT_TRUE(dyn->at("stages_ms").contains("build BVH")) << dyn->dump(2);
     EXPECT_GT(dyn->at("total_ms").get<double>(), 0.0);
-    for (const nlohmann::json* peer : {stat, dyn})
+    for (const nlohmann::json* peer : {stat, dyn}) {
       EXPECT_GE(peer->at("agreement_within_2_255").get<double>(), 0.995) << peer->dump(2);
+      EXPECT_GT(peer->at("cpu_ms").get<double>(), 0.0) << peer->dump(2);
+    }
     EXPECT_EQ(stat->at("fragments"), dyn->at("fragments"));
     for (const char* t : {"BASE-IS", "RBS-G"}) {
       const nlohmann::json* row = findRow(j, t, shading);
       ASSERT_TRUE(row) << t;
       EXPECT_TRUE(row->at("exact").get<bool>()) << row->dump(2);
+      EXPECT_GT(row->at("cpu_ms").get<double>(), 0.0) << row->dump(2);
     }
   }
   // Constant shading takes the lighting out: the rasterizer's rows hold the same fragments.

@@ -237,6 +237,7 @@ nlohmann::json benchJson(const BenchSetup& s, const BenchResults& results) {
       if (r.identical < 0) jr["agreement_within_2_255"] = r.agreement;
     }
     if (!r.shading.empty()) jr["shading"] = r.shading;
+    if (r.cpuMs >= 0) jr["cpu_ms"] = r.cpuMs;
     for (const auto& [stage, ms] : r.frameStages) jr["stages_ms"][stage] = ms;
     if (r.buildMs >= 0) jr["bvh_build_ms"] = r.buildMs;
     if (r.skipped) jr["skipped"] = true;

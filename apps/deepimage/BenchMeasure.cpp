@@ -1,5 +1,7 @@
 #include "BenchMeasure.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -48,6 +50,13 @@ const ColumnStage* LfbColumn::find(const std::string& name) const {
   return nullptr;
 }
 
+double processCpuMs() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto ms = [](const timeval& t) { return double(t.tv_sec) * 1e3 + double(t.tv_usec) * 1e-3; };
+  return ms(u.ru_utime) + ms(u.ru_stime);
+}
+
 BenchPolicy benchPolicy(BackendKind kind) {
   if (kind == BackendKind::Gl) return {false, true};
   return {true, false};
@@ -73,14 +82,17 @@ std::vector<BenchRow> measureSharedCapture(Backend& backend, const Scene& scene,
   FrameOptions o = options;
   o.readCounts = false;
   Frame frame;  // its image is kept across runs, as a renderer keeps its framebuffer
-  std::vector<double> captures;
+  std::vector<double> captures, captureCpu;
   auto capture = [&](bool counts) {
     o.readCounts = counts;
+    const double cpu = processCpuMs();
     backend.capture(scene, view, o, frame);
+    captureCpu.push_back(processCpuMs() - cpu);
     captures.push_back(frame.captureMs);
   };
   for (int i = 0; i < repeats.warmup; ++i) capture(false);
   captures.clear();
+  captureCpu.clear();
   for (int i = 0; i < repeats.repeat; ++i) capture(i + 1 == repeats.repeat);
   reference.counts = std::move(frame.counts);
   o.readCounts = false;
@@ -96,15 +108,18 @@ std::vector<BenchRow> measureSharedCapture(Backend& backend, const Scene& scene,
     const bool inPlace = t.sort == SortKind::RegisterBlockGlobal;
     o.resolve = ResolveOptions{};
     o.resolve.technique = t;
-    std::vector<double> resolves;
+    std::vector<double> resolves, resolveCpu;
     std::map<std::string, std::vector<double>> stageTimes;
     BenchRow row{names.scene, names.view, names.layout, t.name()};
     for (int i = 0; i < repeats.warmup + repeats.repeat; ++i) {
       if (inPlace) capture(false);  // RBS-G sorted the last capture in place
+      const double cpu = processCpuMs();
       backend.resolve(scene.background, o, frame);
+      resolveCpu.push_back(processCpuMs() - cpu);
       row.exact = row.exact && frame.image.pixels == reference.image.pixels;
       if (i < repeats.warmup) continue;
       resolves.push_back(frame.resolveMs);
+      if (i == repeats.warmup) resolveCpu.erase(resolveCpu.begin(), resolveCpu.end() - 1);
       for (const StageTime& s : frame.resolve.stages) stageTimes[s.stage].push_back(s.ms);
       const ResolveStats& rs = frame.resolve;
       row.presortShare =
@@ -113,6 +128,9 @@ std::vector<BenchRow> measureSharedCapture(Backend& backend, const Scene& scene,
     // RBS-G left the lists sorted: the next technique must see them as captured.
     if (inPlace) backend.capture(scene, view, o, frame);
     finishRow(row, captures, resolves, stageTimes, dc);
+    // The timed shared captures' CPU time (RBS-G's own captures are the same capture again).
+    const std::vector<double> shared(captureCpu.begin(), captureCpu.begin() + repeats.repeat);
+    row.cpuMs = util::median(shared) + util::median(resolveCpu);
     rows.push_back(row);
   }
   return rows;

@@ -21,6 +21,9 @@ struct BenchPolicy {
 };
 BenchPolicy benchPolicy(BackendKind kind);
 
+// The process's CPU time so far in ms, every thread, user + system (getrusage).
+double processCpuMs();
+
 struct Repeats {
   int warmup = 1;
   int repeat = 3;

@@ -55,6 +55,16 @@ std::string peerLabel(const PeerMode& p, const std::string& shading) {
   return std::string(p.label) + shadingSuffix(shading);
 }
 
+// A row's T in the peers table, with its CPU time where measured: "4354.5 (CPU 7901)".
+std::string timeCell(const BenchRow& r) {
+  char buf[64];
+  if (r.cpuMs >= 0)
+    std::snprintf(buf, sizeof buf, "%.1f (CPU %.0f)", r.totalMs, r.cpuMs);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f", r.totalMs);
+  return buf;
+}
+
 // An Embree peer's row: frames after warm-up, T each frame's capture and resolve. BuildOnce:
 // first an untimed capture that builds the BVH (or finds this scene's), reported as buildMs.
 BenchRow measureEmbree(const PeerMode& peer, Backend& backend, const PeerView& v,
@@ -67,12 +77,14 @@ BenchRow measureEmbree(const PeerMode& peer, Backend& backend, const PeerView& v
     backend.capture(v.scene, v.view, options, frame);
     row.buildMs = frame.embree ? frame.embree->buildMs : 0.0;
   }
-  std::vector<double> totals, resolves;
+  std::vector<double> totals, resolves, cpu;
   std::map<std::string, std::vector<double>> stages;
   for (int i = 0; i < v.repeats.warmup + v.repeats.repeat; ++i) {
+    const double cpuStart = processCpuMs();
     backend.capture(v.scene, v.view, options, frame);
     backend.resolve(v.scene.background, options, frame);
     if (i < v.repeats.warmup) continue;
+    cpu.push_back(processCpuMs() - cpuStart);
     totals.push_back(frame.captureMs + frame.resolveMs);
     resolves.push_back(frame.resolveMs);
     for (const FrameStage& s : frame.stages)
@@ -81,6 +93,7 @@ BenchRow measureEmbree(const PeerMode& peer, Backend& backend, const PeerView& v
   row.totalMs = util::median(totals);
   row.resolveMs = util::median(resolves);
   row.captureMs = row.totalMs - row.resolveMs;
+  row.cpuMs = util::median(cpu);
   for (const auto& [name, ms] : stages) row.frameStages[name] = util::median(ms);
   row.fragments = frame.lfb.fragments;
   row.peak = frame.resolve.peak;
@@ -335,8 +348,8 @@ std::string peersTable(const std::vector<BenchRow>& rows, const std::vector<std:
       }
     if (shading.empty())
       md << "\nPeers: deepimage's fastest exact technique against each peer (peer T / "
-            "fastest T: how many times faster deepimage is), each side with the views' "
-            "shading\n";
+            "fastest T: how many times faster deepimage is; in brackets the process's CPU "
+            "time, every thread, and its ratio), each side with the views' shading\n";
     else
       md << "\nVisibility only: the same, with constant-colour shading (--shading constant) on "
             "both sides\n";
@@ -364,8 +377,7 @@ std::string peersTable(const std::vector<BenchRow>& rows, const std::vector<std:
       bool anyPeer = false;
       for (const PeerMode* p : peers) anyPeer = anyPeer || find(peerLabel(*p, shading), c);
       if (!best || !anyPeer) continue;
-      std::snprintf(buf, sizeof buf, " %.1f |", best->totalMs);
-      md << "| " << c << " | " << rowLabel(*best) << " |" << buf;
+      md << "| " << c << " | " << rowLabel(*best) << " | " << timeCell(*best) << " |";
       for (const PeerMode* p : peers) {
         const BenchRow* e = find(peerLabel(*p, shading), c);
         const bool build = p->run == PeerRun::BuildOnce;
@@ -379,8 +391,13 @@ std::string peersTable(const std::vector<BenchRow>& rows, const std::vector<std:
           md << " " << why << " | - |" << (build ? " - |" : "") << " - |";
           continue;
         }
-        std::snprintf(buf, sizeof buf, " %.1f | %.2fx |", e->totalMs, e->totalMs / best->totalMs);
-        md << buf;
+        std::snprintf(buf, sizeof buf, " %.2fx", e->totalMs / best->totalMs);
+        md << " " << timeCell(*e) << " |" << buf;
+        if (e->cpuMs > 0 && best->cpuMs > 0) {
+          std::snprintf(buf, sizeof buf, " (CPU %.2fx)", e->cpuMs / best->cpuMs);
+          md << buf;
+        }
+        md << " |";
         if (build) {
           std::snprintf(buf, sizeof buf, " %.1f |", e->buildMs);
           md << buf;

@@ -16,6 +16,9 @@ struct BenchRow {
   std::string scene, view, layout, technique;
   std::string glResolve;  // GL: the resolve stage, fragment or compute
   double captureMs = 0, resolveMs = 0, totalMs = 0;
+  // The process's CPU time (every thread, user + system) of capture + resolve, medians; -1 where
+  // not measured. On a loaded machine it leaves out the time threads waited for a core.
+  double cpuMs = -1;
   std::map<std::string, double> resolveStages;
   uint64_t fragments = 0;
   uint32_t peak = 0;

@@ -112,8 +112,9 @@ void printFrameReport(const BackendInfo& info, const FrameOptions& options, cons
                 rs.shadeThreadMs * 1e6 / double(rs.shadedFragments));
   if (const auto& s = frame.embree) {
     const double ns = s->shadedHits ? s->shadeMs * s->workers * 1e6 / double(s->shadedHits) : 0.0;
-    std::printf("shading: %s hits, %.2f ns per hit (thread time)\n",
-                withCommas(s->shadedHits).c_str(), ns);
+    const double cpuNs = s->shadedHits ? s->shadeCpuMs * 1e6 / double(s->shadedHits) : 0.0;
+    std::printf("shading: %s hits, %.2f ns per hit (thread time; %.2f ns of CPU time)\n",
+                withCommas(s->shadedHits).c_str(), ns, cpuNs);
     std::printf(
         "static scene (BVH built once, apart): %.1f ms a frame; dynamic (BVH built every "
         "frame): %.1f ms\n",

@@ -56,6 +56,9 @@ struct EmbreeStats {
   double sortMs = 0.0;  // grouping the hits by pixel (and the shared-edge rule), then std::sort
   double compositeMs = 0.0;
   double renderMs = 0.0;
+  // The shade stage's CPU time, every worker's summed (CLOCK_THREAD_CPUTIME_ID): unlike the
+  // stage times, it leaves out time a thread waited for a core on a loaded machine.
+  double shadeCpuMs = 0.0;
   uint64_t triangles = 0;
   uint64_t totalHits = 0;
   // Hits shaded: every hit the filter kept, before duplicates and shared edges are removed.

@@ -29,6 +29,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -52,6 +53,13 @@ constexpr int kTile = 16;
 
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// This thread's CPU time in ms.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
 // A hit as the filter records it, with the tile-local pixel of its ray (the ray's id); the
@@ -351,7 +359,7 @@ struct Worker {
   std::vector<HitRecord> hits;  // grouped by pixel
   std::vector<uint32_t> ends;   // per pixel of the tile: one past its last hit
   std::vector<uint64_t> keys;
-  double traceMs = 0.0, shadeMs = 0.0, sortMs = 0.0, compositeMs = 0.0;
+  double traceMs = 0.0, shadeMs = 0.0, sortMs = 0.0, compositeMs = 0.0, shadeCpuMs = 0.0;
   uint64_t totalHits = 0;
   uint32_t maxHits = 0;
 };
@@ -830,7 +838,9 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
             w.traceMs += msSince(t);
 
             t = Clock::now();
+            const double cpu = threadCpuMs();
             shadeTileHits(shading, w, x0, y0, tw, y1 - y0);
+            w.shadeCpuMs += threadCpuMs() - cpu;
             w.shadeMs += msSince(t);
 
             // Each pixel's hits together (a counting sort by pixel), the clean-ups that need a
@@ -904,6 +914,7 @@ EmbreeResult EmbreeScene::Impl::render(const View& view, const EmbreeOptions& op
   for (const Worker& w : workers) {
     s.traceMs += w.traceMs;
     s.shadeMs += w.shadeMs;
+    s.shadeCpuMs += w.shadeCpuMs;
     s.sortMs += w.sortMs;
     s.compositeMs += w.compositeMs;
     s.totalHits += w.totalHits;
