@@ -1,7 +1,8 @@
 #include "BenchMeasure.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
-#include <array>
 #include <cstdio>
 
 #include "deepimage/DepthComplexity.h"
@@ -11,17 +12,6 @@
 
 namespace deepimage::cli {
 namespace {
-
-// The peers bench knows, one line each (in the order their rows and columns appear).
-constexpr std::array kPeerModes{
-    PeerMode{"EMBREE", BackendKind::Embree,
-             "the Embree peer, every hit of one ray per pixel; T = BVH build + trace + shade + "
-             "sort + composite, R = sort + composite",
-             "the Embree peer", nullptr},
-};
-
-// Peers agree with the reference to within this per channel (they cannot to the bit).
-constexpr float kPeerTolerance = 2.0f / 255.0f;
 
 // The capture's stages a frame pays (transfers apart), into a Table 3.1 column.
 void recordCapture(LfbColumn& column, const Frame& frame) {
@@ -60,8 +50,11 @@ const ColumnStage* LfbColumn::find(const std::string& name) const {
   return nullptr;
 }
 
-std::span<const PeerMode> peerModes() {
-  return kPeerModes;
+double processCpuMs() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto ms = [](const timeval& t) { return double(t.tv_sec) * 1e3 + double(t.tv_usec) * 1e-3; };
+  return ms(u.ru_utime) + ms(u.ru_stime);
 }
 
 BenchPolicy benchPolicy(BackendKind kind) {
@@ -89,14 +82,17 @@ std::vector<BenchRow> measureSharedCapture(Backend& backend, const Scene& scene,
   FrameOptions o = options;
   o.readCounts = false;
   Frame frame;  // its image is kept across runs, as a renderer keeps its framebuffer
-  std::vector<double> captures;
+  std::vector<double> captures, captureCpu;
   auto capture = [&](bool counts) {
     o.readCounts = counts;
+    const double cpu = processCpuMs();
     backend.capture(scene, view, o, frame);
+    captureCpu.push_back(processCpuMs() - cpu);
     captures.push_back(frame.captureMs);
   };
   for (int i = 0; i < repeats.warmup; ++i) capture(false);
   captures.clear();
+  captureCpu.clear();
   for (int i = 0; i < repeats.repeat; ++i) capture(i + 1 == repeats.repeat);
   reference.counts = std::move(frame.counts);
   o.readCounts = false;
@@ -112,15 +108,18 @@ std::vector<BenchRow> measureSharedCapture(Backend& backend, const Scene& scene,
     const bool inPlace = t.sort == SortKind::RegisterBlockGlobal;
     o.resolve = ResolveOptions{};
     o.resolve.technique = t;
-    std::vector<double> resolves;
+    std::vector<double> resolves, resolveCpu;
     std::map<std::string, std::vector<double>> stageTimes;
     BenchRow row{names.scene, names.view, names.layout, t.name()};
     for (int i = 0; i < repeats.warmup + repeats.repeat; ++i) {
       if (inPlace) capture(false);  // RBS-G sorted the last capture in place
+      const double cpu = processCpuMs();
       backend.resolve(scene.background, o, frame);
+      resolveCpu.push_back(processCpuMs() - cpu);
       row.exact = row.exact && frame.image.pixels == reference.image.pixels;
       if (i < repeats.warmup) continue;
       resolves.push_back(frame.resolveMs);
+      if (i == repeats.warmup) resolveCpu.erase(resolveCpu.begin(), resolveCpu.end() - 1);
       for (const StageTime& s : frame.resolve.stages) stageTimes[s.stage].push_back(s.ms);
       const ResolveStats& rs = frame.resolve;
       row.presortShare =
@@ -129,6 +128,9 @@ std::vector<BenchRow> measureSharedCapture(Backend& backend, const Scene& scene,
     // RBS-G left the lists sorted: the next technique must see them as captured.
     if (inPlace) backend.capture(scene, view, o, frame);
     finishRow(row, captures, resolves, stageTimes, dc);
+    // The timed shared captures' CPU time (RBS-G's own captures are the same capture again).
+    const std::vector<double> shared(captureCpu.begin(), captureCpu.begin() + repeats.repeat);
+    row.cpuMs = util::median(shared) + util::median(resolveCpu);
     rows.push_back(row);
   }
   return rows;
@@ -179,30 +181,6 @@ std::vector<BenchRow> measureFrames(Backend& backend, const Scene& scene, const 
       rows.push_back(row);
     }
   return rows;
-}
-
-BenchRow measurePeer(const PeerMode& peer, Backend& backend, const Scene& scene, const View& view,
-                     FrameOptions options, const Repeats& repeats, const RowNames& names,
-                     const Image& reference) {
-  if (peer.configure) peer.configure(options);
-  options.readCounts = false;
-  std::vector<double> totals, resolves;
-  Frame frame;
-  for (int i = 0; i < repeats.warmup + repeats.repeat; ++i) {
-    backend.capture(scene, view, options, frame);
-    backend.resolve(scene.background, options, frame);
-    if (i < repeats.warmup) continue;
-    totals.push_back(frame.captureMs + frame.resolveMs);
-    resolves.push_back(frame.resolveMs);
-  }
-  BenchRow row{names.scene, names.view, names.layout, peer.label};
-  row.totalMs = util::median(totals);
-  row.resolveMs = util::median(resolves);
-  row.captureMs = row.totalMs - row.resolveMs;
-  row.fragments = frame.lfb.fragments;
-  row.peak = frame.resolve.peak;
-  row.agreement = util::pixelAgreement(reference, frame.image, kPeerTolerance).withinShare();
-  return row;
 }
 
 LfbColumn measureLfbColumn(Backend& backend, const Scene& scene, const View& view,
