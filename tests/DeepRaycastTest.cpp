@@ -49,7 +49,8 @@ struct PlaneDeep {
       for (int x = 0; x < kSize; ++x) {
         const float xWorld = camera.pixelCentre(x, y, 1.0f).x;
         for (size_t i = 0; i < zWorld.size(); ++i) {
-          frags.push_back({packSrgb8Alpha8(colourOf(x, y, int(i))), 10.0f - zWorld[i] - slope * xWorld});
+          frags.push_back(
+              {packSrgb8Alpha8(colourOf(x, y, int(i))), 10.0f - zWorld[i] - slope * xWorld});
           geometry.push_back({encodeOctahedral(glm::normalize(glm::vec3(-slope, 0, 1)))});
         }
         offsets.push_back(frags.size());
@@ -80,6 +81,47 @@ TEST(DeepRaycast, TheCaptureCameraGivesBackTheFragments) {
             compositeOver(d.image.pixel(size_t(y) * kSize + size_t(x)), glm::vec4(0.0f));
         const glm::vec4 got = img.at(x, y);
         for (int c = 0; c < 4; ++c) ASSERT_NEAR(got[c], want[c], 1e-5f) << x << "," << y;
+      }
+  }
+}
+
+// A transparent square over an opaque plane, the square in pixels 10 to 29 only. Its first
+// and last columns and rows are corners of primitives on one side only (the tiles on the other
+// hold pairs), so a ray walking the tile on one side of its wall lost them; and each inner
+// fragment is the corner of four patches, which must count once.
+TEST(DeepRaycast, TheCaptureCameraMeetsEveryCornerOnce) {
+  // The square 8 units in front of the plane: too far to connect to it across its edges.
+  const PlaneDeep planes({0.0f, 8.0f}, [](int x, int y, int i) {
+    return i == 0 ? glm::vec4(0.9f, 0.1f, 0.2f, 0.5f) : gradient({x, y});
+  });
+  std::vector<uint64_t> offsets{0};
+  std::vector<Fragment> frags;
+  std::vector<FragmentGeometry> geometry;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      const size_t p = size_t(y) * kSize + size_t(x);
+      for (uint64_t f = planes.image.offsets()[p]; f < planes.image.offsets()[p + 1]; ++f) {
+        const bool square = x >= 10 && x < 30 && y >= 10 && y < 30;
+        if (f == planes.image.offsets()[p] && !square) continue;
+        frags.push_back(planes.image.fragments()[f]);
+        geometry.push_back(planes.geometry[f]);
+      }
+      offsets.push_back(frags.size());
+    }
+  const DeepImage image(kSize, kSize, std::move(offsets), std::move(frags));
+  for (bool leap : {true, false}) {
+    RaycastOptions o;
+    o.spaceLeaping = leap;
+    const DeepRaycaster raycaster({image, geometry, planes.camera}, o);
+    EXPECT_EQ(raycaster.setupStats().lostPixels, 0u);
+    const Image img = raycaster.render(planes.worldToCapture, captureCamera(), kSize, kSize);
+    for (int y = 0; y < kSize; ++y)
+      for (int x = 0; x < kSize; ++x) {
+        const glm::vec4 want =
+            compositeOver(image.pixel(size_t(y) * kSize + size_t(x)), glm::vec4(0.0f));
+        const glm::vec4 got = img.at(x, y);
+        for (int c = 0; c < 4; ++c)
+          ASSERT_NEAR(got[c], want[c], 1e-5f) << x << "," << y << " leaping " << leap;
       }
   }
 }

@@ -60,11 +60,11 @@ TEST(Reproject, TheCaptureCameraGivesBackTheResolvedToriOnConnectedPixels) {
     const Image got = raycaster.render(c.worldToCapture(), view.camera, 128, 128);
     const Match m = matchConnected(got, want, raycaster.lostPixelMask(), c.image);
     EXPECT_GT(m.compared, 4000u);
-    // The target is 99%; the raycaster reaches 88% (orthographic) and 84% (perspective):
-    // the misses are one layer short in pixels of four fragments (docs/CONNECTIVITY.md). With
-    // the primitives' edges open, rays through pixel centres missed at corners: 65% and 38%.
-    const double floor = projection == Projection::Orthographic ? 0.86 : 0.82;
-    EXPECT_GE(m.share(), floor) << m.within << " of " << m.compared;
+    // The target: 99% (99.4% orthographic, 99.3% perspective). Rays from the capture
+    // camera run along tile walls and meet each fragment at the corner of up to four
+    // primitives: walking one tile lost layers (88% and 84%), counting every corner would
+    // count a layer up to four times (docs/CONNECTIVITY.md).
+    EXPECT_GE(m.share(), 0.99) << m.within << " of " << m.compared;
     EXPECT_LT(raycaster.setupStats().lostPixelShare(), 0.02);
   }
 }

@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <iterator>
@@ -10,6 +11,7 @@
 #include <optional>
 
 #include "deepimage/Composite.h"
+#include "deepimage/Error.h"
 #include "sampling/SpaceLeaping.h"
 
 namespace deepimage::sampling {
@@ -22,16 +24,44 @@ struct Primitive {
   // corners in group (ring) order.
   glm::vec3 corner[4];
   uint32_t rgba[4];          // straight RGBA8, the fragments' own: unpacked at a hit
-  uint64_t id;               // the smallest member fragment: one primitive, one id
+  uint32_t fragment[4];      // the corners' fragments: a hit on a corner or edge is theirs
   float depthMin, depthMax;  // over the corners: the primitive lies in their convex hull
 };
-static_assert(sizeof(Primitive) <= 88);
+static_assert(sizeof(Primitive) <= 96);
+
+// What a hit met of the capture's surface: a corner (one fragment), an edge (two) or a
+// primitive's inside. Up to four primitives of neighbouring tiles share a fragment and two an
+// edge; a ray through a capture pixel centre meets the fragment at a corner of each, and the
+// surface point counts once (composite()).
+struct SurfacePoint {
+  enum class Kind : uint8_t { Corner, Edge, Inside };
+  Kind kind;
+  uint32_t a, b;  // the fragment(s), a <= b; the primitive's index for Inside
+  bool operator==(const SurfacePoint&) const = default;
+  bool operator<(const SurfacePoint& o) const {
+    return kind != o.kind ? kind < o.kind : (a != o.a ? a < o.a : b < o.b);
+  }
+};
 
 struct Hit {
   float t;
   glm::vec4 colour;
-  uint64_t id;
+  SurfacePoint point;
 };
+
+// Weights this small are rounding (the edges are closed by 1e-5): the hit is on a corner or an
+// edge.
+SurfacePoint surfacePoint(const Primitive& p, uint32_t index, const std::array<float, 4>& w,
+                          int corners) {
+  constexpr float kZero = 2e-4f;
+  uint32_t on[4];
+  int n = 0;
+  for (int i = 0; i < corners; ++i)
+    if (std::abs(w[size_t(i)]) > kZero) on[n++] = p.fragment[i];
+  if (n == 1) return {SurfacePoint::Kind::Corner, on[0], on[0]};
+  if (n == 2) return {SurfacePoint::Kind::Edge, std::min(on[0], on[1]), std::max(on[0], on[1])};
+  return {SurfacePoint::Kind::Inside, index, index};
+}
 
 // The primitives of every overlapping tile, laid out flat in tile order, with each tile's and
 // each primitive's depth bounds apart from the primitives: a ray's step through a tile reads
@@ -63,12 +93,12 @@ glm::vec2 tilePrimitives(const GeometricDeepImage& deep, const Connectivity& c, 
         std::atomic_ref<uint8_t>(connected[grp.fragment[m]]).store(1, std::memory_order_relaxed);
     if (grp.size < 3) continue;
     Primitive p{};
-    p.id = *std::min_element(grp.fragment, grp.fragment + grp.size);
     auto set = [&](int corner, int member) {
       const uint64_t f = grp.fragment[member];
       const int s = grp.slot[member];
       p.corner[corner] = deep.position(f, x0 + kSlotDx[s], y0 + kSlotDy[s]);
       p.rgba[corner] = frags[f].rgba;
+      p.fragment[corner] = uint32_t(f);  // the constructor refuses more than 2^32 fragments
     };
     if (grp.kind == FragmentGroup::Kind::Silhouette) {
       p.kind = Primitive::Kind::Quad;
@@ -143,7 +173,8 @@ TilePrimitives buildPrimitives(const GeometricDeepImage& deep, const Connectivit
 }
 
 // Straight colour at the hit: the corners' colours by the hit's weights.
-void intersect(const Primitive& p, const Ray& ray, float t0, float t1, std::vector<Hit>& hits) {
+void intersect(const Primitive& p, uint32_t index, const Ray& ray, float t0, float t1,
+               std::vector<Hit>& hits) {
   switch (p.kind) {
     case Primitive::Kind::Triangle:
     case Primitive::Kind::Quad: {
@@ -153,7 +184,8 @@ void intersect(const Primitive& p, const Ray& ray, float t0, float t1, std::vect
       if (!h) return;
       glm::vec4 c(0.0f);
       for (int i = 0; i < 4; ++i) c += h->weights[size_t(i)] * unpackSrgb8Alpha8(p.rgba[i]);
-      hits.push_back({h->t, c, p.id});
+      const int corners = p.kind == Primitive::Kind::Triangle ? 3 : 4;
+      hits.push_back({h->t, c, surfacePoint(p, index, h->weights, corners)});
       return;
     }
     case Primitive::Kind::Patch: {
@@ -163,19 +195,31 @@ void intersect(const Primitive& p, const Ray& ray, float t0, float t1, std::vect
       const auto w = bilinearWeights(h->u, h->v);
       glm::vec4 c(0.0f);
       for (int i = 0; i < 4; ++i) c += w[size_t(i)] * unpackSrgb8Alpha8(p.rgba[i]);
-      hits.push_back({h->t, c, p.id});
+      hits.push_back({h->t, c, surfacePoint(p, index, w, 4)});
       return;
     }
   }
 }
 
 glm::vec4 composite(std::vector<Hit>& hits, glm::vec4 background) {
-  std::sort(hits.begin(), hits.end(),
-            [](const Hit& a, const Hit& b) { return a.t < b.t || (a.t == b.t && a.id < b.id); });
-  // A primitive met twice (at a tile wall, where walks overlap by a hair) counts once.
-  hits.erase(std::unique(hits.begin(), hits.end(),
-                         [](const Hit& a, const Hit& b) { return a.id == b.id; }),
-             hits.end());
+  std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
+    return a.t < b.t || (a.t == b.t && a.point < b.point);
+  });
+  // A surface point met twice counts once: a primitive met again where walks overlap by a
+  // hair, or a fragment (an edge) met as the corner of several primitives. Their parameters
+  // differ by rounding only; another surface met that close keeps its hit.
+  size_t kept = 0;
+  for (size_t i = 0; i < hits.size(); ++i) {
+    const float window = 1e-4f * std::max(1.0f, std::abs(hits[i].t));
+    bool seen = false;
+    for (size_t j = kept; j-- > 0 && hits[i].t - hits[j].t <= window;)
+      if (hits[j].point == hits[i].point) {
+        seen = true;
+        break;
+      }
+    if (!seen) hits[kept++] = hits[i];
+  }
+  hits.resize(kept);
   glm::vec3 colour(0.0f);
   float visibility = 1.0f;
   for (const Hit& h : hits) {
@@ -241,6 +285,9 @@ DeepRaycaster::DeepRaycaster(const GeometricDeepImage& deep, const RaycastOption
     dMax = std::max(dMax, f.depth);
   }
   if (frags.empty() || image.width() < 2 || image.height() < 2) return;
+  if (frags.size() > std::numeric_limits<uint32_t>::max())
+    throw Error("raycasting a deep image: " + std::to_string(frags.size()) +
+                " fragments, more than the 2^32 a primitive's corners can name");
   m->empty = false;
   // A margin so surfaces at the extremes are inside the clipped volume.
   const float margin = 1e-3f * std::max(dMax - dMin, 1.0f);
@@ -321,24 +368,31 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
         // Each fragment a quad across its pixel at its depth: the plane -z = depth, inside the
         // pixel's prism.
         const TraversalGrid pixels{0.0f, 0, image.width() - 1, image.height() - 1};
-        traverseCells(walls, pixels, ray, 0.0f, 1e30f, dMin, dMax,
-                      [&](int ix, int iy, float t0, float t1) {
-                        ++rowTiles;
-                        const size_t p = size_t(iy) * size_t(image.width()) + size_t(ix);
-                        for (uint64_t f = image.offsets()[p]; f < image.offsets()[p + 1]; ++f) {
-                          const float t = PrismWalls::depth(frags[f].depth).at(ray);
-                          if (t >= t0 && t < t1)
-                            hits.push_back({t, unpackSrgb8Alpha8(frags[f].rgba), f});
-                        }
-                        return true;
-                      });
+        traverseCells(
+            walls, pixels, ray, 0.0f, 1e30f, dMin, dMax, [&](int ix, int iy, float t0, float t1) {
+              ++rowTiles;
+              const size_t p = size_t(iy) * size_t(image.width()) + size_t(ix);
+              for (uint64_t f = image.offsets()[p]; f < image.offsets()[p + 1]; ++f) {
+                const float t = PrismWalls::depth(frags[f].depth).at(ray);
+                if (t >= t0 && t < t1)
+                  hits.push_back({t,
+                                  unpackSrgb8Alpha8(frags[f].rgba),
+                                  {SurfacePoint::Kind::Corner, uint32_t(f), uint32_t(f)}});
+              }
+              return true;
+            });
       } else {
         const TraversalGrid between{0.5f, 0, image.width() - 2, image.height() - 2};
+        // A ray along a wall between tiles (every ray from the capture camera runs along two:
+        // through a pixel centre, down the prism's axis) meets the primitives of the tiles on
+        // both sides, while the walk visits one: each step then visits both. -1: not along one.
+        int wallX = -1, wallY = -1;
         auto visitTile = [&](int ix, int iy, float t0, float t1) {
           ++rowTiles;
-          const size_t t = size_t(iy) * size_t(tilesX) + size_t(ix);
-          const TileIndex& tile = tiles.tiles[t];
-          if (tile.first == tile.last) return true;
+          const int x0 = wallX < 0 ? ix : std::max(wallX - 1, 0);
+          const int x1 = wallX < 0 ? ix : std::min(wallX, tilesX - 1);
+          const int y0 = wallY < 0 ? iy : std::max(wallY - 1, 0);
+          const int y1 = wallY < 0 ? iy : std::min(wallY, image.height() - 2);
           const float slack = 1e-5f * std::max(1.0f, t1);
           const float ta = t0 - slack, tb = t1 + slack;
           // The depths the ray spans in this step, widened by far more than any rounding of a
@@ -347,18 +401,32 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
           const float db = -(ray.origin.z + tb * ray.direction.z);
           const float pad = 1e-4f * (1.0f + std::max(std::abs(da), std::abs(db)));
           const float lo = std::min(da, db) - pad, hi = std::max(da, db) + pad;
-          if (tile.depthRange.y < lo || tile.depthRange.x > hi) return true;
-          for (uint32_t i = tile.first; i < tile.last; ++i) {
-            const glm::vec2 range = tiles.depthRange[i];
-            if (range.y < lo || range.x > hi) continue;
-            const Primitive& p = tiles.primitives[i];
-            intersect(p, ray, ta, tb, hits);
-          }
+          for (int ty = y0; ty <= y1; ++ty)
+            for (int tx = x0; tx <= x1; ++tx) {
+              const TileIndex& tile = tiles.tiles[size_t(ty) * size_t(tilesX) + size_t(tx)];
+              if (tile.first == tile.last || tile.depthRange.y < lo || tile.depthRange.x > hi)
+                continue;
+              for (uint32_t i = tile.first; i < tile.last; ++i) {
+                const glm::vec2 range = tiles.depthRange[i];
+                if (range.y < lo || range.x > hi) continue;
+                intersect(tiles.primitives[i], i, ray, ta, tb, hits);
+              }
+            }
           return true;
         };
+        // Clipped a hair outside the outer pixel centres, where rays along the image's edge run.
+        constexpr float kAlong = 1e-3f;  // in pixels
         float t0 = 0.0f, t1 = 1e30f;
-        if (clipToPrisms(walls, 0.5f, float(image.width()) - 0.5f, 0.5f,
-                         float(image.height()) - 0.5f, dMin, dMax, ray, t0, t1)) {
+        if (clipToPrisms(walls, 0.5f - kAlong, float(image.width()) - 0.5f + kAlong, 0.5f - kAlong,
+                         float(image.height()) - 0.5f + kAlong, dMin, dMax, ray, t0, t1)) {
+          const glm::vec2 start = walls.imagePosition(ray.origin + t0 * ray.direction) - 0.5f;
+          const glm::vec2 stop = walls.imagePosition(ray.origin + t1 * ray.direction) - 0.5f;
+          auto wallAlong = [&](float a, float b) {
+            const float w = std::round(a);
+            return std::abs(b - a) <= kAlong && std::abs(a - w) <= kAlong ? int(w) : -1;
+          };
+          wallX = wallAlong(start.x, stop.x);
+          wallY = wallAlong(start.y, stop.y);
           if (!grid) {
             traverseClipped(walls, between, ray, t0, t1, visitTile);
           } else {

@@ -11,13 +11,19 @@ std::optional<PrimitiveHit> intersectTriangle(const Ray& ray, const glm::vec3& a
   const glm::vec3 e1 = b - a, e2 = c - a;
   const glm::vec3 p = glm::cross(ray.direction, e2);
   const float det = glm::dot(e1, p);
-  if (std::abs(det) < 1e-12f) return std::nullopt;  // parallel to the plane (or degenerate)
+  // det is |direction| |e1 x e2| times the cosine of the angle between the ray and the plane's
+  // normal. Grazing rays (under 1e-4: 0.006 degrees) miss: a ray from the capture camera runs
+  // along a silhouette quad's side (front and back fragment of one pixel), in its plane up
+  // to rounding, where a hit would be noise.
+  const glm::vec3 n = glm::cross(e1, e2);
+  if (det * det <= 1e-8f * glm::dot(n, n) * glm::dot(ray.direction, ray.direction) || det == 0.0f)
+    return std::nullopt;
   const float inv = 1.0f / det;
   const glm::vec3 s = ray.origin - a;
   const float u = glm::dot(s, p) * inv;
   // Edges closed by a hair: a ray through a capture pixel centre meets its fragment exactly at
   // a corner, where rounding alone would otherwise miss every primitive of the tile.
-  constexpr float kEdge = 1e-5f;
+  constexpr float kEdge = 1e-4f;
   if (u < -kEdge || u > 1.0f + kEdge) return std::nullopt;
   const glm::vec3 q = glm::cross(s, e1);
   const float v = glm::dot(ray.direction, q) * inv;
@@ -86,7 +92,7 @@ std::optional<PatchHit> intersectBilinearPatch(const Ray& ray, const glm::vec3& 
   const int n = solveQuadratic(a2 * c1 - a1 * c2, a2 * d1 - a1 * d2 + b2 * c1 - b1 * c2,
                                b2 * d1 - b1 * d2, roots);
   std::optional<PatchHit> best;
-  constexpr double kEps = 1e-5;  // closed by a hair, as the triangle's edges
+  constexpr double kEps = 1e-4;  // closed by a hair, as the triangle's edges
   for (int r = 0; r < n; ++r) {
     const double v = roots[r];
     if (v < -kEps || v > 1.0 + kEps) continue;
