@@ -32,6 +32,7 @@ add_executable(deepimage_tests
   EmbreeShadingTest.cpp
   GlTestSupport.cpp
   GlBackendTest.cpp
+  GlGeometryCaptureTest.cpp
   GlShaderTest.cpp
   GlCliTest.cpp
   LayoutMemoryTest.cpp

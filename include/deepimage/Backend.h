@@ -142,7 +142,7 @@ class Backend {
   virtual DeepImage readDeepImage(const FrameOptions& options) = 0;
   // The same with each fragment's eye-space normal (octahedral) in `normals`, parallel to the
   // fragments, when the capture kept them (FrameOptions::captureGeometry on a backend that
-  // captures geometry: the CPU's); otherwise `normals` is left empty.
+  // captures geometry: the CPU's and GL's); otherwise `normals` is left empty.
   virtual DeepImage readGeometricDeepImage(const FrameOptions& options,
                                            std::vector<uint32_t>& normals) {
     normals.clear();

@@ -44,6 +44,9 @@ struct GlRenderOptions {
   // A real-time frame needs none: the resolve takes a summary the GPU reduces (peak, totals,
   // BMA's intervals), and PRESORT sizes its templates on the GPU too.
   bool readCounts = true;
+  // Keep each fragment's eye-space normal (octahedral) beside it for readGeometricDeepImage:
+  // with exactInterpolation the CPU's bits. Off, the capture shaders are the ones without it.
+  bool captureGeometry = false;
 };
 
 struct GlFrame {
@@ -80,6 +83,10 @@ class GlRenderer {
   // Every fragment of the last capture, read back from the GPU in the layout's storage order
   // (before any RBS-G resolve sorts them in place).
   DeepImage readDeepImage(const GlRenderOptions& options, const GlFrame& frame);
+  // The same, and each fragment's normal (octahedral, parallel to fragments()) into normals
+  // when the last capture kept them (captureGeometry); otherwise normals is left empty.
+  DeepImage readDeepImage(const GlRenderOptions& options, const GlFrame& frame,
+                          std::vector<uint32_t>& normals);
 
   // Compiles every program the CLI can select for this layout, technique and size class
   // (BASE with MAX_FRAGS up to maxFrags, BMA intervals up to it), for both resolve stages;

@@ -68,6 +68,9 @@ class GlBackend final : public Backend {
   DeepImage readDeepImage(const FrameOptions& o) override {
     return mRenderer->readDeepImage(glOptions(o), mFrame);
   }
+  DeepImage readGeometricDeepImage(const FrameOptions& o, std::vector<uint32_t>& normals) override {
+    return mRenderer->readDeepImage(glOptions(o), mFrame, normals);
+  }
 
  private:
   static GlRenderOptions glOptions(const FrameOptions& o) {
@@ -80,7 +83,8 @@ class GlBackend final : public Backend {
                            .resolve = o.resolve,
                            .exactInterpolation = o.glExactInterpolation,
                            .resolveStage = o.glResolve,
-                           .readCounts = o.readCounts};
+                           .readCounts = o.readCounts,
+                           .captureGeometry = o.captureGeometry};
   }
 
   std::unique_ptr<GlRenderer> mRenderer;

@@ -9,6 +9,7 @@ set(DEEPIMAGE_GL_SHADERS
     dispatch.glsl
     lfb.glsl
     shading.glsl
+    octahedral.glsl
     composite.glsl
     capture.vert
     capture.geom

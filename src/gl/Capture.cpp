@@ -2,6 +2,8 @@
 // on the GPU and an exact allocation before the main render; the linked layouts allocate from
 // a prediction and render again when it was short, as on the CPU. The counts are then
 // summarised on the GPU for the stats and the resolve.
+#include <glm/gtc/type_ptr.hpp>
+
 #include "gl/GlRendererImpl.h"
 #include "lfb/LfbBase.h"
 
@@ -16,6 +18,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   stats.layout = layout;
   // Until this capture completes, the LFB on the GPU is no frame's.
   capturedWidth = capturedHeight = 0;
+  capturedGeometry = false;
   if (layout == LfbLayout::BruteForce && (lo.bruteForceLayers == 0 || lo.bruteForceLayers > 4096))
     throw Error("brute force LFB layers must be between 1 and 4096, not " +
                 std::to_string(lo.bruteForceLayers));
@@ -139,6 +142,7 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
   capturedWidth = w;
   capturedHeight = h;
   capturedLayout = layout;
+  capturedGeometry = o.captureGeometry;
   const uint64_t stored = gl::wide(captured.stored);
   const uint64_t dropped = gl::wide(captured.counted) - stored;
   stats.fragments = stored;
@@ -170,8 +174,18 @@ void GlRenderer::Impl::capture(const Scene& s, const View& view, const GlRenderO
 
 void GlRenderer::Impl::captureRender(const Scene& s, const View& view, const GlRenderOptions& o,
                                      int pass, std::vector<StageTime>& stages, const char* stage) {
-  const GLuint program = captureProgram(o.layout, o.lfb, o.shading, pass, o.exactInterpolation);
+  const bool geometry = o.captureGeometry && pass == 1;
+  const GLuint program =
+      captureProgram(o.layout, o.lfb, o.shading, pass, o.exactInterpolation, geometry);
   setLfbUniforms(program, o.width, o.height, capacity);
+  if (geometry) {
+    // A normal per fragment slot, at the slot's index: as many as the data buffer holds.
+    normals.ensure(data.bytes / 2);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_LFB_NORMALS, normals.id);
+    const glm::mat3 eyeRotation(view.camera.viewMatrix());  // the CPU rasterizer's
+    glProgramUniformMatrix3fv(program, glGetUniformLocation(program, "uEyeRotation"), 1, GL_FALSE,
+                              glm::value_ptr(eyeRotation));
+  }
   timer->begin(stages, stage);
   if (pass == 1 && gl::twoPass(o.layout)) {
     counts.fill(0, gl::countSlotsOf(o.layout, o.width, o.height) * 4);

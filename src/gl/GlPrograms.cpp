@@ -43,7 +43,7 @@ ShaderDefines GlRenderer::Impl::lfbDefines(LfbLayout layout, const LfbOptions& o
 }
 
 GLuint GlRenderer::Impl::captureProgram(LfbLayout layout, const LfbOptions& o, Shading shading,
-                                        int pass, bool exact) {
+                                        int pass, bool exact, bool geometry) {
   ProgramDesc p{"capture.vert", "capture.frag", "", lfbDefines(layout, o)};
   if (exact) p.geometry = "capture.geom";
   p.defines.push_back({"EXACT_RASTER", exact ? "1" : "0"});
@@ -51,6 +51,8 @@ GLuint GlRenderer::Impl::captureProgram(LfbLayout layout, const LfbOptions& o, S
   p.defines.push_back({"SUBPIXEL", std::to_string(raster::kSubPixel)});
   p.defines.push_back({"LFB_PASS", std::to_string(pass)});
   p.defines.push_back({"SHADING", std::to_string(int(shading))});
+  // The pass that stores fragments stores their normals too; a count pass has none to keep.
+  if (geometry && pass == 1) p.defines.push_back({"LFB_GEOMETRY", "1"});
   return programs.get(p);
 }
 

@@ -117,7 +117,14 @@ void GlRenderer::resolve(glm::vec4 background, const GlRenderOptions& o, GlFrame
 }
 
 DeepImage GlRenderer::readDeepImage(const GlRenderOptions& o, const GlFrame& frame) {
+  std::vector<uint32_t> normals;
+  return readDeepImage(o, frame, normals);
+}
+
+DeepImage GlRenderer::readDeepImage(const GlRenderOptions& o, const GlFrame& frame,
+                                    std::vector<uint32_t>& normals) {
   Impl& m = *mImpl;
+  normals.clear();
   m.context.makeCurrent();
   const size_t pixels = size_t(o.width) * size_t(o.height);
   if (m.capturedWidth != o.width || m.capturedHeight != o.height || m.capturedLayout != o.layout)
@@ -133,23 +140,35 @@ DeepImage GlRenderer::readDeepImage(const GlRenderOptions& o, const GlFrame& fra
   }
   if (offsets.back() >= gl::kNull)
     throw Error("GL read-back: too many fragments for 32-bit offsets");
-  gl::Buffer in, out;
+  gl::Buffer in, out, outNormals;
   in.ensure(pixels * 4);
   glNamedBufferSubData(in.id, 0, GLsizeiptr(pixels * 4), offsets32.data());
   out.ensure(offsets.back() * 8);
-  const GLuint program =
-      m.programs.get({"", "", "lfb_export.comp", Impl::lfbDefines(o.layout, o.lfb)});
+  const bool geometry = m.capturedGeometry;
+  gl::ShaderDefines defines = Impl::lfbDefines(o.layout, o.lfb);
+  if (geometry) defines.push_back({"LFB_GEOMETRY", "1"});
+  const GLuint program = m.programs.get({"", "", "lfb_export.comp", defines});
   Impl::setLfbUniforms(program, o.width, o.height, m.capacity);
   glUseProgram(program);
   m.bindLfb();
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_EXPORT_OFFSETS, in.id);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_EXPORT_DATA, out.id);
+  if (geometry) {
+    outNormals.ensure(offsets.back() * 4);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_LFB_NORMALS, m.normals.id);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, BINDING_EXPORT_NORMALS, outNormals.id);
+  }
   glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
   gl::dispatchLinear((pixels + 255) / 256);
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
   std::vector<Fragment> fragments(offsets.back());
   if (!fragments.empty())
     glGetNamedBufferSubData(out.id, 0, GLsizeiptr(fragments.size() * 8), fragments.data());
+  if (geometry) {
+    normals.resize(fragments.size());
+    if (!normals.empty())
+      glGetNamedBufferSubData(outNormals.id, 0, GLsizeiptr(normals.size() * 4), normals.data());
+  }
   return DeepImage(o.width, o.height, std::move(offsets), std::move(fragments));
 }
 

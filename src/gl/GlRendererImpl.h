@@ -89,10 +89,12 @@ struct GlRenderer::Impl {
   gl::Buffer presortOffsets, presortKeys, presortPerm, presortStats;
   gl::Buffer intervalPixels, intervalCursors;  // the compute BMA's pixel lists by interval
   gl::Buffer summary;                          // count_summary.comp's
+  gl::Buffer normals;  // a geometry capture's normal per fragment slot (LFB_GEOMETRY)
   // The last capture: its size and layout (the LFB on the GPU is its), and its counts'
   // summary without a cap.
   int capturedWidth = 0, capturedHeight = 0;
   LfbLayout capturedLayout = LfbLayout::Linearized;
+  bool capturedGeometry = false;  // normals holds the last capture's
   gl::CountSummary captured{};
   // One per level of the recursive prefix sum: 1024^6 elements is beyond any frame.
   std::array<gl::Buffer, 6> scanSums;
@@ -116,7 +118,7 @@ struct GlRenderer::Impl {
   // GlPrograms.cpp
   static gl::ShaderDefines lfbDefines(LfbLayout layout, const LfbOptions& o);
   GLuint captureProgram(LfbLayout layout, const LfbOptions& o, Shading shading, int pass,
-                        bool exact);
+                        bool exact, bool geometry = false);
   // A full-screen fragment shader, or a compute shader over the image (list: over one BMA
   // interval's list of pixels).
   GLuint resolveProgram(LfbLayout layout, const LfbOptions& o, const ResolveOptions& r,

@@ -40,6 +40,10 @@ using uint = std::uint32_t;
 #define BINDING_INTERVAL_PIXELS 13
 #define BINDING_INTERVAL_CURSORS 14
 #define BINDING_COUNT_SUMMARY 15
+// A geometry capture's normal per fragment, at its fragment's index (LFB_GEOMETRY), and
+// lfb_export.comp's copy of them.
+#define BINDING_LFB_NORMALS 16
+#define BINDING_EXPORT_NORMALS 17
 // Other binding points: the one uniform block, atomic counter buffer and image.
 #define BINDING_SRGB_TABLES 0    // uniform block
 #define BINDING_LFB_ALLOCATOR 0  // atomic counter buffer

@@ -5,6 +5,16 @@
 // without fused multiply-adds; divisions in double, which rounds to the same float.
 #include "lfb.glsl"
 #include "shading.glsl"
+#if LFB_GEOMETRY
+#include "octahedral.glsl"
+// The geometry capture's normal, as the CPU rasterizer's: the vertex normals turned into eye
+// space (the view's rotation, glm's mat3 * vec3 order) and interpolated perspective-correct.
+uniform mat3 uEyeRotation;
+vec3 toEye(vec3 n) {
+  precise vec3 r = uEyeRotation[0] * n.x + uEyeRotation[1] * n.y + uEyeRotation[2] * n.z;
+  return r;
+}
+#endif
 
 #if EXACT_RASTER
 flat in ivec3 gX;
@@ -94,6 +104,10 @@ void main() {
   precise vec3 l = b * gInvW * s;
   precise vec2 uv = l.x * gUv0 + l.y * gUv1 + l.z * gUv2;
   precise vec3 normal = l.x * gN0 + l.y * gN1 + l.z * gN2;
+#if LFB_GEOMETRY
+  precise vec3 eyeNormal = l.x * toEye(gN0) + l.y * toEye(gN1) + l.z * toEye(gN2);
+  lfbNormal = encodeOctahedral(eyeNormal);
+#endif
   // Forward differences to the next pixel centre, as the CPU takes them.
   precise vec2 dUvDx = uvAt(edgesAt(px + SUBPIXEL, py)) - uv;
   precise vec2 dUvDy = uvAt(edgesAt(px, py + SUBPIXEL)) - uv;
@@ -102,6 +116,9 @@ void main() {
   vec2 uv = vUv;
   vec3 normal = vNormal;
   vec2 dUvDx = dFdxFine(vUv), dUvDy = -dFdyFine(vUv);  // window y points up here
+#if LFB_GEOMETRY
+  lfbNormal = encodeOctahedral(toEye(vNormal));  // GL's interpolation: not the CPU's bits
+#endif
 #endif
   uint rgba = 0u;
 #if LFB_PASS == 1 || (LFB_LAYOUT != LFB_LINEARIZED && LFB_LAYOUT != LFB_COALESCED)

@@ -21,6 +21,18 @@ layout(std430, binding = BINDING_LFB_DATA) coherent buffer LfbData { uvec2 lfbDa
 layout(std430, binding = BINDING_LFB_OFFSETS) coherent buffer LfbOffsets { uint lfbOffsets[]; };
 layout(std430, binding = BINDING_LFB_NEXT) coherent buffer LfbNext { uint lfbNextPointers[]; };
 layout(std430, binding = BINDING_LFB_LOCKS) coherent buffer LfbLocks { uint lfbLocks[]; };
+#ifndef LFB_GEOMETRY
+#define LFB_GEOMETRY 0
+#endif
+#if LFB_GEOMETRY
+// A geometry capture keeps each fragment's octahedral eye-space normal beside it, at the same
+// index: lfbAdd stores lfbNormal (the capture sets it first), lfbLoadNormal reads it.
+layout(std430, binding = BINDING_LFB_NORMALS) coherent buffer LfbNormals { uint lfbNormals[]; };
+uint lfbNormal = 0u;
+#define LFB_STORE(index, frag) { lfbData[index] = frag; lfbNormals[index] = lfbNormal; }
+#else
+#define LFB_STORE(index, frag) lfbData[index] = frag
+#endif
 #if LFB_LAYOUT == LFB_LINKED_LISTS || LFB_LAYOUT == LFB_LINKED_PAGES
 layout(binding = BINDING_LFB_ALLOCATOR, offset = 0) uniform atomic_uint lfbAllocator;
 #endif
@@ -69,7 +81,7 @@ void lfbAdd(uint pixel, uvec2 frag) {
   atomicAdd(lfbCounts[pixel], 1u);
   uint node = atomicCounterIncrement(lfbAllocator);
   if (node < uLfbCapacity) {
-    lfbData[node] = frag;
+    LFB_STORE(node, frag);
     lfbNextPointers[node] = atomicExchange(lfbOffsets[pixel], node);
   }
 #elif LFB_LAYOUT == LFB_LINKED_PAGES
@@ -81,14 +93,14 @@ void lfbAdd(uint pixel, uvec2 frag) {
   // Count pass, then a prefix sum into offsets, then this fill pass counting again from zero.
   uint i = atomicAdd(lfbCounts[pixel], 1u);
 #if LFB_PASS == 1
-  lfbData[lfbOffsets[pixel] + i] = frag;
+  LFB_STORE(lfbOffsets[pixel] + i, frag);
 #endif
 #elif LFB_LAYOUT == LFB_COALESCED
   // Fragment i of tiled pixel q lives at 32 * blockOffset[q / 32] + q % 32 + 32 * i.
   uint q = lfbTiled(pixel);
   uint i = atomicAdd(lfbCounts[q], 1u);
 #if LFB_PASS == 1
-  lfbData[32u * lfbOffsets[q / 32u] + q % 32u + 32u * i] = frag;
+  LFB_STORE(32u * lfbOffsets[q / 32u] + q % 32u + 32u * i, frag);
 #endif
 #endif
 }
@@ -103,12 +115,12 @@ void lfbLockedAdd(uint pixel, uvec2 frag) {
     // Full layers keep the nearest fragments, as BruteForceLfb does: replace the farthest.
     uint base = pixel * uint(BF_LAYERS);
     if (n < uint(BF_LAYERS)) {
-      lfbData[base + n] = frag;
+      LFB_STORE(base + n, frag);
     } else {
       uint farthest = 0u;
       for (uint i = 1u; i < uint(BF_LAYERS); ++i)
         if (keyLess(lfbData[base + farthest], lfbData[base + i])) farthest = i;
-      if (keyLess(frag, lfbData[base + farthest])) lfbData[base + farthest] = frag;
+      if (keyLess(frag, lfbData[base + farthest])) LFB_STORE(base + farthest, frag);
     }
 #else
     // Pages of PAGE_SIZE: the writer holding the pixel's semaphore links a new page when the
@@ -125,7 +137,7 @@ void lfbLockedAdd(uint pixel, uvec2 frag) {
       }
     }
     uint head = lfbOffsets[pixel];
-    if (head != LFB_NULL) lfbData[head * uint(PAGE_SIZE) + slot] = frag;
+    if (head != LFB_NULL) LFB_STORE(head * uint(PAGE_SIZE) + slot, frag);
 #endif
     lfbCounts[pixel] = n + 1u;
     memoryBarrierBuffer();
@@ -177,6 +189,11 @@ bool lfbValid(LfbIter it) {
 uvec2 lfbLoad(LfbIter it) {
   return lfbData[it.addr];
 }
+#if LFB_GEOMETRY
+uint lfbLoadNormal(LfbIter it) {
+  return lfbNormals[it.addr];
+}
+#endif
 
 void lfbNext(inout LfbIter it) {
   --it.left;

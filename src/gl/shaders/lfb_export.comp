@@ -6,10 +6,18 @@
 layout(local_size_x = 256) in;
 layout(std430, binding = BINDING_EXPORT_OFFSETS) readonly buffer ExportOffsets { uint exportOffsets[]; };
 layout(std430, binding = BINDING_EXPORT_DATA) writeonly buffer ExportData { uvec2 exportData[]; };
+#if LFB_GEOMETRY
+layout(std430, binding = BINDING_EXPORT_NORMALS) writeonly buffer ExportNormals { uint exportNormals[]; };
+#endif
 
 void main() {
   uint pixel = linearInvocation();
   if (pixel >= uLfbSize.x * uLfbSize.y) return;
   uint o = exportOffsets[pixel];
-  for (LfbIter it = lfbBegin(pixel); lfbValid(it); lfbNext(it)) exportData[o++] = lfbLoad(it);
+  for (LfbIter it = lfbBegin(pixel); lfbValid(it); lfbNext(it)) {
+#if LFB_GEOMETRY
+    exportNormals[o] = lfbLoadNormal(it);
+#endif
+    exportData[o++] = lfbLoad(it);
+  }
 }
