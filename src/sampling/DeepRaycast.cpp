@@ -389,10 +389,10 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
         int wallX = -1, wallY = -1;
         auto visitTile = [&](int ix, int iy, float t0, float t1) {
           ++rowTiles;
-          const int x0 = wallX < 0 ? ix : std::max(wallX - 1, 0);
-          const int x1 = wallX < 0 ? ix : std::min(wallX, tilesX - 1);
-          const int y0 = wallY < 0 ? iy : std::max(wallY - 1, 0);
-          const int y1 = wallY < 0 ? iy : std::min(wallY, image.height() - 2);
+          const size_t here = size_t(iy) * size_t(tilesX) + size_t(ix);
+          const bool alongWall = wallX >= 0 || wallY >= 0;
+          // Most steps meet an empty tile: leave before any arithmetic.
+          if (!alongWall && tiles.tiles[here].first == tiles.tiles[here].last) return true;
           const float slack = 1e-5f * std::max(1.0f, t1);
           const float ta = t0 - slack, tb = t1 + slack;
           // The depths the ray spans in this step, widened by far more than any rounding of a
@@ -401,17 +401,25 @@ Image DeepRaycaster::render(const glm::mat4& worldToCapture, const Camera& view,
           const float db = -(ray.origin.z + tb * ray.direction.z);
           const float pad = 1e-4f * (1.0f + std::max(std::abs(da), std::abs(db)));
           const float lo = std::min(da, db) - pad, hi = std::max(da, db) + pad;
-          for (int ty = y0; ty <= y1; ++ty)
-            for (int tx = x0; tx <= x1; ++tx) {
-              const TileIndex& tile = tiles.tiles[size_t(ty) * size_t(tilesX) + size_t(tx)];
-              if (tile.first == tile.last || tile.depthRange.y < lo || tile.depthRange.x > hi)
-                continue;
-              for (uint32_t i = tile.first; i < tile.last; ++i) {
-                const glm::vec2 range = tiles.depthRange[i];
-                if (range.y < lo || range.x > hi) continue;
-                intersect(tiles.primitives[i], i, ray, ta, tb, hits);
-              }
+          auto scan = [&](size_t t) {
+            const TileIndex& tile = tiles.tiles[t];
+            if (tile.first == tile.last || tile.depthRange.y < lo || tile.depthRange.x > hi) return;
+            for (uint32_t i = tile.first; i < tile.last; ++i) {
+              const glm::vec2 range = tiles.depthRange[i];
+              if (range.y < lo || range.x > hi) continue;
+              intersect(tiles.primitives[i], i, ray, ta, tb, hits);
             }
+          };
+          if (!alongWall) {
+            scan(here);
+            return true;
+          }
+          const int x0 = wallX < 0 ? ix : std::max(wallX - 1, 0);
+          const int x1 = wallX < 0 ? ix : std::min(wallX, tilesX - 1);
+          const int y0 = wallY < 0 ? iy : std::max(wallY - 1, 0);
+          const int y1 = wallY < 0 ? iy : std::min(wallY, image.height() - 2);
+          for (int ty = y0; ty <= y1; ++ty)
+            for (int tx = x0; tx <= x1; ++tx) scan(size_t(ty) * size_t(tilesX) + size_t(tx));
           return true;
         };
         // Clipped a hair outside the outer pixel centres, where rays along the image's edge run.
