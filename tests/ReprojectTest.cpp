@@ -98,7 +98,8 @@ TEST(Reproject, TheCliReprojectsADeepFileFromItsCaptureCamera) {
       within += std::max(std::max(d.r, d.g), std::max(d.b, d.a)) <= 2.5f / 255.0f;
     }
   ASSERT_GT(covered, 2000u);
-  EXPECT_GE(double(within) / double(covered), 0.8) << within << " of " << covered;
+  // 99.2% of every covered pixel, lost ones included (80.9% before the corner rules).
+  EXPECT_GE(double(within) / double(covered), 0.98) << within << " of " << covered;
   std::ifstream j(json);
   std::string text((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"lost_pixel_share\""), std::string::npos);
