@@ -35,6 +35,7 @@ add_executable(deepimage_tests
   EmbreePeersTest.cpp
   GlTestSupport.cpp
   GlBackendTest.cpp
+  GlGeometryCaptureTest.cpp
   GlShaderTest.cpp
   GlCliTest.cpp
   LayoutMemoryTest.cpp
