@@ -19,12 +19,7 @@ TEST(DofHfr, InFocusPlaneIsUnchanged) {
   // A textured opaque plane at the focus distance in front of a blurred one: every pixel keeps
   // its own colour (half-float rounding aside) and nothing behind leaks through.
   constexpr int w = 40, h = 28;
-  std::mt19937 rng(7);
-  std::vector<uint32_t> colours(size_t(w * h));
-  for (uint32_t& c : colours) c = (rng() & 0x00ffffffu) | 0xff000000u;
-  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
-    return std::vector<Fragment>{{colours[size_t(y * w + x)], 1.0f}, {0xff00ff00u, 4.0f}};
-  });
+  const auto [colours, deep] = test::focusPlaneOverGreen(w, h);
   const ThinLens lens = dofLensFor(6.0f, 4.0f, h);
   ASSERT_NEAR(lens.cocRadius(1.0f), 0.0f, 1e-6f);
   const Image out = renderHfr(deep, lens);
@@ -41,9 +36,7 @@ TEST(DofHfr, InFocusPlaneIsUnchanged) {
 // A single white point: its light spreads over a disc of the CoC's radius, no wider.
 void expectDiscOfRadius(float radius, float u) {
   constexpr int w = 64, h = 64;
-  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
-    return x == 32 && y == 32 ? std::vector<Fragment>{{0xffffffffu, u}} : std::vector<Fragment>{};
-  });
+  const DeepImage deep = test::brightPoint(w, h, 32, 32, u);
   const ThinLens lens = dofLensFor(radius, u, h);
   ASSERT_NEAR(std::abs(lens.cocRadius(u)), radius, 1e-3f);
   const Image out = renderHfr(deep, lens);
@@ -81,9 +74,7 @@ TEST(DofHfr, SmallDiscsSpanTheCentreLevel) {
 void expectWallKeepsItsColour(float radius) {
   constexpr int w = 48, h = 32;
   const uint32_t colour = 0xff40a0c0u;
-  const DeepImage deep = makeDofDeep(w, h, [&](int, int) {
-    return std::vector<Fragment>{{colour, 2.0f}};
-  });
+  const DeepImage deep = test::constantWall(w, h, colour, 2.0f);
   const Image out = renderHfr(deep, dofLensFor(radius, 2.0f, h));
   const glm::vec4 want = unpackSrgb8Alpha8(colour);
   for (int y = 0; y < h; ++y)

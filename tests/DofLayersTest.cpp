@@ -20,12 +20,7 @@ TEST(DofLayers, InFocusPlaneIsUnchanged) {
   // The interval holding the focus plane is not blurred; the opaque plane hides the blurred
   // interval behind it.
   constexpr int w = 40, h = 28;
-  std::mt19937 rng(7);
-  std::vector<uint32_t> colours(size_t(w * h));
-  for (uint32_t& c : colours) c = (rng() & 0x00ffffffu) | 0xff000000u;
-  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
-    return std::vector<Fragment>{{colours[size_t(y * w + x)], 1.0f}, {0xff00ff00u, 4.0f}};
-  });
+  const auto [colours, deep] = test::focusPlaneOverGreen(w, h);
   LayersStats stats;
   const Image out = renderLayers(deep, dofLensFor(6.0f, 4.0f, h), {}, &stats);
   EXPECT_EQ(stats.layers, 2);  // 28 intervals, two of them holding fragments
@@ -43,9 +38,7 @@ TEST(DofLayers, InFocusPlaneIsUnchanged) {
 TEST(DofLayers, ConstantWallKeepsItsBrightnessToTheEdges) {
   constexpr int w = 48, h = 32;
   const uint32_t colour = 0xff40a0c0u;
-  const DeepImage deep = makeDofDeep(w, h, [&](int, int) {
-    return std::vector<Fragment>{{colour, 2.0f}};
-  });
+  const DeepImage deep = test::constantWall(w, h, colour, 2.0f);
   const glm::vec4 want = unpackSrgb8Alpha8(colour);
   for (float radius : {3.0f, 11.0f}) {
     const Image out = renderLayers(deep, dofLensFor(radius, 2.0f, h));
@@ -59,9 +52,7 @@ TEST(DofLayers, ConstantWallKeepsItsBrightnessToTheEdges) {
 // A single white point becomes a flat disc of its CoC radius holding all its light.
 void expectDiscOfRadius(float radius, float u) {
   constexpr int w = 64, h = 64;
-  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
-    return x == 32 && y == 32 ? std::vector<Fragment>{{0xffffffffu, u}} : std::vector<Fragment>{};
-  });
+  const DeepImage deep = test::brightPoint(w, h, 32, 32, u);
   const Image out = renderLayers(deep, dofLensFor(radius, u, h));
   float farthest = 0.0f, total = 0.0f;
   const float centre = out.at(32, 32).a;

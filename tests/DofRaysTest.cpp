@@ -21,12 +21,7 @@ TEST(DofRays, InFocusPlaneIsUnchanged) {
   // Every ray of a pixel meets the focus plane at that pixel; the opaque plane hides the
   // blurred one behind it.
   constexpr int w = 40, h = 28;
-  std::mt19937 rng(7);
-  std::vector<uint32_t> colours(size_t(w * h));
-  for (uint32_t& c : colours) c = (rng() & 0x00ffffffu) | 0xff000000u;
-  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
-    return std::vector<Fragment>{{colours[size_t(y * w + x)], 1.0f}, {0xff00ff00u, 4.0f}};
-  });
+  const auto [colours, deep] = test::focusPlaneOverGreen(w, h);
   RaysStats stats;
   const Image out = renderRays(deep, dofLensFor(6.0f, 4.0f, h), {}, &stats);
   EXPECT_EQ(stats.rays, uint64_t(w * h * 16));
@@ -44,9 +39,7 @@ TEST(DofRays, InFocusPlaneIsUnchanged) {
 TEST(DofRays, ConstantWallKeepsItsBrightnessToTheEdges) {
   constexpr int w = 48, h = 32;
   const uint32_t colour = 0xff40a0c0u;
-  const DeepImage deep = makeDofDeep(w, h, [&](int, int) {
-    return std::vector<Fragment>{{colour, 2.0f}};
-  });
+  const DeepImage deep = test::constantWall(w, h, colour, 2.0f);
   const glm::vec4 want = unpackSrgb8Alpha8(colour);
   for (float radius : {3.0f, 11.0f}) {
     const Image out = renderRays(deep, dofLensFor(radius, 2.0f, h));
@@ -61,9 +54,7 @@ TEST(DofRays, ConstantWallKeepsItsBrightnessToTheEdges) {
 // light lands within the CoC radius (plus the half-diagonal of a pixel) with all its energy.
 void expectSpreadToRadius(float radius, float u) {
   constexpr int w = 64, h = 64;
-  const DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
-    return x == 32 && y == 32 ? std::vector<Fragment>{{0xffffffffu, u}} : std::vector<Fragment>{};
-  });
+  const DeepImage deep = test::brightPoint(w, h, 32, 32, u);
   RaysOptions options;
   options.rays = 256;  // 16x16 strata: enough rays that the disc is filled, not speckled
   const Image out = renderRays(deep, dofLensFor(radius, u, h), options);

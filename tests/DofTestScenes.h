@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 #include "deepimage/DeepImage.h"
@@ -68,6 +69,34 @@ inline TwoPlaneDistance twoPlaneDistance(const Image& a, const Image& b) {
   std::printf("two planes: mean distance %.5f, %.5f away from the edge\n", out.mean,
               double(out.awayFromEdge));
   return out;
+}
+
+// The in-focus test's scene: an opaque plane of random colours at depth 1 in front of a green
+// one at depth 4; `colours` holds each pixel's front colour (row-major).
+struct FocusPlaneScene {
+  std::vector<uint32_t> colours;
+  DeepImage deep;
+};
+inline FocusPlaneScene focusPlaneOverGreen(int w, int h) {
+  std::mt19937 rng(7);
+  std::vector<uint32_t> colours(size_t(w * h));
+  for (uint32_t& c : colours) c = (rng() & 0x00ffffffu) | 0xff000000u;
+  DeepImage deep = makeDofDeep(w, h, [&](int x, int y) {
+    return std::vector<Fragment>{{colours[size_t(y * w + x)], 1.0f}, {0xff00ff00u, 4.0f}};
+  });
+  return {std::move(colours), std::move(deep)};
+}
+
+// One opaque fragment of `colour` at depth u in every pixel.
+inline DeepImage constantWall(int w, int h, uint32_t colour, float u) {
+  return makeDofDeep(w, h, [&](int, int) { return std::vector<Fragment>{{colour, u}}; });
+}
+
+// A single white fragment at depth u in pixel (x, y), nothing elsewhere.
+inline DeepImage brightPoint(int w, int h, int px, int py, float u) {
+  return makeDofDeep(w, h, [&](int x, int y) {
+    return x == px && y == py ? std::vector<Fragment>{{0xffffffffu, u}} : std::vector<Fragment>{};
+  });
 }
 
 }  // namespace deepimage::test
