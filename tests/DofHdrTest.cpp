@@ -10,6 +10,8 @@
 #include "TestScenes.h"
 #include "deepimage/DofHdr.h"
 #include "deepimage/DofHfr.h"
+#include "deepimage/DofLayers.h"
+#include "deepimage/DofRays.h"
 #include "deepimage/DofReference.h"
 #include "deepimage/Error.h"
 #include "deepimage/SceneLoader.h"
@@ -125,6 +127,39 @@ TEST(DofHdr, HfrCarriesTheLightOfABrightPoint) {
   std::vector<uint32_t> wrong(2, 0);
   o.hdr = wrong;
   EXPECT_THROW(renderHfr(deep, lens, o), Error);
+}
+
+// The same point through Rays and Layers: the stream reaches their depth-peeled layers.
+TEST(DofHdr, RaysAndLayersCarryTheLightOfABrightPoint) {
+  constexpr int w = 48, h = 48;
+  std::vector<uint64_t> offsets(w * h + 1, 0);
+  for (size_t p = 0; p < offsets.size(); ++p) offsets[p] = p > size_t(24 * w + 24) ? 1 : 0;
+  const DeepImage deep(w, h, offsets, {Fragment{0xffffffffu, 3.0f}});
+  const std::vector<uint32_t> stream{packRgb9e5(glm::vec3(24.0f))};
+  const ThinLens lens(
+      {.apertureDiameter = 8.0f * 4.0f * 3.0f / (48.0f * 2.0f), .focusDistance = 1.0f}, 90.0f, h);
+  const auto total = [](const Image& image) {
+    float light = 0.0f, alpha = 0.0f;
+    for (const glm::vec4& p : image.pixels) light += p.r, alpha += p.a;
+    return glm::vec2(light, alpha);
+  };
+  RaysOptions rays;
+  rays.rays = 256;
+  rays.hdr = stream;
+  LayersOptions layers;
+  layers.hdr = stream;
+  for (const Image& out : {renderRays(deep, lens, rays), renderLayers(deep, lens, layers)}) {
+    const glm::vec2 t = total(out);
+    EXPECT_NEAR(t.y, 1.0f, 0.1f);
+    EXPECT_NEAR(t.x, 25.0f * t.y, 0.05f * 25.0f);  // 25 times white, all of it spread
+  }
+  rays.hdr = {};
+  layers.hdr = {};
+  EXPECT_NEAR(total(renderRays(deep, lens, rays)).x, total(renderRays(deep, lens, rays)).y, 1e-4f);
+  EXPECT_NEAR(total(renderLayers(deep, lens, layers)).x, 1.0f, 1e-3f);
+  std::vector<uint32_t> wrong(2, 0);
+  layers.hdr = wrong;
+  EXPECT_THROW(renderLayers(deep, lens, layers), Error);
 }
 
 TEST(DofHdr, ReferenceShadesEmissionTheSameWay) {

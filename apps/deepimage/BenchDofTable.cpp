@@ -66,6 +66,7 @@ const std::vector<DofMethod>& dofMethods() {
        [](const DofInput& in) {
          RaysOptions o;
          o.threads = in.threads;
+         o.hdr = in.captured.hdr;
          Image image = renderRays(in.captured.deep, in.lens, o);
          overBackground(image, in.scene.background);
          return image;
@@ -74,6 +75,7 @@ const std::vector<DofMethod>& dofMethods() {
        [](const DofInput& in) {
          LayersOptions o;
          o.threads = in.threads;
+         o.hdr = in.captured.hdr;
          Image image = renderLayers(in.captured.deep, in.lens, o);
          overBackground(image, in.scene.background);
          return image;

@@ -205,11 +205,11 @@ int runDof(const DofOptions& o) {
   std::string note;
   const std::clock_t cpuStart = std::clock();  // process CPU time: wall times mislead under load
   if (o.method == "rays") {
-    // Rays and Layers read the 8-bit fragments only: the emission stream is HFR's (docs/DOF.md).
     progress.stage("depth of field (Rays)");
     RaysOptions rays;
     rays.rays = o.rays;
     rays.threads = o.threads;
+    rays.hdr = captured.hdr;
     image = renderRays(captured.deep, lens, rays, &rstats);
     stages.add("Rays peel + N-buffers", rstats.buildMs);
     stages.add("Rays trace", rstats.traceMs);
@@ -223,6 +223,7 @@ int runDof(const DofOptions& o) {
     LayersOptions layers;
     layers.layers = o.layers;
     layers.threads = o.threads;
+    layers.hdr = captured.hdr;
     image = renderLayers(captured.deep, lens, layers, &lstats);
     stages.add("Layers peel + mipmap", lstats.buildMs);
     stages.add("Layers blur + composite", lstats.blurMs);

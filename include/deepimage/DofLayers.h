@@ -15,6 +15,8 @@ namespace deepimage {
 struct LayersOptions {
   int layers = 28;  // CoC intervals (thesis: 28)
   int threads = 0;  // worker threads; 0: all cores
+  // Each fragment's extra light beyond 8 bits (DofDeepImage::hdr), or empty: bright light.
+  std::span<const uint32_t> hdr;
 };
 
 struct LayersStats {

@@ -4,6 +4,7 @@
 // bound each ray's footprint, and jittered rays through the thin lens march the layers in image
 // space, refining every crossing by binary search (docs/DOF.md).
 #include <cstdint>
+#include <span>
 
 #include "deepimage/DeepImage.h"
 #include "deepimage/Image.h"
@@ -17,6 +18,8 @@ struct RaysOptions {
   int maxSteps = 100;    // march steps a ray takes at most (skips and descents count)
   int refinements = 12;  // binary-search halvings of each crossing
   int threads = 0;       // worker threads; 0: all cores
+  // Each fragment's extra light beyond 8 bits (DofDeepImage::hdr), or empty: bright light.
+  std::span<const uint32_t> hdr;
 };
 
 struct RaysStats {

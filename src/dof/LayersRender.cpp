@@ -73,7 +73,7 @@ Image renderLayersInArena(const DeepImage& sorted, const ThinLens& lens,
                           const LayersOptions& options, LayersStats* stats) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const PeeledLayers peeled = dof::peelLayers(sorted, kPeeled);
+  const PeeledLayers peeled = dof::peelLayers(sorted, kPeeled, options.hdr);
   std::vector<glm::ivec2> sizes;
   const auto mipmap = minMaxMipmap(peeled, sizes);
   const auto t1 = Clock::now();
@@ -128,7 +128,7 @@ Image renderLayersInArena(const DeepImage& sorted, const ThinLens& lens,
             if (t.w == 0.0f) break;
             if (intervalOf(radius(t.w)) != i) continue;
             held.store(true, std::memory_order_relaxed);
-            const glm::vec4 f = unpackSrgb8Alpha8(t.rgba);
+            const glm::vec4 f = dof::texelColour(t.rgba, t.hdr);
             c += (1.0f - c.a) * f.a * glm::vec4(glm::vec3(f), 1.0f);
           }
           running += glm::dvec4(c);

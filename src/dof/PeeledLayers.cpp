@@ -7,12 +7,21 @@
 #include <cmath>
 #include <utility>
 
+#include "deepimage/DofHdr.h"
 #include "deepimage/Error.h"
+#include "deepimage/Fragment.h"
 
 namespace deepimage::dof {
 
-PeeledLayers peelLayers(const DeepImage& sorted, int layers) {
+glm::vec4 texelColour(uint32_t rgba, uint32_t hdr) {
+  const glm::vec4 c = unpackSrgb8Alpha8(rgba);
+  return hdr ? c + glm::vec4(unpackRgb9e5(hdr), 0.0f) : c;
+}
+
+PeeledLayers peelLayers(const DeepImage& sorted, int layers, std::span<const uint32_t> hdr) {
   if (layers < 1 || layers > 64) throw Error("depth peeling: layers must be between 1 and 64");
+  if (!hdr.empty() && hdr.size() != sorted.fragmentCount())
+    throw Error("depth of field: the HDR stream must have one value a fragment");
   PeeledLayers out;
   out.width = sorted.width();
   out.height = sorted.height();
@@ -34,7 +43,8 @@ PeeledLayers peelLayers(const DeepImage& sorted, int layers) {
               const float w = 1.0f / fragments[k].depth;
               if (!(w > 0.0f && std::isfinite(w)))
                 throw Error("depth of field needs positive, finite fragment depths");
-              out.texels[p * size_t(layers) + k] = {w, fragments[k].rgba};
+              const uint32_t extra = hdr.empty() ? 0u : hdr[sorted.offsets()[p] + k];
+              out.texels[p * size_t(layers) + k] = {w, fragments[k].rgba, extra};
               r.first = std::max(r.first, w);
               r.second = std::min(r.second, w);
             }

@@ -3,6 +3,8 @@
 // peeling would give (thesis section 8.6: Rays and Layers both peel 4 times). Rays and Layers
 // read these; HFR takes every fragment.
 #include <cstdint>
+#include <glm/glm.hpp>
+#include <span>
 #include <vector>
 
 #include "deepimage/DeepImage.h"
@@ -12,7 +14,11 @@ namespace deepimage::dof {
 struct PeeledTexel {
   float w = 0.0f;     // 1 / eye-space depth; 0 where the layer is empty (infinitely far)
   uint32_t rgba = 0;  // the fragment's colour word (Fragment.h)
+  uint32_t hdr = 0;   // its extra light beyond 8 bits (RGB9E5, DofHdr.h); 0: none
 };
+
+// The texel's linear colour, straight alpha: the 8-bit colour plus the extra light.
+glm::vec4 texelColour(uint32_t rgba, uint32_t hdr);
 
 struct PeeledLayers {
   int width = 0, height = 0, count = 0;
@@ -27,6 +33,7 @@ struct PeeledLayers {
 };
 
 // `sorted` front to back per pixel (DeepImage::sortPixels); throws deepimage::Error otherwise.
-PeeledLayers peelLayers(const DeepImage& sorted, int layers);
+// `hdr`: empty, or each fragment's extra light at its index (DofDeepImage::hdr).
+PeeledLayers peelLayers(const DeepImage& sorted, int layers, std::span<const uint32_t> hdr = {});
 
 }  // namespace deepimage::dof

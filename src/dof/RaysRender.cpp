@@ -69,7 +69,7 @@ class Tracer {
     std::array<WRange, kMaxLayers> ranges;
     struct Hit {
       float w;
-      uint32_t rgba;
+      uint32_t rgba, hdr;
     };
     std::array<Hit, kMaxLayers> hits;
     for (int step = 0; w > mEnd; ++step) {
@@ -109,14 +109,14 @@ class Tracer {
           const PeeledTexel& fore = texel(i, ray.at(inFront));
           const bool samePixel = pixel(ray.at(behind)) == pixel(ray.at(inFront));
           if (samePixel || std::abs(back.w - fore.w) <= kJump * back.w)
-            hits[size_t(found++)] = {behind, back.rgba};
+            hits[size_t(found++)] = {behind, back.rgba, back.hdr};
         }
         front[size_t(i)] = frontAfter;
       }
       std::sort(hits.begin(), hits.begin() + found,
                 [](const Hit& x, const Hit& y) { return x.w > y.w; });
       for (int h = 0; h < found && acc.a < 1.0f - 1e-6f; ++h) {
-        const glm::vec4 c = unpackSrgb8Alpha8(hits[size_t(h)].rgba);
+        const glm::vec4 c = dof::texelColour(hits[size_t(h)].rgba, hits[size_t(h)].hdr);
         acc += (1.0f - acc.a) * c.a * glm::vec4(glm::vec3(c), 1.0f);
         ++counters.hits;
       }
@@ -151,7 +151,7 @@ Image renderRaysInArena(const DeepImage& sorted, const ThinLens& lens, const Ray
                         RaysStats* stats) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const PeeledLayers layers = dof::peelLayers(sorted, options.layers);
+  const PeeledLayers layers = dof::peelLayers(sorted, options.layers, options.hdr);
   const NBuffers nbuffers(layers, kTopLevel);
   const auto t1 = Clock::now();
 
