@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "DofTestScenes.h"
 #include "TestScenes.h"
 #include "deepimage/DofHdr.h"
 #include "deepimage/DofHfr.h"
@@ -106,12 +107,9 @@ TEST(DofHdr, CaptureAddsTheEmittedLightBesideTheFragments) {
 TEST(DofHdr, HfrCarriesTheLightOfABrightPoint) {
   // One fragment, 25 times white by its stream, out of focus: all 25 of it spread over the disc.
   constexpr int w = 48, h = 48;
-  std::vector<uint64_t> offsets(w * h + 1, 0);
-  for (size_t p = 0; p < offsets.size(); ++p) offsets[p] = p > size_t(24 * w + 24) ? 1 : 0;
-  const DeepImage deep(w, h, offsets, {Fragment{0xffffffffu, 3.0f}});
+  const DeepImage deep = test::brightPoint(w, h, 24, 24, 3.0f);
   const std::vector<uint32_t> stream{packRgb9e5(glm::vec3(24.0f))};
-  const ThinLens lens(
-      {.apertureDiameter = 8.0f * 4.0f * 3.0f / (48.0f * 2.0f), .focusDistance = 1.0f}, 90.0f, h);
+  const ThinLens lens = test::dofLensFor(8.0f, 3.0f, h);  // CoC radius 8 at the point
   HfrOptions o;
   o.hdr = stream;
   const Image out = renderHfr(deep, lens, o);
@@ -132,12 +130,9 @@ TEST(DofHdr, HfrCarriesTheLightOfABrightPoint) {
 // The same point through Rays and Layers: the stream reaches their depth-peeled layers.
 TEST(DofHdr, RaysAndLayersCarryTheLightOfABrightPoint) {
   constexpr int w = 48, h = 48;
-  std::vector<uint64_t> offsets(w * h + 1, 0);
-  for (size_t p = 0; p < offsets.size(); ++p) offsets[p] = p > size_t(24 * w + 24) ? 1 : 0;
-  const DeepImage deep(w, h, offsets, {Fragment{0xffffffffu, 3.0f}});
+  const DeepImage deep = test::brightPoint(w, h, 24, 24, 3.0f);
   const std::vector<uint32_t> stream{packRgb9e5(glm::vec3(24.0f))};
-  const ThinLens lens(
-      {.apertureDiameter = 8.0f * 4.0f * 3.0f / (48.0f * 2.0f), .focusDistance = 1.0f}, 90.0f, h);
+  const ThinLens lens = test::dofLensFor(8.0f, 3.0f, h);  // CoC radius 8 at the point
   const auto total = [](const Image& image) {
     float light = 0.0f, alpha = 0.0f;
     for (const glm::vec4& p : image.pixels) light += p.r, alpha += p.a;
